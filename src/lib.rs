@@ -1,0 +1,23 @@
+//! lightlab: an interactive lighting editor and material playground.
+//!
+//! The classic lit container scene of the "Lighting II" lecture (diffuse and specular maps,
+//! a directional sun, point lights with constant/linear/quadratic attenuation, a flashlight
+//! with a soft edge), every parameter editable live, rendered by one wgpu renderer that also
+//! serves the command line and the tests, and measured against an f64 CPU reference.
+//!
+//! Module map (data flows top to bottom; see `ARCHITECTURE.md`):
+//! - [`scene`]: the scene as plain data, which is also the preset format (RON);
+//! - [`attenuation`]: F_att, the Ogre3D table, coefficients for a range, the rated range;
+//! - [`guards`]: the numeric guards shared by the WGSL and the reference;
+//! - [`texels`]: decoding images with limits, sRGB, mip chains;
+//! - [`reference`]: f64 shading and ray-cast reference frames;
+//! - [`check`]: the problems of a preset file, for `lightlab check`;
+//! - [`atomic_write`]: saves that never damage the previous file.
+
+pub mod atomic_write;
+pub mod attenuation;
+pub mod check;
+pub mod guards;
+pub mod reference;
+pub mod scene;
+pub mod texels;

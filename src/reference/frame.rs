@@ -1,0 +1,433 @@
+//! A whole reference frame: ray-cast the scene's boxes from the camera, shade in f64.
+//!
+//! Each pixel is n×n rays through the sub-pixel centres ((i + 0.5)/n), the GPU's pixel centre
+//! for n = 1. A ray's parameter t is the view-space depth (the ray direction has unit length
+//! along the camera's front), so the near and far planes clip exactly as the rasteriser's
+//! depth range does. Boxes are not culled: where the eye is inside a box (or closer than the
+//! near plane to its front face), its far side is what the ray sees, as on the GPU. Rows are
+//! shaded in parallel (rayon).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use glam::{DMat4, DVec2, DVec3, DVec4};
+use rayon::prelude::*;
+
+use super::shading::{Fragment, Lights, SpecularParams, shade};
+use super::{Materials, specular_params};
+use crate::scene::{LIGHT_CUBE_SCALE, OutputEncoding, Scene};
+use crate::texels::linear_to_srgb;
+
+/// What a reference frame needs besides the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameOptions {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Rays per pixel along each axis (n×n in all), >= 1.
+    pub samples: u32,
+}
+
+/// The hit id of the background; a container face is 1 + 6·index + face, light cubes follow.
+pub const BACKGROUND_ID: u32 = 0;
+
+/// A rendered reference frame.
+#[derive(Clone, Debug)]
+pub struct ReferenceFrame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Mean shaded colour per pixel, each sample guarded and clamped to [0, MAX_OUTPUT]:
+    /// what a float target receives.
+    pub radiance: Vec<DVec3>,
+    /// Mean of each sample's colour clamped to [0, 1], in linear light: what an 8-bit target
+    /// receives before encoding.
+    pub display: Vec<DVec3>,
+    /// The hit id of the ray through the pixel centre.
+    pub ids: Vec<u32>,
+    /// True where the pixel is on or next to a silhouette or face boundary: its sub-samples,
+    /// or the centres of its 8 neighbours, see another face.
+    pub edge: Vec<bool>,
+    /// How `display` becomes bytes.
+    pub encoding: OutputEncoding,
+}
+
+impl ReferenceFrame {
+    /// The frame as 8-bit RGBA, rounded to nearest (sRGB-encoded in gamma-correct mode).
+    #[must_use]
+    pub fn to_rgba8(&self) -> image::RgbaImage {
+        let encode = |c: f64| {
+            let c = c.clamp(0.0, 1.0);
+            let c = match self.encoding {
+                OutputEncoding::Classic => c,
+                OutputEncoding::GammaCorrect => linear_to_srgb(c),
+            };
+            (c * 255.0).round() as u8
+        };
+        image::RgbaImage::from_fn(self.width, self.height, |x, y| {
+            let c = self.display[(y * self.width + x) as usize];
+            image::Rgba([encode(c.x), encode(c.y), encode(c.z), 255])
+        })
+    }
+
+    /// The number of pixels that are not on an edge.
+    #[must_use]
+    pub fn interior_count(&self) -> usize {
+        self.edge.iter().filter(|e| !**e).count()
+    }
+}
+
+/// What a box is in the frame.
+#[derive(Clone, Copy, Debug)]
+enum BoxKind {
+    /// A container: shaded with the material.
+    Container,
+    /// A light's marker: a flat colour.
+    LightCube(DVec3),
+}
+
+/// A box with its transforms.
+#[derive(Clone, Copy, Debug)]
+struct SceneBox {
+    model_from_world: DMat4,
+    /// (model_from_world)ᵀ: takes model normals to world normals.
+    normal_from_model: DMat4,
+    kind: BoxKind,
+}
+
+/// A ray's nearest visible surface.
+#[derive(Clone, Copy, Debug)]
+struct Hit {
+    t: f64,
+    box_index: usize,
+    /// 0..6: axis · 2 + (1 if the face's normal is +axis).
+    face: usize,
+}
+
+/// The boxes of a scene in draw order (containers, then light cubes).
+fn scene_boxes(scene: &Scene) -> Vec<SceneBox> {
+    let containers = scene
+        .objects
+        .iter()
+        .map(|o| (o.world_from_model_f64(), BoxKind::Container));
+    let cubes = scene.light_cubes().into_iter().map(|(pos, color)| {
+        let world_from_model = DMat4::from_scale_rotation_translation(
+            DVec3::splat(f64::from(LIGHT_CUBE_SCALE)),
+            glam::DQuat::IDENTITY,
+            DVec3::from(pos.map(f64::from)),
+        );
+        (
+            world_from_model,
+            BoxKind::LightCube(DVec3::from(color.map(f64::from))),
+        )
+    });
+    containers
+        .chain(cubes)
+        .map(|(world_from_model, kind)| {
+            let model_from_world = world_from_model.inverse();
+            SceneBox {
+                model_from_world,
+                normal_from_model: model_from_world.transpose(),
+                kind,
+            }
+        })
+        .collect()
+}
+
+/// Slab test of the unit box ±0.5 in model space; returns the visible (t, face) at t >= near.
+fn intersect_box(o: DVec3, d: DVec3, near: f64) -> Option<(f64, usize)> {
+    let mut t_enter = f64::NEG_INFINITY;
+    let mut t_exit = f64::INFINITY;
+    let mut enter_face = 0;
+    let mut exit_face = 0;
+    for axis in 0..3 {
+        let (oa, da) = (o[axis], d[axis]);
+        if da.abs() < 1e-300 {
+            if oa.abs() > 0.5 {
+                return None;
+            }
+            continue;
+        }
+        let t1 = (-0.5 - oa) / da;
+        let t2 = (0.5 - oa) / da;
+        // Entering through the face whose normal opposes the ray.
+        let (t_in, t_out) = if da > 0.0 { (t1, t2) } else { (t2, t1) };
+        let (in_face, out_face) = if da > 0.0 {
+            (axis * 2, axis * 2 + 1)
+        } else {
+            (axis * 2 + 1, axis * 2)
+        };
+        if t_in > t_enter {
+            t_enter = t_in;
+            enter_face = in_face;
+        }
+        if t_out < t_exit {
+            t_exit = t_out;
+            exit_face = out_face;
+        }
+    }
+    if t_enter > t_exit {
+        return None;
+    }
+    if t_enter >= near {
+        Some((t_enter, enter_face))
+    } else if t_exit >= near {
+        Some((t_exit, exit_face))
+    } else {
+        None
+    }
+}
+
+/// The outward normal of a face in model space.
+fn face_normal(face: usize) -> DVec3 {
+    let mut n = DVec3::ZERO;
+    n[face / 2] = if face % 2 == 1 { 1.0 } else { -1.0 };
+    n
+}
+
+/// The classic cube's texture coordinates of a model-space point on a face.
+fn face_uv(face: usize, p: DVec3) -> DVec2 {
+    match face / 2 {
+        0 => DVec2::new(p.y + 0.5, 0.5 - p.z), // ±X
+        1 => DVec2::new(p.x + 0.5, 0.5 - p.z), // ±Y
+        _ => DVec2::new(p.x + 0.5, p.y + 0.5), // ±Z
+    }
+}
+
+/// The ray generator of a camera for a frame size.
+struct Rays {
+    eye: DVec3,
+    front: DVec3,
+    right: DVec3,
+    up: DVec3,
+    tan_half_y: f64,
+    aspect: f64,
+    width: f64,
+    height: f64,
+}
+
+impl Rays {
+    fn new(scene: &Scene, width: u32, height: u32) -> Self {
+        let b = scene.camera.basis_f64();
+        Self {
+            eye: b.eye,
+            front: b.front,
+            right: b.right,
+            up: b.up,
+            tan_half_y: (f64::from(scene.camera.fov_deg).to_radians() / 2.0).tan(),
+            aspect: f64::from(width) / f64::from(height),
+            width: f64::from(width),
+            height: f64::from(height),
+        }
+    }
+
+    /// The direction through framebuffer position (x, y) (pixels, y down); unit along front.
+    fn dir(&self, x: f64, y: f64) -> DVec3 {
+        let ndc_x = 2.0 * x / self.width - 1.0;
+        let ndc_y = 1.0 - 2.0 * y / self.height;
+        self.front
+            + self.right * (ndc_x * self.tan_half_y * self.aspect)
+            + self.up * (ndc_y * self.tan_half_y)
+    }
+}
+
+/// Everything shared by all rays of a frame.
+struct Tracer<'a> {
+    scene: &'a Scene,
+    boxes: Vec<SceneBox>,
+    lights: Lights,
+    params: SpecularParams,
+    materials: &'a Materials,
+    rays: Rays,
+    near: f64,
+    far: f64,
+}
+
+impl Tracer<'_> {
+    fn trace(&self, d: DVec3) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        for (box_index, b) in self.boxes.iter().enumerate() {
+            let o = b.model_from_world.transform_point3(self.rays.eye);
+            let dm = b.model_from_world.transform_vector3(d);
+            if let Some((t, face)) = intersect_box(o, dm, self.near)
+                && t <= self.far
+                && best.is_none_or(|h| t < h.t)
+            {
+                best = Some(Hit { t, box_index, face });
+            }
+        }
+        best
+    }
+
+    fn id(hit: Option<Hit>) -> u32 {
+        hit.map_or(BACKGROUND_ID, |h| 1 + (h.box_index * 6 + h.face) as u32)
+    }
+
+    /// The uv where the ray `d` meets the plane of `hit`'s face (for footprints).
+    fn uv_on_face(&self, hit: &Hit, d: DVec3) -> Option<DVec2> {
+        let b = &self.boxes[hit.box_index];
+        let o = b.model_from_world.transform_point3(self.rays.eye);
+        let dm = b.model_from_world.transform_vector3(d);
+        let axis = hit.face / 2;
+        let plane = if hit.face % 2 == 1 { 0.5 } else { -0.5 };
+        if dm[axis].abs() < 1e-300 {
+            return None;
+        }
+        let t = (plane - o[axis]) / dm[axis];
+        Some(face_uv(hit.face, o + dm * t))
+    }
+
+    /// The colour seen along the ray through (x, y), with the pixel (px, py)'s footprint.
+    fn sample(&self, x: f64, y: f64, px: f64, py: f64) -> (DVec3, u32) {
+        let d = self.rays.dir(x, y);
+        let hit = self.trace(d);
+        let id = Self::id(hit);
+        let Some(hit) = hit else {
+            return (DVec3::from(self.scene.background.map(f64::from)), id);
+        };
+        let b = &self.boxes[hit.box_index];
+        if let BoxKind::LightCube(color) = b.kind {
+            return (color, id);
+        }
+        let o = b.model_from_world.transform_point3(self.rays.eye);
+        let dm = b.model_from_world.transform_vector3(d);
+        let p_model = o + dm * hit.t;
+        let uv = face_uv(hit.face, p_model);
+        let footprint = |dx: f64, dy: f64| {
+            let a = self.uv_on_face(&hit, self.rays.dir(px + 0.5 - dx, py + 0.5 - dy));
+            let b = self.uv_on_face(&hit, self.rays.dir(px + 0.5 + dx, py + 0.5 + dy));
+            match (a, b) {
+                (Some(a), Some(b)) => b - a,
+                _ => DVec2::splat(1.0e6),
+            }
+        };
+        let (duv_dx, duv_dy) = (footprint(0.5, 0.0), footprint(0.0, 0.5));
+        let n4 = b.normal_from_model * DVec4::from((face_normal(hit.face), 0.0));
+        let fragment = Fragment {
+            normal: n4.truncate(),
+            position: self.rays.eye + d * hit.t,
+            view_pos: self.rays.eye,
+            diffuse_texel: self.materials.diffuse.sample(uv, duv_dx, duv_dy),
+            specular_texel: self.materials.specular.sample(uv, duv_dx, duv_dy),
+            emission: self
+                .materials
+                .emission
+                .as_ref()
+                .map_or(DVec3::ZERO, |e| e.sample(uv, duv_dx, duv_dy)),
+        };
+        (
+            shade(
+                &self.lights,
+                &fragment,
+                &self.params,
+                self.scene.render.debug_view,
+            ),
+            id,
+        )
+    }
+}
+
+/// Renders the reference frame of `scene` with its loaded `materials`; `progress` is called
+/// once per finished row (from any thread).
+#[must_use]
+pub fn render_frame(
+    scene: &Scene,
+    materials: &Materials,
+    options: FrameOptions,
+    progress: &(dyn Fn(usize) + Sync),
+) -> ReferenceFrame {
+    let FrameOptions {
+        width,
+        height,
+        samples,
+    } = options;
+    let n = samples.max(1);
+    let tracer = Tracer {
+        scene,
+        boxes: scene_boxes(scene),
+        lights: Lights::prepare(scene),
+        params: specular_params(scene),
+        materials,
+        rays: Rays::new(scene, width, height),
+        near: f64::from(scene.camera.near),
+        far: f64::from(scene.camera.far),
+    };
+    let done = AtomicUsize::new(0);
+    let rows: Vec<Vec<(DVec3, DVec3, u32, bool)>> = (0..height)
+        .into_par_iter()
+        .map(|py| {
+            let row = (0..width)
+                .map(|px| {
+                    let (pxf, pyf) = (f64::from(px), f64::from(py));
+                    let center_id = Tracer::id(tracer.trace(tracer.rays.dir(pxf + 0.5, pyf + 0.5)));
+                    let mut radiance = DVec3::ZERO;
+                    let mut display = DVec3::ZERO;
+                    let mut mixed = false;
+                    for sy in 0..n {
+                        for sx in 0..n {
+                            let x = pxf + (f64::from(sx) + 0.5) / f64::from(n);
+                            let y = pyf + (f64::from(sy) + 0.5) / f64::from(n);
+                            let (c, id) = tracer.sample(x, y, pxf, pyf);
+                            radiance += c;
+                            display += c.clamp(DVec3::ZERO, DVec3::ONE);
+                            mixed |= id != center_id;
+                        }
+                    }
+                    let count = f64::from(n * n);
+                    (radiance / count, display / count, center_id, mixed)
+                })
+                .collect();
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+            row
+        })
+        .collect();
+    let pixels: Vec<_> = rows.into_iter().flatten().collect();
+    let (w, h) = (width as usize, height as usize);
+    let ids: Vec<u32> = pixels.iter().map(|p| p.2).collect();
+    let edge = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let neighbours_differ = (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| {
+                (x.saturating_sub(1)..=(x + 1).min(w - 1)).any(|nx| ids[ny * w + nx] != ids[i])
+            });
+            pixels[i].3 || neighbours_differ
+        })
+        .collect();
+    ReferenceFrame {
+        width,
+        height,
+        radiance: pixels.iter().map(|p| p.0).collect(),
+        display: pixels.iter().map(|p| p.1).collect(),
+        ids,
+        edge,
+        encoding: scene.render.output,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slab_test_enters_through_the_facing_side() {
+        let (t, face) = intersect_box(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, 0.1).expect("hit");
+        assert!((t - 2.5).abs() < 1e-12);
+        assert_eq!(face, 5); // +Z
+        assert!(intersect_box(DVec3::new(2.0, 0.0, 3.0), DVec3::NEG_Z, 0.1).is_none());
+    }
+
+    #[test]
+    fn from_inside_the_far_side_is_seen() {
+        let (t, face) = intersect_box(DVec3::ZERO, DVec3::X, 0.1).expect("hit");
+        assert!((t - 0.5).abs() < 1e-12);
+        assert_eq!(face, 1); // +X, seen from inside
+    }
+
+    #[test]
+    fn uv_mapping_follows_the_classic_cube() {
+        let p = DVec3::new(0.25, -0.5, 0.1);
+        assert_eq!(face_uv(2, p), DVec2::new(0.75, 0.4));
+        assert_eq!(face_uv(5, DVec3::new(-0.5, 0.5, 0.5)), DVec2::new(0.0, 1.0));
+    }
+}

@@ -1,0 +1,78 @@
+//! The f64 CPU reference: the GPU shader's math in double precision, and whole frames.
+//!
+//! It exists to measure the renderer: every GPU frame can be compared with what the same
+//! scene looks like when each fragment is shaded in f64 ([`shading`]), textures are sampled
+//! the way the sampler does ([`sampling`]) and the boxes are ray-cast instead of rasterised
+//! ([`frame`]). Data flows: `Scene` → [`Materials::load`] (the same texels the GPU gets) →
+//! [`frame::render_frame`] → a [`ReferenceFrame`] of f64 pixels, hit ids and an edge mask.
+
+pub mod frame;
+pub mod sampling;
+pub mod shading;
+
+use std::path::Path;
+
+pub use frame::{FrameOptions, ReferenceFrame, render_frame};
+use sampling::{MapSampler, TextureSampler};
+use shading::SpecularParams;
+
+use crate::scene::{Map, OutputEncoding, Scene};
+use crate::texels::{MipChain, TextureError, load_map};
+
+/// The material's maps, ready to sample.
+#[derive(Clone, Debug)]
+pub struct Materials {
+    /// The diffuse (and ambient) map.
+    pub diffuse: MapSampler,
+    /// The specular map.
+    pub specular: MapSampler,
+    /// The emission map; None when it is flat black (the GPU leaves emission out then).
+    pub emission: Option<MapSampler>,
+}
+
+impl Materials {
+    /// Loads and mipmaps the scene's maps, decoded the way its output mode reads them.
+    pub fn load(scene: &Scene, preset_dir: Option<&Path>) -> Result<Self, TextureError> {
+        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let sampler = |map: &Map| -> Result<MapSampler, TextureError> {
+            Ok(match (map, load_map(map, preset_dir)?) {
+                (_, Some(image)) => {
+                    MapSampler::Texture(TextureSampler::new(&MipChain::build(image, srgb)))
+                }
+                (Map::Flat(c), None) => MapSampler::Flat(glam::DVec3::from(c.map(f64::from))),
+                (_, None) => MapSampler::Flat(glam::DVec3::ZERO),
+            })
+        };
+        let m = &scene.material;
+        Ok(Self {
+            diffuse: sampler(&m.diffuse_map)?,
+            specular: sampler(&m.specular_map)?,
+            emission: if m.emission_map.is_black() {
+                None
+            } else {
+                Some(sampler(&m.emission_map)?)
+            },
+        })
+    }
+}
+
+/// The specular parameters of a scene.
+#[must_use]
+pub fn specular_params(scene: &Scene) -> SpecularParams {
+    SpecularParams {
+        shininess: f64::from(scene.material.shininess),
+        model: scene.render.shading,
+        gate: scene.render.specular_gate,
+    }
+}
+
+/// Loads the maps and renders the reference frame in one call.
+pub fn render(
+    scene: &Scene,
+    preset_dir: Option<&Path>,
+    options: FrameOptions,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<ReferenceFrame, TextureError> {
+    let materials = Materials::load(scene, preset_dir)?;
+    Ok(render_frame(scene, &materials, options, progress))
+}

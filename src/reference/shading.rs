@@ -1,0 +1,503 @@
+//! Per-fragment shading in f64, function for function what `shaders/lighting.wgsl` does.
+//!
+//! Keep in sync with `shaders/lighting.wgsl`: the same names (`dir_light`, `point_light`,
+//! `spot_light`, `attenuation`, `spot_intensity`, `specular_factor`, `shade`), the same order
+//! of operations, the same guards ([`crate::guards`]). Each light returns its three terms
+//! *without* the texels; `shade` multiplies the sums by the texels once (the GPU samples each
+//! map once per fragment).
+//!
+//! Symbols: N surface normal, L unit vector to the light, V unit vector to the eye,
+//! R = reflect(−L, N), H = normalize(L + V), θ = L·normalize(−spot direction), d distance to
+//! the light, F_att = 1/(Kc + Kl·d + Kq·d²), I the spot's soft-edge intensity.
+
+use glam::DVec3;
+
+use crate::guards::{MAX_OUTPUT, MIN_FALSE_COLOR_INPUT, NORMALIZE_MIN_LEN2, SPOT_MIN_EPSILON};
+use crate::scene::{DebugView, LightColors, Scene, ShadingModel, SpecularGate};
+
+/// The three Phong terms of one light (or their sums), before the texels.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Terms {
+    /// Ambient colour times F_att (and I).
+    pub ambient: DVec3,
+    /// Diffuse colour times max(N·L, 0) times F_att (and I).
+    pub diffuse: DVec3,
+    /// Specular colour times the specular factor times F_att (and I).
+    pub specular: DVec3,
+}
+
+impl std::ops::AddAssign for Terms {
+    fn add_assign(&mut self, o: Self) {
+        self.ambient += o.ambient;
+        self.diffuse += o.diffuse;
+        self.specular += o.specular;
+    }
+}
+
+/// The material and model parameters that shape the specular term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpecularParams {
+    /// The exponent (validated >= 1).
+    pub shininess: f64,
+    /// Phong or Blinn-Phong.
+    pub model: ShadingModel,
+    /// Classic or gated by N·L.
+    pub gate: SpecularGate,
+}
+
+fn colors(c: &LightColors) -> (DVec3, DVec3, DVec3) {
+    let v = |a: [f32; 3]| DVec3::from(a.map(f64::from));
+    (v(c.ambient), v(c.diffuse), v(c.specular))
+}
+
+/// A directional light ready to shade: L is constant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirLight {
+    /// Unit vector towards the light: normalize(−direction).
+    pub to_light: DVec3,
+    /// Ambient, diffuse, specular colours.
+    pub ambient: DVec3,
+    /// See `ambient`.
+    pub diffuse: DVec3,
+    /// See `ambient`.
+    pub specular: DVec3,
+}
+
+/// A point light ready to shade.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    /// World position.
+    pub position: DVec3,
+    /// (Kc, Kl, Kq).
+    pub attenuation: DVec3,
+    /// Ambient, diffuse, specular colours.
+    pub ambient: DVec3,
+    /// See `ambient`.
+    pub diffuse: DVec3,
+    /// See `ambient`.
+    pub specular: DVec3,
+}
+
+/// A spotlight ready to shade: cone cosines precomputed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotLight {
+    /// World position (the eye when attached to the camera).
+    pub position: DVec3,
+    /// Unit direction the cone points.
+    pub direction: DVec3,
+    /// cos(outer cutoff).
+    pub cos_outer: f64,
+    /// max(cos(inner) − cos(outer), 0): the soft edge's width in cosine.
+    pub epsilon: f64,
+    /// (Kc, Kl, Kq).
+    pub attenuation: DVec3,
+    /// Ambient, diffuse, specular colours.
+    pub ambient: DVec3,
+    /// See `ambient`.
+    pub diffuse: DVec3,
+    /// See `ambient`.
+    pub specular: DVec3,
+}
+
+/// The enabled lights of a scene, prepared in f64 (the reference's `to_gpu`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Lights {
+    /// The sun, if enabled.
+    pub dir: Option<DirLight>,
+    /// Enabled point lights.
+    pub points: Vec<PointLight>,
+    /// Enabled spotlights.
+    pub spots: Vec<SpotLight>,
+}
+
+/// `v` normalised, or `fallback` when |v|² <= [`NORMALIZE_MIN_LEN2`].
+#[must_use]
+pub fn safe_normalize(v: DVec3, fallback: DVec3) -> DVec3 {
+    let len2 = v.length_squared();
+    if len2 > NORMALIZE_MIN_LEN2 {
+        v / len2.sqrt()
+    } else {
+        fallback
+    }
+}
+
+/// The cone cosines of a spotlight: (cos outer, max(cos inner − cos outer, 0)).
+#[must_use]
+pub fn spot_cone(inner_deg: f32, outer_deg: f32) -> (f64, f64) {
+    let cos_inner = f64::from(inner_deg).to_radians().cos();
+    let cos_outer = f64::from(outer_deg).to_radians().cos();
+    (cos_outer, (cos_inner - cos_outer).max(0.0))
+}
+
+impl Lights {
+    /// Prepares the enabled lights of `scene`, normalising directions (a zero direction
+    /// falls back to straight down) and resolving flashlights to the camera.
+    #[must_use]
+    pub fn prepare(scene: &Scene) -> Self {
+        let att = |a: &crate::scene::Attenuation| {
+            DVec3::new(
+                f64::from(a.constant),
+                f64::from(a.linear),
+                f64::from(a.quadratic),
+            )
+        };
+        let dir = scene.active_directional_light().map(|d| {
+            let (ambient, diffuse, specular) = colors(&d.colors);
+            let direction = DVec3::from(d.direction.map(f64::from));
+            DirLight {
+                to_light: safe_normalize(-direction, DVec3::Y),
+                ambient,
+                diffuse,
+                specular,
+            }
+        });
+        let points = scene
+            .active_point_lights()
+            .map(|p| {
+                let (ambient, diffuse, specular) = colors(&p.colors);
+                PointLight {
+                    position: DVec3::from(p.position.map(f64::from)),
+                    attenuation: att(&p.attenuation),
+                    ambient,
+                    diffuse,
+                    specular,
+                }
+            })
+            .collect();
+        let spots = scene
+            .active_spot_lights()
+            .map(|s| {
+                let (ambient, diffuse, specular) = colors(&s.colors);
+                let (position, direction) = scene.spot_pose_f64(s);
+                let (cos_outer, epsilon) = spot_cone(s.inner_cutoff_deg, s.outer_cutoff_deg);
+                SpotLight {
+                    position,
+                    direction: safe_normalize(direction, DVec3::NEG_Y),
+                    cos_outer,
+                    epsilon,
+                    attenuation: att(&s.attenuation),
+                    ambient,
+                    diffuse,
+                    specular,
+                }
+            })
+            .collect();
+        Self { dir, points, spots }
+    }
+}
+
+/// F_att with its guard; see [`crate::attenuation::f_att`].
+#[must_use]
+pub fn attenuation(k: DVec3, distance: f64) -> f64 {
+    crate::attenuation::f_att(k.x, k.y, k.z, distance)
+}
+
+/// The soft-edge intensity I = clamp((θ − cos outer) / ε, 0, 1); a hard step when
+/// ε < [`SPOT_MIN_EPSILON`] (inner == outer).
+#[must_use]
+pub fn spot_intensity(theta: f64, cos_outer: f64, epsilon: f64) -> f64 {
+    if epsilon < SPOT_MIN_EPSILON {
+        return if theta >= cos_outer { 1.0 } else { 0.0 };
+    }
+    ((theta - cos_outer) / epsilon).clamp(0.0, 1.0)
+}
+
+/// The specular factor: max(V·R, 0)^s (Phong) or max(N·H, 0)^s (Blinn-Phong), 0 when the base
+/// is not positive (so pow(0, s) never runs), and 0 where N·L <= 0 if gated.
+#[must_use]
+pub fn specular_factor(n: DVec3, l: DVec3, v: DVec3, p: &SpecularParams) -> f64 {
+    if p.gate == SpecularGate::FacingLight && n.dot(l) <= 0.0 {
+        return 0.0;
+    }
+    let base = match p.model {
+        ShadingModel::Phong => {
+            let r = reflect(-l, n);
+            v.dot(r).max(0.0)
+        }
+        ShadingModel::BlinnPhong => {
+            let h = safe_normalize(l + v, DVec3::ZERO);
+            n.dot(h).max(0.0)
+        }
+    };
+    if base > 0.0 {
+        base.powf(p.shininess)
+    } else {
+        0.0
+    }
+}
+
+/// GLSL/WGSL reflect: i − 2·(n·i)·n.
+#[must_use]
+pub fn reflect(i: DVec3, n: DVec3) -> DVec3 {
+    i - 2.0 * n.dot(i) * n
+}
+
+/// A directional light's terms.
+#[must_use]
+pub fn dir_light(light: &DirLight, n: DVec3, v: DVec3, p: &SpecularParams) -> Terms {
+    let l = light.to_light;
+    let diff = n.dot(l).max(0.0);
+    let spec = specular_factor(n, l, v, p);
+    Terms {
+        ambient: light.ambient,
+        diffuse: light.diffuse * diff,
+        specular: light.specular * spec,
+    }
+}
+
+/// A point light's terms and its F_att. A fragment at the light's position takes L = N.
+#[must_use]
+pub fn point_light(
+    light: &PointLight,
+    n: DVec3,
+    frag_pos: DVec3,
+    v: DVec3,
+    p: &SpecularParams,
+) -> (Terms, f64) {
+    let to_light = light.position - frag_pos;
+    let distance = to_light.length();
+    let l = safe_normalize(to_light, n);
+    let diff = n.dot(l).max(0.0);
+    let spec = specular_factor(n, l, v, p);
+    let att = attenuation(light.attenuation, distance);
+    let terms = Terms {
+        ambient: light.ambient * att,
+        diffuse: light.diffuse * (diff * att),
+        specular: light.specular * (spec * att),
+    };
+    (terms, att)
+}
+
+/// A spotlight's terms, its F_att and its soft-edge intensity.
+#[must_use]
+pub fn spot_light(
+    light: &SpotLight,
+    n: DVec3,
+    frag_pos: DVec3,
+    v: DVec3,
+    p: &SpecularParams,
+) -> (Terms, f64, f64) {
+    let to_light = light.position - frag_pos;
+    let distance = to_light.length();
+    let l = safe_normalize(to_light, n);
+    let diff = n.dot(l).max(0.0);
+    let spec = specular_factor(n, l, v, p);
+    let att = attenuation(light.attenuation, distance);
+    let theta = l.dot(-light.direction);
+    let intensity = spot_intensity(theta, light.cos_outer, light.epsilon);
+    let k = att * intensity;
+    let terms = Terms {
+        ambient: light.ambient * k,
+        diffuse: light.diffuse * (diff * k),
+        specular: light.specular * (spec * k),
+    };
+    (terms, att, intensity)
+}
+
+/// What a fragment knows about its surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fragment {
+    /// Interpolated normal (normalised here, fallback +Z).
+    pub normal: DVec3,
+    /// World position.
+    pub position: DVec3,
+    /// The eye.
+    pub view_pos: DVec3,
+    /// Diffuse map value (linear).
+    pub diffuse_texel: DVec3,
+    /// Specular map value.
+    pub specular_texel: DVec3,
+    /// Emission map value (zero when the scene has none).
+    pub emission: DVec3,
+}
+
+/// A ramp from blue through cyan and yellow to red for t in 0..1.
+#[must_use]
+pub fn false_color(t: f64) -> DVec3 {
+    let t = t.clamp(0.0, 1.0) * 3.0;
+    if t < 1.0 {
+        DVec3::new(0.0, t, 1.0)
+    } else if t < 2.0 {
+        DVec3::new(t - 1.0, 1.0, 2.0 - t)
+    } else {
+        DVec3::new(1.0, 3.0 - t, 0.0)
+    }
+}
+
+/// The colour of a fragment under `view`, clamped to [0, [`MAX_OUTPUT`]].
+#[must_use]
+pub fn shade(lights: &Lights, f: &Fragment, p: &SpecularParams, view: DebugView) -> DVec3 {
+    let n = safe_normalize(f.normal, DVec3::Z);
+    let v = safe_normalize(f.view_pos - f.position, n);
+    let mut sum = Terms::default();
+    let mut att_sum = 0.0;
+    let mut spot_max: f64 = 0.0;
+    if let Some(d) = &lights.dir {
+        sum += dir_light(d, n, v, p);
+    }
+    for light in &lights.points {
+        let (t, att) = point_light(light, n, f.position, v, p);
+        sum += t;
+        att_sum += att;
+    }
+    for light in &lights.spots {
+        let (t, att, intensity) = spot_light(light, n, f.position, v, p);
+        sum += t;
+        att_sum += att;
+        spot_max = spot_max.max(intensity);
+    }
+    let color = match view {
+        DebugView::Full => {
+            sum.ambient * f.diffuse_texel
+                + sum.diffuse * f.diffuse_texel
+                + sum.specular * f.specular_texel
+                + f.emission
+        }
+        DebugView::Ambient => sum.ambient * f.diffuse_texel,
+        DebugView::Diffuse => sum.diffuse * f.diffuse_texel,
+        DebugView::Specular => sum.specular * f.specular_texel,
+        DebugView::Attenuation => false_color(
+            att_sum.max(MIN_FALSE_COLOR_INPUT).log2() * std::f64::consts::LOG10_2 / 3.0 + 1.0,
+        ),
+        DebugView::SpotIntensity => DVec3::splat(spot_max),
+        DebugView::Normals => n * 0.5 + 0.5,
+    };
+    color.clamp(DVec3::ZERO, DVec3::splat(MAX_OUTPUT))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PHONG: SpecularParams = SpecularParams {
+        shininess: 32.0,
+        model: ShadingModel::Phong,
+        gate: SpecularGate::Classic,
+    };
+
+    #[test]
+    fn guard_inner_equals_outer_is_a_hard_edge() {
+        let (cos_outer, eps) = spot_cone(15.0, 15.0);
+        assert_eq!(eps, 0.0);
+        assert_eq!(spot_intensity(cos_outer + 1e-9, cos_outer, eps), 1.0);
+        assert_eq!(spot_intensity(cos_outer, cos_outer, eps), 1.0);
+        assert_eq!(spot_intensity(cos_outer - 1e-9, cos_outer, eps), 0.0);
+    }
+
+    #[test]
+    fn guard_inner_above_outer_does_not_invert() {
+        let (cos_outer, eps) = spot_cone(20.0, 10.0);
+        assert_eq!(eps, 0.0);
+        // Inside the outer cone fully lit, outside dark: no inverted ring.
+        assert_eq!(spot_intensity(1.0, cos_outer, eps), 1.0);
+        assert_eq!(spot_intensity(0.9, cos_outer, eps), 0.0);
+    }
+
+    #[test]
+    fn soft_edge_is_linear_in_cosine() {
+        let (cos_outer, eps) = spot_cone(12.5, 17.5);
+        let mid = cos_outer + 0.5 * eps;
+        assert!((spot_intensity(mid, cos_outer, eps) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn guard_pow_zero_base_is_zero() {
+        // V exactly opposite R: base 0, the classic pow(0, s) never runs.
+        let n = DVec3::Z;
+        let l = DVec3::Z;
+        let v = -DVec3::Z;
+        let p = SpecularParams {
+            shininess: 1.0,
+            ..PHONG
+        };
+        assert_eq!(specular_factor(n, l, v, &p), 0.0);
+    }
+
+    #[test]
+    fn guard_blinn_with_light_opposite_view_has_no_highlight() {
+        let p = SpecularParams {
+            model: ShadingModel::BlinnPhong,
+            ..PHONG
+        };
+        assert_eq!(specular_factor(DVec3::Z, DVec3::X, -DVec3::X, &p), 0.0);
+    }
+
+    #[test]
+    fn gated_specular_needs_the_light_in_front() {
+        let p = SpecularParams {
+            gate: SpecularGate::FacingLight,
+            shininess: 1.0,
+            ..PHONG
+        };
+        let l = DVec3::new(0.0, 0.6, -0.8);
+        let v = reflect(-l, DVec3::Z);
+        assert!(specular_factor(DVec3::Z, l, v, &PHONG) > 0.99);
+        assert_eq!(specular_factor(DVec3::Z, l, v, &p), 0.0);
+    }
+
+    #[test]
+    fn guard_light_at_the_fragment_lights_it_head_on() {
+        let light = PointLight {
+            position: DVec3::new(1.0, 2.0, 3.0),
+            attenuation: DVec3::new(1.0, 0.09, 0.032),
+            ambient: DVec3::ZERO,
+            diffuse: DVec3::ONE,
+            specular: DVec3::ZERO,
+        };
+        let (t, att) = point_light(&light, DVec3::Z, light.position, DVec3::Z, &PHONG);
+        assert_eq!(att, 1.0);
+        assert_eq!(t.diffuse, DVec3::ONE);
+    }
+
+    #[test]
+    fn guard_zero_vectors_take_their_fallback() {
+        assert_eq!(safe_normalize(DVec3::ZERO, DVec3::X), DVec3::X);
+        assert_eq!(safe_normalize(DVec3::splat(1e-13), DVec3::X), DVec3::X);
+        let v = safe_normalize(DVec3::new(3.0, 0.0, 4.0), DVec3::X);
+        assert!((v - DVec3::new(0.6, 0.0, 0.8)).length() < 1e-15);
+    }
+
+    #[test]
+    fn guard_output_is_clamped() {
+        let lights = Lights {
+            dir: Some(DirLight {
+                to_light: DVec3::Z,
+                ambient: DVec3::splat(1e6),
+                diffuse: DVec3::splat(1e6),
+                specular: DVec3::splat(1e6),
+            }),
+            ..Lights::default()
+        };
+        let f = Fragment {
+            normal: DVec3::Z,
+            position: DVec3::ZERO,
+            view_pos: DVec3::Z,
+            diffuse_texel: DVec3::ONE,
+            specular_texel: DVec3::ONE,
+            emission: DVec3::ZERO,
+        };
+        let c = shade(&lights, &f, &PHONG, DebugView::Full);
+        assert_eq!(c, DVec3::splat(MAX_OUTPUT));
+    }
+
+    #[test]
+    fn lambert_and_phong_closed_form() {
+        let light = DirLight {
+            to_light: DVec3::new(0.0, 0.6, 0.8),
+            ambient: DVec3::splat(0.1),
+            diffuse: DVec3::splat(0.5),
+            specular: DVec3::splat(1.0),
+        };
+        let n = DVec3::Z;
+        let v = DVec3::new(0.0, -0.6, 0.8); // the mirror direction: V·R = 1
+        let t = dir_light(&light, n, v, &PHONG);
+        assert!((t.diffuse.x - 0.4).abs() < 1e-15);
+        assert!((t.specular.x - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn false_colour_ends() {
+        assert_eq!(false_color(0.0), DVec3::new(0.0, 0.0, 1.0));
+        assert_eq!(false_color(1.0), DVec3::new(1.0, 0.0, 0.0));
+    }
+}

@@ -1,0 +1,101 @@
+//! The material shared by every container: diffuse, specular and emission maps and shininess.
+//!
+//! A map is either an image (a built-in one or a file whose path is stored relative to the
+//! preset) or a flat colour. A flat map is a uniform, not a texture: the renderer's
+//! specialisation leaves the texture binding and its sampling out of the shader.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+/// The textures the program carries inside its binary (see `assets/`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum BuiltinTexture {
+    /// A wooden container with a steel frame, 512×512.
+    ContainerDiffuse,
+    /// Its specular map: black wood, grey-to-white worn steel, 500×500.
+    ContainerSpecular,
+    /// A green "circuit" emission map for the glowing-container exercise, 512×512.
+    ContainerEmission,
+}
+
+impl BuiltinTexture {
+    /// Every built-in texture, for pickers.
+    pub const ALL: [Self; 3] = [
+        Self::ContainerDiffuse,
+        Self::ContainerSpecular,
+        Self::ContainerEmission,
+    ];
+
+    /// A label for the editor.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::ContainerDiffuse => "Container (diffuse)",
+            Self::ContainerSpecular => "Container (specular)",
+            Self::ContainerEmission => "Container (emission)",
+        }
+    }
+
+    /// The path of its PNG inside the repository (and inside the binary's embedded assets).
+    #[must_use]
+    pub const fn asset_path(self) -> &'static str {
+        match self {
+            Self::ContainerDiffuse => "assets/container_diffuse.png",
+            Self::ContainerSpecular => "assets/container_specular.png",
+            Self::ContainerEmission => "assets/container_emission.png",
+        }
+    }
+}
+
+/// Where a material map's texels come from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Map {
+    /// A texture embedded in the program.
+    Builtin(BuiltinTexture),
+    /// An image file (PNG or JPEG); a relative path is relative to the preset file's folder.
+    File(PathBuf),
+    /// One linear RGB colour everywhere, each channel >= 0; no texture is bound or sampled.
+    Flat([f32; 3]),
+}
+
+impl Map {
+    /// True when the map is a texture that the shader must sample.
+    #[must_use]
+    pub const fn is_texture(&self) -> bool {
+        !matches!(self, Self::Flat(_))
+    }
+
+    /// True for a flat black map: the term it scales vanishes.
+    #[must_use]
+    pub fn is_black(&self) -> bool {
+        matches!(self, Self::Flat(c) if c.iter().all(|&x| x == 0.0))
+    }
+}
+
+/// The surface of the containers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Material {
+    /// Albedo for the ambient and diffuse terms. Default the built-in container image.
+    pub diffuse_map: Map,
+    /// Strength (and tint) of the specular highlight. Default the built-in specular map.
+    pub specular_map: Map,
+    /// Light the surface gives off by itself, added unlit. Default flat black (no emission:
+    /// its code is left out).
+    pub emission_map: Map,
+    /// Phong exponent: higher is a smaller, sharper highlight. Unitless, 1 to
+    /// [`crate::scene::MAX_SHININESS`]; default 32.
+    pub shininess: f32,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            diffuse_map: Map::Builtin(BuiltinTexture::ContainerDiffuse),
+            specular_map: Map::Builtin(BuiltinTexture::ContainerSpecular),
+            emission_map: Map::Flat([0.0; 3]),
+            shininess: 32.0,
+        }
+    }
+}

@@ -1,0 +1,438 @@
+//! The scene as plain data: the truth every other module reads, and the preset format.
+//!
+//! A [`Scene`] is what the user edits and what a `presets/*.ron` file holds (serialised with a
+//! `version`, see [`preset`]). It knows nothing of wgpu or egui. Data flows one way: a preset
+//! is loaded and [`validate`]d into a `Scene`; the renderer and the f64 reference read it; the
+//! editor changes it through commands and saves it back.
+//!
+//! Units: world units for positions, degrees for angles, linear RGB for colours.
+
+mod camera;
+pub mod extremes;
+mod light;
+mod material;
+pub mod preset;
+pub mod validate;
+
+pub use camera::{Camera, CameraBasis};
+pub use light::{Attenuation, DirectionalLight, LightColors, PointLight, SpotLight};
+pub use material::{BuiltinTexture, Map, Material};
+
+use glam::{DMat4, DVec3, Mat4, Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// The preset format's version that this build writes.
+pub const SCENE_VERSION: u32 = 1;
+/// The most point lights a scene may hold (the shader's uniform array size).
+pub const MAX_POINT_LIGHTS: usize = 128;
+/// The most spotlights a scene may hold.
+pub const MAX_SPOT_LIGHTS: usize = 32;
+/// The most containers a scene may hold (they are drawn instanced).
+pub const MAX_OBJECTS: usize = 4096;
+/// The largest allowed absolute value of a coordinate, in world units. Keeps squared
+/// distances far from f32 overflow.
+pub const MAX_COORDINATE: f32 = 1.0e7;
+/// The largest allowed colour channel (a light's intensity).
+pub const MAX_COLOR: f32 = 1.0e6;
+/// The largest allowed attenuation term.
+pub const MAX_ATTENUATION_TERM: f32 = 1.0e9;
+/// The smallest allowed shininess (0 would make pow(0, 0) undefined).
+pub const MIN_SHININESS: f32 = 1.0;
+/// The largest allowed shininess.
+pub const MAX_SHININESS: f32 = 4096.0;
+/// The most samples per pixel a multisampled frame may ask for.
+pub const MAX_MSAA: u32 = 8;
+
+/// A whole scene: camera, material, lights, containers and render options.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scene {
+    /// The preset format version; see [`SCENE_VERSION`]. Default the current one.
+    pub version: u32,
+    /// Free text shown in the editor; left out of the file when empty.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// The viewer.
+    pub camera: Camera,
+    /// The containers' surface.
+    pub material: Material,
+    /// The sun, if the scene has one; left out of the file when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub directional_light: Option<DirectionalLight>,
+    /// Point lights, 0 to [`MAX_POINT_LIGHTS`]; left out of the file when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub point_lights: Vec<PointLight>,
+    /// Spotlights, 0 to [`MAX_SPOT_LIGHTS`]; left out of the file when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub spot_lights: Vec<SpotLight>,
+    /// The containers, 0 to [`MAX_OBJECTS`].
+    pub objects: Vec<Object>,
+    /// Clear colour behind everything, linear RGB, each channel >= 0. Default 0.1 grey.
+    pub background: [f32; 3],
+    /// How the frame is shaded and written.
+    pub render: RenderOptions,
+}
+
+/// One container placement: model = translate(position) · rotate(axis, angle) · scale.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Object {
+    /// Centre in world units. Default the origin.
+    pub position: [f32; 3],
+    /// Rotation axis, any non-zero length (normalised on use). Default (1, 0.3, 0.5).
+    pub rotation_axis: [f32; 3],
+    /// Rotation about the axis in degrees, counter-clockwise looking down the axis. Default 0.
+    pub rotation_deg: f32,
+    /// Scale per axis of the unit cube (±0.5), each non-zero. Default 1.
+    pub scale: [f32; 3],
+}
+
+impl Default for Object {
+    fn default() -> Self {
+        Self {
+            position: [0.0; 3],
+            rotation_axis: [1.0, 0.3, 0.5],
+            rotation_deg: 0.0,
+            scale: [1.0; 3],
+        }
+    }
+}
+
+/// The reflection model of the specular term.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ShadingModel {
+    /// max(V·R, 0)^shininess with R = reflect(−L, N): the lecture's model.
+    #[default]
+    Phong,
+    /// max(N·H, 0)^shininess with H = normalize(L + V).
+    BlinnPhong,
+}
+
+/// Whether the specular term is gated by the surface facing the light.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum SpecularGate {
+    /// The classic shader: specular regardless of N·L (grazing back faces can glint).
+    #[default]
+    Classic,
+    /// Specular only where N·L > 0.
+    FacingLight,
+}
+
+/// How shading values become stored pixels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum OutputEncoding {
+    /// The classic look: textures read as plain 8-bit, results written with no gamma.
+    #[default]
+    Classic,
+    /// Textures decoded from sRGB, lighting in linear light, results encoded to sRGB.
+    GammaCorrect,
+}
+
+/// Which part of the shading is shown.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum DebugView {
+    /// The whole result.
+    #[default]
+    Full,
+    /// Only the ambient terms (attenuated and spot-weighted like the rest).
+    Ambient,
+    /// Only the diffuse terms.
+    Diffuse,
+    /// Only the specular terms.
+    Specular,
+    /// Σ F_att over point and spot lights in false colour (log scale, 0.001 blue to 1 red).
+    Attenuation,
+    /// The largest soft-edge intensity of any spotlight, as grey.
+    SpotIntensity,
+    /// The world-space normal mapped to colour (N · 0.5 + 0.5).
+    Normals,
+}
+
+impl DebugView {
+    /// Every view, for pickers.
+    pub const ALL: [Self; 7] = [
+        Self::Full,
+        Self::Ambient,
+        Self::Diffuse,
+        Self::Specular,
+        Self::Attenuation,
+        Self::SpotIntensity,
+        Self::Normals,
+    ];
+
+    /// A label for the editor.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::Full => "Full",
+            Self::Ambient => "Ambient only",
+            Self::Diffuse => "Diffuse only",
+            Self::Specular => "Specular only",
+            Self::Attenuation => "Attenuation (false colour)",
+            Self::SpotIntensity => "Spot intensity",
+            Self::Normals => "Normals",
+        }
+    }
+}
+
+/// Options of how the scene is shaded and written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RenderOptions {
+    /// Phong or Blinn-Phong. Default Phong.
+    pub shading: ShadingModel,
+    /// Classic or gated specular. Default classic.
+    pub specular_gate: SpecularGate,
+    /// Classic or gamma-correct output. Default classic.
+    pub output: OutputEncoding,
+    /// Samples per pixel: 1, 2, 4 or 8 (clamped to what the adapter offers). Default 4.
+    pub msaa: u32,
+    /// Which term is shown. Default the full result.
+    pub debug_view: DebugView,
+    /// Draw each enabled light's small cube, tinted by its diffuse colour. Default true.
+    pub show_light_cubes: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            shading: ShadingModel::Phong,
+            specular_gate: SpecularGate::Classic,
+            output: OutputEncoding::Classic,
+            msaa: 4,
+            debug_view: DebugView::Full,
+            show_light_cubes: true,
+        }
+    }
+}
+
+/// The positions of the classic scene's ten containers.
+pub const CLASSIC_CONTAINER_POSITIONS: [[f32; 3]; 10] = [
+    [0.0, 0.0, 0.0],
+    [2.0, 5.0, -15.0],
+    [-1.5, -2.2, -2.5],
+    [-3.8, -2.0, -12.3],
+    [2.4, -0.4, -3.5],
+    [-1.7, 3.0, -7.5],
+    [1.3, -2.0, -2.5],
+    [1.5, 2.0, -2.5],
+    [1.5, 0.2, -1.5],
+    [-1.3, 1.0, -1.5],
+];
+
+/// The positions of the classic scene's four point lights.
+pub const CLASSIC_POINT_LIGHT_POSITIONS: [[f32; 3]; 4] = [
+    [0.7, 0.2, 2.0],
+    [2.3, -3.3, -4.0],
+    [-4.0, 2.0, -12.0],
+    [0.0, 0.0, -3.0],
+];
+
+/// The edge length of a light's marker cube.
+pub const LIGHT_CUBE_SCALE: f32 = 0.2;
+
+impl Default for Scene {
+    fn default() -> Self {
+        Self {
+            version: SCENE_VERSION,
+            description: String::new(),
+            camera: Camera::default(),
+            material: Material::default(),
+            directional_light: None,
+            point_lights: Vec::new(),
+            spot_lights: Vec::new(),
+            objects: Vec::new(),
+            background: [0.1; 3],
+            render: RenderOptions::default(),
+        }
+    }
+}
+
+impl Scene {
+    /// The classic "multiple lights" scene of `shared/reference/classic_scene.md`, in code.
+    /// `presets/learnopengl.ron` holds the same values (a test keeps them equal).
+    #[must_use]
+    pub fn classic() -> Self {
+        let objects = CLASSIC_CONTAINER_POSITIONS
+            .iter()
+            .enumerate()
+            .map(|(i, &position)| Object {
+                position,
+                rotation_deg: 20.0 * i as f32,
+                ..Object::default()
+            })
+            .collect();
+        let point_lights = CLASSIC_POINT_LIGHT_POSITIONS
+            .iter()
+            .enumerate()
+            .map(|(i, &position)| PointLight {
+                name: format!("Point light {i}"),
+                position,
+                ..PointLight::default()
+            })
+            .collect();
+        Self {
+            description: "The classic multiple-lights container scene: a sun, four point \
+                          lights and a flashlight."
+                .to_owned(),
+            directional_light: Some(DirectionalLight::default()),
+            point_lights,
+            spot_lights: vec![SpotLight {
+                attach_to_camera: true,
+                ..SpotLight::default()
+            }],
+            objects,
+            ..Self::default()
+        }
+    }
+
+    /// Where a spotlight is and where it points, resolving "attached to the camera", in f64.
+    /// Keep in sync with the renderer's `to_gpu` (which calls this).
+    #[must_use]
+    pub fn spot_pose_f64(&self, spot: &SpotLight) -> (DVec3, DVec3) {
+        if spot.attach_to_camera {
+            let basis = self.camera.basis_f64();
+            (basis.eye, basis.front)
+        } else {
+            (
+                DVec3::from(spot.position.map(f64::from)),
+                DVec3::from(spot.direction.map(f64::from)),
+            )
+        }
+    }
+
+    /// The enabled point lights.
+    pub fn active_point_lights(&self) -> impl Iterator<Item = &PointLight> {
+        self.point_lights.iter().filter(|l| l.enabled)
+    }
+
+    /// The enabled spotlights.
+    pub fn active_spot_lights(&self) -> impl Iterator<Item = &SpotLight> {
+        self.spot_lights.iter().filter(|l| l.enabled)
+    }
+
+    /// The enabled directional light, if any.
+    #[must_use]
+    pub fn active_directional_light(&self) -> Option<&DirectionalLight> {
+        self.directional_light.as_ref().filter(|l| l.enabled)
+    }
+
+    /// The marker cubes to draw: (centre, flat colour) for every enabled point light and every
+    /// enabled spotlight not attached to the camera, when the option is on.
+    #[must_use]
+    pub fn light_cubes(&self) -> Vec<([f32; 3], [f32; 3])> {
+        if !self.render.show_light_cubes {
+            return Vec::new();
+        }
+        let points = self
+            .active_point_lights()
+            .map(|l| (l.position, light_cube_color(l.colors.diffuse)));
+        let spots = self
+            .active_spot_lights()
+            .filter(|l| !l.attach_to_camera)
+            .map(|l| (l.position, light_cube_color(l.colors.diffuse)));
+        points.chain(spots).collect()
+    }
+}
+
+/// The flat colour of a light's marker cube: its diffuse colour scaled so the brightest
+/// channel is 1 (a grey light gives the classic white cube); a black light gives black.
+#[must_use]
+pub fn light_cube_color(diffuse: [f32; 3]) -> [f32; 3] {
+    let max = diffuse.iter().copied().fold(0.0_f32, f32::max);
+    if max > 1.0e-6 {
+        diffuse.map(|c| (c / max).clamp(0.0, 1.0))
+    } else {
+        [0.0; 3]
+    }
+}
+
+impl Object {
+    /// `world_from_model` in f32, for the GPU.
+    #[must_use]
+    pub fn world_from_model(&self) -> Mat4 {
+        let axis = normalize_or(Vec3::from(self.rotation_axis), Vec3::Y);
+        Mat4::from_scale_rotation_translation(
+            Vec3::from(self.scale),
+            Quat::from_axis_angle(axis, self.rotation_deg.to_radians()),
+            Vec3::from(self.position),
+        )
+    }
+
+    /// `world_from_model` in f64, for the reference.
+    #[must_use]
+    pub fn world_from_model_f64(&self) -> DMat4 {
+        let axis = DVec3::from(self.rotation_axis.map(f64::from));
+        let axis = if axis.length_squared() > 0.0 {
+            axis.normalize()
+        } else {
+            DVec3::Y
+        };
+        DMat4::from_scale_rotation_translation(
+            DVec3::from(self.scale.map(f64::from)),
+            glam::DQuat::from_axis_angle(axis, f64::from(self.rotation_deg).to_radians()),
+            DVec3::from(self.position.map(f64::from)),
+        )
+    }
+}
+
+/// `v` normalised, or `fallback` when `v` has no usable length.
+fn normalize_or(v: Vec3, fallback: Vec3) -> Vec3 {
+    let len2 = v.length_squared();
+    if len2 > 1.0e-30 && len2.is_finite() {
+        v / len2.sqrt()
+    } else {
+        fallback
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn classic_scene_has_the_reference_numbers() {
+        let s = Scene::classic();
+        assert_eq!(s.objects.len(), 10);
+        assert_eq!(s.objects[3].position, [-3.8, -2.0, -12.3]);
+        assert_eq!(s.objects[3].rotation_deg, 60.0);
+        assert_eq!(s.point_lights.len(), 4);
+        assert_eq!(s.point_lights[2].position, [-4.0, 2.0, -12.0]);
+        assert_eq!(
+            s.point_lights[0].attenuation,
+            Attenuation::new(1.0, 0.09, 0.032)
+        );
+        let sun = s
+            .directional_light
+            .as_ref()
+            .expect("classic scene has a sun");
+        assert_eq!(sun.direction, [-0.2, -1.0, -0.3]);
+        assert_eq!(sun.colors, LightColors::grey(0.05, 0.4, 0.5));
+        let spot = &s.spot_lights[0];
+        assert!(spot.attach_to_camera);
+        assert_eq!((spot.inner_cutoff_deg, spot.outer_cutoff_deg), (12.5, 15.0));
+        assert_eq!(spot.colors, LightColors::grey(0.0, 1.0, 1.0));
+        assert_eq!(s.background, [0.1; 3]);
+        assert_eq!(s.material.shininess, 32.0);
+    }
+
+    #[test]
+    fn light_cube_colour_keeps_hue_and_classic_white() {
+        assert_eq!(light_cube_color([0.8; 3]), [1.0; 3]);
+        assert_eq!(light_cube_color([0.5, 0.25, 0.0]), [1.0, 0.5, 0.0]);
+        assert_eq!(light_cube_color([0.0; 3]), [0.0; 3]);
+    }
+
+    #[test]
+    fn f32_and_f64_model_matrices_agree() {
+        let o = Object {
+            position: [1.0, -2.0, 3.0],
+            rotation_deg: 140.0,
+            scale: [1.0, 2.0, 0.5],
+            ..Object::default()
+        };
+        let a = o.world_from_model();
+        let b = o.world_from_model_f64().as_mat4();
+        assert!(a.abs_diff_eq(b, 1e-5));
+    }
+}

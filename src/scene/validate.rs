@@ -1,0 +1,294 @@
+//! Semantic rules of a scene: every number finite and in its documented range.
+//!
+//! Parsing (in [`super::preset`]) proves a file has the right shape; this module proves the
+//! values make sense, and reports *every* problem at once, each with the field path, the rule
+//! and the offending value (`point_lights[2].attenuation.quadratic: must be >= 0, got -1`).
+//! The renderer and the reference still guard every hazard themselves: validation is for
+//! telling the user, the guards are for never producing NaN.
+
+use std::fmt;
+
+use super::{
+    Attenuation, Camera, LightColors, MAX_ATTENUATION_TERM, MAX_COLOR, MAX_COORDINATE, MAX_MSAA,
+    MAX_OBJECTS, MAX_POINT_LIGHTS, MAX_SHININESS, MAX_SPOT_LIGHTS, MIN_SHININESS, Map, Scene,
+};
+
+/// One broken rule: where, and what is wrong.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Problem {
+    /// Field path in the preset, e.g. `spot_lights[0].inner_cutoff_deg`.
+    pub field: String,
+    /// The rule and the value, e.g. `must be >= 0, got -1`.
+    pub message: String,
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.field, self.message)
+    }
+}
+
+/// Collects problems under a growing field path.
+struct Checker {
+    problems: Vec<Problem>,
+}
+
+impl Checker {
+    fn fail(&mut self, field: impl Into<String>, message: impl Into<String>) {
+        self.problems.push(Problem {
+            field: field.into(),
+            message: message.into(),
+        });
+    }
+
+    /// Finite; returns whether it was, so range checks don't repeat the complaint.
+    fn finite(&mut self, field: &str, x: f32) -> bool {
+        if x.is_finite() {
+            true
+        } else {
+            self.fail(field, format!("must be a finite number, got {x}"));
+            false
+        }
+    }
+
+    /// Within `min..=max`; the message names the side that was crossed.
+    fn range(&mut self, field: &str, x: f32, min: f32, max: f32) {
+        if !self.finite(field, x) {
+        } else if x < min {
+            self.fail(field, format!("must be >= {min}, got {x}"));
+        } else if x > max {
+            self.fail(field, format!("must be <= {max}, got {x}"));
+        }
+    }
+
+    fn exclusive(&mut self, field: &str, x: f32, min: f32, max: f32) {
+        if self.finite(field, x) && !(x > min && x < max) {
+            self.fail(
+                field,
+                format!("must be greater than {min} and less than {max}, got {x}"),
+            );
+        }
+    }
+
+    fn position(&mut self, field: &str, p: [f32; 3]) {
+        for (axis, &x) in ["x", "y", "z"].iter().zip(&p) {
+            self.range(
+                &format!("{field}.{axis}"),
+                x,
+                -MAX_COORDINATE,
+                MAX_COORDINATE,
+            );
+        }
+    }
+
+    fn direction(&mut self, field: &str, d: [f32; 3]) {
+        let mut all_finite = true;
+        for (axis, &x) in ["x", "y", "z"].iter().zip(&d) {
+            all_finite &= self.finite(&format!("{field}.{axis}"), x);
+        }
+        if all_finite {
+            let len2: f64 = d.iter().map(|&x| f64::from(x) * f64::from(x)).sum();
+            if len2 < 1.0e-12 {
+                self.fail(
+                    field,
+                    format!(
+                        "must be a non-zero direction, got ({}, {}, {})",
+                        d[0], d[1], d[2]
+                    ),
+                );
+            }
+        }
+    }
+
+    fn color(&mut self, field: &str, c: [f32; 3]) {
+        for (channel, &x) in ["r", "g", "b"].iter().zip(&c) {
+            self.range(&format!("{field}.{channel}"), x, 0.0, MAX_COLOR);
+        }
+    }
+
+    fn colors(&mut self, field: &str, c: &LightColors) {
+        self.color(&format!("{field}.colors.ambient"), c.ambient);
+        self.color(&format!("{field}.colors.diffuse"), c.diffuse);
+        self.color(&format!("{field}.colors.specular"), c.specular);
+    }
+
+    fn attenuation(&mut self, field: &str, a: &Attenuation) {
+        let terms = [
+            ("constant", a.constant),
+            ("linear", a.linear),
+            ("quadratic", a.quadratic),
+        ];
+        for (name, x) in terms {
+            self.range(
+                &format!("{field}.attenuation.{name}"),
+                x,
+                0.0,
+                MAX_ATTENUATION_TERM,
+            );
+        }
+        if terms.iter().all(|&(_, x)| x == 0.0) {
+            self.fail(
+                format!("{field}.attenuation"),
+                "the constant, linear and quadratic terms must not all be 0 (F_att would divide by zero)",
+            );
+        }
+    }
+
+    fn map(&mut self, field: &str, map: &Map) {
+        match map {
+            Map::Flat(c) => self.color(&format!("{field}.Flat"), *c),
+            Map::File(path) if path.as_os_str().is_empty() => {
+                self.fail(field, "the image path must not be empty");
+            }
+            Map::File(_) | Map::Builtin(_) => {}
+        }
+    }
+
+    fn count(&mut self, field: &str, n: usize, max: usize) {
+        if n > max {
+            self.fail(field, format!("at most {max} allowed, got {n}"));
+        }
+    }
+
+    fn camera(&mut self, c: &Camera) {
+        self.position("camera.position", c.position);
+        self.finite("camera.yaw_deg", c.yaw_deg);
+        self.range("camera.pitch_deg", c.pitch_deg, -89.0, 89.0);
+        self.exclusive("camera.fov_deg", c.fov_deg, 0.0, 180.0);
+        if self.finite("camera.near", c.near) && c.near <= 0.0 {
+            self.fail("camera.near", format!("must be > 0, got {}", c.near));
+        }
+        if self.finite("camera.far", c.far) && c.near.is_finite() && c.far <= c.near {
+            self.fail(
+                "camera.far",
+                format!(
+                    "must be greater than camera.near ({}), got {}",
+                    c.near, c.far
+                ),
+            );
+        }
+        self.range("camera.move_speed", c.move_speed, 0.0, MAX_COORDINATE);
+        self.range("camera.mouse_sensitivity", c.mouse_sensitivity, 0.0, 360.0);
+    }
+}
+
+/// Every problem of `scene`, in file order; empty when the scene is valid.
+#[must_use]
+pub fn validate(scene: &Scene) -> Vec<Problem> {
+    let mut c = Checker {
+        problems: Vec::new(),
+    };
+    c.camera(&scene.camera);
+
+    let m = &scene.material;
+    c.map("material.diffuse_map", &m.diffuse_map);
+    c.map("material.specular_map", &m.specular_map);
+    c.map("material.emission_map", &m.emission_map);
+    c.range(
+        "material.shininess",
+        m.shininess,
+        MIN_SHININESS,
+        MAX_SHININESS,
+    );
+
+    if let Some(d) = &scene.directional_light {
+        c.direction("directional_light.direction", d.direction);
+        c.colors("directional_light", &d.colors);
+    }
+
+    c.count("point_lights", scene.point_lights.len(), MAX_POINT_LIGHTS);
+    for (i, p) in scene.point_lights.iter().enumerate() {
+        let f = format!("point_lights[{i}]");
+        c.position(&format!("{f}.position"), p.position);
+        c.colors(&f, &p.colors);
+        c.attenuation(&f, &p.attenuation);
+    }
+
+    c.count("spot_lights", scene.spot_lights.len(), MAX_SPOT_LIGHTS);
+    for (i, s) in scene.spot_lights.iter().enumerate() {
+        let f = format!("spot_lights[{i}]");
+        c.position(&format!("{f}.position"), s.position);
+        c.direction(&format!("{f}.direction"), s.direction);
+        let inner_ok = c.finite(&format!("{f}.inner_cutoff_deg"), s.inner_cutoff_deg);
+        let outer_ok = c.finite(&format!("{f}.outer_cutoff_deg"), s.outer_cutoff_deg);
+        if inner_ok && s.inner_cutoff_deg <= 0.0 {
+            c.fail(
+                format!("{f}.inner_cutoff_deg"),
+                format!("must be > 0, got {}", s.inner_cutoff_deg),
+            );
+        }
+        if outer_ok && s.outer_cutoff_deg >= 90.0 {
+            c.fail(
+                format!("{f}.outer_cutoff_deg"),
+                format!("must be < 90, got {}", s.outer_cutoff_deg),
+            );
+        }
+        if inner_ok && outer_ok && s.inner_cutoff_deg > s.outer_cutoff_deg {
+            c.fail(
+                format!("{f}.inner_cutoff_deg"),
+                format!(
+                    "must be <= outer_cutoff_deg ({}), got {}",
+                    s.outer_cutoff_deg, s.inner_cutoff_deg
+                ),
+            );
+        }
+        c.colors(&f, &s.colors);
+        c.attenuation(&f, &s.attenuation);
+    }
+
+    c.count("objects", scene.objects.len(), MAX_OBJECTS);
+    for (i, o) in scene.objects.iter().enumerate() {
+        let f = format!("objects[{i}]");
+        c.position(&format!("{f}.position"), o.position);
+        c.direction(&format!("{f}.rotation_axis"), o.rotation_axis);
+        c.finite(&format!("{f}.rotation_deg"), o.rotation_deg);
+        for (axis, &s) in ["x", "y", "z"].iter().zip(&o.scale) {
+            let field = format!("{f}.scale.{axis}");
+            if c.finite(&field, s) && (s.abs() < 1.0e-6 || s.abs() > MAX_COORDINATE) {
+                c.fail(
+                    field,
+                    format!("must be non-zero (|s| >= 1e-6) and |s| <= {MAX_COORDINATE}, got {s}"),
+                );
+            }
+        }
+    }
+
+    c.color("background", scene.background);
+    let msaa = scene.render.msaa;
+    if !(msaa.is_power_of_two() && msaa <= MAX_MSAA) {
+        c.fail("render.msaa", format!("must be 1, 2, 4 or 8, got {msaa}"));
+    }
+    c.problems
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::SpotLight;
+
+    #[test]
+    fn classic_scene_is_valid() {
+        assert_eq!(validate(&Scene::classic()), Vec::new());
+    }
+
+    #[test]
+    fn every_problem_is_reported() {
+        let mut s = Scene::classic();
+        s.point_lights[2].attenuation.quadratic = -1.0;
+        s.camera.near = 0.0;
+        s.spot_lights.push(SpotLight {
+            inner_cutoff_deg: 20.0,
+            outer_cutoff_deg: 10.0,
+            ..SpotLight::default()
+        });
+        let lines: Vec<String> = validate(&s).iter().map(ToString::to_string).collect();
+        assert_eq!(
+            lines,
+            [
+                "camera.near: must be > 0, got 0",
+                "point_lights[2].attenuation.quadratic: must be >= 0, got -1",
+                "spot_lights[1].inner_cutoff_deg: must be <= outer_cutoff_deg (10), got 20",
+            ]
+        );
+    }
+}

@@ -1,0 +1,241 @@
+//! The material maps as texel data: decoding with limits, sRGB conversion and mip chains.
+//!
+//! Both the GPU renderer and the f64 reference read textures from here, so they see the very
+//! same texels: an image is decoded once to RGBA8 and its mip chain is built on the CPU by one
+//! function ([`MipChain::build`]), then uploaded level by level (GPU) or sampled in f64
+//! (reference). Classic mode averages the stored bytes; gamma-correct mode averages in linear
+//! light, as an sRGB texture's filtering does.
+
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+use image::{ImageReader, RgbaImage};
+
+use crate::scene::{BuiltinTexture, Map};
+
+/// Largest accepted image side, in pixels; larger headers fail before any pixel is decoded.
+pub const MAX_IMAGE_SIDE: u32 = 16_384;
+/// Largest allocation the decoder may make, in bytes.
+pub const MAX_IMAGE_BYTES: u64 = 512 * 1024 * 1024;
+
+/// Why a map's image could not be loaded. Every message names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum TextureError {
+    /// The file could not be read.
+    #[error("{}: cannot read the image: {source}", path.display())]
+    Read {
+        /// The image file.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// The bytes are not an image this build decodes, or it breaks the limits.
+    #[error("{}: cannot decode the image: {message}", path.display())]
+    Decode {
+        /// The image file.
+        path: PathBuf,
+        /// What the decoder said.
+        message: String,
+    },
+}
+
+fn limits() -> image::Limits {
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_IMAGE_SIDE);
+    limits.max_image_height = Some(MAX_IMAGE_SIDE);
+    limits.max_alloc = Some(MAX_IMAGE_BYTES);
+    limits
+}
+
+/// Decodes PNG or JPEG bytes into RGBA8 under the size limits; `path` names it in errors.
+pub fn decode(bytes: &[u8], path: &Path) -> Result<RgbaImage, TextureError> {
+    let decode_error = |e: &dyn std::fmt::Display| TextureError::Decode {
+        path: path.to_owned(),
+        message: e.to_string(),
+    };
+    let mut reader = ImageReader::new(Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| decode_error(&e))?;
+    reader.limits(limits());
+    let image = reader.decode().map_err(|e| decode_error(&e))?;
+    Ok(image.into_rgba8())
+}
+
+/// Reads an image file's header only: its size, or why it would fail to load.
+pub fn probe(path: &Path) -> Result<(u32, u32), TextureError> {
+    let mut reader = ImageReader::open(path)
+        .map_err(|source| TextureError::Read {
+            path: path.to_owned(),
+            source,
+        })?
+        .with_guessed_format()
+        .map_err(|source| TextureError::Read {
+            path: path.to_owned(),
+            source,
+        })?;
+    reader.limits(limits());
+    let (w, h) = reader.into_dimensions().map_err(|e| TextureError::Decode {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    if w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
+        return Err(TextureError::Decode {
+            path: path.to_owned(),
+            message: format!("{w}×{h} is larger than {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}"),
+        });
+    }
+    Ok((w, h))
+}
+
+/// The PNG bytes of a built-in texture (embedded in the binary).
+#[must_use]
+pub const fn builtin_png(texture: BuiltinTexture) -> &'static [u8] {
+    match texture {
+        BuiltinTexture::ContainerDiffuse => include_bytes!("../assets/container_diffuse.png"),
+        BuiltinTexture::ContainerSpecular => include_bytes!("../assets/container_specular.png"),
+        BuiltinTexture::ContainerEmission => include_bytes!("../assets/container_emission.png"),
+    }
+}
+
+/// The image of a map, or None for a flat colour. Relative file paths are resolved against
+/// `preset_dir` (the current folder when None).
+pub fn load_map(map: &Map, preset_dir: Option<&Path>) -> Result<Option<RgbaImage>, TextureError> {
+    match map {
+        Map::Flat(_) => Ok(None),
+        Map::Builtin(b) => decode(builtin_png(*b), Path::new(b.asset_path())).map(Some),
+        Map::File(path) => {
+            let path = crate::scene::preset::resolve_map_path(path, preset_dir);
+            let bytes = std::fs::read(&path).map_err(|source| TextureError::Read {
+                path: path.clone(),
+                source,
+            })?;
+            decode(&bytes, &path).map(Some)
+        }
+    }
+}
+
+/// sRGB electro-optical transfer: an encoded value in 0..1 to linear light.
+#[must_use]
+pub fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.040_45 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The inverse: linear light in 0..1 to the sRGB-encoded value.
+#[must_use]
+pub fn linear_to_srgb(c: f64) -> f64 {
+    if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// A texture with all its mip levels, level 0 first, down to 1×1.
+#[derive(Clone, Debug)]
+pub struct MipChain {
+    /// The levels; level i is max(1, w >> i) × max(1, h >> i).
+    pub levels: Vec<RgbaImage>,
+    /// Whether the texels are sRGB-encoded (decoded before filtering) or plain.
+    pub srgb: bool,
+}
+
+impl MipChain {
+    /// Builds the chain by 2×2 box filtering (the last row or column of an odd level is
+    /// dropped). With `srgb`, colour channels are averaged in linear light; alpha always
+    /// linearly. Values are rounded to nearest.
+    #[must_use]
+    pub fn build(base: RgbaImage, srgb: bool) -> Self {
+        let to_linear: Vec<f64> = (0..=255_u8)
+            .map(|b| srgb_to_linear(f64::from(b) / 255.0))
+            .collect();
+        let mut levels = vec![base];
+        loop {
+            let src = &levels[levels.len() - 1];
+            let (w, h) = src.dimensions();
+            if w == 1 && h == 1 {
+                break;
+            }
+            let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+            let next = RgbaImage::from_fn(nw, nh, |x, y| {
+                let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
+                let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
+                let mut out = [0_u8; 4];
+                for (c, o) in out.iter_mut().enumerate() {
+                    let texels = ys
+                        .iter()
+                        .flat_map(|&sy| xs.iter().map(move |&sx| src.get_pixel(sx, sy)[c]));
+                    *o = if srgb && c < 3 {
+                        let mean = texels.map(|b| to_linear[usize::from(b)]).sum::<f64>() / 4.0;
+                        (linear_to_srgb(mean) * 255.0).round() as u8
+                    } else {
+                        let sum: u32 = texels.map(u32::from).sum();
+                        ((sum + 2) / 4) as u8
+                    };
+                }
+                image::Rgba(out)
+            });
+            levels.push(next);
+        }
+        Self { levels, srgb }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_textures_decode_at_their_sizes() {
+        let sizes = [
+            (BuiltinTexture::ContainerDiffuse, 512),
+            (BuiltinTexture::ContainerSpecular, 500),
+            (BuiltinTexture::ContainerEmission, 512),
+        ];
+        for (t, side) in sizes {
+            let img = load_map(&Map::Builtin(t), None)
+                .expect("decodes")
+                .expect("is an image");
+            assert_eq!(img.dimensions(), (side, side));
+        }
+    }
+
+    #[test]
+    fn mip_chain_goes_down_to_one_texel() {
+        let base = RgbaImage::from_pixel(500, 500, image::Rgba([10, 20, 30, 255]));
+        let chain = MipChain::build(base, false);
+        let sizes: Vec<u32> = chain.levels.iter().map(RgbaImage::width).collect();
+        assert_eq!(sizes, [500, 250, 125, 62, 31, 15, 7, 3, 1]);
+        assert_eq!(chain.levels[8].get_pixel(0, 0).0, [10, 20, 30, 255]);
+    }
+
+    #[test]
+    fn srgb_mips_average_in_linear_light() {
+        let base = RgbaImage::from_fn(2, 1, |x, _| image::Rgba([if x == 0 { 0 } else { 255 }; 4]));
+        let plain = MipChain::build(base.clone(), false);
+        let srgb = MipChain::build(base, true);
+        assert_eq!(plain.levels[1].get_pixel(0, 0)[0], 128);
+        // Half of full linear light encodes to about 188.
+        assert_eq!(srgb.levels[1].get_pixel(0, 0)[0], 188);
+    }
+
+    #[test]
+    fn srgb_round_trip() {
+        for i in 0..=100 {
+            let x = f64::from(i) / 100.0;
+            assert!((linear_to_srgb(srgb_to_linear(x)) - x).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn garbage_is_a_decode_error_naming_the_file() {
+        let err = decode(b"not an image", Path::new("wood.png")).expect_err("garbage");
+        assert!(
+            err.to_string()
+                .starts_with("wood.png: cannot decode the image")
+        );
+    }
+}
