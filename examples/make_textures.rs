@@ -107,7 +107,7 @@ fn region(u: f64, v: f64) -> Region {
 
 /// Wear of the steel in 0..1 (1: a bright scratch), and a darker worn patch factor.
 fn steel_wear(u: f64, v: f64) -> (f64, f64) {
-    let scratch_line = noise(u * 9.0, v * 140.0, 7) * noise(u * 140.0, v * 9.0, 8);
+    let scratch_line = noise(u * 9.0, v * 70.0, 7) * noise(u * 70.0, v * 9.0, 8);
     let scratch = ((scratch_line - 0.45) * 4.0).clamp(0.0, 1.0);
     let patch = ((fbm(u * 6.0, v * 6.0, 9) - 0.55) * 3.0).clamp(0.0, 1.0);
     (scratch, patch)
@@ -120,7 +120,7 @@ fn diffuse(u: f64, v: f64) -> [f64; 3] {
             mix([0.22, 0.23, 0.25], [0.62, 0.64, 0.66], light)
         }
         Region::Steel { edge, along } => {
-            let brushed = noise(along * 220.0, (u + v) * 6.0, 3);
+            let brushed = noise(along * 110.0, (u + v) * 6.0, 3);
             let bevel = smooth(edge.clamp(0.0, 0.35) / 0.35);
             let (scratch, patch) = steel_wear(u, v);
             let base = mix([0.24, 0.25, 0.27], [0.46, 0.48, 0.51], bevel);
@@ -133,7 +133,7 @@ fn diffuse(u: f64, v: f64) -> [f64; 3] {
             let warp = fbm(x * 2.0 + plank as f64 * 3.1, y * 1.5, 12) * 2.2;
             let grain =
                 (((x * 2.5 + warp) * std::f64::consts::TAU * 2.0).sin() * 0.5 + 0.5).powf(1.6);
-            let fibre = noise(x * 30.0, y * 4.0 + plank as f64 * 17.0, 13);
+            let fibre = noise(x * 12.0, y * 3.0 + plank as f64 * 17.0, 13);
             let light = [0.62, 0.42, 0.22];
             let dark = [0.38, 0.23, 0.11];
             let mut c = mix(light, dark, grain * 0.7 + fibre * 0.2);

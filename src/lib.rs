@@ -17,7 +17,9 @@
 pub mod atomic_write;
 pub mod attenuation;
 pub mod check;
+pub mod cube;
 pub mod guards;
 pub mod reference;
+pub mod render;
 pub mod scene;
 pub mod texels;

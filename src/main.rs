@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
+use lightlab::render::headless::{Gpu, describe, render_image};
 use lightlab::scene::{Scene, preset};
 
 #[derive(Parser)]
@@ -40,6 +41,38 @@ enum Command {
         /// Rays per pixel along each axis (N×N in all).
         #[arg(long, default_value_t = 4)]
         samples: u32,
+    },
+    /// Render a preset on the GPU to a PNG (any size: large frames are drawn in tiles).
+    Render {
+        /// A preset file or the name of a built-in preset.
+        preset: String,
+        /// The PNG to write.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Frame size as WIDTHxHEIGHT.
+        #[arg(long, default_value = "800x600", value_parser = parse_size)]
+        size: (u32, u32),
+        /// MSAA samples per pixel (default: the preset's; clamped to what the adapter offers).
+        #[arg(long)]
+        msaa: Option<u32>,
+        /// Use the first adapter whose name contains this (e.g. llvmpipe).
+        #[arg(long)]
+        adapter: Option<String>,
+    },
+    /// Time frames on the GPU: sizes, shader specialisation, light counts and MSAA.
+    Bench {
+        /// A preset file or the name of a built-in preset.
+        #[arg(default_value = "learnopengl")]
+        preset: String,
+        /// Only this frame size (default: 800x600, 1280x720 and 1920x1080).
+        #[arg(long, value_parser = parse_size)]
+        size: Option<(u32, u32)>,
+        /// Counted frames per configuration.
+        #[arg(long, default_value_t = 100)]
+        frames: u32,
+        /// Use the first adapter whose name contains this.
+        #[arg(long)]
+        adapter: Option<String>,
     },
 }
 
@@ -132,7 +165,121 @@ fn reference(preset: &str, output: &Path, (width, height): (u32, u32), samples: 
     Ok(())
 }
 
+/// Prints warnings and errors of the library (wgpu's among them) to stderr.
+struct StderrLogger;
+
+impl log::Log for StderrLogger {
+    fn enabled(&self, metadata: &log::Metadata<'_>) -> bool {
+        metadata.level() <= log::Level::Warn
+    }
+
+    fn log(&self, record: &log::Record<'_>) {
+        if self.enabled(record.metadata()) {
+            eprintln!(
+                "{}: {}",
+                record.level().as_str().to_lowercase(),
+                record.args()
+            );
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+fn render(
+    preset: &str,
+    output: &Path,
+    (width, height): (u32, u32),
+    msaa: Option<u32>,
+    adapter: Option<&str>,
+) -> Result<()> {
+    let (scene, dir) = load_preset(preset)?;
+    let start = std::time::Instant::now();
+    let gpu = Gpu::new(adapter)?;
+    let mut renderer = gpu.renderer();
+    renderer.set_asset_dir(dir);
+    let samples = renderer.supported_samples(msaa.unwrap_or(scene.render.msaa));
+    let tiles = {
+        let side = lightlab::render::headless::tile_side(&gpu.device);
+        u64::from(width.div_ceil(side) * height.div_ceil(side))
+    };
+    let bar = indicatif::ProgressBar::new(tiles);
+    if tiles > 1
+        && let Ok(style) =
+            indicatif::ProgressStyle::with_template("render [{bar:40}] {pos}/{len} tiles ({eta})")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let image = render_image(
+        &mut renderer,
+        &scene,
+        width,
+        height,
+        samples,
+        &mut |done, _| {
+            bar.set_position(u64::from(done));
+        },
+    )?;
+    bar.finish_and_clear();
+    for problem in renderer.take_texture_problems() {
+        eprintln!("warning: {problem}");
+    }
+    let elapsed = start.elapsed();
+    lightlab::atomic_write::save_png(output, &image)
+        .with_context(|| format!("{}: cannot save the image", output.display()))?;
+    println!(
+        "{}: {width}×{height}, MSAA {samples}, {:.2} s on {}",
+        output.display(),
+        elapsed.as_secs_f64(),
+        describe(&gpu.info)
+    );
+    Ok(())
+}
+
+fn bench(preset: &str, size: Option<(u32, u32)>, frames: u32, adapter: Option<&str>) -> Result<()> {
+    let (scene, dir) = load_preset(preset)?;
+    let gpu = Gpu::new(adapter)?;
+    let mut renderer = gpu.renderer();
+    renderer.set_asset_dir(dir);
+    println!("adapter: {}", describe(&gpu.info));
+    let timing = if gpu
+        .device
+        .features()
+        .contains(lightlab::render::wgpu::Features::TIMESTAMP_QUERY)
+    {
+        "GPU timestamps"
+    } else {
+        "wall time to queue completion"
+    };
+    println!("timing: {timing}; {frames} frames per configuration after 5 warm-up frames");
+    println!("device start-up: {:.1} ms", gpu.startup.as_secs_f64() * 1e3);
+    let configs = lightlab::render::bench::standard_configs(&scene, size);
+    println!(
+        "{:<34} {:>10} {:>5} {:>10} {:>10} {:>8} {:>11} {:>10}",
+        "configuration", "size", "msaa", "median ms", "p90 ms", "fps", "prepare ms", "build ms"
+    );
+    for config in &configs {
+        let r = lightlab::render::bench::run(&mut renderer, config, 5, frames)?;
+        println!(
+            "{:<34} {:>10} {:>5} {:>10.2} {:>10.2} {:>8.1} {:>11.3} {:>10.1}",
+            r.label,
+            format!("{}x{}", r.size.0, r.size.1),
+            r.samples,
+            r.median(),
+            r.p90(),
+            1000.0 / r.median(),
+            lightlab::render::bench::quantile(&r.prepare_ms, 0.5),
+            r.pipeline_build_ms,
+        );
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
+    let _ = log::set_logger(&StderrLogger);
+    log::set_max_level(log::LevelFilter::Warn);
     let cli = Cli::parse();
     let result = match cli.command {
         None => {
@@ -148,6 +295,19 @@ fn main() -> ExitCode {
             size,
             samples,
         }) => reference(&preset, &output, size, samples),
+        Some(Command::Render {
+            preset,
+            output,
+            size,
+            msaa,
+            adapter,
+        }) => render(&preset, &output, size, msaa, adapter.as_deref()),
+        Some(Command::Bench {
+            preset,
+            size,
+            frames,
+            adapter,
+        }) => bench(&preset, size, frames, adapter.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 
 use super::shading::{Fragment, Lights, SpecularParams, shade};
 use super::{Materials, specular_params};
+use crate::cube::{face_normal, face_uv};
 use crate::scene::{LIGHT_CUBE_SCALE, OutputEncoding, Scene};
 use crate::texels::linear_to_srgb;
 
@@ -179,22 +180,6 @@ fn intersect_box(o: DVec3, d: DVec3, near: f64) -> Option<(f64, usize)> {
     }
 }
 
-/// The outward normal of a face in model space.
-fn face_normal(face: usize) -> DVec3 {
-    let mut n = DVec3::ZERO;
-    n[face / 2] = if face % 2 == 1 { 1.0 } else { -1.0 };
-    n
-}
-
-/// The classic cube's texture coordinates of a model-space point on a face.
-fn face_uv(face: usize, p: DVec3) -> DVec2 {
-    match face / 2 {
-        0 => DVec2::new(p.y + 0.5, 0.5 - p.z), // ±X
-        1 => DVec2::new(p.x + 0.5, 0.5 - p.z), // ±Y
-        _ => DVec2::new(p.x + 0.5, p.y + 0.5), // ±Z
-    }
-}
-
 /// The ray generator of a camera for a frame size.
 struct Rays {
     eye: DVec3,
@@ -342,6 +327,7 @@ pub fn render_frame(
         height,
         samples,
     } = options;
+    let scene = &scene.sanitized();
     let n = samples.max(1);
     let tracer = Tracer {
         scene,
@@ -422,12 +408,5 @@ mod tests {
         let (t, face) = intersect_box(DVec3::ZERO, DVec3::X, 0.1).expect("hit");
         assert!((t - 0.5).abs() < 1e-12);
         assert_eq!(face, 1); // +X, seen from inside
-    }
-
-    #[test]
-    fn uv_mapping_follows_the_classic_cube() {
-        let p = DVec3::new(0.25, -0.5, 0.1);
-        assert_eq!(face_uv(2, p), DVec2::new(0.75, 0.4));
-        assert_eq!(face_uv(5, DVec3::new(-0.5, 0.5, 0.5)), DVec2::new(0.0, 1.0));
     }
 }

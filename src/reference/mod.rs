@@ -6,6 +6,7 @@
 //! ([`frame`]). Data flows: `Scene` → [`Materials::load`] (the same texels the GPU gets) →
 //! [`frame::render_frame`] → a [`ReferenceFrame`] of f64 pixels, hit ids and an edge mask.
 
+pub mod compare;
 pub mod frame;
 pub mod sampling;
 pub mod shading;

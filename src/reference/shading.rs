@@ -13,7 +13,9 @@
 use glam::DVec3;
 
 use crate::guards::{MAX_OUTPUT, MIN_FALSE_COLOR_INPUT, NORMALIZE_MIN_LEN2, SPOT_MIN_EPSILON};
-use crate::scene::{DebugView, LightColors, Scene, ShadingModel, SpecularGate};
+use crate::scene::{
+    DebugView, LightColors, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, Scene, ShadingModel, SpecularGate,
+};
 
 /// The three Phong terms of one light (or their sums), before the texels.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -130,8 +132,9 @@ pub fn spot_cone(inner_deg: f32, outer_deg: f32) -> (f64, f64) {
 }
 
 impl Lights {
-    /// Prepares the enabled lights of `scene`, normalising directions (a zero direction
-    /// falls back to straight down) and resolving flashlights to the camera.
+    /// Prepares the enabled lights of a sanitized `scene` (at most the maximum count of each
+    /// kind), normalising directions (a zero direction falls back to straight down) and
+    /// resolving flashlights to the camera. The GPU's `to_gpu` starts from this too.
     #[must_use]
     pub fn prepare(scene: &Scene) -> Self {
         let att = |a: &crate::scene::Attenuation| {
@@ -153,6 +156,7 @@ impl Lights {
         });
         let points = scene
             .active_point_lights()
+            .take(MAX_POINT_LIGHTS)
             .map(|p| {
                 let (ambient, diffuse, specular) = colors(&p.colors);
                 PointLight {
@@ -166,6 +170,7 @@ impl Lights {
             .collect();
         let spots = scene
             .active_spot_lights()
+            .take(MAX_SPOT_LIGHTS)
             .map(|s| {
                 let (ambient, diffuse, specular) = colors(&s.colors);
                 let (position, direction) = scene.spot_pose_f64(s);

@@ -217,7 +217,7 @@ pub fn extreme_cases() -> Vec<ExtremeCase> {
             {
                 let mut s = no_dir;
                 s.spot_lights[0].attach_to_camera = false;
-                s.spot_lights[0].position = [0.0, 0.0, 3.0];
+                s.spot_lights[0].position = [0.0, 1.5, 1.0];
                 s.spot_lights[0].direction = [0.0; 3];
                 s
             },

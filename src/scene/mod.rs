@@ -12,6 +12,7 @@ pub mod extremes;
 mod light;
 mod material;
 pub mod preset;
+mod sanitize;
 pub mod validate;
 
 pub use camera::{Camera, CameraBasis};

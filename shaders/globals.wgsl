@@ -1,0 +1,23 @@
+// globals.wgsl: what every lightlab shader shares, prepended to each of them.
+//
+// Positions on the GPU are relative to the eye (camera-relative rendering): the eye is the
+// origin, so a scene a million units from the world origin keeps full f32 precision.
+// Keep in sync with `Globals` in src/render/gpu_types.rs.
+
+struct Globals {
+    // Projection times the camera's rotation: takes eye-relative positions to clip space.
+    clip_from_rel: mat4x4f,
+    // The Phong exponent (clamped to 0..4096 on the CPU).
+    shininess: f32,
+    // Which term is shown (0 full … 6 normals); read by the general shader only.
+    debug_view: u32,
+    // Bit flags, read by the general shader only: see FLAG_* in lighting.wgsl.
+    flags: u32,
+    pad: u32,
+    // Flat map colours, used where a map is a colour rather than a texture.
+    diffuse_flat: vec4f,
+    specular_flat: vec4f,
+    emission_flat: vec4f,
+}
+
+@group(0) @binding(0) var<uniform> globals: Globals;

@@ -1,0 +1,102 @@
+//! The classic unit cube: six faces of ±0.5, flat normals, and its texture coordinates.
+//!
+//! One definition for both renderers: the GPU mesh (`render::mesh`) is built from
+//! [`vertices`], and the reference's ray caster maps a hit on face `f` with [`face_uv`], so
+//! the two can never disagree on which texel lands where. Faces are numbered
+//! axis·2 + (1 if the outward normal points along +axis): 0 −X, 1 +X, 2 −Y, 3 +Y, 4 −Z, 5 +Z.
+
+use glam::{DVec2, DVec3};
+
+/// The outward normal of a face.
+#[must_use]
+pub fn face_normal(face: usize) -> DVec3 {
+    let mut n = DVec3::ZERO;
+    n[face / 2] = if face % 2 == 1 { 1.0 } else { -1.0 };
+    n
+}
+
+/// The texture coordinates of a point `p` on face `face`, as the classic vertex data has
+/// them: ±Z faces u = x + 0.5, v = y + 0.5; ±X faces u = y + 0.5, v = 0.5 − z; ±Y faces
+/// u = x + 0.5, v = 0.5 − z. Texel row 0 (the image's top row) is sampled at v = 0.
+#[must_use]
+pub fn face_uv(face: usize, p: DVec3) -> DVec2 {
+    match face / 2 {
+        0 => DVec2::new(p.y + 0.5, 0.5 - p.z),
+        1 => DVec2::new(p.x + 0.5, 0.5 - p.z),
+        _ => DVec2::new(p.x + 0.5, p.y + 0.5),
+    }
+}
+
+/// One vertex of the mesh.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CubeVertex {
+    /// Model-space position.
+    pub position: [f32; 3],
+    /// Outward face normal.
+    pub normal: [f32; 3],
+    /// Texture coordinates.
+    pub uv: [f32; 2],
+}
+
+/// The 36 vertices of the cube: 6 faces × 2 triangles, no index buffer.
+#[must_use]
+pub fn vertices() -> Vec<CubeVertex> {
+    let mut out = Vec::with_capacity(36);
+    for face in 0..6 {
+        let n = face_normal(face);
+        let axis = face / 2;
+        let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+        let corner = |sa: f64, sb: f64| {
+            let mut p = n * 0.5;
+            p[a] = sa * 0.5;
+            p[b] = sb * 0.5;
+            let uv = face_uv(face, p);
+            CubeVertex {
+                position: p.as_vec3().to_array(),
+                normal: n.as_vec3().to_array(),
+                uv: uv.as_vec2().to_array(),
+            }
+        };
+        let quad = [
+            corner(-1.0, -1.0),
+            corner(1.0, -1.0),
+            corner(1.0, 1.0),
+            corner(-1.0, 1.0),
+        ];
+        out.extend([quad[0], quad[1], quad[2], quad[2], quad[3], quad[0]]);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thirty_six_vertices_on_their_faces() {
+        let v = vertices();
+        assert_eq!(v.len(), 36);
+        for (i, vertex) in v.iter().enumerate() {
+            let face = i / 6;
+            let n = face_normal(face).as_vec3();
+            assert_eq!(glam::Vec3::from(vertex.normal), n);
+            assert_eq!(glam::Vec3::from(vertex.position).dot(n), 0.5);
+            for c in vertex.uv {
+                assert!(c == 0.0 || c == 1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn uv_mapping_follows_the_classic_cube() {
+        assert_eq!(
+            face_uv(2, DVec3::new(0.25, -0.5, 0.1)),
+            DVec2::new(0.75, 0.4)
+        );
+        assert_eq!(face_uv(5, DVec3::new(-0.5, 0.5, 0.5)), DVec2::new(0.0, 1.0));
+        assert_eq!(
+            face_uv(0, DVec3::new(-0.5, 0.5, -0.5)),
+            DVec2::new(1.0, 1.0)
+        );
+    }
+}

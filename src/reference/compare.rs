@@ -1,0 +1,167 @@
+//! Measuring a GPU frame against the reference: error statistics and a difference image.
+//!
+//! Errors are in 8-bit units (1.0 = one step of 1/255), per colour channel, against the
+//! reference's *unquantised* value in the output encoding, so a perfect 8-bit frame still
+//! shows up to 0.5 of rounding. Which pixels count is the caller's choice: all, interior
+//! (not [`ReferenceFrame::edge`]) or edges only.
+
+use glam::DVec3;
+use image::RgbaImage;
+
+use super::ReferenceFrame;
+use crate::scene::OutputEncoding;
+use crate::texels::linear_to_srgb;
+
+/// Error statistics over a set of pixels, in 8-bit units.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct ErrorStats {
+    /// Pixels compared.
+    pub pixels: usize,
+    /// Mean absolute error over all channels.
+    pub mean: f64,
+    /// Root mean square error.
+    pub rmse: f64,
+    /// 99th percentile of the per-pixel largest channel error.
+    pub p99: f64,
+    /// 99.9th percentile of the per-pixel largest channel error.
+    pub p999: f64,
+    /// Largest error.
+    pub max: f64,
+}
+
+/// Which pixels to compare.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Region {
+    /// Every pixel.
+    All,
+    /// Pixels away from silhouettes and face boundaries.
+    Interior,
+    /// Only those near them.
+    Edges,
+}
+
+impl Region {
+    /// Whether pixel `i` of `frame` is in the region.
+    #[must_use]
+    pub fn contains(self, frame: &ReferenceFrame, i: usize) -> bool {
+        match self {
+            Self::All => true,
+            Self::Interior => !frame.edge[i],
+            Self::Edges => frame.edge[i],
+        }
+    }
+}
+
+/// The reference pixel `i` in the output encoding, 0..255 unquantised.
+#[must_use]
+pub fn expected_8bit(frame: &ReferenceFrame, i: usize) -> DVec3 {
+    let c = frame.display[i].clamp(DVec3::ZERO, DVec3::ONE);
+    let c = match frame.encoding {
+        OutputEncoding::Classic => c,
+        OutputEncoding::GammaCorrect => DVec3::new(
+            linear_to_srgb(c.x),
+            linear_to_srgb(c.y),
+            linear_to_srgb(c.z),
+        ),
+    };
+    c * 255.0
+}
+
+/// Statistics of per-pixel channel errors given as (largest, sum, sum of squares) triples.
+#[must_use]
+pub fn stats_of(errors: &[[f64; 3]]) -> ErrorStats {
+    if errors.is_empty() {
+        return ErrorStats::default();
+    }
+    let mut largest: Vec<f64> = errors.iter().map(|e| e[0].max(e[1]).max(e[2])).collect();
+    largest.sort_by(f64::total_cmp);
+    let n = errors.len() as f64;
+    let sum: f64 = errors.iter().flatten().sum();
+    let squares: f64 = errors.iter().flatten().map(|e| e * e).sum();
+    let pick = |q: f64| largest[((q * n).ceil() as usize).clamp(1, largest.len()) - 1];
+    ErrorStats {
+        pixels: errors.len(),
+        mean: sum / (3.0 * n),
+        rmse: (squares / (3.0 * n)).sqrt(),
+        p99: pick(0.99),
+        p999: pick(0.999),
+        max: largest[largest.len() - 1],
+    }
+}
+
+/// Per-channel absolute errors of `image` against `frame` in `region`.
+#[must_use]
+pub fn channel_errors(image: &RgbaImage, frame: &ReferenceFrame, region: Region) -> Vec<[f64; 3]> {
+    (0..frame.ids.len())
+        .filter(|&i| region.contains(frame, i))
+        .map(|i| {
+            let (x, y) = ((i as u32) % frame.width, (i as u32) / frame.width);
+            let p = image.get_pixel(x, y);
+            let e = expected_8bit(frame, i);
+            [
+                (f64::from(p[0]) - e.x).abs(),
+                (f64::from(p[1]) - e.y).abs(),
+                (f64::from(p[2]) - e.z).abs(),
+            ]
+        })
+        .collect()
+}
+
+/// The error statistics of an 8-bit frame against the reference.
+#[must_use]
+pub fn compare_rgba8(image: &RgbaImage, frame: &ReferenceFrame, region: Region) -> ErrorStats {
+    stats_of(&channel_errors(image, frame, region))
+}
+
+/// The error statistics of a float frame (linear, unclamped) against the reference's
+/// radiance, in 8-bit units (1/255 per unit) relative to max(1, |expected|): large values are
+/// compared relatively, small ones absolutely.
+#[must_use]
+pub fn compare_f32(pixels: &[[f32; 4]], frame: &ReferenceFrame, region: Region) -> ErrorStats {
+    let errors: Vec<[f64; 3]> = (0..frame.ids.len())
+        .filter(|&i| region.contains(frame, i))
+        .map(|i| {
+            let e = frame.radiance[i];
+            let p = pixels[i];
+            let err =
+                |got: f32, want: f64| (f64::from(got) - want).abs() / want.abs().max(1.0) * 255.0;
+            [err(p[0], e.x), err(p[1], e.y), err(p[2], e.z)]
+        })
+        .collect();
+    stats_of(&errors)
+}
+
+/// A difference image: black where equal, brighter where the error is larger (×16), edges
+/// tinted blue so masked pixels can be told apart.
+#[must_use]
+pub fn diff_image(image: &RgbaImage, frame: &ReferenceFrame) -> RgbaImage {
+    RgbaImage::from_fn(frame.width, frame.height, |x, y| {
+        let i = (y * frame.width + x) as usize;
+        let p = image.get_pixel(x, y);
+        let e = expected_8bit(frame, i);
+        let d = |a: u8, b: f64| ((f64::from(a) - b).abs() * 16.0).min(255.0) as u8;
+        let (r, g, b) = (d(p[0], e.x), d(p[1], e.y), d(p[2], e.z));
+        let m = r.max(g).max(b);
+        if frame.edge[i] {
+            image::Rgba([m / 2, m / 2, m.max(40), 255])
+        } else {
+            image::Rgba([m, m, m, 255])
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stats_of_known_errors() {
+        let s = stats_of(&[[0.0, 0.0, 0.0], [3.0, 0.0, 0.0]]);
+        assert_eq!(s.pixels, 2);
+        assert!((s.mean - 0.5).abs() < 1e-12);
+        assert!((s.rmse - (9.0_f64 / 6.0).sqrt()).abs() < 1e-12);
+        assert_eq!(s.max, 3.0);
+        assert_eq!(s.p99, 3.0);
+        assert_eq!(stats_of(&[]), ErrorStats::default());
+    }
+}

@@ -1,0 +1,313 @@
+//! Frame timing: how long the GPU takes per frame of a configuration.
+//!
+//! Each frame is recorded, submitted and waited for. Where the device has timestamp queries
+//! the pass is bracketed by two of them (GPU time); the wall time from submit to completion
+//! is always measured too. Warm-up frames (the first builds the pipeline and uploads
+//! textures) are not counted. Timings are reported, never asserted.
+
+use std::time::Instant;
+
+use super::target::{RenderTarget, TargetKind};
+use super::{RenderError, Renderer, ShaderMode, wgpu};
+use crate::scene::Scene;
+
+/// One configuration to time.
+#[derive(Clone, Debug)]
+pub struct BenchConfig {
+    /// What varies, for the table.
+    pub label: String,
+    /// The scene.
+    pub scene: Scene,
+    /// Frame width.
+    pub width: u32,
+    /// Frame height.
+    pub height: u32,
+    /// MSAA samples (clamped to what the adapter has).
+    pub samples: u32,
+    /// Shader specialisation.
+    pub mode: ShaderMode,
+}
+
+/// Per-frame times of one configuration, in milliseconds.
+#[derive(Clone, Debug)]
+pub struct BenchResult {
+    /// The configuration's label.
+    pub label: String,
+    /// Frame size.
+    pub size: (u32, u32),
+    /// Samples actually used.
+    pub samples: u32,
+    /// GPU time per frame from timestamp queries (empty without them).
+    pub gpu_ms: Vec<f64>,
+    /// Wall time per frame from submit to completion.
+    pub wall_ms: Vec<f64>,
+    /// CPU time to prepare each frame (scene conversion and uploads).
+    pub prepare_ms: Vec<f64>,
+    /// Time to build the pipeline on the first frame.
+    pub pipeline_build_ms: f64,
+}
+
+/// `n` point lights spread through the classic scene's volume (a low-discrepancy pattern),
+/// coloured like the scene's first point light.
+#[must_use]
+pub fn with_point_lights(scene: &Scene, n: usize) -> Scene {
+    let mut s = scene.clone();
+    let template = scene.point_lights.first().cloned().unwrap_or_default();
+    s.point_lights = (0..n)
+        .map(|i| {
+            let f = |k: f64| (i as f64 * k).fract() as f32;
+            crate::scene::PointLight {
+                name: format!("Point light {i}"),
+                position: [
+                    -4.0 + 8.0 * f(0.618_034),
+                    -3.5 + 7.0 * f(0.381_966),
+                    -13.0 + 15.0 * f(0.723_607),
+                ],
+                ..template.clone()
+            }
+        })
+        .collect();
+    s
+}
+
+/// The configurations `lightlab bench` times: the scene at each size (or only `size`),
+/// each shader mode, 0 to 64 point lights, and MSAA 1 against 4, the last three at `size`
+/// (default 1280×720). All at MSAA 1 unless MSAA is what varies.
+#[must_use]
+pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchConfig> {
+    let sizes = size.map_or_else(|| vec![(800, 600), (1280, 720), (1920, 1080)], |s| vec![s]);
+    let (w, h) = size.unwrap_or((1280, 720));
+    let config =
+        |label: String, scene: Scene, (width, height): (u32, u32), samples, mode| BenchConfig {
+            label,
+            scene,
+            width,
+            height,
+            samples,
+            mode,
+        };
+    let mut out: Vec<BenchConfig> = sizes
+        .iter()
+        .map(|&sz| {
+            config(
+                "scene".into(),
+                scene.clone(),
+                sz,
+                1,
+                ShaderMode::Specialized,
+            )
+        })
+        .collect();
+    for mode in ShaderMode::ALL {
+        out.push(config(
+            format!("shader: {}", mode.label()),
+            scene.clone(),
+            (w, h),
+            1,
+            mode,
+        ));
+    }
+    for n in [0, 1, 4, 16, 64] {
+        out.push(config(
+            format!("{n} point lights"),
+            with_point_lights(scene, n),
+            (w, h),
+            1,
+            ShaderMode::Specialized,
+        ));
+    }
+    for samples in [1, 4] {
+        out.push(config(
+            format!("MSAA {samples}"),
+            scene.clone(),
+            (w, h),
+            samples,
+            ShaderMode::Specialized,
+        ));
+    }
+    out
+}
+
+/// The `q`-quantile (0..1) of `v` by nearest rank; NaN for an empty slice.
+#[must_use]
+pub fn quantile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let i = ((q * s.len() as f64).ceil() as usize).clamp(1, s.len()) - 1;
+    s[i]
+}
+
+impl BenchResult {
+    /// The frame times that count: GPU timestamps where present, else wall time.
+    #[must_use]
+    pub fn frame_ms(&self) -> &[f64] {
+        if self.gpu_ms.is_empty() {
+            &self.wall_ms
+        } else {
+            &self.gpu_ms
+        }
+    }
+
+    /// Median frame time.
+    #[must_use]
+    pub fn median(&self) -> f64 {
+        quantile(self.frame_ms(), 0.5)
+    }
+
+    /// 90th percentile frame time.
+    #[must_use]
+    pub fn p90(&self) -> f64 {
+        quantile(self.frame_ms(), 0.9)
+    }
+}
+
+/// Times `frames` frames of `config` (after `warmup` uncounted ones).
+pub fn run(
+    renderer: &mut Renderer,
+    config: &BenchConfig,
+    warmup: u32,
+    frames: u32,
+) -> Result<BenchResult, RenderError> {
+    let samples = renderer.supported_samples(config.samples);
+    let target = RenderTarget::new(
+        renderer.device(),
+        config.width,
+        config.height,
+        samples,
+        TargetKind::Display,
+    );
+    let old_mode = renderer.mode;
+    renderer.mode = config.mode;
+    let result = time_frames(renderer, config, &target, warmup, frames);
+    renderer.mode = old_mode;
+    result
+}
+
+fn time_frames(
+    renderer: &mut Renderer,
+    config: &BenchConfig,
+    target: &RenderTarget,
+    warmup: u32,
+    frames: u32,
+) -> Result<BenchResult, RenderError> {
+    let device = renderer.device().clone();
+    let queue = renderer.queue().clone();
+    let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+    let queries = timestamps.then(|| {
+        let set = device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("lightlab bench timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lightlab bench resolve"),
+            size: 16,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let read = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lightlab bench read"),
+            size: 16,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        (set, resolve, read)
+    });
+    let period_ns = f64::from(queue.get_timestamp_period());
+    let mut result = BenchResult {
+        label: config.label.clone(),
+        size: (config.width, config.height),
+        samples: target.samples,
+        gpu_ms: Vec::new(),
+        wall_ms: Vec::new(),
+        prepare_ms: Vec::new(),
+        pipeline_build_ms: 0.0,
+    };
+    for frame in 0..warmup + frames {
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("lightlab bench frame"),
+        });
+        let writes = queries
+            .as_ref()
+            .map(|(set, _, _)| wgpu::RenderPassTimestampWrites {
+                query_set: set,
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1),
+            });
+        let info = renderer.encode(
+            &config.scene,
+            target,
+            &mut encoder,
+            glam::DMat4::IDENTITY,
+            None,
+            writes,
+        )?;
+        if let Some((set, resolve, read)) = &queries {
+            encoder.resolve_query_set(set, 0..2, resolve, 0);
+            encoder.copy_buffer_to_buffer(resolve, 0, read, 0, 16);
+        }
+        let start = Instant::now();
+        queue.submit([encoder.finish()]);
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Gpu(format!("waiting for a frame: {e}")))?;
+        let wall = start.elapsed().as_secs_f64() * 1e3;
+        if frame == 0 {
+            result.pipeline_build_ms = info.pipeline_build_time.as_secs_f64() * 1e3;
+        }
+        let gpu = match &queries {
+            Some((_, _, read)) => Some(read_timestamps(&device, read)? * period_ns / 1e6),
+            None => None,
+        };
+        if frame >= warmup {
+            result.wall_ms.push(wall);
+            result
+                .prepare_ms
+                .push(info.prepare_time.as_secs_f64() * 1e3);
+            if let Some(g) = gpu {
+                result.gpu_ms.push(g);
+            }
+        }
+    }
+    Ok(result)
+}
+
+/// The difference of the two timestamps in `read`, in ticks.
+fn read_timestamps(device: &wgpu::Device, read: &wgpu::Buffer) -> Result<f64, RenderError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    read.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Gpu(format!("waiting for timestamps: {e}")))?;
+    rx.recv()
+        .map_err(|e| RenderError::Gpu(format!("timestamp callback lost: {e}")))?
+        .map_err(|e| RenderError::Gpu(format!("mapping timestamps: {e}")))?;
+    let ticks = {
+        let view = read
+            .get_mapped_range(..)
+            .map_err(|e| RenderError::Gpu(format!("reading timestamps: {e}")))?;
+        let t: &[u64] = bytemuck::cast_slice(&view);
+        t[1].saturating_sub(t[0]) as f64
+    };
+    read.unmap();
+    Ok(ticks)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quantile;
+
+    #[test]
+    fn quantiles_by_nearest_rank() {
+        let v = [5.0, 1.0, 3.0, 2.0, 4.0];
+        assert_eq!(quantile(&v, 0.5), 3.0);
+        assert_eq!(quantile(&v, 0.9), 5.0);
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        assert!(quantile(&[], 0.5).is_nan());
+    }
+}

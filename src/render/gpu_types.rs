@@ -1,0 +1,372 @@
+//! The GPU's view of a scene: `#[repr(C)]` structs, one per WGSL struct, and `to_gpu`.
+//!
+//! Keep in sync with `shaders/globals.wgsl` and `shaders/lighting.wgsl`: same field names,
+//! same order, every field a vec4-sized slot (explicit padding) so the std140-like uniform
+//! layout matches byte for byte. The conversions start from the f64 preparation the
+//! reference uses ([`crate::reference::shading::Lights::prepare`]: normalised directions,
+//! cone cosines, flashlights resolved), then make positions eye-relative and cast to f32.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DMat3, DMat4, DVec3};
+
+use super::shader::{ShaderKey, debug_view_index};
+use crate::reference::shading::{self, Lights};
+use crate::scene::{LIGHT_CUBE_SCALE, Map, Scene, ShadingModel, SpecularGate};
+
+fn v4(v: DVec3, w: f32) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, w]
+}
+
+/// `Globals` in `shaders/globals.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Globals {
+    /// Projection × camera rotation: eye-relative positions to clip space.
+    pub clip_from_rel: [[f32; 4]; 4],
+    /// The Phong exponent.
+    pub shininess: f32,
+    /// The debug view's index (general shader).
+    pub debug_view: u32,
+    /// `FLAG_*` bits (general shader).
+    pub flags: u32,
+    /// Padding to 16 bytes.
+    pub pad: u32,
+    /// Diffuse colour where the map is flat.
+    pub diffuse_flat: [f32; 4],
+    /// Specular colour where the map is flat.
+    pub specular_flat: [f32; 4],
+    /// Emission colour where the map is flat.
+    pub emission_flat: [f32; 4],
+}
+
+/// Bits of [`Globals::flags`]; keep in sync with `FLAG_*` in `shaders/lighting.wgsl`.
+pub mod flags {
+    /// Blinn-Phong instead of Phong.
+    pub const BLINN: u32 = 1;
+    /// Specular gated by N·L.
+    pub const GATED: u32 = 2;
+    /// The diffuse map is a flat colour.
+    pub const DIFFUSE_FLAT: u32 = 4;
+    /// The specular map is a flat colour.
+    pub const SPECULAR_FLAT: u32 = 8;
+    /// The emission map is a flat (non-black) colour.
+    pub const EMISSION_FLAT: u32 = 16;
+    /// The emission map is a texture.
+    pub const EMISSION_TEXTURE: u32 = 32;
+}
+
+/// `DirLight` in `shaders/lighting.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct DirLight {
+    /// Unit vector towards the light.
+    pub to_light: [f32; 4],
+    /// Ambient colour.
+    pub ambient: [f32; 4],
+    /// Diffuse colour.
+    pub diffuse: [f32; 4],
+    /// Specular colour.
+    pub specular: [f32; 4],
+}
+
+/// `PointLight` in `shaders/lighting.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct PointLight {
+    /// Eye-relative position.
+    pub position: [f32; 4],
+    /// (Kc, Kl, Kq, 0).
+    pub attenuation: [f32; 4],
+    /// Ambient colour.
+    pub ambient: [f32; 4],
+    /// Diffuse colour.
+    pub diffuse: [f32; 4],
+    /// Specular colour.
+    pub specular: [f32; 4],
+}
+
+/// `SpotLight` in `shaders/lighting.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct SpotLight {
+    /// Eye-relative position.
+    pub position: [f32; 4],
+    /// Unit direction of the cone.
+    pub direction: [f32; 4],
+    /// (cos outer, ε, 0, 0).
+    pub cone: [f32; 4],
+    /// (Kc, Kl, Kq, 0).
+    pub attenuation: [f32; 4],
+    /// Ambient colour.
+    pub ambient: [f32; 4],
+    /// Diffuse colour.
+    pub diffuse: [f32; 4],
+    /// Specular colour.
+    pub specular: [f32; 4],
+}
+
+/// One container instance: `VertexIn` locations 3..=9 of `shaders/lighting.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct ContainerInstance {
+    /// `rel_from_model` by columns.
+    pub rel_from_model: [[f32; 4]; 4],
+    /// The normal matrix by columns (w unused).
+    pub normal_matrix: [[f32; 4]; 3],
+}
+
+/// One light cube instance: `VertexIn` locations 3..=7 of `shaders/light_cube.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct CubeInstance {
+    /// `rel_from_model` by columns.
+    pub rel_from_model: [[f32; 4]; 4],
+    /// Flat colour (w unused).
+    pub color: [f32; 4],
+}
+
+/// One mesh vertex: `VertexIn` locations 0..=2.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Vertex {
+    /// Model-space position.
+    pub position: [f32; 3],
+    /// Face normal.
+    pub normal: [f32; 3],
+    /// Texture coordinates.
+    pub uv: [f32; 2],
+}
+
+impl DirLight {
+    /// `to_gpu` of the prepared directional light.
+    #[must_use]
+    pub fn to_gpu(l: &shading::DirLight) -> Self {
+        Self {
+            to_light: v4(l.to_light, 0.0),
+            ambient: v4(l.ambient, 0.0),
+            diffuse: v4(l.diffuse, 0.0),
+            specular: v4(l.specular, 0.0),
+        }
+    }
+}
+
+impl PointLight {
+    /// `to_gpu` of a prepared point light, relative to `eye`.
+    #[must_use]
+    pub fn to_gpu(l: &shading::PointLight, eye: DVec3) -> Self {
+        Self {
+            position: v4(l.position - eye, 1.0),
+            attenuation: v4(l.attenuation, 0.0),
+            ambient: v4(l.ambient, 0.0),
+            diffuse: v4(l.diffuse, 0.0),
+            specular: v4(l.specular, 0.0),
+        }
+    }
+}
+
+impl SpotLight {
+    /// `to_gpu` of a prepared spotlight, relative to `eye`.
+    #[must_use]
+    pub fn to_gpu(l: &shading::SpotLight, eye: DVec3) -> Self {
+        Self {
+            position: v4(l.position - eye, 1.0),
+            direction: v4(l.direction, 0.0),
+            cone: [l.cos_outer as f32, l.epsilon as f32, 0.0, 0.0],
+            attenuation: v4(l.attenuation, 0.0),
+            ambient: v4(l.ambient, 0.0),
+            diffuse: v4(l.diffuse, 0.0),
+            specular: v4(l.specular, 0.0),
+        }
+    }
+}
+
+/// `clip_from_rel` for a camera and aspect ratio, computed in f64, times an optional tile
+/// transform (`tile`: NDC scale and offset, see `render::tile_transform`).
+#[must_use]
+pub fn clip_from_rel(scene: &Scene, aspect: f64, tile: DMat4) -> [[f32; 4]; 4] {
+    let c = &scene.camera;
+    let basis = c.basis_f64();
+    let view = DMat4::look_to_rh(DVec3::ZERO, basis.front, DVec3::Y);
+    let proj = DMat4::perspective_rh(
+        f64::from(c.fov_deg).to_radians(),
+        aspect,
+        f64::from(c.near),
+        f64::from(c.far),
+    );
+    (tile * proj * view).as_mat4().to_cols_array_2d()
+}
+
+fn flat(map: &Map) -> [f32; 4] {
+    match map {
+        Map::Flat(c) => [c[0], c[1], c[2], 0.0],
+        Map::Builtin(_) | Map::File(_) => [0.0; 4],
+    }
+}
+
+/// The globals of a sanitized scene.
+#[must_use]
+pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
+    let m = &scene.material;
+    let mut f = 0;
+    if scene.render.shading == ShadingModel::BlinnPhong {
+        f |= flags::BLINN;
+    }
+    if scene.render.specular_gate == SpecularGate::FacingLight {
+        f |= flags::GATED;
+    }
+    if !m.diffuse_map.is_texture() {
+        f |= flags::DIFFUSE_FLAT;
+    }
+    if !m.specular_map.is_texture() {
+        f |= flags::SPECULAR_FLAT;
+    }
+    if m.emission_map.is_texture() {
+        f |= flags::EMISSION_TEXTURE;
+    } else if !m.emission_map.is_black() {
+        f |= flags::EMISSION_FLAT;
+    }
+    Globals {
+        clip_from_rel,
+        shininess: crate::reference::specular_params(scene).shininess as f32,
+        debug_view: debug_view_index(scene.render.debug_view),
+        flags: f,
+        pad: 0,
+        diffuse_flat: flat(&m.diffuse_map),
+        specular_flat: flat(&m.specular_map),
+        emission_flat: flat(&m.emission_map),
+    }
+}
+
+/// The bytes of the `Lights` uniform for a sanitized scene, laid out as `key`'s shader
+/// declares it: a counts header, then the sun's slot, the point lights and the spotlights
+/// (each section present only where the key has it; arrays padded to their declared length).
+#[must_use]
+pub fn lights_bytes(scene: &Scene, key: &ShaderKey) -> Vec<u8> {
+    let lights = Lights::prepare(scene);
+    let eye = scene.camera.basis_f64().eye;
+    let (point_len, spot_len) = key.array_lengths();
+    let counts = [
+        lights.points.len() as u32,
+        lights.spots.len() as u32,
+        u32::from(lights.dir.is_some()),
+        0,
+    ];
+    let mut bytes = bytemuck::bytes_of(&counts).to_vec();
+    if key.has_dir_slot() {
+        let dir = lights
+            .dir
+            .as_ref()
+            .map_or_else(DirLight::zeroed, DirLight::to_gpu);
+        bytes.extend_from_slice(bytemuck::bytes_of(&dir));
+    }
+    let points: Vec<PointLight> = (0..point_len as usize)
+        .map(|i| {
+            lights
+                .points
+                .get(i)
+                .map_or_else(PointLight::zeroed, |l| PointLight::to_gpu(l, eye))
+        })
+        .collect();
+    bytes.extend_from_slice(bytemuck::cast_slice(&points));
+    let spots: Vec<SpotLight> = (0..spot_len as usize)
+        .map(|i| {
+            lights
+                .spots
+                .get(i)
+                .map_or_else(SpotLight::zeroed, |l| SpotLight::to_gpu(l, eye))
+        })
+        .collect();
+    bytes.extend_from_slice(bytemuck::cast_slice(&spots));
+    bytes
+}
+
+/// The largest `Lights` uniform any key needs.
+pub const MAX_LIGHTS_BYTES: usize = 16
+    + size_of::<DirLight>()
+    + crate::scene::MAX_POINT_LIGHTS * size_of::<PointLight>()
+    + crate::scene::MAX_SPOT_LIGHTS * size_of::<SpotLight>();
+
+/// The container instances of a sanitized scene, eye-relative.
+#[must_use]
+pub fn container_instances(scene: &Scene) -> Vec<ContainerInstance> {
+    let eye = scene.camera.basis_f64().eye;
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            let world_from_model = o.world_from_model_f64();
+            let rel_from_model = DMat4::from_translation(-eye) * world_from_model;
+            let normal = DMat3::from_mat4(world_from_model).inverse().transpose();
+            let col = |v: DVec3| v4(v, 0.0);
+            ContainerInstance {
+                rel_from_model: rel_from_model.as_mat4().to_cols_array_2d(),
+                normal_matrix: [col(normal.x_axis), col(normal.y_axis), col(normal.z_axis)],
+            }
+        })
+        .collect()
+}
+
+/// The light cube instances of a sanitized scene, eye-relative.
+#[must_use]
+pub fn cube_instances(scene: &Scene) -> Vec<CubeInstance> {
+    let eye = scene.camera.basis_f64().eye;
+    scene
+        .light_cubes()
+        .into_iter()
+        .map(|(pos, color)| {
+            let rel = DVec3::from(pos.map(f64::from)) - eye;
+            let m = DMat4::from_scale_rotation_translation(
+                DVec3::splat(f64::from(LIGHT_CUBE_SCALE)),
+                glam::DQuat::IDENTITY,
+                rel,
+            );
+            CubeInstance {
+                rel_from_model: m.as_mat4().to_cols_array_2d(),
+                color: [color[0], color[1], color[2], 1.0],
+            }
+        })
+        .collect()
+}
+
+/// The mesh vertices of the classic cube.
+#[must_use]
+pub fn cube_vertices() -> Vec<Vertex> {
+    crate::cube::vertices()
+        .into_iter()
+        .map(|v| Vertex {
+            position: v.position,
+            normal: v.normal,
+            uv: v.uv,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::ShaderMode;
+
+    #[test]
+    fn sizes_match_the_wgsl_layout() {
+        assert_eq!(size_of::<Globals>(), 128);
+        assert_eq!(size_of::<DirLight>(), 64);
+        assert_eq!(size_of::<PointLight>(), 80);
+        assert_eq!(size_of::<SpotLight>(), 112);
+        assert_eq!(size_of::<ContainerInstance>(), 112);
+        const {
+            assert!(
+                MAX_LIGHTS_BYTES <= 16 * 1024,
+                "fits the smallest uniform binding limit"
+            )
+        };
+    }
+
+    #[test]
+    fn lights_buffer_follows_the_key() {
+        let scene = Scene::classic();
+        let key = ShaderKey::for_scene(&scene, ShaderMode::Specialized);
+        assert_eq!(lights_bytes(&scene, &key).len(), 16 + 64 + 4 * 80 + 112);
+        let general = ShaderKey::general();
+        assert_eq!(lights_bytes(&scene, &general).len(), MAX_LIGHTS_BYTES);
+    }
+}

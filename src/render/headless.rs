@@ -1,0 +1,232 @@
+//! A GPU without a window, and whole images of any size from it.
+//!
+//! [`Gpu::new`] picks an adapter (by name when asked; otherwise the first of Vulkan, Metal,
+//! DX12, GL, preferring real GPUs over software ones), creates a device with the adapter's
+//! own limits (so 16k textures work where the adapter has them) and the timestamp feature
+//! where offered, and logs uncaptured wgpu errors. [`render_image`] draws a scene at any size
+//! by splitting it into tiles that fit the adapter's texture limit (and a memory budget),
+//! each through the same [`Renderer::encode`] with an off-centre projection.
+
+use std::time::{Duration, Instant};
+
+use image::RgbaImage;
+
+use super::target::{RenderTarget, TargetKind};
+use super::{RenderError, Renderer, tile_transform, wgpu};
+use crate::scene::Scene;
+
+/// An adapter, its device and queue.
+#[derive(Debug)]
+pub struct Gpu {
+    /// The instance the adapter came from.
+    pub instance: wgpu::Instance,
+    /// The adapter.
+    pub adapter: wgpu::Adapter,
+    /// The device.
+    pub device: wgpu::Device,
+    /// The queue.
+    pub queue: wgpu::Queue,
+    /// Name, backend and driver of the adapter.
+    pub info: wgpu::AdapterInfo,
+    /// How long instance, adapter and device creation took.
+    pub startup: Duration,
+}
+
+fn backend_rank(b: wgpu::Backend) -> u8 {
+    match b {
+        wgpu::Backend::Vulkan => 0,
+        wgpu::Backend::Metal => 1,
+        wgpu::Backend::Dx12 => 2,
+        wgpu::Backend::Gl => 3,
+        _ => 4,
+    }
+}
+
+fn device_rank(t: wgpu::DeviceType) -> u8 {
+    match t {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    }
+}
+
+/// One line describing an adapter: name, backend, driver.
+#[must_use]
+pub fn describe(info: &wgpu::AdapterInfo) -> String {
+    format!(
+        "{} ({:?}, {} {})",
+        info.name, info.backend, info.driver, info.driver_info
+    )
+}
+
+/// The MSAA sample counts the adapter supports for the display format and depth.
+#[must_use]
+pub fn sample_counts(adapter: &wgpu::Adapter) -> Vec<u32> {
+    let color = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba8Unorm);
+    let srgb = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba8UnormSrgb);
+    let depth = adapter.get_texture_format_features(super::target::DEPTH_FORMAT);
+    [1, 2, 4, 8, 16]
+        .into_iter()
+        .filter(|&n| {
+            color.flags.sample_count_supported(n)
+                && srgb.flags.sample_count_supported(n)
+                && depth.flags.sample_count_supported(n)
+        })
+        .collect()
+}
+
+impl Gpu {
+    /// Opens an adapter without a window. `name` picks the first adapter whose name
+    /// contains it (case-insensitive).
+    pub fn new(name: Option<&str>) -> Result<Self, RenderError> {
+        let start = Instant::now();
+        // Vulkan, Metal and DX12 first; GL only when none of them has an adapter (or when
+        // WGPU_BACKEND asks for it), which also keeps EGL's start-up noise away.
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        let chosen = descriptor.backends;
+        descriptor.backends = chosen & wgpu::Backends::PRIMARY;
+        let mut instance = wgpu::Instance::new(descriptor);
+        let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        if adapters.is_empty() && chosen.contains(wgpu::Backends::GL) {
+            let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            descriptor.backends = wgpu::Backends::GL;
+            instance = wgpu::Instance::new(descriptor);
+            adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        }
+        let names: Vec<String> = adapters.iter().map(|a| describe(&a.get_info())).collect();
+        if let Some(name) = name {
+            let wanted = name.to_lowercase();
+            adapters.retain(|a| a.get_info().name.to_lowercase().contains(&wanted));
+            if adapters.is_empty() {
+                return Err(RenderError::NoAdapter(format!(
+                    "none is named like {name:?}; found: {}",
+                    if names.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        names.join("; ")
+                    }
+                )));
+            }
+        }
+        adapters.sort_by_key(|a| {
+            let i = a.get_info();
+            (backend_rank(i.backend), device_rank(i.device_type))
+        });
+        let adapter = adapters.into_iter().next().ok_or_else(|| {
+            RenderError::NoAdapter(
+                "wgpu found no adapter (on Linux without a GPU, install Mesa's lavapipe: \
+                 apt-get install mesa-vulkan-drivers)"
+                    .to_owned(),
+            )
+        })?;
+        let info = adapter.get_info();
+        let required_features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("lightlab device"),
+            required_features,
+            required_limits: adapter.limits(),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(format!("{}: {e}", describe(&info))))?;
+        install_error_handler(&device);
+        Ok(Self {
+            instance,
+            adapter,
+            device,
+            queue,
+            info,
+            startup: start.elapsed(),
+        })
+    }
+
+    /// A renderer on this GPU.
+    #[must_use]
+    pub fn renderer(&self) -> Renderer {
+        Renderer::new(
+            self.device.clone(),
+            self.queue.clone(),
+            sample_counts(&self.adapter),
+        )
+    }
+}
+
+/// Logs wgpu errors nobody captured (every object is labelled, so the log says which).
+pub fn install_error_handler(device: &wgpu::Device) {
+    device.on_uncaptured_error(std::sync::Arc::new(|e: wgpu::Error| {
+        log::error!("wgpu: {e}");
+    }));
+}
+
+/// The largest tile side used for big frames: bounded by the adapter and by memory
+/// (a 4096² MSAA×4 tile already needs about 0.5 GiB of colour and depth).
+#[must_use]
+pub fn tile_side(device: &wgpu::Device) -> u32 {
+    device.limits().max_texture_dimension_2d.min(4096)
+}
+
+/// Draws `scene` at `width`×`height` with `samples` MSAA and reads it back, in tiles where
+/// the frame is larger than [`tile_side`]; `progress(done, total)` is called after each tile.
+pub fn render_image(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    samples: u32,
+    progress: &mut dyn FnMut(u32, u32),
+) -> Result<RgbaImage, RenderError> {
+    let side = tile_side(renderer.device());
+    render_image_in_tiles(renderer, scene, (width, height), samples, side, progress)
+}
+
+/// [`render_image`] with tiles of at most `side`×`side` pixels.
+pub fn render_image_in_tiles(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    (width, height): (u32, u32),
+    samples: u32,
+    side: u32,
+    progress: &mut dyn FnMut(u32, u32),
+) -> Result<RgbaImage, RenderError> {
+    let side = side.max(1);
+    let samples = renderer.supported_samples(samples);
+    let (cols, rows) = (width.div_ceil(side), height.div_ceil(side));
+    let full_aspect = f64::from(width) / f64::from(height);
+    let mut out = RgbaImage::new(width, height);
+    let mut target: Option<RenderTarget> = None;
+    for row in 0..rows {
+        for col in 0..cols {
+            let (x0, y0) = (col * side, row * side);
+            let (w, h) = (side.min(width - x0), side.min(height - y0));
+            if target
+                .as_ref()
+                .is_none_or(|t| t.width != w || t.height != h)
+            {
+                target = Some(RenderTarget::new(
+                    renderer.device(),
+                    w,
+                    h,
+                    samples,
+                    TargetKind::Display,
+                ));
+            }
+            let Some(t) = target.as_ref() else {
+                continue;
+            };
+            let mut encoder =
+                renderer
+                    .device()
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("lightlab tile"),
+                    });
+            let tile = tile_transform(width, height, x0, y0, w, h);
+            renderer.encode(scene, t, &mut encoder, tile, Some(full_aspect), None)?;
+            renderer.queue().submit([encoder.finish()]);
+            let pixels = t.read_rgba8(renderer.device(), renderer.queue())?;
+            image::imageops::replace(&mut out, &pixels, i64::from(x0), i64::from(y0));
+            progress(row * cols + col + 1, rows * cols);
+        }
+    }
+    Ok(out)
+}

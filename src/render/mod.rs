@@ -1,0 +1,494 @@
+//! The wgpu renderer: the one path from a [`Scene`] to pixels.
+//!
+//! [`Renderer::render`] draws a scene into a [`RenderTarget`]; the editor's viewport, the
+//! screenshot export, the command line and the tests all call it. Per frame it sanitizes the
+//! scene, converts it to GPU values ([`gpu_types`], camera-relative), picks the pipeline of
+//! the scene's [`PipelineKey`] (composing and caching it on first use, [`pipeline`],
+//! [`shader`]), binds the maps' textures ([`texture`]) and records one render pass: the
+//! containers instanced, then the light cubes. It owns every wgpu object except the device,
+//! which it is given ([`headless::Gpu`] makes one without a window; eframe lends its own).
+//! It knows nothing of egui.
+
+pub mod bench;
+pub mod gpu_types;
+pub mod headless;
+pub mod pipeline;
+pub mod shader;
+pub mod target;
+pub mod texture;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+pub use eframe::egui_wgpu::wgpu;
+use glam::DMat4;
+use wgpu::util::DeviceExt;
+
+use crate::scene::{OutputEncoding, Scene};
+pub use pipeline::PipelineKey;
+pub use shader::{ShaderKey, ShaderMode};
+pub use target::{RenderTarget, TargetKind};
+
+/// Why a frame could not be drawn.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum RenderError {
+    /// No adapter could be found or none matched.
+    #[error("no GPU adapter: {0}")]
+    NoAdapter(String),
+    /// The adapter refused to create a device.
+    #[error("the GPU device could not be created: {0}")]
+    Device(String),
+    /// A shader failed to compose or compile; the last good pipeline is kept.
+    #[error("shader error: {0}")]
+    Shader(String),
+    /// Anything else the GPU reported.
+    #[error("GPU error: {0}")]
+    Gpu(String),
+}
+
+/// What happened in one frame.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameInfo {
+    /// The pipeline that drew it.
+    pub key: PipelineKey,
+    /// CPU time to convert the scene and upload uniforms and instances.
+    pub prepare_time: Duration,
+    /// Time spent building a pipeline this frame (zero when it was cached).
+    pub pipeline_build_time: Duration,
+}
+
+/// A buffer that grows to fit what is written to it.
+#[derive(Debug)]
+struct GrowingBuffer {
+    buffer: wgpu::Buffer,
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+}
+
+impl GrowingBuffer {
+    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages) -> Self {
+        let usage = usage | wgpu::BufferUsages::COPY_DST;
+        Self {
+            buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 256,
+                usage,
+                mapped_at_creation: false,
+            }),
+            label,
+            usage,
+        }
+    }
+
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) {
+        if bytes.is_empty() {
+            return;
+        }
+        if bytes.len() as u64 > self.buffer.size() {
+            self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: (bytes.len() as u64).next_power_of_two(),
+                usage: self.usage,
+                mapped_at_creation: false,
+            });
+        }
+        queue.write_buffer(&self.buffer, 0, bytes);
+    }
+}
+
+/// The maps bind group and what it was made from (held, so the comparison stays valid).
+#[derive(Debug)]
+struct MapsBinding {
+    pipeline: Arc<pipeline::LightingPipeline>,
+    textures: Vec<Arc<texture::GpuTexture>>,
+    group: wgpu::BindGroup,
+}
+
+/// Draws scenes. One per device.
+#[derive(Debug)]
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    sample_counts: Vec<u32>,
+    pipelines: pipeline::Pipelines,
+    textures: texture::TextureCache,
+    sampler: wgpu::Sampler,
+    vertices: wgpu::Buffer,
+    globals: wgpu::Buffer,
+    lights: wgpu::Buffer,
+    frame_group: wgpu::BindGroup,
+    containers: GrowingBuffer,
+    cubes: GrowingBuffer,
+    maps: Option<MapsBinding>,
+    asset_dir: Option<PathBuf>,
+    /// How the lighting shader is specialised (default: text composition).
+    pub mode: ShaderMode,
+}
+
+/// The NDC transform that makes a projection draw only the tile (x0, y0, w, h) of a
+/// `full_w`×`full_h` frame (pixels, y down), so large frames can be drawn piece by piece.
+#[must_use]
+pub fn tile_transform(full_w: u32, full_h: u32, x0: u32, y0: u32, w: u32, h: u32) -> DMat4 {
+    let (fw, fh) = (f64::from(full_w), f64::from(full_h));
+    let (x0, y0, w, h) = (f64::from(x0), f64::from(y0), f64::from(w), f64::from(h));
+    let sx = fw / w;
+    let sy = fh / h;
+    let tx = (fw - 2.0 * x0 - w) / w;
+    let ty = (2.0 * y0 + h - fh) / h;
+    DMat4::from_cols_array(&[
+        sx, 0.0, 0.0, 0.0, //
+        0.0, sy, 0.0, 0.0, //
+        0.0, 0.0, 1.0, 0.0, //
+        tx, ty, 0.0, 1.0,
+    ])
+}
+
+impl Renderer {
+    /// A renderer on `device`; `sample_counts` are the MSAA counts the adapter supports for
+    /// the display format (see [`headless::sample_counts`]).
+    #[must_use]
+    pub fn new(device: wgpu::Device, queue: wgpu::Queue, sample_counts: Vec<u32>) -> Self {
+        let pipelines = pipeline::Pipelines::new(&device);
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("lightlab cube vertices"),
+            contents: bytemuck::cast_slice(&gpu_types::cube_vertices()),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let uniform = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let globals = uniform("lightlab globals", size_of::<gpu_types::Globals>() as u64);
+        let lights = uniform("lightlab lights", gpu_types::MAX_LIGHTS_BYTES as u64);
+        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lightlab frame bind group"),
+            layout: &pipelines.frame_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lights.as_entire_binding(),
+                },
+            ],
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("lightlab map sampler (repeat, trilinear)"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
+        let containers = GrowingBuffer::new(
+            &device,
+            "lightlab container instances",
+            wgpu::BufferUsages::VERTEX,
+        );
+        let cubes = GrowingBuffer::new(
+            &device,
+            "lightlab light-cube instances",
+            wgpu::BufferUsages::VERTEX,
+        );
+        let mut sample_counts = sample_counts;
+        if sample_counts.is_empty() {
+            sample_counts.push(1);
+        }
+        Self {
+            device,
+            queue,
+            sample_counts,
+            pipelines,
+            textures: texture::TextureCache::default(),
+            sampler,
+            vertices,
+            globals,
+            lights,
+            frame_group,
+            containers,
+            cubes,
+            maps: None,
+            asset_dir: None,
+            mode: ShaderMode::Specialized,
+        }
+    }
+
+    /// The device.
+    #[must_use]
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The queue.
+    #[must_use]
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// The folder relative image paths start from (the preset's folder).
+    pub fn set_asset_dir(&mut self, dir: Option<PathBuf>) {
+        if dir != self.asset_dir {
+            self.asset_dir = dir;
+            self.textures.forget_files();
+        }
+    }
+
+    /// Reads image files again on the next frame.
+    pub fn reload_textures(&mut self) {
+        self.textures.forget_files();
+    }
+
+    /// Messages about maps that failed to load (shown as a magenta checker) since last asked.
+    pub fn take_texture_problems(&mut self) -> Vec<String> {
+        self.textures.take_problems()
+    }
+
+    /// The sample count actually used for a requested one: the largest supported count not
+    /// above it.
+    #[must_use]
+    pub fn supported_samples(&self, requested: u32) -> u32 {
+        self.sample_counts
+            .iter()
+            .copied()
+            .filter(|&n| n <= requested.max(1))
+            .max()
+            .unwrap_or(1)
+    }
+
+    /// Every supported sample count.
+    #[must_use]
+    pub fn sample_counts(&self) -> &[u32] {
+        &self.sample_counts
+    }
+
+    /// How many lighting pipelines are cached.
+    #[must_use]
+    pub fn cached_pipelines(&self) -> usize {
+        self.pipelines.cached()
+    }
+
+    /// Replaces the lighting template (hot reload). The new template is tried on `scene`
+    /// first; if it fails, the old template and its pipelines stay and the error is returned.
+    pub fn set_lighting_template(
+        &mut self,
+        template: String,
+        scene: &Scene,
+        target: &RenderTarget,
+    ) -> Result<(), RenderError> {
+        let key = self.pipeline_key(&scene.sanitized(), target);
+        self.pipelines.try_template(&self.device, template, &key)?;
+        self.maps = None;
+        Ok(())
+    }
+
+    /// The key a sanitized scene's frame into `target` uses.
+    fn pipeline_key(&self, scene: &Scene, target: &RenderTarget) -> PipelineKey {
+        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        PipelineKey {
+            shader: ShaderKey::for_scene(scene, self.mode),
+            format: target.format(srgb),
+            samples: target.samples,
+        }
+    }
+
+    /// The key the frame of `scene` into `target` would use.
+    #[must_use]
+    pub fn key_for(&self, scene: &Scene, target: &RenderTarget) -> PipelineKey {
+        self.pipeline_key(&scene.sanitized(), target)
+    }
+
+    /// Draws `scene` into `target` and submits the work.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        target: &RenderTarget,
+    ) -> Result<FrameInfo, RenderError> {
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("lightlab frame"),
+            });
+        let info = self.encode(scene, target, &mut encoder, DMat4::IDENTITY, None, None)?;
+        self.queue.submit([encoder.finish()]);
+        Ok(info)
+    }
+
+    /// Records the frame of `scene` into `encoder`. `tile` restricts the projection to a
+    /// part of a larger frame whose aspect ratio is `full_aspect` (None: the target's own);
+    /// `timestamps` brackets the pass with two timestamp queries.
+    pub fn encode(
+        &mut self,
+        scene: &Scene,
+        target: &RenderTarget,
+        encoder: &mut wgpu::CommandEncoder,
+        tile: DMat4,
+        full_aspect: Option<f64>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> Result<FrameInfo, RenderError> {
+        let start = Instant::now();
+        let scene = scene.sanitized();
+        let key = self.pipeline_key(&scene, target);
+        let build_start = Instant::now();
+        let had = self.pipelines.cached();
+        let lighting = self.pipelines.lighting(&self.device, &key)?;
+        let cube_pipeline = self
+            .pipelines
+            .cubes(&self.device, key.format, key.samples)?;
+        let pipeline_build_time = if self.pipelines.cached() > had {
+            build_start.elapsed()
+        } else {
+            Duration::ZERO
+        };
+        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let aspect = full_aspect.unwrap_or(f64::from(target.width) / f64::from(target.height));
+
+        let globals = gpu_types::globals(&scene, gpu_types::clip_from_rel(&scene, aspect, tile));
+        self.queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        self.queue.write_buffer(
+            &self.lights,
+            0,
+            &gpu_types::lights_bytes(&scene, &key.shader),
+        );
+        let containers = gpu_types::container_instances(&scene);
+        self.containers
+            .write(&self.device, &self.queue, bytemuck::cast_slice(&containers));
+        let cubes = gpu_types::cube_instances(&scene);
+        self.cubes
+            .write(&self.device, &self.queue, bytemuck::cast_slice(&cubes));
+        self.bind_maps(&scene, &key, &lighting, srgb);
+        let prepare_time = start.elapsed().saturating_sub(pipeline_build_time);
+
+        let (view, resolve) = target.attachment(srgb);
+        let bg = scene.background;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("lightlab scene pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: resolve,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: f64::from(bg[0]),
+                        g: f64::from(bg[1]),
+                        b: f64::from(bg[2]),
+                        a: 1.0,
+                    }),
+                    store: if resolve.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: target.depth_view(),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if !containers.is_empty() {
+            pass.set_pipeline(&lighting.pipeline);
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            if let Some(maps) = &self.maps {
+                pass.set_bind_group(1, &maps.group, &[]);
+            }
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.containers.buffer.slice(..));
+            pass.draw(0..36, 0..containers.len() as u32);
+        }
+        if !cubes.is_empty() {
+            pass.set_pipeline(&cube_pipeline);
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.cubes.buffer.slice(..));
+            pass.draw(0..36, 0..cubes.len() as u32);
+        }
+        drop(pass);
+        Ok(FrameInfo {
+            key,
+            prepare_time,
+            pipeline_build_time,
+        })
+    }
+
+    /// Makes (or reuses) the bind group of the maps `key`'s pipeline samples.
+    fn bind_maps(
+        &mut self,
+        scene: &Scene,
+        key: &PipelineKey,
+        lighting: &Arc<pipeline::LightingPipeline>,
+        srgb: bool,
+    ) {
+        let Some(layout) = &lighting.maps_layout else {
+            self.maps = None;
+            return;
+        };
+        let (diffuse, specular, emission) = key.shader.textures();
+        let m = &scene.material;
+        let dir = self.asset_dir.clone();
+        let mut textures: Vec<(u32, Arc<texture::GpuTexture>)> = Vec::new();
+        for (binding, present, map) in [
+            (0, diffuse, &m.diffuse_map),
+            (1, specular, &m.specular_map),
+            (2, emission, &m.emission_map),
+        ] {
+            if present {
+                let t = if map.is_texture() {
+                    self.textures
+                        .get(&self.device, &self.queue, map, dir.as_deref(), srgb)
+                } else {
+                    self.textures.white(&self.device, &self.queue, srgb)
+                };
+                textures.push((binding, t));
+            }
+        }
+        let unchanged = self.maps.as_ref().is_some_and(|m| {
+            Arc::ptr_eq(&m.pipeline, lighting)
+                && m.textures.len() == textures.len()
+                && m.textures
+                    .iter()
+                    .zip(&textures)
+                    .all(|(a, (_, b))| Arc::ptr_eq(a, b))
+        });
+        if unchanged {
+            return;
+        }
+        let mut entries: Vec<wgpu::BindGroupEntry> = textures
+            .iter()
+            .map(|(binding, t)| wgpu::BindGroupEntry {
+                binding: *binding,
+                resource: wgpu::BindingResource::TextureView(&t.view),
+            })
+            .collect();
+        entries.push(wgpu::BindGroupEntry {
+            binding: 3,
+            resource: wgpu::BindingResource::Sampler(&self.sampler),
+        });
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lightlab maps bind group"),
+            layout,
+            entries: &entries,
+        });
+        self.maps = Some(MapsBinding {
+            pipeline: Arc::clone(lighting),
+            textures: textures.into_iter().map(|(_, t)| t).collect(),
+            group,
+        });
+    }
+}

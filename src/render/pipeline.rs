@@ -1,0 +1,329 @@
+//! Render pipelines, cached by what they depend on.
+//!
+//! A [`PipelineKey`] is the scene's [`ShaderKey`] plus the target's colour format and sample
+//! count. The first frame of a key composes its WGSL, creates the module and pipeline under a
+//! validation error scope (so a broken shader is an error value, not a crash), and caches it;
+//! every later frame of the same key reuses it. The light-cube pipeline depends only on the
+//! target.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use super::gpu_types::{ContainerInstance, CubeInstance, Vertex};
+use super::shader::{ShaderKey, light_cube_source, lighting_source_from, override_constants};
+use super::target::DEPTH_FORMAT;
+use super::{RenderError, wgpu};
+
+/// Everything a lighting pipeline depends on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// What the shader contains.
+    pub shader: ShaderKey,
+    /// The colour target's format.
+    pub format: wgpu::TextureFormat,
+    /// Samples per pixel.
+    pub samples: u32,
+}
+
+/// A lighting pipeline and the layout of its material bind group.
+#[derive(Debug)]
+pub struct LightingPipeline {
+    /// The pipeline.
+    pub pipeline: wgpu::RenderPipeline,
+    /// Group 1 (textures and sampler); None when every map is flat.
+    pub maps_layout: Option<wgpu::BindGroupLayout>,
+    /// How long composing and creating it took.
+    pub build_time: Duration,
+}
+
+/// The pipeline cache and the layouts all pipelines share.
+#[derive(Debug)]
+pub struct Pipelines {
+    /// Group 0: globals (binding 0) and lights (binding 1).
+    pub frame_layout: wgpu::BindGroupLayout,
+    lighting: HashMap<PipelineKey, Arc<LightingPipeline>>,
+    cubes: HashMap<(wgpu::TextureFormat, u32), Arc<wgpu::RenderPipeline>>,
+    /// The template the lighting shader is composed from (replaceable for hot reload).
+    pub template: String,
+}
+
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+const CONTAINER_ATTRIBUTES: [wgpu::VertexAttribute; 7] = wgpu::vertex_attr_array![
+    3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4,
+    7 => Float32x4, 8 => Float32x4, 9 => Float32x4
+];
+const CUBE_POSITION_ATTRIBUTE: [wgpu::VertexAttribute; 1] =
+    wgpu::vertex_attr_array![0 => Float32x3];
+const CUBE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4
+];
+
+fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+/// The depth test of every pipeline: less, with writes (no face culling anywhere).
+fn depth_state() -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::Less),
+        stencil: wgpu::StencilState::default(),
+        bias: wgpu::DepthBiasState::default(),
+    }
+}
+
+fn primitive() -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        cull_mode: None,
+        ..Default::default()
+    }
+}
+
+/// Runs `f` inside a validation error scope and turns a captured error into [`RenderError`].
+fn checked<T>(device: &wgpu::Device, what: &str, f: impl FnOnce() -> T) -> Result<T, RenderError> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let value = f();
+    match pollster::block_on(scope.pop()) {
+        None => Ok(value),
+        Some(e) => Err(RenderError::Shader(format!("{what}: {e}"))),
+    }
+}
+
+impl Pipelines {
+    /// The shared layouts and an empty cache.
+    #[must_use]
+    pub fn new(device: &wgpu::Device) -> Self {
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lightlab frame layout"),
+            entries: &[
+                uniform_entry(0, wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT),
+                uniform_entry(1, wgpu::ShaderStages::FRAGMENT),
+            ],
+        });
+        Self {
+            frame_layout,
+            lighting: HashMap::new(),
+            cubes: HashMap::new(),
+            template: super::shader::LIGHTING_WGSL.to_owned(),
+        }
+    }
+
+    /// How many lighting pipelines are cached.
+    #[must_use]
+    pub fn cached(&self) -> usize {
+        self.lighting.len()
+    }
+
+    /// Drops every cached lighting pipeline (after the template changed).
+    pub fn clear(&mut self) {
+        self.lighting.clear();
+    }
+
+    /// Switches to a new lighting template if it builds `key`; otherwise keeps the old
+    /// template and every cached pipeline, and returns the error.
+    pub fn try_template(
+        &mut self,
+        device: &wgpu::Device,
+        template: String,
+        key: &PipelineKey,
+    ) -> Result<(), RenderError> {
+        let old_template = std::mem::replace(&mut self.template, template);
+        let old_cache = std::mem::take(&mut self.lighting);
+        match self.lighting(device, key) {
+            Ok(_) => Ok(()),
+            Err(e) => {
+                self.template = old_template;
+                self.lighting = old_cache;
+                Err(e)
+            }
+        }
+    }
+
+    /// The lighting pipeline of `key`, built on first use.
+    pub fn lighting(
+        &mut self,
+        device: &wgpu::Device,
+        key: &PipelineKey,
+    ) -> Result<Arc<LightingPipeline>, RenderError> {
+        if let Some(p) = self.lighting.get(key) {
+            return Ok(Arc::clone(p));
+        }
+        let start = Instant::now();
+        let source = lighting_source_from(&self.template, &key.shader)
+            .map_err(|e| RenderError::Shader(e.to_string()))?;
+        let (diffuse, specular, emission) = key.shader.textures();
+        let maps_layout = (diffuse || specular || emission).then(|| {
+            let mut entries = Vec::new();
+            for (binding, present) in [(0, diffuse), (1, specular), (2, emission)] {
+                if present {
+                    entries.push(texture_entry(binding));
+                }
+            }
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: 3,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            });
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("lightlab maps layout"),
+                entries: &entries,
+            })
+        });
+        let layouts: Vec<Option<&wgpu::BindGroupLayout>> =
+            vec![Some(&self.frame_layout), maps_layout.as_ref()];
+        let constants = override_constants(&key.shader);
+        let pipeline = checked(device, "the lighting shader", || {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("lightlab lighting.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("lightlab lighting layout"),
+                bind_group_layouts: &layouts,
+                immediate_size: 0,
+            });
+            let options = wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            };
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("lightlab lighting pipeline"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: options.clone(),
+                    buffers: &[
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: size_of::<Vertex>() as u64,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &VERTEX_ATTRIBUTES,
+                        }),
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: size_of::<ContainerInstance>() as u64,
+                            step_mode: wgpu::VertexStepMode::Instance,
+                            attributes: &CONTAINER_ATTRIBUTES,
+                        }),
+                    ],
+                },
+                primitive: primitive(),
+                depth_stencil: Some(depth_state()),
+                multisample: wgpu::MultisampleState {
+                    count: key.samples,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: options,
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: key.format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })?;
+        let built = Arc::new(LightingPipeline {
+            pipeline,
+            maps_layout,
+            build_time: start.elapsed(),
+        });
+        self.lighting.insert(*key, Arc::clone(&built));
+        Ok(built)
+    }
+
+    /// The light-cube pipeline for a target format and sample count.
+    pub fn cubes(
+        &mut self,
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        samples: u32,
+    ) -> Result<Arc<wgpu::RenderPipeline>, RenderError> {
+        if let Some(p) = self.cubes.get(&(format, samples)) {
+            return Ok(Arc::clone(p));
+        }
+        let pipeline = checked(device, "the light-cube shader", || {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("lightlab light_cube.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(light_cube_source().into()),
+            });
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("lightlab light-cube layout"),
+                bind_group_layouts: &[Some(&self.frame_layout)],
+                immediate_size: 0,
+            });
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("lightlab light-cube pipeline"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: size_of::<Vertex>() as u64,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &CUBE_POSITION_ATTRIBUTE,
+                        }),
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: size_of::<CubeInstance>() as u64,
+                            step_mode: wgpu::VertexStepMode::Instance,
+                            attributes: &CUBE_ATTRIBUTES,
+                        }),
+                    ],
+                },
+                primitive: primitive(),
+                depth_stencil: Some(depth_state()),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })?;
+        let pipeline = Arc::new(pipeline);
+        self.cubes.insert((format, samples), Arc::clone(&pipeline));
+        Ok(pipeline)
+    }
+}

@@ -1,0 +1,418 @@
+//! Shader composition: WGSL text made for exactly what a scene uses.
+//!
+//! `shaders/lighting.wgsl` is a template. [`ShaderKey`] says what a scene needs (which
+//! lights and how many, which maps are textures, the shading model, the debug view);
+//! [`lighting_source`] keeps the template's `//#if NAME` blocks that the key needs, drops
+//! the rest, and fills in `{{NAME}}` values. Three variants exist so that their cost can be
+//! measured (`lightlab bench`):
+//! - [`ShaderMode::Specialized`]: text composition, the default. Unused lights and maps are
+//!   not in the module at all; counts are literals.
+//! - [`ShaderMode::Overrides`]: one text for all scenes; counts and switches are WGSL
+//!   `override` constants set at pipeline creation. Arrays have their maximum size and all
+//!   maps are bound.
+//! - [`ShaderMode::General`]: one pipeline for all scenes; everything is read from uniforms.
+
+use std::collections::HashSet;
+
+use crate::guards::wgsl_constants;
+use crate::scene::{
+    DebugView, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, Map, Scene, ShadingModel, SpecularGate,
+};
+
+/// The shared declarations, prepended to every shader.
+pub const GLOBALS_WGSL: &str = include_str!("../../shaders/globals.wgsl");
+/// The lighting template.
+pub const LIGHTING_WGSL: &str = include_str!("../../shaders/lighting.wgsl");
+/// The light-cube shader.
+pub const LIGHT_CUBE_WGSL: &str = include_str!("../../shaders/light_cube.wgsl");
+
+/// How the lighting shader is specialised.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ShaderMode {
+    /// Text composition: only what the scene uses is in the module.
+    #[default]
+    Specialized,
+    /// One text; counts and switches are `override` constants.
+    Overrides,
+    /// One pipeline; counts and switches come from uniforms.
+    General,
+}
+
+impl ShaderMode {
+    /// Every mode, for benchmarks and tests.
+    pub const ALL: [Self; 3] = [Self::Specialized, Self::Overrides, Self::General];
+
+    /// A short name.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::Specialized => "specialised",
+            Self::Overrides => "overrides",
+            Self::General => "general",
+        }
+    }
+}
+
+/// A material map as the shader sees it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MapKind {
+    /// A uniform colour.
+    Flat,
+    /// A sampled texture.
+    Texture,
+}
+
+/// The emission term as the shader sees it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EmissionKind {
+    /// No emission: no code.
+    None,
+    /// A uniform colour.
+    Flat,
+    /// A sampled texture.
+    Texture,
+}
+
+/// What the lighting shader of a scene depends on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ShaderKey {
+    /// The specialisation mechanism.
+    pub mode: ShaderMode,
+    /// An enabled directional light.
+    pub dir_light: bool,
+    /// Enabled point lights (at most [`MAX_POINT_LIGHTS`]).
+    pub point_lights: u32,
+    /// Enabled spotlights (at most [`MAX_SPOT_LIGHTS`]).
+    pub spot_lights: u32,
+    /// The diffuse map.
+    pub diffuse: MapKind,
+    /// The specular map.
+    pub specular: MapKind,
+    /// The emission map.
+    pub emission: EmissionKind,
+    /// Phong or Blinn-Phong.
+    pub shading: ShadingModel,
+    /// Classic or gated specular.
+    pub gate: SpecularGate,
+    /// The debug view.
+    pub debug_view: DebugView,
+}
+
+fn map_kind(map: &Map) -> MapKind {
+    if map.is_texture() {
+        MapKind::Texture
+    } else {
+        MapKind::Flat
+    }
+}
+
+impl ShaderKey {
+    /// What `scene` (sanitized) needs, in `mode`. The general mode's key is the same for
+    /// every scene (one pipeline serves all); the overrides mode's key keeps the values its
+    /// constants take.
+    #[must_use]
+    pub fn for_scene(scene: &Scene, mode: ShaderMode) -> Self {
+        let m = &scene.material;
+        let emission = if m.emission_map.is_black() {
+            EmissionKind::None
+        } else if m.emission_map.is_texture() {
+            EmissionKind::Texture
+        } else {
+            EmissionKind::Flat
+        };
+        let key = Self {
+            mode,
+            dir_light: scene.active_directional_light().is_some(),
+            point_lights: scene.active_point_lights().count().min(MAX_POINT_LIGHTS) as u32,
+            spot_lights: scene.active_spot_lights().count().min(MAX_SPOT_LIGHTS) as u32,
+            diffuse: map_kind(&m.diffuse_map),
+            specular: map_kind(&m.specular_map),
+            emission,
+            shading: scene.render.shading,
+            gate: scene.render.specular_gate,
+            debug_view: scene.render.debug_view,
+        };
+        match mode {
+            ShaderMode::Specialized => key,
+            ShaderMode::Overrides => Self {
+                diffuse: MapKind::Texture,
+                specular: MapKind::Texture,
+                emission: EmissionKind::Texture,
+                ..key
+            },
+            ShaderMode::General => Self::general(),
+        }
+    }
+
+    /// The key of the general pipeline: everything on, all maps bound.
+    #[must_use]
+    pub const fn general() -> Self {
+        Self {
+            mode: ShaderMode::General,
+            dir_light: true,
+            point_lights: MAX_POINT_LIGHTS as u32,
+            spot_lights: MAX_SPOT_LIGHTS as u32,
+            diffuse: MapKind::Texture,
+            specular: MapKind::Texture,
+            emission: EmissionKind::Texture,
+            shading: ShadingModel::Phong,
+            gate: SpecularGate::Classic,
+            debug_view: DebugView::Full,
+        }
+    }
+
+    /// The lengths of the uniform light arrays: exact counts when specialised, the maximum
+    /// otherwise.
+    #[must_use]
+    pub const fn array_lengths(&self) -> (u32, u32) {
+        match self.mode {
+            ShaderMode::Specialized => (self.point_lights, self.spot_lights),
+            ShaderMode::Overrides | ShaderMode::General => {
+                (MAX_POINT_LIGHTS as u32, MAX_SPOT_LIGHTS as u32)
+            }
+        }
+    }
+
+    /// Whether the directional light's slot exists in the light buffer.
+    #[must_use]
+    pub const fn has_dir_slot(&self) -> bool {
+        match self.mode {
+            ShaderMode::Specialized => self.dir_light,
+            ShaderMode::Overrides | ShaderMode::General => true,
+        }
+    }
+
+    /// Which maps are bound as textures: (diffuse, specular, emission).
+    #[must_use]
+    pub fn textures(&self) -> (bool, bool, bool) {
+        (
+            self.diffuse == MapKind::Texture,
+            self.specular == MapKind::Texture,
+            self.emission == EmissionKind::Texture,
+        )
+    }
+}
+
+/// The index of a debug view in the shader's `switch`.
+#[must_use]
+pub const fn debug_view_index(view: DebugView) -> u32 {
+    match view {
+        DebugView::Full => 0,
+        DebugView::Ambient => 1,
+        DebugView::Diffuse => 2,
+        DebugView::Specular => 3,
+        DebugView::Attenuation => 4,
+        DebugView::SpotIntensity => 5,
+        DebugView::Normals => 6,
+    }
+}
+
+/// A template problem: unbalanced `//#if`/`//#endif` or an unfilled `{{NAME}}`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("shader template, line {line}: {message}")]
+pub struct TemplateError {
+    /// 1-based line.
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Keeps the `//#if` blocks whose condition holds and fills in `{{NAME}}` values.
+///
+/// `//#if NAME` holds when `flags` contains NAME, `//#if !NAME` when it does not; `//#else`
+/// and `//#endif` close them; blocks nest.
+pub fn preprocess<S: std::hash::BuildHasher>(
+    template: &str,
+    flags: &HashSet<&str, S>,
+    values: &[(&str, String)],
+) -> Result<String, TemplateError> {
+    let mut out = String::with_capacity(template.len());
+    // Each open block: (its condition held, the enclosing block was active).
+    let mut stack: Vec<(bool, bool)> = Vec::new();
+    let active = |stack: &[(bool, bool)]| stack.last().is_none_or(|&(cond, outer)| cond && outer);
+    for (i, line) in template.lines().enumerate() {
+        let err = |message: &str| TemplateError {
+            line: i + 1,
+            message: message.to_owned(),
+        };
+        let trimmed = line.trim();
+        if let Some(cond) = trimmed.strip_prefix("//#if ") {
+            let cond = cond.trim();
+            let holds = match cond.strip_prefix('!') {
+                Some(name) => !flags.contains(name),
+                None => flags.contains(cond),
+            };
+            let outer = active(&stack);
+            stack.push((holds, outer));
+        } else if trimmed == "//#else" {
+            let top = stack
+                .last_mut()
+                .ok_or_else(|| err("//#else without //#if"))?;
+            top.0 = !top.0;
+        } else if trimmed == "//#endif" {
+            stack.pop().ok_or_else(|| err("//#endif without //#if"))?;
+        } else if active(&stack) {
+            let mut line = line.to_owned();
+            for (name, value) in values {
+                line = line.replace(&format!("{{{{{name}}}}}"), value);
+            }
+            if let Some(start) = line.find("{{") {
+                return Err(err(&format!(
+                    "unfilled placeholder in {:?}",
+                    &line[start..]
+                )));
+            }
+            out.push_str(&line);
+            out.push('\n');
+        }
+    }
+    if stack.is_empty() {
+        Ok(out)
+    } else {
+        Err(TemplateError {
+            line: template.lines().count(),
+            message: "//#if without //#endif".to_owned(),
+        })
+    }
+}
+
+/// A WGSL float literal for a guard constant.
+fn wgsl_float(x: f64) -> String {
+    let s = format!("{x:e}");
+    // `1e-6` is a valid WGSL float literal; `65504e0` too.
+    s
+}
+
+/// The WGSL of the lighting shader for `key`, from `template` (normally [`LIGHTING_WGSL`]).
+pub fn lighting_source_from(template: &str, key: &ShaderKey) -> Result<String, TemplateError> {
+    let (point_len, spot_len) = key.array_lengths();
+    let (diffuse_tex, specular_tex, emission_tex) = key.textures();
+    let mut flags: HashSet<&str> = HashSet::new();
+    let mut flag = |name: &'static str, on: bool| {
+        if on {
+            flags.insert(name);
+        }
+    };
+    flag("DIR_LIGHT", key.has_dir_slot());
+    flag("POINT_LIGHTS", point_len > 0);
+    flag("SPOT_LIGHTS", spot_len > 0);
+    flag("ATTENUATED", point_len > 0 || spot_len > 0);
+    flag("DIFFUSE_TEXTURE", diffuse_tex);
+    flag("SPECULAR_TEXTURE", specular_tex);
+    flag("EMISSION", key.emission != EmissionKind::None);
+    flag("EMISSION_TEXTURE", emission_tex);
+    flag("ANY_TEXTURE", diffuse_tex || specular_tex || emission_tex);
+    flag("GENERAL", key.mode != ShaderMode::Specialized);
+    flag("OVERRIDES", key.mode == ShaderMode::Overrides);
+
+    let bool_lit = |b: bool| if b { "true" } else { "false" }.to_owned();
+    let switches: [(&str, String, String, String); 6] = [
+        (
+            "HAS_DIR",
+            bool_lit(key.dir_light),
+            "HAS_DIR".into(),
+            "(lights.counts.z != 0u)".into(),
+        ),
+        (
+            "POINT_COUNT",
+            format!("{}u", key.point_lights),
+            "POINT_COUNT".into(),
+            "lights.counts.x".into(),
+        ),
+        (
+            "SPOT_COUNT",
+            format!("{}u", key.spot_lights),
+            "SPOT_COUNT".into(),
+            "lights.counts.y".into(),
+        ),
+        (
+            "BLINN",
+            bool_lit(key.shading == ShadingModel::BlinnPhong),
+            "BLINN".into(),
+            "((globals.flags & FLAG_BLINN) != 0u)".into(),
+        ),
+        (
+            "GATED",
+            bool_lit(key.gate == SpecularGate::FacingLight),
+            "GATED".into(),
+            "((globals.flags & FLAG_GATED) != 0u)".into(),
+        ),
+        (
+            "DEBUG_VIEW",
+            format!("{}u", debug_view_index(key.debug_view)),
+            "DEBUG_VIEW".into(),
+            "globals.debug_view".into(),
+        ),
+    ];
+    let mut values: Vec<(&str, String)> = switches
+        .into_iter()
+        .map(|(name, literal, constant, uniform)| {
+            let v = match key.mode {
+                ShaderMode::Specialized => literal,
+                ShaderMode::Overrides => constant,
+                ShaderMode::General => uniform,
+            };
+            (name, v)
+        })
+        .collect();
+    values.push(("POINT_ARRAY_LEN", point_len.to_string()));
+    values.push(("SPOT_ARRAY_LEN", spot_len.to_string()));
+    for (name, x) in wgsl_constants() {
+        values.push((name, wgsl_float(x)));
+    }
+    let body = preprocess(template, &flags, &values)?;
+    Ok(format!("{GLOBALS_WGSL}\n{body}"))
+}
+
+/// The WGSL of the lighting shader for `key`.
+#[must_use]
+pub fn lighting_source(key: &ShaderKey) -> String {
+    // The embedded template is checked by the tests for every key; a failure here is a bug.
+    lighting_source_from(LIGHTING_WGSL, key).unwrap_or_else(|e| format!("// {e}\n"))
+}
+
+/// The WGSL of the light-cube shader.
+#[must_use]
+pub fn light_cube_source() -> String {
+    format!("{GLOBALS_WGSL}\n{LIGHT_CUBE_WGSL}")
+}
+
+/// The `override` constants of a key in overrides mode (empty otherwise).
+#[must_use]
+pub fn override_constants(key: &ShaderKey) -> Vec<(&'static str, f64)> {
+    if key.mode != ShaderMode::Overrides {
+        return Vec::new();
+    }
+    let b = |x: bool| if x { 1.0 } else { 0.0 };
+    vec![
+        ("HAS_DIR", b(key.dir_light)),
+        ("POINT_COUNT", f64::from(key.point_lights)),
+        ("SPOT_COUNT", f64::from(key.spot_lights)),
+        ("BLINN", b(key.shading == ShadingModel::BlinnPhong)),
+        ("GATED", b(key.gate == SpecularGate::FacingLight)),
+        ("DEBUG_VIEW", f64::from(debug_view_index(key.debug_view))),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_nest_and_else_flips() {
+        let t = "a\n//#if X\nb\n//#if !Y\nc\n//#else\nd\n//#endif\n//#endif\ne {{V}}\n";
+        let flags: HashSet<&str> = ["X"].into_iter().collect();
+        let out = preprocess(t, &flags, &[("V", "1".into())]).expect("ok");
+        assert_eq!(out, "a\nb\nc\ne 1\n");
+        let out = preprocess(t, &HashSet::new(), &[("V", "1".into())]).expect("ok");
+        assert_eq!(out, "a\ne 1\n");
+    }
+
+    #[test]
+    fn template_errors_are_reported() {
+        let e = preprocess("//#if X\n", &HashSet::new(), &[]).expect_err("open block");
+        assert!(e.message.contains("without //#endif"));
+        let e = preprocess("x {{Y}}\n", &HashSet::new(), &[]).expect_err("unfilled");
+        assert_eq!(e.line, 1);
+    }
+}

@@ -1,0 +1,172 @@
+//! The command line as a user runs it: `check`, `reference`, `render`, `bench`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn lightlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn out(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).expect("dir");
+    dir.join(name)
+}
+
+fn has_gpu() -> bool {
+    // The GPU tests' own rule: skip with a reason, except under CI=true.
+    match lightlab::render::headless::Gpu::new(None) {
+        Ok(_) => true,
+        Err(e) => {
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "CI=true and no adapter: {e}"
+            );
+            eprintln!("skipping: {e}");
+            false
+        }
+    }
+}
+
+#[test]
+fn check_passes_the_shipped_presets() {
+    let presets: Vec<String> = [
+        "learnopengl",
+        "desert",
+        "factory",
+        "horror",
+        "biochemical_lab",
+    ]
+    .iter()
+    .map(|p| format!("{}/presets/{p}.ron", env!("CARGO_MANIFEST_DIR")))
+    .collect();
+    let args: Vec<&str> = std::iter::once("check")
+        .chain(presets.iter().map(String::as_str))
+        .collect();
+    let o = lightlab(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 5);
+}
+
+#[test]
+fn check_reports_every_problem_and_never_panics() {
+    let bad = out("bad.ron");
+    std::fs::write(
+        &bad,
+        "(camera: (near: -1.0, fov_deg: 200.0), material: (shininess: NaN))",
+    )
+    .expect("write");
+    let garbage = out("garbage.ron");
+    let bytes: Vec<u8> = (0..4096_u32)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
+    std::fs::write(&garbage, bytes).expect("write");
+    let missing = out("does-not-exist.ron");
+    let o = lightlab(&[
+        "check",
+        bad.to_str().expect("utf8"),
+        garbage.to_str().expect("utf8"),
+        missing.to_str().expect("utf8"),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert!(lines.len() >= 5, "{stdout}");
+    for line in &lines {
+        assert!(
+            line.starts_with(bad.to_str().expect("utf8"))
+                || line.starts_with(garbage.to_str().expect("utf8"))
+                || line.starts_with(missing.to_str().expect("utf8")),
+            "{line}"
+        );
+    }
+    assert!(stdout.contains("camera.near: must be > 0, got -1"));
+    assert!(stdout.contains("camera.fov_deg"));
+    assert!(stdout.contains("material.shininess: must be a finite number, got NaN"));
+    assert!(stdout.contains("cannot read the preset"));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).is_empty(),
+        "no panic message"
+    );
+}
+
+#[test]
+fn reference_writes_a_png() {
+    let png = out("reference.png");
+    let o = lightlab(&[
+        "reference",
+        "learnopengl",
+        "-o",
+        png.to_str().expect("utf8"),
+        "--size",
+        "64x48",
+        "--samples",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&png).expect("a PNG");
+    assert_eq!((img.width(), img.height()), (64, 48));
+}
+
+#[test]
+fn render_writes_a_4k_png() {
+    if !has_gpu() {
+        return;
+    }
+    let png = out("shot-4k.png");
+    let o = lightlab(&[
+        "render",
+        "learnopengl",
+        "-o",
+        png.to_str().expect("utf8"),
+        "--size",
+        "3840x2160",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&png).expect("a PNG").into_rgba8();
+    assert_eq!(img.dimensions(), (3840, 2160));
+    // The middle of the frame is container 0, lit; a corner is the clear colour.
+    let centre = img.get_pixel(1920, 1080);
+    assert!(centre[0] > 100, "{centre:?}");
+    assert_eq!(img.get_pixel(5, 5).0, [26, 26, 26, 255]);
+}
+
+#[test]
+fn render_without_a_matching_adapter_says_so() {
+    let png = out("never.png");
+    let o = lightlab(&[
+        "render",
+        "learnopengl",
+        "-o",
+        png.to_str().expect("utf8"),
+        "--adapter",
+        "no-such-gpu-anywhere",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("no GPU adapter"), "{stderr}");
+    assert!(!png.exists());
+}
+
+#[test]
+fn bench_prints_a_table() {
+    if !has_gpu() {
+        return;
+    }
+    let o = lightlab(&["bench", "learnopengl", "--size", "128x96", "--frames", "3"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    for needle in [
+        "adapter:",
+        "shader: specialised",
+        "shader: general",
+        "64 point lights",
+        "MSAA 4",
+        "median ms",
+    ] {
+        assert!(stdout.contains(needle), "{needle} missing in\n{stdout}");
+    }
+}

@@ -1,0 +1,336 @@
+//! Headless GPU frames against the f64 reference: the shipped presets, flat textures, the
+//! stability table in a float target, every specialisation against the general shader, and
+//! tiling. Pictures go to `target/tmp/gpu_frames/` (`*-diff.png` on failure).
+
+mod common;
+
+use common::{
+    Shared, check_interior, gpu, gpu_float_frame, gpu_frame, out_dir, reference_frame,
+    save_pictures,
+};
+use lightlab::reference::compare::{Region, compare_f32};
+use lightlab::render::ShaderMode;
+use lightlab::render::headless::render_image_in_tiles;
+use lightlab::scene::extremes::extreme_cases;
+use lightlab::scene::preset::{BUILTIN_PRESETS, default_scene};
+use lightlab::scene::{DebugView, Map, OutputEncoding, Scene, ShadingModel, SpecularGate};
+
+fn matches_reference(
+    shared: &mut Shared,
+    name: &str,
+    scene: &Scene,
+    (w, h): (u32, u32),
+    mean: f64,
+    p99: f64,
+) -> Result<String, String> {
+    let reference = reference_frame(scene, w, h, 1);
+    let actual = gpu_frame(shared, scene, w, h, 1);
+    let result = check_interior(&actual, &reference, mean, p99);
+    save_pictures(
+        &out_dir("gpu_frames"),
+        name,
+        &actual,
+        &reference,
+        result.is_ok(),
+    );
+    result
+        .map(|s| format!("{name}: {s}"))
+        .map_err(|s| format!("{name}: {s}"))
+}
+
+#[test]
+fn classic_preset_matches_the_reference() {
+    let Some(mut shared) = gpu() else { return };
+    let result = matches_reference(
+        &mut shared,
+        "classic",
+        &default_scene(),
+        (512, 384),
+        0.5,
+        2.0,
+    );
+    match result {
+        Ok(s) => eprintln!("{s}"),
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
+fn every_shipped_preset_matches_the_reference() {
+    let Some(mut shared) = gpu() else { return };
+    let mut failures = Vec::new();
+    for preset in &BUILTIN_PRESETS {
+        let scene = preset.scene().expect("parses");
+        match matches_reference(&mut shared, preset.name, &scene, (512, 384), 0.5, 2.0) {
+            Ok(s) => eprintln!("{s}"),
+            Err(s) => failures.push(s),
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn flat_textures_match_to_one_step() {
+    let Some(mut shared) = gpu() else { return };
+    let dir = out_dir("gpu_frames");
+    let one = |name: &str, rgb: [u8; 3]| {
+        let path = dir.join(name);
+        image::RgbaImage::from_pixel(1, 1, image::Rgba([rgb[0], rgb[1], rgb[2], 255]))
+            .save(&path)
+            .expect("save 1×1");
+        Map::File(path)
+    };
+    let mut scene = default_scene();
+    scene.material.diffuse_map = one("flat_diffuse.png", [200, 150, 100]);
+    scene.material.specular_map = one("flat_specular.png", [128, 128, 128]);
+    let mut failures = Vec::new();
+    let mut flat = scene.clone();
+    flat.material.diffuse_map = Map::Flat([0.8, 0.6, 0.4]);
+    flat.material.specular_map = Map::Flat([0.5; 3]);
+    let mut gamma = scene.clone();
+    gamma.render.output = OutputEncoding::GammaCorrect;
+    for (name, s) in [
+        ("flat-1x1", &scene),
+        ("flat-uniform", &flat),
+        ("flat-1x1-gamma", &gamma),
+    ] {
+        let reference = reference_frame(s, 512, 384, 1);
+        let actual = gpu_frame(&mut shared, s, 512, 384, 1);
+        let stats =
+            lightlab::reference::compare::compare_rgba8(&actual, &reference, Region::Interior);
+        let ok = stats.max <= 1.0;
+        save_pictures(&dir, name, &actual, &reference, ok);
+        eprintln!("{name}: max {:.3}, mean {:.3}", stats.max, stats.mean);
+        if !ok {
+            failures.push(format!("{name}: {stats:?}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The stability table, three ways. (1) Textured, into an Rgba32Float target: no NaN, no
+/// Inf. (2) With flat maps, which isolates the shading arithmetic: float frames within
+/// 1/255 relative, 8-bit frames within one step of the reference. (3) Textured 8-bit frames
+/// within the classic bounds (mean 0.5, p99 2). Texture filtering is the only difference
+/// left in (3): GPUs blend texels with 8-bit weights where the reference is exact, about
+/// 1/255 per unit of light gain at high-contrast texels, so the two cases whose broad
+/// highlight multiplies the specular map across whole faces get mean 0.6 and p99 3.5.
+#[test]
+fn extreme_scenes_stay_finite_and_match() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (192, 144);
+    let mut failures = Vec::new();
+    for case in extreme_cases() {
+        let pixels = gpu_float_frame(&mut shared, &case.scene, w, h);
+        let bad = pixels
+            .iter()
+            .filter(|p| p.iter().any(|c| !c.is_finite()))
+            .count();
+        if bad > 0 {
+            failures.push(format!("{}: {bad} pixels NaN or Inf", case.name));
+            continue;
+        }
+        let mut flat = case.scene.clone();
+        flat.material.diffuse_map = Map::Flat([0.6, 0.4, 0.2]);
+        flat.material.specular_map = Map::Flat([0.5; 3]);
+        let flat_reference = reference_frame(&flat, w, h, 1);
+        let float = compare_f32(
+            &gpu_float_frame(&mut shared, &flat, w, h),
+            &flat_reference,
+            Region::Interior,
+        );
+        let flat_8bit = lightlab::reference::compare::compare_rgba8(
+            &gpu_frame(&mut shared, &flat, w, h, 1),
+            &flat_reference,
+            Region::Interior,
+        );
+        let (mean, p99) = if matches!(case.name, "shininess_1" | "shininess_0") {
+            (0.6, 3.5)
+        } else {
+            (0.5, 2.0)
+        };
+        let textured = matches_reference(
+            &mut shared,
+            &format!("extreme-{}", case.name),
+            &case.scene,
+            (w, h),
+            mean,
+            p99,
+        );
+        eprintln!(
+            "{:<22} flat: float max {:.4}, 8-bit max {:.3} | {}",
+            case.name,
+            float.max,
+            flat_8bit.max,
+            textured.as_ref().unwrap_or_else(|e| e)
+        );
+        if float.max > 1.0 {
+            failures.push(format!(
+                "{}: flat float frame max {:.4}",
+                case.name, float.max
+            ));
+        }
+        if flat_8bit.max > 1.0 {
+            failures.push(format!(
+                "{}: flat 8-bit frame max {:.3}",
+                case.name, flat_8bit.max
+            ));
+        }
+        if let Err(e) = textured {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Scenes that together use every kind of specialisation key.
+fn key_scenes() -> Vec<(String, Scene)> {
+    let mut base = default_scene();
+    base.render.msaa = 1;
+    let mut out = Vec::new();
+    for dir in [false, true] {
+        for points in [0, 1, 4] {
+            for spots in [0, 1] {
+                let mut s = base.clone();
+                s.directional_light.as_mut().expect("sun").enabled = dir;
+                s.point_lights.truncate(points);
+                s.spot_lights.truncate(spots);
+                out.push((format!("dir{dir}-points{points}-spots{spots}"), s));
+            }
+        }
+    }
+    let maps = [
+        (
+            "tex",
+            Map::Builtin(lightlab::scene::BuiltinTexture::ContainerDiffuse),
+        ),
+        ("flat", Map::Flat([0.6, 0.5, 0.4])),
+    ];
+    for (dn, d) in &maps {
+        for (sn, sp) in &maps {
+            for (en, e) in [
+                ("none", Map::Flat([0.0; 3])),
+                ("flat", Map::Flat([0.1, 0.0, 0.05])),
+                (
+                    "tex",
+                    Map::Builtin(lightlab::scene::BuiltinTexture::ContainerEmission),
+                ),
+            ] {
+                let mut s = base.clone();
+                s.material.diffuse_map = d.clone();
+                s.material.specular_map = sp.clone();
+                s.material.emission_map = e;
+                out.push((format!("diffuse-{dn}-specular-{sn}-emission-{en}"), s));
+            }
+        }
+    }
+    for shading in [ShadingModel::Phong, ShadingModel::BlinnPhong] {
+        for gate in [SpecularGate::Classic, SpecularGate::FacingLight] {
+            for view in DebugView::ALL {
+                let mut s = base.clone();
+                s.render.shading = shading;
+                s.render.specular_gate = gate;
+                s.render.debug_view = view;
+                out.push((format!("{shading:?}-{gate:?}-{view:?}"), s));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_specialisation_equals_the_general_shader() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (128, 96);
+    let mut failures = Vec::new();
+    let scenes = key_scenes();
+    for (name, scene) in &scenes {
+        shared.renderer.mode = ShaderMode::General;
+        let general = gpu_frame(&mut shared, scene, w, h, 1);
+        for mode in [ShaderMode::Specialized, ShaderMode::Overrides] {
+            shared.renderer.mode = mode;
+            let frame = gpu_frame(&mut shared, scene, w, h, 1);
+            let max = frame
+                .pixels()
+                .zip(general.pixels())
+                .flat_map(|(a, b)| (0..3).map(move |c| a[c].abs_diff(b[c])))
+                .max()
+                .unwrap_or(0);
+            if max > 1 {
+                frame
+                    .save(
+                        out_dir("gpu_frames")
+                            .join(format!("key-{name}-{}-actual.png", mode.label())),
+                    )
+                    .expect("save");
+                general
+                    .save(out_dir("gpu_frames").join(format!("key-{name}-general.png")))
+                    .expect("save");
+                failures.push(format!("{name} ({}): max difference {max}", mode.label()));
+            }
+        }
+    }
+    shared.renderer.mode = ShaderMode::Specialized;
+    eprintln!(
+        "{} scenes, {} pipelines cached",
+        scenes.len(),
+        shared.renderer.cached_pipelines()
+    );
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn tiles_assemble_into_the_same_frame() {
+    let Some(mut shared) = gpu() else { return };
+    let scene = default_scene();
+    let whole = render_image_in_tiles(
+        &mut shared.renderer,
+        &scene,
+        (320, 200),
+        1,
+        4096,
+        &mut |_, _| {},
+    )
+    .expect("whole");
+    let mut tiles_done = 0;
+    let tiled = render_image_in_tiles(
+        &mut shared.renderer,
+        &scene,
+        (320, 200),
+        1,
+        96,
+        &mut |done, total| {
+            tiles_done = done;
+            assert_eq!(total, 12);
+        },
+    )
+    .expect("tiled");
+    assert_eq!(tiles_done, 12);
+    let differing = whole
+        .pixels()
+        .zip(tiled.pixels())
+        .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 1))
+        .count();
+    tiled
+        .save(out_dir("gpu_frames").join("tiled-actual.png"))
+        .expect("save");
+    // Only pixels exactly on a triangle edge may flip between tiles.
+    assert!(differing < 40, "{differing} pixels differ");
+}
+
+#[test]
+fn msaa_smooths_edges_against_the_supersampled_reference() {
+    let Some(mut shared) = gpu() else { return };
+    let scene = default_scene();
+    let (w, h) = (256, 192);
+    let reference = reference_frame(&scene, w, h, 8);
+    let one = gpu_frame(&mut shared, &scene, w, h, 1);
+    let four = gpu_frame(&mut shared, &scene, w, h, 4);
+    let e1 = lightlab::reference::compare::compare_rgba8(&one, &reference, Region::Edges);
+    let e4 = lightlab::reference::compare::compare_rgba8(&four, &reference, Region::Edges);
+    eprintln!(
+        "edges: MSAA 1 rmse {:.2}, MSAA 4 rmse {:.2}",
+        e1.rmse, e4.rmse
+    );
+    assert!(e4.rmse < e1.rmse * 0.75, "MSAA 4 {e4:?} vs MSAA 1 {e1:?}");
+}
