@@ -14,6 +14,7 @@
 //! - [`check`]: the problems of a preset file, for `lightlab check`;
 //! - [`atomic_write`]: saves that never damage the previous file.
 
+pub mod app;
 pub mod atomic_write;
 pub mod attenuation;
 pub mod check;

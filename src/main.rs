@@ -283,10 +283,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         None => {
-            use clap::CommandFactory;
-            // The editor arrives with the editor issue; until then show what there is.
-            let _ = Cli::command().print_help();
-            Ok(())
+            lightlab::app::run().map_err(|e| anyhow::anyhow!("the editor could not start: {e}"))
         }
         Some(Command::Check { presets }) => return check(&presets),
         Some(Command::Reference {

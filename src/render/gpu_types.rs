@@ -357,7 +357,7 @@ mod tests {
             assert!(
                 MAX_LIGHTS_BYTES <= 16 * 1024,
                 "fits the smallest uniform binding limit"
-            )
+            );
         };
     }
 

@@ -1,0 +1,171 @@
+//! File dialogs that never freeze or trap the editor.
+//!
+//! With a desktop portal (a D-Bus session), rfd's native dialog runs on a helper thread and
+//! the answer is picked up on a later frame. Without one (a bare X server, a test), or when
+//! the user turns native dialogs off, a small window with a path field asks instead. Either
+//! way the app receives a [`Chosen`] path for the purpose it asked for.
+
+use std::path::PathBuf;
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
+
+/// What a path is wanted for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Purpose {
+    /// Open a preset.
+    OpenPreset,
+    /// Save the preset under a new name.
+    SavePreset,
+    /// Open an image for map 0 (diffuse), 1 (specular) or 2 (emission).
+    OpenMap(usize),
+    /// Where to write a screenshot.
+    Screenshot,
+}
+
+impl Purpose {
+    fn title(self) -> &'static str {
+        match self {
+            Self::OpenPreset => "Open preset",
+            Self::SavePreset => "Save preset as",
+            Self::OpenMap(0) => "Open diffuse map",
+            Self::OpenMap(1) => "Open specular map",
+            Self::OpenMap(_) => "Open emission map",
+            Self::Screenshot => "Save screenshot as",
+        }
+    }
+
+    fn saves(self) -> bool {
+        matches!(self, Self::SavePreset | Self::Screenshot)
+    }
+}
+
+/// A path the user chose.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Chosen {
+    /// What it is for.
+    pub purpose: Purpose,
+    /// The path.
+    pub path: PathBuf,
+}
+
+/// Whether a desktop portal is likely to answer rfd's dialogs.
+#[must_use]
+pub fn portal_available() -> bool {
+    std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some()
+}
+
+/// The open dialog, if any.
+#[derive(Debug, Default)]
+pub struct Dialogs {
+    native: Option<(Purpose, Receiver<Option<PathBuf>>)>,
+    field: Option<(Purpose, String)>,
+    /// Use rfd's native dialogs (else the path field).
+    pub use_native: bool,
+}
+
+impl Dialogs {
+    /// Dialogs that use the native ones when a portal is there.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            use_native: portal_available(),
+            ..Self::default()
+        }
+    }
+
+    /// Whether a dialog is open.
+    #[must_use]
+    pub fn busy(&self) -> bool {
+        self.native.is_some() || self.field.is_some()
+    }
+
+    /// Asks for a path; `suggested` pre-fills the field or names the default file.
+    pub fn ask(&mut self, purpose: Purpose, suggested: Option<PathBuf>) {
+        if self.busy() {
+            return;
+        }
+        if self.use_native {
+            let (tx, rx) = channel();
+            let saves = purpose.saves();
+            let title = purpose.title();
+            std::thread::spawn(move || {
+                let mut dialog = rfd::FileDialog::new().set_title(title);
+                dialog = match purpose {
+                    Purpose::OpenPreset | Purpose::SavePreset => {
+                        dialog.add_filter("lightlab preset", &["ron"])
+                    }
+                    Purpose::OpenMap(_) => dialog.add_filter("image", &["png", "jpg", "jpeg"]),
+                    Purpose::Screenshot => dialog.add_filter("PNG image", &["png"]),
+                };
+                if let Some(s) = &suggested {
+                    if let Some(dir) = s.parent().filter(|d| d.is_dir()) {
+                        dialog = dialog.set_directory(dir);
+                    }
+                    if let Some(name) = s.file_name() {
+                        dialog = dialog.set_file_name(name.to_string_lossy());
+                    }
+                }
+                let answer = if saves {
+                    dialog.save_file()
+                } else {
+                    dialog.pick_file()
+                };
+                let _ = tx.send(answer);
+            });
+            self.native = Some((purpose, rx));
+        } else {
+            let text = suggested
+                .map(|p| p.display().to_string())
+                .unwrap_or_default();
+            self.field = Some((purpose, text));
+        }
+    }
+
+    /// Shows the path field window (if open) and collects a finished answer.
+    pub fn ui(&mut self, ctx: &egui::Context) -> Option<Chosen> {
+        if let Some((purpose, rx)) = &self.native {
+            let purpose = *purpose;
+            match rx.try_recv() {
+                Ok(answer) => {
+                    self.native = None;
+                    return answer.map(|path| Chosen { purpose, path });
+                }
+                Err(TryRecvError::Empty) => {
+                    ctx.request_repaint_after(std::time::Duration::from_millis(100));
+                }
+                Err(TryRecvError::Disconnected) => self.native = None,
+            }
+            return None;
+        }
+        let (purpose, text) = self.field.as_mut()?;
+        let purpose = *purpose;
+        let mut result = None;
+        let mut close = false;
+        egui::Window::new(purpose.title())
+            .collapsible(false)
+            .resizable(false)
+            .show(ctx, |ui| {
+                let label = ui.label("Path");
+                let edit = ui
+                    .add(egui::TextEdit::singleline(text).desired_width(420.0))
+                    .labelled_by(label.id);
+                let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                ui.horizontal(|ui| {
+                    let verb = if purpose.saves() { "Save" } else { "Open" };
+                    if (ui.button(verb).clicked() || enter) && !text.trim().is_empty() {
+                        result = Some(Chosen {
+                            purpose,
+                            path: PathBuf::from(text.trim()),
+                        });
+                        close = true;
+                    }
+                    if ui.button("Cancel").clicked() {
+                        close = true;
+                    }
+                });
+            });
+        if close {
+            self.field = None;
+        }
+        result
+    }
+}

@@ -1,0 +1,924 @@
+//! The editor: an eframe app around the shared renderer.
+//!
+//! State is separate from UI. The document is the [`Scene`] with its file and the scene as
+//! last saved (unsaved changes = they differ). Each frame the panels edit a copy of the scene
+//! and return [`Command`]s; [`LightlabApp::ui`] applies both in one place, which feeds undo
+//! ([`history`]), the unsaved mark and the viewport's "render again". The view camera is
+//! navigation state, not an edit: flying around neither marks the file dirty nor fills the
+//! undo stack, and the preset's camera changes only through "Use view as preset camera".
+//! Every error a user can cause goes to [`messages`]; nothing panics, and the scene stays.
+
+pub mod camera_control;
+mod files;
+pub mod history;
+pub mod messages;
+pub mod panels;
+mod screenshot;
+pub mod viewport;
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+
+use camera_control::CameraControl;
+pub use files::{Chosen, Purpose};
+use history::History;
+use messages::{Level, Messages};
+use panels::Command;
+use panels::lights::Selection;
+use panels::material::Thumbnails;
+pub use screenshot::{ScreenshotSettings, ScreenshotSize};
+use viewport::Viewport;
+
+use crate::scene::preset::{self, BUILTIN_PRESETS};
+use crate::scene::{Camera, Map, Scene};
+
+/// The key of the persisted session.
+pub const SESSION_KEY: &str = "lightlab-session";
+/// The most recent files remembered.
+const RECENT: usize = 8;
+
+/// What survives a restart (eframe persistence).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Session {
+    /// The scene being edited.
+    pub scene: Scene,
+    /// The scene as last saved, to restore the unsaved mark.
+    pub saved: Scene,
+    /// Its file.
+    pub path: Option<PathBuf>,
+    /// The view camera.
+    pub view: Camera,
+    /// Navigation mode and orbit target.
+    pub camera: CameraControl,
+    /// The selected light.
+    pub selection: Selection,
+    /// Recently opened or saved presets, newest first.
+    pub recent: Vec<PathBuf>,
+    /// Screenshot size and folder.
+    pub screenshot: ScreenshotSettings,
+}
+
+impl Default for Session {
+    fn default() -> Self {
+        let scene = preset::default_scene();
+        Self {
+            view: scene.camera.clone(),
+            saved: scene.clone(),
+            scene,
+            path: None,
+            camera: CameraControl::default(),
+            selection: Selection::default(),
+            recent: Vec::new(),
+            screenshot: ScreenshotSettings::default(),
+        }
+    }
+}
+
+/// An action that would replace the document, waiting for "discard changes?".
+#[derive(Clone, Debug, PartialEq)]
+enum Replace {
+    New,
+    Open,
+    OpenPath(PathBuf),
+    Builtin(&'static str),
+    Quit,
+}
+
+/// The lightlab editor.
+pub struct LightlabApp {
+    session: Session,
+    history: History,
+    messages: Messages,
+    /// None when eframe runs without wgpu (then only a message is shown).
+    viewport: Option<Viewport>,
+    thumbs: Thumbnails,
+    dialogs: files::Dialogs,
+    confirm: Option<Replace>,
+    screenshot_open: bool,
+    messages_open: bool,
+    title: String,
+    allow_close: bool,
+    /// The last screenshot written (for tests and the status bar).
+    pub last_screenshot: Option<PathBuf>,
+}
+
+impl std::fmt::Debug for LightlabApp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LightlabApp")
+            .field("path", &self.session.path)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Runs the editor window (`cargo run --release`).
+pub fn run() -> eframe::Result<()> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("lightlab")
+            .with_inner_size([1440.0, 880.0])
+            .with_min_inner_size([800.0, 500.0])
+            .with_drag_and_drop(true),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "lightlab",
+        options,
+        Box::new(|cc| Ok(Box::new(LightlabApp::new(cc)))),
+    )
+}
+
+impl LightlabApp {
+    /// The editor, restoring the last session when there is one.
+    #[must_use]
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let mut messages = Messages::default();
+        let session = cc
+            .storage
+            .and_then(|s| eframe::get_value::<Session>(s, SESSION_KEY))
+            .unwrap_or_default();
+        let viewport = cc.wgpu_render_state.as_ref().map(Viewport::new);
+        if viewport.is_none() {
+            messages.error("lightlab needs eframe's wgpu renderer; the viewport is off.");
+        }
+        let mut app = Self::with_session(session, viewport, messages);
+        if let Some(v) = &app.viewport {
+            let name = v.adapter_name();
+            app.messages.info(format!("Rendering on {name}"));
+        }
+        app
+    }
+
+    fn with_session(session: Session, viewport: Option<Viewport>, messages: Messages) -> Self {
+        let mut app = Self {
+            session,
+            history: History::default(),
+            messages,
+            viewport,
+            thumbs: Thumbnails::default(),
+            dialogs: files::Dialogs::new(),
+            confirm: None,
+            screenshot_open: false,
+            messages_open: false,
+            title: String::new(),
+            allow_close: false,
+            last_screenshot: None,
+        };
+        app.update_asset_dir();
+        app
+    }
+
+    /// The scene being edited.
+    #[must_use]
+    pub fn scene(&self) -> &Scene {
+        &self.session.scene
+    }
+
+    /// The scene as drawn: the document with the view camera.
+    #[must_use]
+    pub fn render_scene(&self) -> Scene {
+        Scene {
+            camera: self.session.view.clone(),
+            ..self.session.scene.clone()
+        }
+    }
+
+    /// The preset file, if the scene has one.
+    #[must_use]
+    pub fn path(&self) -> Option<&Path> {
+        self.session.path.as_deref()
+    }
+
+    /// Whether there are unsaved changes.
+    #[must_use]
+    pub fn is_dirty(&self) -> bool {
+        self.session.scene != self.session.saved
+    }
+
+    /// The messages shown so far.
+    #[must_use]
+    pub fn messages(&self) -> &Messages {
+        &self.messages
+    }
+
+    /// The viewport (None without wgpu).
+    #[must_use]
+    pub fn viewport(&self) -> Option<&Viewport> {
+        self.viewport.as_ref()
+    }
+
+    /// Uses the native file dialogs (true) or the built-in path field (false).
+    pub fn set_native_dialogs(&mut self, native: bool) {
+        self.dialogs.use_native = native;
+    }
+
+    /// The window title: file name and an unsaved mark.
+    #[must_use]
+    pub fn title(&self) -> String {
+        let name = self.session.path.as_ref().map_or_else(
+            || "untitled".to_owned(),
+            |p| {
+                p.file_name().map_or_else(
+                    || p.display().to_string(),
+                    |n| n.to_string_lossy().into_owned(),
+                )
+            },
+        );
+        let mark = if self.is_dirty() { " ● unsaved" } else { "" };
+        format!("lightlab — {name}{mark}")
+    }
+
+    fn preset_dir(&self) -> Option<PathBuf> {
+        self.session
+            .path
+            .as_ref()
+            .and_then(|p| p.parent().map(Path::to_owned))
+    }
+
+    fn update_asset_dir(&mut self) {
+        let dir = self.preset_dir();
+        if let Some(v) = &mut self.viewport {
+            v.renderer.set_asset_dir(dir);
+            v.request();
+        }
+        self.thumbs.forget();
+    }
+
+    fn request_render(&mut self) {
+        if let Some(v) = &mut self.viewport {
+            v.request();
+        }
+    }
+
+    /// Replaces the document with `scene` from `path` (None: built-in or new).
+    fn replace_document(&mut self, scene: Scene, path: Option<PathBuf>) {
+        self.session.view = scene.camera.clone();
+        self.session.saved = scene.clone();
+        self.session.scene = scene;
+        self.session.path.clone_from(&path);
+        self.session.selection = Selection::default();
+        self.history.clear();
+        if let Some(p) = path {
+            self.remember(p);
+        }
+        self.update_asset_dir();
+    }
+
+    fn remember(&mut self, path: PathBuf) {
+        self.session.recent.retain(|p| p != &path);
+        self.session.recent.insert(0, path);
+        self.session.recent.truncate(RECENT);
+    }
+
+    /// Opens a preset file; on failure the message names file, line, column or field, and
+    /// the current scene stays.
+    pub fn open_path(&mut self, path: &Path) {
+        match preset::load(path) {
+            Ok(scene) => {
+                self.replace_document(scene, Some(path.to_owned()));
+                self.messages.info(format!("Opened {}", path.display()));
+            }
+            Err(e) => self.messages.error(e.to_string()),
+        }
+    }
+
+    /// Loads a built-in preset.
+    pub fn open_builtin(&mut self, name: &str) {
+        match preset::builtin(name).map(preset::BuiltinPreset::scene) {
+            Some(Ok(scene)) => {
+                self.replace_document(scene, None);
+                self.messages
+                    .info(format!("Loaded the built-in preset {name}"));
+            }
+            Some(Err(e)) => self.messages.error(e.to_string()),
+            None => self
+                .messages
+                .error(format!("there is no built-in preset named {name}")),
+        }
+    }
+
+    /// Saves to `path`, rewriting relative image paths for the new folder. On failure the
+    /// old file is untouched and the scene stays unsaved.
+    pub fn save_to(&mut self, path: &Path) {
+        let mut scene = self.session.scene.clone();
+        let to_dir = path
+            .parent()
+            .map_or_else(|| PathBuf::from("."), Path::to_owned);
+        preset::rebase_maps(&mut scene, self.preset_dir().as_deref(), &to_dir);
+        match preset::save(&scene, path) {
+            Ok(()) => {
+                self.session.scene = scene.clone();
+                self.session.saved = scene;
+                self.session.path = Some(path.to_owned());
+                self.remember(path.to_owned());
+                self.update_asset_dir();
+                self.messages.info(format!("Saved {}", path.display()));
+            }
+            Err(e) => self.messages.error(e.to_string()),
+        }
+    }
+
+    fn save(&mut self) {
+        match self.session.path.clone() {
+            Some(p) => self.save_to(&p),
+            None => self
+                .dialogs
+                .ask(Purpose::SavePreset, Some(PathBuf::from("scene.ron"))),
+        }
+    }
+
+    /// Sets map `which` (0 diffuse, 1 specular, 2 emission) to an image file, if it loads;
+    /// otherwise says why and keeps the old map.
+    pub fn set_map_file(&mut self, which: usize, path: &Path) {
+        let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
+        let map = Map::File(absolute.clone());
+        match crate::texels::load_map(&map, None) {
+            Ok(_) => {
+                let before = self.session.scene.clone();
+                let m = &mut self.session.scene.material;
+                let slot = match which {
+                    0 => &mut m.diffuse_map,
+                    1 => &mut m.specular_map,
+                    _ => &mut m.emission_map,
+                };
+                *slot = map;
+                self.history.record(&before);
+                self.history.settle();
+                if let Some(v) = &mut self.viewport {
+                    v.renderer.reload_textures();
+                    v.request();
+                }
+                self.thumbs.forget();
+                self.messages.info(format!(
+                    "{} set to {}",
+                    panels::material::MAP_NAMES[which.min(2)],
+                    absolute.display()
+                ));
+            }
+            Err(e) => self.messages.error(format!("{e}; the map was not changed")),
+        }
+    }
+
+    /// Undoes the last edit.
+    pub fn undo(&mut self) {
+        if let Some(previous) = self.history.undo(&self.session.scene) {
+            self.session.scene = previous;
+            self.request_render();
+        }
+    }
+
+    /// Redoes the last undone edit.
+    pub fn redo(&mut self) {
+        if let Some(next) = self.history.redo(&self.session.scene) {
+            self.session.scene = next;
+            self.request_render();
+        }
+    }
+
+    /// Renders and saves a screenshot of the current view with the current settings to
+    /// `path` (None: the default folder with a time-stamped name). Returns where it went.
+    pub fn export_screenshot(&mut self, path: Option<PathBuf>) -> Option<PathBuf> {
+        let scene = self.render_scene();
+        let viewport_size = self.viewport.as_ref().and_then(Viewport::size);
+        let settings = self.session.screenshot.clone();
+        let path = path.unwrap_or_else(|| settings.default_path());
+        let Some(v) = &mut self.viewport else {
+            self.messages
+                .error("no renderer: cannot export a screenshot");
+            return None;
+        };
+        match screenshot::export(&mut v.renderer, &scene, &settings, viewport_size, &path) {
+            Ok((w, h)) => {
+                self.messages
+                    .info(format!("Saved a {w}×{h} screenshot to {}", path.display()));
+                self.last_screenshot = Some(path.clone());
+                Some(path)
+            }
+            Err(e) => {
+                self.messages.error(e);
+                None
+            }
+        }
+    }
+
+    /// Runs `action` now, or asks first when it would discard unsaved changes.
+    fn replace(&mut self, action: Replace, ctx: &egui::Context) {
+        if self.is_dirty() {
+            self.confirm = Some(action);
+        } else {
+            self.do_replace(action, ctx);
+        }
+    }
+
+    fn do_replace(&mut self, action: Replace, ctx: &egui::Context) {
+        match action {
+            Replace::New => {
+                self.replace_document(preset::default_scene(), None);
+                self.messages.info("New scene");
+            }
+            Replace::Open => self.dialogs.ask(
+                Purpose::OpenPreset,
+                self.preset_dir().map(|d| d.join("scene.ron")),
+            ),
+            Replace::OpenPath(p) => self.open_path(&p),
+            Replace::Builtin(name) => self.open_builtin(name),
+            Replace::Quit => {
+                self.allow_close = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
+
+    fn chosen(&mut self, chosen: Chosen, ctx: &egui::Context) {
+        match chosen.purpose {
+            Purpose::OpenPreset => self.do_replace(Replace::OpenPath(chosen.path), ctx),
+            Purpose::SavePreset => self.save_to(&chosen.path),
+            Purpose::OpenMap(i) => self.set_map_file(i, &chosen.path),
+            Purpose::Screenshot => {
+                if let Some(dir) = chosen.path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    self.session.screenshot.folder = Some(dir.to_owned());
+                }
+                self.export_screenshot(Some(chosen.path));
+            }
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let typing = ctx.egui_wants_keyboard_input();
+        let pressed = |m: Modifiers, k: Key| {
+            ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)))
+        };
+        let shift_cmd = Modifiers::COMMAND | Modifiers::SHIFT;
+        if !typing && (pressed(shift_cmd, Key::Z) || pressed(Modifiers::COMMAND, Key::Y)) {
+            self.redo();
+        }
+        if !typing && pressed(Modifiers::COMMAND, Key::Z) {
+            self.undo();
+        }
+        if pressed(shift_cmd, Key::S) {
+            self.dialogs
+                .ask(Purpose::SavePreset, self.session.path.clone());
+        }
+        if pressed(Modifiers::COMMAND, Key::S) {
+            self.save();
+        }
+        if pressed(Modifiers::COMMAND, Key::O) {
+            self.replace(Replace::Open, ctx);
+        }
+        if pressed(Modifiers::COMMAND, Key::N) {
+            self.replace(Replace::New, ctx);
+        }
+        if pressed(Modifiers::NONE, Key::F12) {
+            self.export_screenshot(None);
+        }
+    }
+
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let (files, shift) = ctx.input(|i| (i.raw.dropped_files.clone(), i.modifiers.shift));
+        for file in files {
+            let path = file.path().to_owned();
+            if path.as_os_str().is_empty() {
+                continue;
+            }
+            let ext = path
+                .extension()
+                .map(|e| e.to_string_lossy().to_lowercase())
+                .unwrap_or_default();
+            match ext.as_str() {
+                "ron" => self.replace(Replace::OpenPath(path), ctx),
+                "png" | "jpg" | "jpeg" => self.set_map_file(usize::from(shift), &path),
+                _ => self.messages.error(format!(
+                    "{}: drop a .ron preset or a PNG/JPEG image (Shift: as the specular map)",
+                    path.display()
+                )),
+            }
+        }
+    }
+
+    fn menu_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Replace>) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New").clicked() {
+                    commands.push(Replace::New);
+                }
+                if ui.button("Open…  Ctrl+O").clicked() {
+                    commands.push(Replace::Open);
+                }
+                ui.menu_button("Open recent", |ui| {
+                    if self.session.recent.is_empty() {
+                        ui.label("(none yet)");
+                    }
+                    for p in self.session.recent.clone() {
+                        if ui.button(p.display().to_string()).clicked() {
+                            commands.push(Replace::OpenPath(p));
+                        }
+                    }
+                });
+                if ui.button("Save  Ctrl+S").clicked() {
+                    self.save();
+                }
+                if ui.button("Save As…  Ctrl+Shift+S").clicked() {
+                    self.dialogs
+                        .ask(Purpose::SavePreset, self.session.path.clone());
+                }
+                ui.separator();
+                if ui.button("Export screenshot…").clicked() {
+                    self.screenshot_open = true;
+                }
+                ui.checkbox(&mut self.dialogs.use_native, "Use system file dialogs");
+                ui.separator();
+                if ui.button("Quit").clicked() {
+                    commands.push(Replace::Quit);
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui
+                    .add_enabled(self.history.can_undo(), egui::Button::new("Undo  Ctrl+Z"))
+                    .clicked()
+                {
+                    self.undo();
+                }
+                if ui
+                    .add_enabled(
+                        self.history.can_redo(),
+                        egui::Button::new("Redo  Ctrl+Shift+Z"),
+                    )
+                    .clicked()
+                {
+                    self.redo();
+                }
+            });
+            egui::ComboBox::from_label("Preset")
+                .selected_text("built-in…")
+                .show_ui(ui, |ui| {
+                    for p in &BUILTIN_PRESETS {
+                        if ui.selectable_label(false, p.label).clicked() {
+                            commands.push(Replace::Builtin(p.name));
+                        }
+                    }
+                });
+            if ui
+                .button("📷 Screenshot")
+                .on_hover_text("F12 exports at once")
+                .clicked()
+            {
+                self.screenshot_open = true;
+            }
+        });
+    }
+
+    fn status_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            if ui
+                .button(format!("Messages ({})", self.messages.all().len()))
+                .clicked()
+            {
+                self.messages_open = !self.messages_open;
+            }
+            if let Some(m) = self.messages.latest() {
+                let color = match m.level {
+                    Level::Info => ui.visuals().text_color(),
+                    Level::Warning => egui::Color32::from_rgb(230, 180, 60),
+                    Level::Error => egui::Color32::from_rgb(240, 90, 80),
+                };
+                let first = m.text.lines().next().unwrap_or_default();
+                let more = m.text.lines().count() > 1;
+                ui.colored_label(
+                    color,
+                    if more {
+                        format!("{first} (+ more, see Messages)")
+                    } else {
+                        first.to_owned()
+                    },
+                )
+                .on_hover_text(&m.text);
+            }
+        });
+    }
+
+    fn messages_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.messages_open;
+        egui::Window::new("Messages")
+            .open(&mut open)
+            .default_width(520.0)
+            .show(ctx, |ui| {
+                egui::ScrollArea::vertical()
+                    .max_height(300.0)
+                    .show(ui, |ui| {
+                        for m in self.messages.all().iter().rev() {
+                            let prefix = match m.level {
+                                Level::Info => "ℹ",
+                                Level::Warning => "⚠",
+                                Level::Error => "✖",
+                            };
+                            ui.label(format!("{prefix} {}", m.text));
+                        }
+                    });
+            });
+        self.messages_open = open;
+    }
+
+    fn confirm_window(&mut self, ctx: &egui::Context) {
+        let Some(action) = self.confirm.clone() else {
+            return;
+        };
+        let mut decided: Option<bool> = None;
+        let mut save_first = false;
+        egui::Modal::new(egui::Id::unique("discard changes")).show(ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!(
+                "Discard the changes to {}?",
+                self.title().trim_start_matches("lightlab — ")
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Save").clicked() {
+                    save_first = true;
+                }
+                if ui.button("Discard changes").clicked() {
+                    decided = Some(true);
+                }
+                if ui.button("Cancel").clicked() {
+                    decided = Some(false);
+                }
+            });
+        });
+        if save_first {
+            self.save();
+            if !self.is_dirty() {
+                decided = Some(true);
+            }
+        }
+        match decided {
+            Some(true) => {
+                self.confirm = None;
+                self.do_replace(action, ctx);
+            }
+            Some(false) => self.confirm = None,
+            None => {}
+        }
+    }
+
+    fn commands(&mut self, commands: Vec<Command>) {
+        for c in commands {
+            match c {
+                Command::OpenMap(i) => {
+                    let dir = self.preset_dir();
+                    self.dialogs
+                        .ask(Purpose::OpenMap(i), dir.map(|d| d.join("image.png")));
+                }
+                Command::ResetCamera => {
+                    self.session.view = self.session.scene.camera.clone();
+                    self.request_render();
+                }
+                Command::StoreCamera => {
+                    let before = self.session.scene.clone();
+                    self.session.scene.camera = self.session.view.clone();
+                    if self.session.scene != before {
+                        self.history.record(&before);
+                        self.history.settle();
+                    }
+                }
+            }
+        }
+    }
+
+    /// Closing the window with unsaved changes asks first.
+    fn close_request(&mut self, ctx: &egui::Context) {
+        if ctx.input(|i| i.viewport().close_requested()) && self.is_dirty() && !self.allow_close {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.confirm = Some(Replace::Quit);
+        }
+    }
+}
+
+impl eframe::App for LightlabApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.close_request(&ctx);
+        self.shortcuts(&ctx);
+        self.dropped_files(&ctx);
+        if let Some(chosen) = self.dialogs.ui(&ctx) {
+            self.chosen(chosen, &ctx);
+        }
+
+        let before = self.session.scene.clone();
+        let view_before = self.session.view.clone();
+        let mut edited = before.clone();
+        let mut commands = Vec::new();
+        let mut replace = Vec::new();
+
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, &mut replace));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        egui::Panel::left("lights")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    panels::lights::ui(ui, &mut edited, &mut self.session.selection);
+                });
+            });
+        let samples: Vec<u32> = self
+            .viewport
+            .as_ref()
+            .map_or_else(|| vec![1], |v| v.renderer.sample_counts().to_vec());
+        let dir = self.preset_dir();
+        egui::Panel::right("material")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    panels::material::ui(
+                        ui,
+                        &mut edited,
+                        dir.as_deref(),
+                        &mut self.thumbs,
+                        &mut commands,
+                    );
+                    ui.separator();
+                    panels::render_options::ui(ui, &mut edited, &samples);
+                    ui.separator();
+                    panels::render_options::camera_ui(
+                        ui,
+                        &mut self.session.view,
+                        &mut self.session.camera,
+                        &mut commands,
+                    );
+                });
+            });
+
+        // The one place edits land: undo, unsaved mark, new frame.
+        if edited != before {
+            self.history.record(&before);
+            self.session.scene = edited;
+            self.request_render();
+        }
+        if !ctx.input(|i| i.pointer.any_down()) {
+            self.history.settle();
+        }
+        self.commands(commands);
+        for r in replace {
+            self.replace(r, &ctx);
+        }
+
+        egui::CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui, &view_before));
+
+        self.screenshot_window(&ctx);
+        self.messages_window(&ctx);
+        self.confirm_window(&ctx);
+        let title = self.title();
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, SESSION_KEY, &self.session);
+    }
+
+    fn auto_save_interval(&self) -> Duration {
+        Duration::from_secs(30)
+    }
+}
+
+impl LightlabApp {
+    fn viewport_ui(&mut self, ui: &mut egui::Ui, view_before: &Camera) {
+        let (rect, response) =
+            ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        let (moved, animating) = self
+            .session
+            .camera
+            .update(&mut self.session.view, &response);
+        if moved || self.session.view != *view_before {
+            self.request_render();
+        }
+        if animating {
+            ui.ctx().request_repaint();
+        }
+        let scene = self.render_scene();
+        let Some(v) = &mut self.viewport else {
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "no wgpu renderer",
+                egui::FontId::proportional(18.0),
+                egui::Color32::LIGHT_RED,
+            );
+            return;
+        };
+        if let Some(e) = v.paint(ui, rect, &scene) {
+            self.messages.error(e.to_string());
+        }
+        for problem in v.renderer.take_texture_problems() {
+            self.messages.warn(problem);
+        }
+        let info = match (v.last_frame_time, v.size()) {
+            (Some(t), Some((w, h))) => format!(
+                "{:.1} ms  ·  {w}×{h}  ·  MSAA {}",
+                t.as_secs_f64() * 1e3,
+                v.renderer.supported_samples(scene.render.msaa)
+            ),
+            _ => String::new(),
+        };
+        let painter = ui.painter();
+        let gray = egui::Color32::from_gray(220);
+        painter.text(
+            rect.left_top() + egui::vec2(8.0, 6.0),
+            egui::Align2::LEFT_TOP,
+            info,
+            egui::FontId::monospace(12.0),
+            gray,
+        );
+        let hint = match self.session.camera.mode {
+            camera_control::CameraMode::Fly => {
+                "click, then W A S D Q E to fly · right-drag to look · wheel zooms"
+            }
+            camera_control::CameraMode::Orbit => {
+                "drag to orbit · Shift+drag or middle-drag to pan · wheel dollies"
+            }
+        };
+        painter.text(
+            rect.left_bottom() + egui::vec2(8.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+            hint,
+            egui::FontId::proportional(12.0),
+            egui::Color32::from_gray(170),
+        );
+    }
+
+    fn screenshot_window(&mut self, ctx: &egui::Context) {
+        if !self.screenshot_open {
+            return;
+        }
+        let mut open = true;
+        let mut export: Option<Option<PathBuf>> = None;
+        let viewport_size = self.viewport.as_ref().and_then(Viewport::size);
+        egui::Window::new("Export screenshot")
+            .open(&mut open)
+            .resizable(false)
+            .show(ctx, |ui| {
+                self.session.screenshot.ui(ui, viewport_size);
+                ui.horizontal(|ui| {
+                    if ui.button("Export").clicked() {
+                        export = Some(None);
+                    }
+                    if ui.button("Export as…").clicked() {
+                        export = Some(Some(PathBuf::new()));
+                    }
+                });
+                ui.small(format!(
+                    "Default file: {}",
+                    self.session.screenshot.default_path().display()
+                ));
+            });
+        match export {
+            Some(None) => {
+                self.export_screenshot(None);
+            }
+            Some(Some(_)) => {
+                let suggested = self.session.screenshot.default_path();
+                self.dialogs.ask(Purpose::Screenshot, Some(suggested));
+            }
+            None => {}
+        }
+        self.screenshot_open = open;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn title_marks_unsaved_changes() {
+        let mut app = LightlabApp::with_session(Session::default(), None, Messages::default());
+        assert_eq!(app.title(), "lightlab — untitled");
+        app.session.scene.background = [1.0, 0.0, 0.0];
+        assert!(app.is_dirty());
+        assert!(app.title().ends_with("● unsaved"));
+    }
+
+    #[test]
+    fn a_broken_preset_keeps_the_scene() {
+        let dir = std::env::temp_dir().join(format!("lightlab-app-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let bad = dir.join("bad.ron");
+        std::fs::write(&bad, "(camera: (near: -1.0))").expect("write");
+        let mut app = LightlabApp::with_session(Session::default(), None, Messages::default());
+        app.session.scene.background = [0.3; 3];
+        let before = app.scene().clone();
+        app.open_path(&bad);
+        assert_eq!(app.scene(), &before);
+        let m = app.messages().latest().expect("a message");
+        assert_eq!(m.level, Level::Error);
+        assert!(
+            m.text.contains("bad.ron: camera.near: must be > 0, got -1"),
+            "{}",
+            m.text
+        );
+    }
+}

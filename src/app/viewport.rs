@@ -1,0 +1,167 @@
+//! The 3D viewport: the scene rendered by the shared [`Renderer`] into a texture egui shows.
+//!
+//! The frame is drawn into our own offscreen target (MSAA colour + depth, resolved into an
+//! Rgba8Unorm texture) at the panel's size in physical pixels, then shown through egui as a
+//! native texture. It is registered through its plain Rgba8Unorm view: egui treats texels as
+//! gamma-encoded bytes and blends in gamma space, so the bytes the renderer wrote are the
+//! bytes the user sees, in classic and gamma-correct mode alike; it is what a screenshot
+//! saves. A new frame is rendered only when
+//! something changed (`request`), never while idle.
+
+use std::time::{Duration, Instant};
+
+use eframe::egui_wgpu::{self, wgpu};
+
+use crate::render::headless::sample_counts;
+use crate::render::{RenderError, RenderTarget, Renderer, TargetKind};
+use crate::scene::Scene;
+
+/// The viewport's renderer, target and egui texture.
+pub struct Viewport {
+    render_state: egui_wgpu::RenderState,
+    /// The renderer every frame, screenshot and quality run goes through.
+    pub renderer: Renderer,
+    target: Option<RenderTarget>,
+    texture: Option<egui::TextureId>,
+    needs_render: bool,
+    /// How many frames were rendered since start (an idle editor renders none).
+    pub frames_rendered: u64,
+    /// Time of the last frame: recording, submitting and waiting for the GPU.
+    pub last_frame_time: Option<Duration>,
+    last_error: Option<String>,
+}
+
+impl std::fmt::Debug for Viewport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Viewport")
+            .field("frames_rendered", &self.frames_rendered)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Viewport {
+    /// A viewport on eframe's device.
+    #[must_use]
+    pub fn new(render_state: &egui_wgpu::RenderState) -> Self {
+        crate::render::headless::install_error_handler(&render_state.device);
+        let renderer = Renderer::new(
+            render_state.device.clone(),
+            render_state.queue.clone(),
+            sample_counts(&render_state.adapter),
+        );
+        Self {
+            render_state: render_state.clone(),
+            renderer,
+            target: None,
+            texture: None,
+            needs_render: true,
+            frames_rendered: 0,
+            last_frame_time: None,
+            last_error: None,
+        }
+    }
+
+    /// Asks for a new frame (the scene, camera or options changed).
+    pub fn request(&mut self) {
+        self.needs_render = true;
+    }
+
+    /// The adapter's name and backend.
+    #[must_use]
+    pub fn adapter_name(&self) -> String {
+        crate::render::headless::describe(&self.render_state.adapter.get_info())
+    }
+
+    /// Makes sure the target matches `size` (physical pixels) and `samples`.
+    fn ensure_target(&mut self, size: [u32; 2], samples: u32) {
+        let fits = self
+            .target
+            .as_ref()
+            .is_some_and(|t| t.width == size[0] && t.height == size[1] && t.samples == samples);
+        if fits {
+            return;
+        }
+        let device = &self.render_state.device;
+        let target = RenderTarget::new(device, size[0], size[1], samples, TargetKind::Display);
+        let view = &target.view;
+        let mut egui_renderer = self.render_state.renderer.write();
+        match self.texture {
+            Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                device,
+                view,
+                wgpu::FilterMode::Linear,
+                id,
+            ),
+            None => {
+                self.texture = Some(egui_renderer.register_native_texture(
+                    device,
+                    view,
+                    wgpu::FilterMode::Linear,
+                ));
+            }
+        }
+        drop(egui_renderer);
+        self.target = Some(target);
+        self.needs_render = true;
+    }
+
+    /// Renders (when needed) and shows `scene` in `rect`. Returns an error to report once.
+    pub fn paint(&mut self, ui: &egui::Ui, rect: egui::Rect, scene: &Scene) -> Option<RenderError> {
+        let ppp = ui.ctx().pixels_per_point();
+        let size = [
+            ((rect.width() * ppp).round() as u32).clamp(1, 16_384),
+            ((rect.height() * ppp).round() as u32).clamp(1, 16_384),
+        ];
+        let samples = self.renderer.supported_samples(scene.render.msaa);
+        self.ensure_target(size, samples);
+        let mut error = None;
+        if self.needs_render
+            && let Some(target) = &self.target
+        {
+            let start = Instant::now();
+            match self.renderer.render(scene, target) {
+                Ok(_) => {
+                    // Wait for the frame so the overlay shows what it cost.
+                    let _ = self
+                        .render_state
+                        .device
+                        .poll(wgpu::PollType::wait_indefinitely());
+                    self.last_frame_time = Some(start.elapsed());
+                    self.frames_rendered += 1;
+                    self.last_error = None;
+                }
+                Err(e) => {
+                    if self.last_error.as_deref() != Some(&e.to_string()) {
+                        self.last_error = Some(e.to_string());
+                        error = Some(e);
+                    }
+                }
+            }
+            self.needs_render = false;
+        }
+        if let Some(id) = self.texture {
+            ui.painter().image(
+                id,
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                egui::Color32::WHITE,
+            );
+        }
+        error
+    }
+
+    /// The size of the current frame in physical pixels.
+    #[must_use]
+    pub fn size(&self) -> Option<(u32, u32)> {
+        self.target.as_ref().map(|t| (t.width, t.height))
+    }
+
+    /// Reads the last frame back (for tests and "copy frame").
+    pub fn read_pixels(&self) -> Result<image::RgbaImage, RenderError> {
+        let target = self
+            .target
+            .as_ref()
+            .ok_or_else(|| RenderError::Gpu("no frame yet".into()))?;
+        target.read_rgba8(&self.render_state.device, &self.render_state.queue)
+    }
+}
