@@ -278,6 +278,7 @@ fn bench(preset: &str, size: Option<(u32, u32)>, frames: u32, adapter: Option<&s
 }
 
 fn main() -> ExitCode {
+    lightlab::app::smoke::mark_launch();
     let _ = log::set_logger(&StderrLogger);
     log::set_max_level(log::LevelFilter::Warn);
     let cli = Cli::parse();

@@ -14,6 +14,7 @@ pub mod history;
 pub mod messages;
 pub mod panels;
 mod screenshot;
+pub mod smoke;
 pub mod viewport;
 
 use std::path::{Path, PathBuf};
@@ -103,6 +104,7 @@ pub struct LightlabApp {
     allow_close: bool,
     /// The last screenshot written (for tests and the status bar).
     pub last_screenshot: Option<PathBuf>,
+    smoke: Option<smoke::Smoke>,
 }
 
 impl std::fmt::Debug for LightlabApp {
@@ -115,10 +117,18 @@ impl std::fmt::Debug for LightlabApp {
 
 /// Runs the editor window (`cargo run --release`).
 pub fn run() -> eframe::Result<()> {
+    // LIGHTLAB_SMOKE_WINDOW=WxH sizes the window for measurements (see `smoke`).
+    let size = std::env::var("LIGHTLAB_SMOKE_WINDOW")
+        .ok()
+        .and_then(|s| {
+            let (w, h) = s.split_once('x')?;
+            Some([w.parse().ok()?, h.parse().ok()?])
+        })
+        .unwrap_or([1440.0, 880.0]);
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("lightlab")
-            .with_inner_size([1440.0, 880.0])
+            .with_inner_size(size)
             .with_min_inner_size([800.0, 500.0])
             .with_drag_and_drop(true),
         renderer: eframe::Renderer::Wgpu,
@@ -136,8 +146,11 @@ impl LightlabApp {
     #[must_use]
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         let mut messages = Messages::default();
+        // A smoke run neither restores nor overwrites the user's session.
+        let smoke = smoke::Smoke::from_env().is_some();
         let session = cc
             .storage
+            .filter(|_| !smoke)
             .and_then(|s| eframe::get_value::<Session>(s, SESSION_KEY))
             .unwrap_or_default();
         let viewport = cc.wgpu_render_state.as_ref().map(Viewport::new);
@@ -166,6 +179,7 @@ impl LightlabApp {
             title: String::new(),
             allow_close: false,
             last_screenshot: None,
+            smoke: smoke::Smoke::from_env(),
         };
         app.update_asset_dir();
         app
@@ -227,7 +241,7 @@ impl LightlabApp {
                 )
             },
         );
-        let mark = if self.is_dirty() { " ● unsaved" } else { "" };
+        let mark = if self.is_dirty() { " (unsaved)" } else { "" };
         format!("lightlab — {name}{mark}")
     }
 
@@ -406,7 +420,7 @@ impl LightlabApp {
 
     /// Runs `action` now, or asks first when it would discard unsaved changes.
     fn replace(&mut self, action: Replace, ctx: &egui::Context) {
-        if self.is_dirty() {
+        if self.is_dirty() && !self.allow_close {
             self.confirm = Some(action);
         } else {
             self.do_replace(action, ctx);
@@ -562,7 +576,7 @@ impl LightlabApp {
                     }
                 });
             if ui
-                .button("📷 Screenshot")
+                .button("Screenshot…")
                 .on_hover_text("F12 exports at once")
                 .clicked()
             {
@@ -777,7 +791,9 @@ impl eframe::App for LightlabApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, SESSION_KEY, &self.session);
+        if self.smoke.is_none() {
+            eframe::set_value(storage, SESSION_KEY, &self.session);
+        }
     }
 
     fn auto_save_interval(&self) -> Duration {
@@ -800,6 +816,11 @@ impl LightlabApp {
             ui.ctx().request_repaint();
         }
         let scene = self.render_scene();
+        if let (Some(smoke), Some(v)) = (&mut self.smoke, &mut self.viewport)
+            && smoke.step(ui.ctx(), v.frames_rendered, v.size())
+        {
+            v.request();
+        }
         let Some(v) = &mut self.viewport else {
             ui.painter().text(
                 rect.center(),
@@ -899,7 +920,7 @@ mod tests {
         assert_eq!(app.title(), "lightlab — untitled");
         app.session.scene.background = [1.0, 0.0, 0.0];
         assert!(app.is_dirty());
-        assert!(app.title().ends_with("● unsaved"));
+        assert!(app.title().ends_with("(unsaved)"));
     }
 
     #[test]

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 /// Each channel is a non-negative multiplier (it may exceed 1 for bright lights; the editor
 /// shows it as a colour times an intensity).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct LightColors {
     /// Light added regardless of orientation, times the diffuse texel. Default 0.05 grey.
     pub ambient: [f32; 3],
@@ -56,7 +56,7 @@ impl Default for LightColors {
 /// Valid: each term >= 0 (and at most [`crate::scene::MAX_ATTENUATION_TERM`]), not all zero.
 /// Default (1, 0.09, 0.032), the Ogre3D row for a range of 50 units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Attenuation {
     /// Kc, unitless. Usually 1, which keeps F_att <= 1.
     pub constant: f32,

@@ -156,9 +156,13 @@ fn list_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
 /// One row: an enable checkbox and a selectable name.
 fn row_ui(ui: &mut Ui, name: &str, enabled: &mut bool, selected: bool, select: impl FnOnce()) {
     ui.horizontal(|ui| {
-        let c = ui.checkbox(enabled, "").on_hover_text("Enabled");
+        let on = *enabled;
+        ui.checkbox(enabled, "")
+            .on_hover_text("Enabled")
+            .widget_info(|| {
+                egui::WidgetInfo::selected(egui::Role::CheckBox, true, on, format!("Enable {name}"))
+            });
         let s = ui.selectable_label(selected, name);
-        c.labelled_by(s.id);
         if s.clicked() {
             select();
         }

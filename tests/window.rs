@@ -1,0 +1,99 @@
+//! The real editor window under Xvfb: it starts, renders frames, and a capture of the window
+//! shows the lit containers (not a blank or black viewport).
+
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn skip(reason: &str) {
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "CI=true: {reason}"
+    );
+    eprintln!("skipping the window smoke test: {reason}");
+}
+
+#[test]
+fn the_editor_window_shows_the_lit_containers() {
+    if lightlab::render::headless::Gpu::new(None).is_err() {
+        return skip("no GPU adapter");
+    }
+    let xvfb = Command::new("Xvfb")
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "1440x900x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let Ok(mut xvfb) = xvfb else {
+        return skip("Xvfb is not installed (apt-get install xvfb)");
+    };
+    let mut display = String::new();
+    if let Some(out) = xvfb.stdout.take() {
+        let _ = BufReader::new(out).read_line(&mut display);
+    }
+    let display = display.trim().to_owned();
+    assert!(!display.is_empty(), "Xvfb did not report a display");
+
+    let capture = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window-capture.png");
+    let _ = std::fs::remove_file(&capture);
+    let mut editor = Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .env("DISPLAY", format!(":{display}"))
+        .env_remove("WAYLAND_DISPLAY")
+        .env("LIGHTLAB_SMOKE_CAPTURE", &capture)
+        .env("LIGHTLAB_SMOKE_FRAMES", "10")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the editor starts");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = editor.try_wait().expect("wait") {
+            break Some(status);
+        }
+        if start.elapsed() > Duration::from_mins(3) {
+            let _ = editor.kill();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let output = editor.wait_with_output().expect("output");
+    let _ = xvfb.kill();
+    let _ = xvfb.wait();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    eprintln!("{stdout}");
+    assert!(
+        status.is_some_and(|s| s.success()),
+        "the editor failed or hung:\n{stdout}\n{stderr}"
+    );
+    assert!(stdout.contains("smoke: 10 frames rendered"), "{stdout}");
+
+    let img = image::open(&capture)
+        .expect("the capture was written")
+        .into_rgba8();
+    let (w, h) = img.dimensions();
+    assert!(w >= 1000 && h >= 600, "window {w}×{h}");
+    // The viewport sits in the middle: count lit wood pixels there (orange-brown: r > g > b).
+    let mut wood = 0;
+    let mut total = 0;
+    for y in h / 4..3 * h / 4 {
+        for x in 2 * w / 5..3 * w / 5 {
+            let p = img.get_pixel(x, y);
+            total += 1;
+            if p[0] > 120 && p[0] > p[1] && p[1] > p[2] && p[0] - p[2] > 60 {
+                wood += 1;
+            }
+        }
+    }
+    assert!(
+        wood * 4 > total,
+        "only {wood} of {total} pixels look like lit wood"
+    );
+}
