@@ -132,6 +132,10 @@ pub fn run() -> eframe::Result<()> {
             .with_min_inner_size([800.0, 500.0])
             .with_drag_and_drop(true),
         renderer: eframe::Renderer::Wgpu,
+        // A smoke run must not take the window size the user last had, nor touch their files.
+        persistence_path: std::env::var_os("LIGHTLAB_SMOKE_CAPTURE").map(|_| {
+            std::env::temp_dir().join(format!("lightlab-smoke-{}.ron", std::process::id()))
+        }),
         ..Default::default()
     };
     eframe::run_native(
@@ -817,7 +821,7 @@ impl LightlabApp {
         }
         let scene = self.render_scene();
         if let (Some(smoke), Some(v)) = (&mut self.smoke, &mut self.viewport)
-            && smoke.step(ui.ctx(), v.frames_rendered, v.size())
+            && smoke.step(ui.ctx(), v.frames_rendered, v.last_frame_time, v.size())
         {
             v.request();
         }

@@ -26,6 +26,8 @@ pub struct Smoke {
     frames: u64,
     first_frame: Option<Duration>,
     measured_from: Option<(Instant, u64)>,
+    counted: u64,
+    scene_ms: f64,
     requested: bool,
 }
 
@@ -43,16 +45,30 @@ impl Smoke {
             frames,
             first_frame: None,
             measured_from: None,
+            counted: 0,
+            scene_ms: 0.0,
             requested: false,
         })
     }
 
-    /// Called every frame with the number of frames rendered so far; returns whether the
-    /// viewport must render again.
-    pub fn step(&mut self, ctx: &egui::Context, rendered: u64, size: Option<(u32, u32)>) -> bool {
+    /// Called every frame with the number of frames rendered so far and the last one's
+    /// scene time; returns whether the viewport must render again.
+    pub fn step(
+        &mut self,
+        ctx: &egui::Context,
+        rendered: u64,
+        last: Option<Duration>,
+        size: Option<(u32, u32)>,
+    ) -> bool {
         if rendered >= 1 && self.first_frame.is_none() {
             self.first_frame = Some(since_launch());
             self.measured_from = Some((Instant::now(), rendered));
+        }
+        if let (Some((_, from)), Some(last)) = (self.measured_from, last)
+            && rendered > from + self.counted
+        {
+            self.counted += 1;
+            self.scene_ms += last.as_secs_f64() * 1e3;
         }
         if rendered < self.frames {
             ctx.request_repaint();
@@ -65,10 +81,11 @@ impl Smoke {
             let per_frame = start.elapsed().as_secs_f64() / counted as f64;
             println!(
                 "smoke: {rendered} frames rendered, first lit frame {:.0} ms after launch, \
-                 {:.1} ms per frame ({:.1} fps) at {} px",
+                 {:.1} ms per window frame ({:.1} fps), of which the scene {:.1} ms, at {} px",
                 self.first_frame.unwrap_or_default().as_secs_f64() * 1e3,
                 per_frame * 1e3,
                 1.0 / per_frame,
+                self.scene_ms / self.counted.max(1) as f64,
                 size.map_or_else(|| "?".to_owned(), |(w, h)| format!("{w}×{h}")),
             );
             let path = self.capture.clone();

@@ -186,6 +186,79 @@ pub fn run(
     result
 }
 
+/// Two timestamp queries around a frame's GPU work, where the device has them.
+#[derive(Debug)]
+pub struct GpuTimer {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    period_ns: f64,
+}
+
+impl GpuTimer {
+    /// A timer, or None when the device has no timestamp queries.
+    #[must_use]
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Option<Self> {
+        if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+            return None;
+        }
+        let set = device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("lightlab timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 16,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        Some(Self {
+            set,
+            resolve: buffer(
+                "lightlab timestamp resolve",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            read: buffer(
+                "lightlab timestamp read",
+                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            ),
+            period_ns: f64::from(queue.get_timestamp_period()),
+        })
+    }
+
+    /// Timestamp writes for a pass: at its beginning (`begin`), at its end (`end`), or both.
+    #[must_use]
+    pub fn writes(&self, begin: bool, end: bool) -> wgpu::RenderPassTimestampWrites<'_> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: &self.set,
+            beginning_of_pass_write_index: begin.then_some(0),
+            end_of_pass_write_index: end.then_some(1),
+        }
+    }
+
+    /// Copies the timestamps out at the end of the frame's encoder.
+    pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
+    }
+
+    /// The time between the two timestamps of the last submitted frame, in milliseconds.
+    pub fn read_ms(&self, device: &wgpu::Device) -> Result<f64, RenderError> {
+        Ok(read_timestamps(device, &self.read)? * self.period_ns / 1e6)
+    }
+}
+
+/// Waits for the queue to finish, returning the wall time since `start` in milliseconds.
+pub fn wait_ms(device: &wgpu::Device, start: Instant) -> Result<f64, RenderError> {
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Gpu(format!("waiting for a frame: {e}")))?;
+    Ok(start.elapsed().as_secs_f64() * 1e3)
+}
+
 fn time_frames(
     renderer: &mut Renderer,
     config: &BenchConfig,
@@ -195,28 +268,7 @@ fn time_frames(
 ) -> Result<BenchResult, RenderError> {
     let device = renderer.device().clone();
     let queue = renderer.queue().clone();
-    let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-    let queries = timestamps.then(|| {
-        let set = device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("lightlab bench timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count: 2,
-        });
-        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("lightlab bench resolve"),
-            size: 16,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let read = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("lightlab bench read"),
-            size: 16,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        (set, resolve, read)
-    });
-    let period_ns = f64::from(queue.get_timestamp_period());
+    let timer = GpuTimer::new(&device, &queue);
     let mut result = BenchResult {
         label: config.label.clone(),
         size: (config.width, config.height),
@@ -230,38 +282,24 @@ fn time_frames(
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("lightlab bench frame"),
         });
-        let writes = queries
-            .as_ref()
-            .map(|(set, _, _)| wgpu::RenderPassTimestampWrites {
-                query_set: set,
-                beginning_of_pass_write_index: Some(0),
-                end_of_pass_write_index: Some(1),
-            });
         let info = renderer.encode(
             &config.scene,
             target,
             &mut encoder,
             glam::DMat4::IDENTITY,
             None,
-            writes,
+            timer.as_ref().map(|t| t.writes(true, true)),
         )?;
-        if let Some((set, resolve, read)) = &queries {
-            encoder.resolve_query_set(set, 0..2, resolve, 0);
-            encoder.copy_buffer_to_buffer(resolve, 0, read, 0, 16);
+        if let Some(t) = &timer {
+            t.resolve(&mut encoder);
         }
         let start = Instant::now();
         queue.submit([encoder.finish()]);
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Gpu(format!("waiting for a frame: {e}")))?;
-        let wall = start.elapsed().as_secs_f64() * 1e3;
+        let wall = wait_ms(&device, start)?;
         if frame == 0 {
             result.pipeline_build_ms = info.pipeline_build_time.as_secs_f64() * 1e3;
         }
-        let gpu = match &queries {
-            Some((_, _, read)) => Some(read_timestamps(&device, read)? * period_ns / 1e6),
-            None => None,
-        };
+        let gpu = timer.as_ref().map(|t| t.read_ms(&device)).transpose()?;
         if frame >= warmup {
             result.wall_ms.push(wall);
             result
