@@ -365,5 +365,6 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
                 + sum.specular * specular_texel + emission;
         }
     }
-    return vec4f(clamp(color, vec3f(0.0), vec3f(MAX_OUTPUT)), 1.0);
+    // The colour clamped to [0, MAX_OUTPUT] (or, for the precision report, an input).
+    return {{OUTPUT}};
 }

@@ -22,5 +22,6 @@ pub mod cube;
 pub mod guards;
 pub mod reference;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod texels;

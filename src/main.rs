@@ -59,6 +59,24 @@ enum Command {
         #[arg(long)]
         adapter: Option<String>,
     },
+    /// Measure every rendering configuration's error against the f64 reference and its cost.
+    Report {
+        /// A preset file or the name of a built-in preset.
+        #[arg(default_value = "learnopengl")]
+        preset: String,
+        /// Frame size (default 640x360, or 256x144 with --quick).
+        #[arg(long, value_parser = parse_size)]
+        size: Option<(u32, u32)>,
+        /// The small version (under a minute on lavapipe).
+        #[arg(long)]
+        quick: bool,
+        /// Folder for report.md, report.json and report.png.
+        #[arg(short, long, default_value = "report")]
+        output: PathBuf,
+        /// Use the first adapter whose name contains this.
+        #[arg(long)]
+        adapter: Option<String>,
+    },
     /// Time frames on the GPU: sizes, shader specialisation, light counts and MSAA.
     Bench {
         /// A preset file or the name of a built-in preset.
@@ -277,6 +295,52 @@ fn bench(preset: &str, size: Option<(u32, u32)>, frames: u32, adapter: Option<&s
     Ok(())
 }
 
+fn report(
+    preset: &str,
+    size: Option<(u32, u32)>,
+    quick: bool,
+    output: &Path,
+    adapter: Option<&str>,
+) -> Result<()> {
+    let (scene, dir) = load_preset(preset)?;
+    let gpu = Gpu::new(adapter)?;
+    let mut renderer = gpu.renderer();
+    let options = lightlab::report::ReportOptions {
+        size: size.unwrap_or(if quick { (256, 144) } else { (640, 360) }),
+        quick,
+    };
+    let bar = indicatif::ProgressBar::new(1000);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("report [{bar:40}] {percent}% {msg}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    let start = std::time::Instant::now();
+    let name = Path::new(preset)
+        .file_stem()
+        .map_or_else(|| preset.to_owned(), |s| s.to_string_lossy().into_owned());
+    let report = lightlab::report::run(
+        &mut renderer,
+        &describe(&gpu.info),
+        &name,
+        &scene,
+        dir.as_deref(),
+        options,
+        &|fraction, stage| {
+            bar.set_position((fraction * 1000.0) as u64);
+            bar.set_message(stage.to_owned());
+        },
+    )?;
+    bar.finish_and_clear();
+    lightlab::report::write(&report, output)?;
+    println!("{}", lightlab::report::markdown(&report));
+    println!(
+        "wrote {}/report.md, report.json and report.png in {:.1} s",
+        output.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     lightlab::app::smoke::mark_launch();
     let _ = log::set_logger(&StderrLogger);
@@ -300,6 +364,13 @@ fn main() -> ExitCode {
             msaa,
             adapter,
         }) => render(&preset, &output, size, msaa, adapter.as_deref()),
+        Some(Command::Report {
+            preset,
+            size,
+            quick,
+            output,
+            adapter,
+        }) => report(&preset, size, quick, &output, adapter.as_deref()),
         Some(Command::Bench {
             preset,
             size,

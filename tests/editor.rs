@@ -287,3 +287,34 @@ fn save_and_reopen_round_trips() {
     assert_eq!(&saved, harness.state().scene());
     assert_eq!(saved.point_lights[3].attenuation.linear, 0.35);
 }
+
+#[test]
+fn the_quality_window_runs_the_quick_report_without_freezing() {
+    let Some(mut harness) = editor() else { return };
+    harness.get_by_label("Quality…").click();
+    harness.run();
+    harness.get_by_label("Run the quick report").click();
+    harness.step();
+    assert!(harness.state().quality.running());
+    let start = std::time::Instant::now();
+    let mut frames_while_running = 0;
+    while harness.state().quality.report().is_none() {
+        assert!(start.elapsed().as_secs() < 300, "the report did not finish");
+        assert!(harness.state().quality.running() || harness.state().quality.report().is_some());
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        harness.step();
+        frames_while_running += 1;
+    }
+    harness.run();
+    // The UI kept answering while the report ran on its helper thread.
+    assert!(frames_while_running > 5, "{frames_while_running}");
+    // The table row (and the chart's legend entry) show it.
+    assert!(
+        !harness
+            .query_all_by_label("supersampling 3×3")
+            .collect::<Vec<_>>()
+            .is_empty()
+    );
+    let report = harness.state().quality.report().expect("done");
+    assert!(report.configs.len() >= 7);
+}

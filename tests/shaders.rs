@@ -3,7 +3,7 @@
 //! does not use.
 
 use lightlab::render::shader::{
-    EmissionKind, MapKind, ShaderKey, ShaderMode, light_cube_source, lighting_source,
+    EmissionKind, MapKind, Probe, ShaderKey, ShaderMode, light_cube_source, lighting_source,
 };
 use lightlab::scene::{
     DebugView, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, Map, Scene, ShadingModel, SpecularGate,
@@ -53,6 +53,7 @@ fn keys() -> Vec<ShaderKey> {
                                         shading,
                                         gate,
                                         debug_view: DebugView::Full,
+                                        probe: Probe::Color,
                                     });
                                 }
                             }
@@ -73,6 +74,15 @@ fn keys() -> Vec<ShaderKey> {
             });
         }
     }
+    for probe in [
+        Probe::Position,
+        Probe::Normal,
+        Probe::DiffuseTexel,
+        Probe::SpecularTexel,
+        Probe::Emission,
+    ] {
+        keys.push(ShaderKey { probe, ..base });
+    }
     keys.push(ShaderKey::general());
     keys
 }
@@ -90,8 +100,9 @@ fn every_specialisation_validates() {
 }
 
 #[test]
-fn the_light_cube_shader_validates() {
+fn the_light_cube_and_downsample_shaders_validate() {
     validate(&light_cube_source()).unwrap_or_else(|e| panic!("{e}"));
+    validate(lightlab::render::supersample::DOWNSAMPLE_WGSL).unwrap_or_else(|e| panic!("{e}"));
 }
 
 fn function_names(module: &naga::Module) -> Vec<String> {

@@ -13,6 +13,7 @@ mod files;
 pub mod history;
 pub mod messages;
 pub mod panels;
+pub mod quality;
 mod screenshot;
 pub mod smoke;
 pub mod viewport;
@@ -105,6 +106,8 @@ pub struct LightlabApp {
     /// The last screenshot written (for tests and the status bar).
     pub last_screenshot: Option<PathBuf>,
     smoke: Option<smoke::Smoke>,
+    /// The Quality window (the quick accuracy/cost report).
+    pub quality: quality::Quality,
 }
 
 impl std::fmt::Debug for LightlabApp {
@@ -184,6 +187,7 @@ impl LightlabApp {
             allow_close: false,
             last_screenshot: None,
             smoke: smoke::Smoke::from_env(),
+            quality: quality::Quality::default(),
         };
         app.update_asset_dir();
         app
@@ -422,6 +426,19 @@ impl LightlabApp {
         }
     }
 
+    /// Starts the quick quality report of the current view on a helper thread.
+    pub fn start_quality_report(&mut self) {
+        let Some(v) = &self.viewport else {
+            self.messages
+                .error("no renderer: cannot run the quality report");
+            return;
+        };
+        let handles = v.gpu_handles();
+        let scene = self.render_scene();
+        let dir = self.preset_dir();
+        self.quality.start(handles, scene, dir);
+    }
+
     /// Runs `action` now, or asks first when it would discard unsaved changes.
     fn replace(&mut self, action: Replace, ctx: &egui::Context) {
         if self.is_dirty() && !self.allow_close {
@@ -585,6 +602,15 @@ impl LightlabApp {
                 .clicked()
             {
                 self.screenshot_open = true;
+            }
+            if ui
+                .button("Quality…")
+                .on_hover_text(
+                    "What each rendering configuration costs and how far it is from exact",
+                )
+                .clicked()
+            {
+                self.quality.open = true;
             }
         });
     }
@@ -785,6 +811,12 @@ impl eframe::App for LightlabApp {
         egui::CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui, &view_before));
 
         self.screenshot_window(&ctx);
+        if let Some(e) = self.quality.poll(&ctx) {
+            self.messages.error(e);
+        }
+        if self.quality.open && self.quality.ui(&ctx) {
+            self.start_quality_report();
+        }
         self.messages_window(&ctx);
         self.confirm_window(&ctx);
         let title = self.title();

@@ -66,6 +66,17 @@ impl Viewport {
         self.needs_render = true;
     }
 
+    /// The device, queue and MSAA counts, for work on another thread.
+    #[must_use]
+    pub fn gpu_handles(&self) -> super::quality::GpuHandles {
+        super::quality::GpuHandles {
+            device: self.render_state.device.clone(),
+            queue: self.render_state.queue.clone(),
+            sample_counts: self.renderer.sample_counts().to_vec(),
+            adapter: self.adapter_name(),
+        }
+    }
+
     /// The adapter's name and backend.
     #[must_use]
     pub fn adapter_name(&self) -> String {

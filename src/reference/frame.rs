@@ -1,7 +1,9 @@
 //! A whole reference frame: ray-cast the scene's boxes from the camera, shade in f64.
 //!
 //! Each pixel is n×n rays through the sub-pixel centres ((i + 0.5)/n), the GPU's pixel centre
-//! for n = 1. A ray's parameter t is the view-space depth (the ray direction has unit length
+//! for n = 1. Each ray filters textures over its own share of the pixel (1/n of it across),
+//! so as n grows the frame converges to the exact box-filtered picture; at n = 1 the
+//! footprint is the pixel, as for the GPU's fragment. A ray's parameter t is the view-space depth (the ray direction has unit length
 //! along the camera's front), so the near and far planes clip exactly as the rasteriser's
 //! depth range does. Boxes are not culled: where the eye is inside a box (or closer than the
 //! near plane to its front face), its far side is what the ray sees, as on the GPU. Rows are
@@ -263,8 +265,9 @@ impl Tracer<'_> {
         Some(face_uv(hit.face, o + dm * t))
     }
 
-    /// The colour seen along the ray through (x, y), with the pixel (px, py)'s footprint.
-    fn sample(&self, x: f64, y: f64, px: f64, py: f64) -> (DVec3, u32) {
+    /// The colour seen along the ray through (x, y), whose footprint (for texture filtering)
+    /// is a square `side` pixels wide around it: the sub-pixel's share of the pixel.
+    fn sample(&self, x: f64, y: f64, side: f64) -> (DVec3, u32) {
         let d = self.rays.dir(x, y);
         let hit = self.trace(d);
         let id = Self::id(hit);
@@ -280,14 +283,15 @@ impl Tracer<'_> {
         let p_model = o + dm * hit.t;
         let uv = face_uv(hit.face, p_model);
         let footprint = |dx: f64, dy: f64| {
-            let a = self.uv_on_face(&hit, self.rays.dir(px + 0.5 - dx, py + 0.5 - dy));
-            let b = self.uv_on_face(&hit, self.rays.dir(px + 0.5 + dx, py + 0.5 + dy));
+            let a = self.uv_on_face(&hit, self.rays.dir(x - dx, y - dy));
+            let b = self.uv_on_face(&hit, self.rays.dir(x + dx, y + dy));
             match (a, b) {
                 (Some(a), Some(b)) => b - a,
                 _ => DVec2::splat(1.0e6),
             }
         };
-        let (duv_dx, duv_dy) = (footprint(0.5, 0.0), footprint(0.0, 0.5));
+        let half = side / 2.0;
+        let (duv_dx, duv_dy) = (footprint(half, 0.0), footprint(0.0, half));
         let n4 = b.normal_from_model * DVec4::from((face_normal(hit.face), 0.0));
         let fragment = Fragment {
             normal: n4.truncate(),
@@ -354,7 +358,7 @@ pub fn render_frame(
                         for sx in 0..n {
                             let x = pxf + (f64::from(sx) + 0.5) / f64::from(n);
                             let y = pyf + (f64::from(sy) + 0.5) / f64::from(n);
-                            let (c, id) = tracer.sample(x, y, pxf, pyf);
+                            let (c, id) = tracer.sample(x, y, 1.0 / f64::from(n));
                             radiance += c;
                             display += c.clamp(DVec3::ZERO, DVec3::ONE);
                             mixed |= id != center_id;

@@ -7,7 +7,8 @@
 //!
 //! Approximated: the level of detail. The GPU takes uv differences across 2×2 pixel quads
 //! (and may share one λ per quad and quantise it); the reference takes the analytic footprint
-//! of one pixel from ray differentials (the uv of rays half a pixel to each side) and the
+//! of a ray from ray differentials (the uv of rays half a footprint to each side: the pixel
+//! at one sample per pixel, 1/n of it with n×n) and the
 //! Vulkan formula λ = log2(max(|∂uv/∂x|, |∂uv/∂y|) · size), without anisotropy. The two
 //! differ where the footprint changes within a quad. Bilinear weights are exact here; GPUs
 //! quantise them (typically to 8 bits), an error below 1/255 of the texel step.

@@ -14,6 +14,7 @@ pub mod gpu_types;
 pub mod headless;
 pub mod pipeline;
 pub mod shader;
+pub mod supersample;
 pub mod target;
 pub mod texture;
 
@@ -124,6 +125,8 @@ pub struct Renderer {
     asset_dir: Option<PathBuf>,
     /// How the lighting shader is specialised (default: text composition).
     pub mode: ShaderMode,
+    /// What the lighting shader writes (default: the colour).
+    pub probe: shader::Probe,
 }
 
 /// The NDC transform that makes a projection draw only the tile (x0, y0, w, h) of a
@@ -219,6 +222,7 @@ impl Renderer {
             maps: None,
             asset_dir: None,
             mode: ShaderMode::Specialized,
+            probe: shader::Probe::Color,
         }
     }
 
@@ -294,7 +298,10 @@ impl Renderer {
     fn pipeline_key(&self, scene: &Scene, target: &RenderTarget) -> PipelineKey {
         let srgb = scene.render.output == OutputEncoding::GammaCorrect;
         PipelineKey {
-            shader: ShaderKey::for_scene(scene, self.mode),
+            shader: ShaderKey {
+                probe: self.probe,
+                ..ShaderKey::for_scene(scene, self.mode)
+            },
             format: target.format(srgb),
             samples: target.samples,
         }

@@ -73,6 +73,39 @@ pub enum EmissionKind {
     Texture,
 }
 
+/// What the fragment shader writes: the shaded colour, or one of its inputs (for the
+/// precision report, which shades the GPU's very inputs in f64).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Probe {
+    /// The shaded colour (clamped to [0, MAX_OUTPUT]).
+    #[default]
+    Color,
+    /// The eye-relative position.
+    Position,
+    /// The interpolated normal, not normalised.
+    Normal,
+    /// The diffuse texel.
+    DiffuseTexel,
+    /// The specular texel.
+    SpecularTexel,
+    /// The emission value.
+    Emission,
+}
+
+impl Probe {
+    /// The WGSL expression the fragment shader returns.
+    const fn output(self) -> &'static str {
+        match self {
+            Self::Color => "vec4f(clamp(color, vec3f(0.0), vec3f(MAX_OUTPUT)), 1.0)",
+            Self::Position => "vec4f(in.pos_rel, 1.0)",
+            Self::Normal => "vec4f(in.normal, 1.0)",
+            Self::DiffuseTexel => "vec4f(diffuse_texel, 1.0)",
+            Self::SpecularTexel => "vec4f(specular_texel, 1.0)",
+            Self::Emission => "vec4f(emission, 1.0)",
+        }
+    }
+}
+
 /// What the lighting shader of a scene depends on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ShaderKey {
@@ -96,6 +129,8 @@ pub struct ShaderKey {
     pub gate: SpecularGate,
     /// The debug view.
     pub debug_view: DebugView,
+    /// What the fragment shader writes.
+    pub probe: Probe,
 }
 
 fn map_kind(map: &Map) -> MapKind {
@@ -131,6 +166,7 @@ impl ShaderKey {
             shading: scene.render.shading,
             gate: scene.render.specular_gate,
             debug_view: scene.render.debug_view,
+            probe: Probe::Color,
         };
         match mode {
             ShaderMode::Specialized => key,
@@ -158,6 +194,7 @@ impl ShaderKey {
             shading: ShadingModel::Phong,
             gate: SpecularGate::Classic,
             debug_view: DebugView::Full,
+            probe: Probe::Color,
         }
     }
 
@@ -355,6 +392,7 @@ pub fn lighting_source_from(template: &str, key: &ShaderKey) -> Result<String, T
             (name, v)
         })
         .collect();
+    values.push(("OUTPUT", key.probe.output().to_owned()));
     values.push(("POINT_ARRAY_LEN", point_len.to_string()));
     values.push(("SPOT_ARRAY_LEN", spot_len.to_string()));
     for (name, x) in wgsl_constants() {

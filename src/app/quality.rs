@@ -1,0 +1,228 @@
+//! The Quality window: the quick accuracy/cost report of the current scene, in the editor.
+//!
+//! The report runs on a helper thread with its own [`Renderer`] on the editor's device, so
+//! the UI stays responsive (the f64 reference is the slow part); a progress bar follows it,
+//! and the finished table and chart (error on a log axis against GPU time, Pareto front)
+//! replace it.
+
+use std::path::PathBuf;
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
+use std::sync::{Arc, Mutex};
+
+use crate::render::{Renderer, wgpu};
+use crate::report::{Report, ReportOptions};
+use crate::scene::Scene;
+
+/// What the report needs from the editor's GPU.
+#[derive(Clone, Debug)]
+pub struct GpuHandles {
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// Supported MSAA counts.
+    pub sample_counts: Vec<u32>,
+    /// The adapter's description.
+    pub adapter: String,
+}
+
+struct Job {
+    progress: Arc<Mutex<(f32, String)>>,
+    answer: Receiver<Result<Report, String>>,
+}
+
+/// The window's state.
+#[derive(Default)]
+pub struct Quality {
+    /// Whether the window is shown.
+    pub open: bool,
+    job: Option<Job>,
+    result: Option<Result<Report, String>>,
+}
+
+impl std::fmt::Debug for Quality {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Quality")
+            .field("open", &self.open)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The quick report's frame size.
+pub const SIZE: (u32, u32) = (256, 144);
+
+impl Quality {
+    /// Whether a report is running.
+    #[must_use]
+    pub fn running(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// The finished report, if any.
+    #[must_use]
+    pub fn report(&self) -> Option<&Report> {
+        self.result.as_ref().and_then(|r| r.as_ref().ok())
+    }
+
+    /// Starts the quick report of `scene` on a helper thread.
+    pub fn start(&mut self, gpu: GpuHandles, scene: Scene, preset_dir: Option<PathBuf>) {
+        if self.running() {
+            return;
+        }
+        let progress = Arc::new(Mutex::new((0.0, "starting".to_owned())));
+        let (tx, rx) = channel();
+        let shared = Arc::clone(&progress);
+        std::thread::spawn(move || {
+            let mut renderer = Renderer::new(gpu.device, gpu.queue, gpu.sample_counts);
+            let options = ReportOptions {
+                size: SIZE,
+                quick: true,
+            };
+            let report = crate::report::run(
+                &mut renderer,
+                &gpu.adapter,
+                "current scene",
+                &scene,
+                preset_dir.as_deref(),
+                options,
+                &|fraction, stage| {
+                    if let Ok(mut p) = shared.lock() {
+                        *p = (fraction, stage.to_owned());
+                    }
+                },
+            )
+            .map_err(|e| e.to_string());
+            let _ = tx.send(report);
+        });
+        self.job = Some(Job {
+            progress,
+            answer: rx,
+        });
+    }
+
+    /// Collects a finished report. Returns an error message to show, once.
+    pub fn poll(&mut self, ctx: &egui::Context) -> Option<String> {
+        let job = self.job.as_ref()?;
+        match job.answer.try_recv() {
+            Ok(result) => {
+                self.job = None;
+                let error = result.as_ref().err().cloned();
+                self.result = Some(result);
+                error.map(|e| format!("the quality report failed: {e}"))
+            }
+            Err(TryRecvError::Empty) => {
+                ctx.request_repaint_after(std::time::Duration::from_millis(100));
+                None
+            }
+            Err(TryRecvError::Disconnected) => {
+                self.job = None;
+                Some("the quality report stopped unexpectedly".to_owned())
+            }
+        }
+    }
+
+    /// The window. Returns true when the user asks for a new report.
+    pub fn ui(&mut self, ctx: &egui::Context) -> bool {
+        let mut start = false;
+        let mut open = self.open;
+        egui::Window::new("Quality")
+            .open(&mut open)
+            .default_width(640.0)
+            .show(ctx, |ui| {
+                ui.label(format!(
+                    "Every rendering configuration of the current scene against a converged f64 \
+                     reference, at {}×{}: what each costs on the GPU and what it buys.",
+                    SIZE.0, SIZE.1
+                ));
+                if let Some(job) = &self.job {
+                    let (fraction, stage) =
+                        job.progress.lock().map(|p| p.clone()).unwrap_or_default();
+                    ui.add(
+                        egui::ProgressBar::new(fraction)
+                            .show_percentage()
+                            .text(stage),
+                    );
+                } else if ui.button("Run the quick report").clicked() {
+                    start = true;
+                }
+                match &self.result {
+                    Some(Ok(report)) => report_ui(ui, report),
+                    Some(Err(e)) => {
+                        ui.colored_label(egui::Color32::from_rgb(240, 90, 80), e);
+                    }
+                    None => {}
+                }
+            });
+        self.open = open;
+        start
+    }
+}
+
+fn report_ui(ui: &mut egui::Ui, report: &Report) {
+    for r in &report.references {
+        ui.small(format!(
+            "{} reference {}×{} rays/pixel, {:.3} RMSE from its {}×{} check ({})",
+            r.output,
+            r.samples,
+            r.samples,
+            r.difference_all,
+            r.check_samples,
+            r.check_samples,
+            if r.converged {
+                "converged"
+            } else {
+                "not converged"
+            }
+        ));
+    }
+    egui::Grid::new("quality table")
+        .striped(true)
+        .show(ui, |ui| {
+            for h in [
+                "configuration",
+                "GPU ms",
+                "RMSE",
+                "p99",
+                "edge RMSE",
+                "Pareto",
+            ] {
+                ui.strong(h);
+            }
+            ui.end_row();
+            for c in &report.configs {
+                ui.label(&c.label);
+                ui.label(format!("{:.2}", c.gpu_median_ms));
+                ui.label(format!("{:.2}", c.all.rmse));
+                ui.label(format!("{:.1}", c.all.p99));
+                ui.label(format!("{:.2}", c.edges.rmse));
+                ui.label(if c.pareto { "yes" } else { "" });
+                ui.end_row();
+            }
+        });
+    let log = |x: f64| x.max(1e-3).log10();
+    let mut front: Vec<[f64; 2]> = report
+        .configs
+        .iter()
+        .filter(|c| c.pareto)
+        .map(|c| [c.gpu_median_ms, log(c.all.rmse)])
+        .collect();
+    front.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    egui_plot::Plot::new("quality chart")
+        .height(240.0)
+        .x_axis_label("GPU ms per frame")
+        .y_axis_label("RMSE (log)")
+        .y_axis_formatter(|mark, _| format!("{:.2}", 10_f64.powf(mark.value)))
+        .legend(egui_plot::Legend::default())
+        .show(ui, |plot| {
+            plot.line(egui_plot::Line::new("Pareto front", front));
+            for c in &report.configs {
+                plot.points(
+                    egui_plot::Points::new(
+                        c.label.clone(),
+                        vec![[c.gpu_median_ms, log(c.all.rmse)]],
+                    )
+                    .radius(4.0),
+                );
+            }
+        });
+}

@@ -1,0 +1,559 @@
+//! The accuracy/cost report: every rendering configuration placed by its error against a
+//! converged f64 reference and by what it costs on the GPU.
+//!
+//! [`run`] renders a converged reference (n×n supersampled, checked against 2n×2n), then
+//! for each configuration (MSAA counts, supersampling, shader variants, output encodings)
+//! times frames ([`crate::render::bench::GpuTimer`]) and measures the last frame's error over
+//! all pixels and over edge pixels ([`crate::reference::compare`]). [`precision`] separately
+//! measures the shading arithmetic alone. [`write`] produces `report.md`, `report.json` and
+//! `report.png` (error against time, Pareto front drawn, [`chart`]).
+
+pub mod chart;
+pub mod precision;
+
+use std::path::Path;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::reference::compare::{ErrorStats, Region, compare_rgba8, expected_8bit, stats_of};
+use crate::reference::{self, FrameOptions, ReferenceFrame};
+use crate::render::bench::{GpuTimer, quantile, wait_ms};
+use crate::render::supersample::Downsampler;
+use crate::render::{RenderError, RenderTarget, Renderer, ShaderMode, TargetKind, wgpu};
+use crate::scene::{OutputEncoding, Scene};
+
+/// What to measure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReportOptions {
+    /// Frame size.
+    pub size: (u32, u32),
+    /// The small version: fewer frames and a smaller precision table.
+    pub quick: bool,
+}
+
+impl ReportOptions {
+    /// Counted frames per configuration.
+    #[must_use]
+    pub const fn frames(&self) -> u32 {
+        if self.quick { 8 } else { 40 }
+    }
+
+    /// Rays per pixel along each axis of the reference, and of its convergence check.
+    #[must_use]
+    pub const fn reference_samples(&self) -> (u32, u32) {
+        (8, 16)
+    }
+}
+
+/// Why a report could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// Rendering failed.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// The scene's maps could not be loaded.
+    #[error(transparent)]
+    Texture(#[from] crate::texels::TextureError),
+    /// A report file could not be written.
+    #[error("{}: cannot write the report: {source}", path.display())]
+    Write {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
+}
+
+/// The converged reference of one output encoding.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReferenceInfo {
+    /// "classic" or "gamma-correct".
+    pub output: String,
+    /// Rays per pixel along each axis.
+    pub samples: u32,
+    /// Rays per pixel along each axis of the check.
+    pub check_samples: u32,
+    /// RMSE between reference and check over all pixels (8-bit units).
+    pub difference_all: f64,
+    /// The same over edge pixels.
+    pub difference_edges: f64,
+    /// The tolerance `difference_all` must meet: half the smallest RMSE of the configurations
+    /// measured against this reference (so the reference's own error cannot decide a ranking).
+    pub tolerance: f64,
+    /// Whether it met it.
+    pub converged: bool,
+    /// Seconds the reference and its check took on the CPU.
+    pub seconds: f64,
+}
+
+/// One measured configuration.
+#[derive(Clone, Debug, Serialize)]
+pub struct ConfigRow {
+    /// What it is.
+    pub label: String,
+    /// MSAA samples.
+    pub msaa: u32,
+    /// Supersampling factor per axis (1 = none).
+    pub supersample: u32,
+    /// Shader specialisation.
+    pub shader: String,
+    /// Output encoding.
+    pub output: String,
+    /// Median GPU time per frame, ms.
+    pub gpu_median_ms: f64,
+    /// 90th percentile GPU time per frame, ms.
+    pub gpu_p90_ms: f64,
+    /// Where the times come from: "GPU timestamps" or "wall time".
+    pub timing: String,
+    /// Median CPU time to prepare a frame (scene conversion, uniform and instance uploads), ms.
+    pub prepare_ms: f64,
+    /// Error over all pixels.
+    pub all: ErrorStats,
+    /// Error over edge pixels.
+    pub edges: ErrorStats,
+    /// Whether no other configuration is both faster and more accurate (RMSE over all).
+    pub pareto: bool,
+}
+
+/// A whole report.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// The preset's name.
+    pub preset: String,
+    /// The adapter.
+    pub adapter: String,
+    /// Frame size.
+    pub size: (u32, u32),
+    /// The quick version?
+    pub quick: bool,
+    /// The references, one per output encoding.
+    pub references: Vec<ReferenceInfo>,
+    /// The configurations.
+    pub configs: Vec<ConfigRow>,
+    /// Shading arithmetic alone, per scene.
+    pub precision: Vec<precision::PrecisionRow>,
+}
+
+/// A configuration to measure.
+#[derive(Clone, Debug)]
+struct Spec {
+    label: String,
+    msaa: u32,
+    supersample: u32,
+    mode: ShaderMode,
+    output: OutputEncoding,
+}
+
+fn output_label(o: OutputEncoding) -> &'static str {
+    match o {
+        OutputEncoding::Classic => "classic",
+        OutputEncoding::GammaCorrect => "gamma-correct",
+    }
+}
+
+fn specs(sample_counts: &[u32]) -> Vec<Spec> {
+    let spec = |label: String, msaa, supersample, mode, output| Spec {
+        label,
+        msaa,
+        supersample,
+        mode,
+        output,
+    };
+    let classic = OutputEncoding::Classic;
+    let mut out: Vec<Spec> = [1, 2, 4, 8]
+        .into_iter()
+        .filter(|n| sample_counts.contains(n))
+        .map(|n| spec(format!("MSAA {n}"), n, 1, ShaderMode::Specialized, classic))
+        .collect();
+    for k in [2, 3] {
+        out.push(spec(
+            format!("supersampling {k}×{k}"),
+            1,
+            k,
+            ShaderMode::Specialized,
+            classic,
+        ));
+    }
+    out.push(spec(
+        "general shader, MSAA 1".into(),
+        1,
+        1,
+        ShaderMode::General,
+        classic,
+    ));
+    out.push(spec(
+        "overrides shader, MSAA 1".into(),
+        1,
+        1,
+        ShaderMode::Overrides,
+        classic,
+    ));
+    let gamma = OutputEncoding::GammaCorrect;
+    out.push(spec(
+        "gamma-correct, MSAA 1".into(),
+        1,
+        1,
+        ShaderMode::Specialized,
+        gamma,
+    ));
+    if sample_counts.contains(&4) {
+        out.push(spec(
+            "gamma-correct, MSAA 4".into(),
+            4,
+            1,
+            ShaderMode::Specialized,
+            gamma,
+        ));
+    }
+    out
+}
+
+/// The RMSE between two reference frames of the same size (8-bit units) over a region.
+fn difference(a: &ReferenceFrame, b: &ReferenceFrame, region: Region) -> f64 {
+    let errors: Vec<[f64; 3]> = (0..a.ids.len())
+        .filter(|&i| region.contains(b, i))
+        .map(|i| {
+            let d = (expected_8bit(a, i) - expected_8bit(b, i)).abs();
+            [d.x, d.y, d.z]
+        })
+        .collect();
+    stats_of(&errors).rmse
+}
+
+/// Progress: the fraction done and what is running.
+pub type Progress<'a> = &'a (dyn Fn(f32, &str) + Sync);
+
+/// Makes the report of `scene` (whose relative image paths start at `preset_dir`).
+pub fn run(
+    renderer: &mut Renderer,
+    adapter: &str,
+    preset: &str,
+    scene: &Scene,
+    preset_dir: Option<&Path>,
+    options: ReportOptions,
+    progress: Progress<'_>,
+) -> Result<Report, ReportError> {
+    let (w, h) = options.size;
+    let specs = specs(renderer.sample_counts());
+    let (n, check) = options.reference_samples();
+    let mut references = Vec::new();
+    let mut frames: Vec<(OutputEncoding, ReferenceFrame)> = Vec::new();
+    let encodings = [OutputEncoding::Classic, OutputEncoding::GammaCorrect];
+    let steps = (encodings.len() * 2 + specs.len() + 1) as f32;
+    let mut done = 0.0_f32;
+    for output in encodings {
+        let s = Scene {
+            render: crate::scene::RenderOptions {
+                output,
+                ..scene.render.clone()
+            },
+            ..scene.clone()
+        };
+        let start = Instant::now();
+        progress(
+            done / steps,
+            &format!("{} reference, {n}×{n} rays per pixel", output_label(output)),
+        );
+        let materials = reference::Materials::load(&s, preset_dir)?;
+        let frame_options = |samples| FrameOptions {
+            width: w,
+            height: h,
+            samples,
+        };
+        let frame = reference::render_frame(&s, &materials, frame_options(n), &|_| {});
+        done += 1.0;
+        progress(
+            done / steps,
+            &format!("checking it against {check}×{check}"),
+        );
+        let check_frame = reference::render_frame(&s, &materials, frame_options(check), &|_| {});
+        done += 1.0;
+        let difference_all = difference(&frame, &check_frame, Region::All);
+        references.push(ReferenceInfo {
+            output: output_label(output).to_owned(),
+            samples: n,
+            check_samples: check,
+            difference_all,
+            difference_edges: difference(&frame, &check_frame, Region::Edges),
+            tolerance: f64::NAN,
+            converged: false,
+            seconds: start.elapsed().as_secs_f64(),
+        });
+        // The finer one is the better estimate: measure against it.
+        frames.push((output, check_frame));
+    }
+
+    renderer.set_asset_dir(preset_dir.map(Path::to_owned));
+    let mut downsampler = Downsampler::new(renderer.device());
+    let mut configs = Vec::new();
+    for spec in &specs {
+        progress(done / steps, &spec.label);
+        let s = Scene {
+            render: crate::scene::RenderOptions {
+                output: spec.output,
+                ..scene.render.clone()
+            },
+            ..scene.clone()
+        };
+        let reference = frames
+            .iter()
+            .find(|(o, _)| *o == spec.output)
+            .map(|(_, f)| f)
+            .ok_or_else(|| RenderError::Gpu("missing reference".into()))?;
+        configs.push(measure(
+            renderer,
+            &mut downsampler,
+            &s,
+            spec,
+            options,
+            reference,
+        )?);
+        done += 1.0;
+    }
+    mark_pareto(&mut configs);
+    // The reference counts as converged when its own error, estimated by its difference to
+    // the reference with 4× the rays, is at most half the smallest error it measures.
+    for info in &mut references {
+        let best = configs
+            .iter()
+            .filter(|c| c.output == info.output)
+            .map(|c| c.all.rmse)
+            .fold(f64::INFINITY, f64::min);
+        info.tolerance = 0.5 * best;
+        info.converged = info.difference_all <= info.tolerance;
+    }
+
+    progress(done / steps, "shading precision");
+    let precision = precision::table(renderer, scene, options)?;
+    progress(1.0, "done");
+    Ok(Report {
+        preset: preset.to_owned(),
+        adapter: adapter.to_owned(),
+        size: options.size,
+        quick: options.quick,
+        references,
+        configs,
+        precision,
+    })
+}
+
+/// Times one configuration and measures its last frame.
+fn measure(
+    renderer: &mut Renderer,
+    downsampler: &mut Downsampler,
+    scene: &Scene,
+    spec: &Spec,
+    options: ReportOptions,
+    reference: &ReferenceFrame,
+) -> Result<ConfigRow, ReportError> {
+    let (w, h) = options.size;
+    let device = renderer.device().clone();
+    let queue = renderer.queue().clone();
+    let k = spec.supersample.max(1);
+    let samples = renderer.supported_samples(spec.msaa);
+    let small = RenderTarget::new(
+        &device,
+        w,
+        h,
+        if k > 1 { 1 } else { samples },
+        TargetKind::Display,
+    );
+    let large = (k > 1).then(|| RenderTarget::new(&device, w * k, h * k, 1, TargetKind::Display));
+    let srgb = spec.output == OutputEncoding::GammaCorrect;
+    let timer = GpuTimer::new(&device, &queue);
+    let old_mode = renderer.mode;
+    renderer.mode = spec.mode;
+    let (mut gpu, mut wall, mut prepare) = (Vec::new(), Vec::new(), Vec::new());
+    let warmup = 2;
+    let result = (|| -> Result<(), ReportError> {
+        for frame in 0..warmup + options.frames() {
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("lightlab report frame"),
+            });
+            let info = if let Some(large) = &large {
+                let info = renderer.encode(
+                    scene,
+                    large,
+                    &mut encoder,
+                    glam::DMat4::IDENTITY,
+                    None,
+                    timer.as_ref().map(|t| t.writes(true, false)),
+                )?;
+                downsampler.encode(
+                    &device,
+                    &mut encoder,
+                    large,
+                    &small,
+                    srgb,
+                    timer.as_ref().map(|t| t.writes(false, true)),
+                )?;
+                info
+            } else {
+                renderer.encode(
+                    scene,
+                    &small,
+                    &mut encoder,
+                    glam::DMat4::IDENTITY,
+                    None,
+                    timer.as_ref().map(|t| t.writes(true, true)),
+                )?
+            };
+            if let Some(t) = &timer {
+                t.resolve(&mut encoder);
+            }
+            let start = Instant::now();
+            queue.submit([encoder.finish()]);
+            let ms = wait_ms(&device, start)?;
+            let g = timer.as_ref().map(|t| t.read_ms(&device)).transpose()?;
+            if frame >= warmup {
+                wall.push(ms);
+                prepare.push(info.prepare_time.as_secs_f64() * 1e3);
+                if let Some(g) = g {
+                    gpu.push(g);
+                }
+            }
+        }
+        Ok(())
+    })();
+    renderer.mode = old_mode;
+    result?;
+    let image = small.read_rgba8(&device, &queue)?;
+    let times = if gpu.is_empty() { &wall } else { &gpu };
+    Ok(ConfigRow {
+        label: spec.label.clone(),
+        msaa: if k > 1 { 1 } else { samples },
+        supersample: k,
+        shader: spec.mode.label().to_owned(),
+        output: output_label(spec.output).to_owned(),
+        gpu_median_ms: quantile(times, 0.5),
+        gpu_p90_ms: quantile(times, 0.9),
+        timing: if gpu.is_empty() {
+            "wall time"
+        } else {
+            "GPU timestamps"
+        }
+        .to_owned(),
+        prepare_ms: quantile(&prepare, 0.5),
+        all: compare_rgba8(&image, reference, Region::All),
+        edges: compare_rgba8(&image, reference, Region::Edges),
+        pareto: false,
+    })
+}
+
+/// Marks the configurations no other beats in both time and RMSE over all pixels.
+fn mark_pareto(rows: &mut [ConfigRow]) {
+    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.gpu_median_ms, r.all.rmse)).collect();
+    for (i, row) in rows.iter_mut().enumerate() {
+        let (t, e) = points[i];
+        row.pareto = !points
+            .iter()
+            .enumerate()
+            .any(|(j, &(tj, ej))| j != i && tj <= t && ej <= e && (tj < t || ej < e));
+    }
+}
+
+fn fmt_stats(s: &ErrorStats) -> String {
+    format!(
+        "{:.2} | {:.2} | {:.2} | {:.1}",
+        s.rmse, s.mean, s.p99, s.max
+    )
+}
+
+/// The report as Markdown.
+#[must_use]
+pub fn markdown(r: &Report) -> String {
+    use std::fmt::Write as _;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "## Error against run time: `{}` at {}×{}{}\n",
+        r.preset,
+        r.size.0,
+        r.size.1,
+        if r.quick { " (quick)" } else { "" }
+    );
+    let _ = writeln!(md, "Adapter: {}.\n", r.adapter);
+    for reference in &r.references {
+        let _ = writeln!(
+            md,
+            "- {} reference: {}×{} rays per pixel checked against {}×{}: RMSE {:.3} over all pixels, {:.3} over edges ({}: tolerance {:.3}, half the best configuration's RMSE); {:.1} s on the CPU. Configurations are measured against the finer one.",
+            reference.output,
+            reference.samples,
+            reference.samples,
+            reference.check_samples,
+            reference.check_samples,
+            reference.difference_all,
+            reference.difference_edges,
+            if reference.converged {
+                "converged"
+            } else {
+                "NOT converged"
+            },
+            reference.tolerance,
+            reference.seconds
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nErrors in 8-bit steps against the finer reference of each output. Times: median and p90 per frame ({}); prepare: CPU time to convert the scene and upload uniforms and instances.\n",
+        r.configs.first().map_or("", |c| c.timing.as_str())
+    );
+    let _ = writeln!(
+        md,
+        "| configuration | GPU ms | p90 ms | prepare ms | RMSE | mean | p99 | max | edge RMSE | edge mean | edge p99 | edge max | Pareto |"
+    );
+    let _ = writeln!(
+        md,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|"
+    );
+    for c in &r.configs {
+        let _ = writeln!(
+            md,
+            "| {} | {:.2} | {:.2} | {:.3} | {} | {} | {} |",
+            c.label,
+            c.gpu_median_ms,
+            c.gpu_p90_ms,
+            c.prepare_ms,
+            fmt_stats(&c.all),
+            fmt_stats(&c.edges),
+            if c.pareto { "●" } else { "" }
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n### Shading precision alone\n\nThe GPU's f32 shading against f64 shading of the very same inputs (the GPU's position, normal and texels, read back from float targets), so sampling plays no part. Error in 8-bit steps, relative to max(1, |value|).\n"
+    );
+    let _ = writeln!(md, "| scene | pixels | max | p99.9 |");
+    let _ = writeln!(md, "|---|---:|---:|---:|");
+    for p in &r.precision {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.4} | {:.4} |",
+            p.scene, p.pixels, p.max, p.p999
+        );
+    }
+    md
+}
+
+/// Writes `report.md`, `report.json` and `report.png` into `dir`.
+pub fn write(report: &Report, dir: &Path) -> Result<(), ReportError> {
+    let err = |path: &Path| {
+        let path = path.to_owned();
+        move |source| ReportError::Write { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
+    let md = dir.join("report.md");
+    crate::atomic_write::write_atomic(&md, markdown(report).as_bytes()).map_err(err(&md))?;
+    let json = dir.join("report.json");
+    let text = serde_json::to_string_pretty(report)
+        .map_err(|e| std::io::Error::other(e.to_string()))
+        .map_err(err(&json))?;
+    crate::atomic_write::write_atomic(&json, text.as_bytes()).map_err(err(&json))?;
+    let png = dir.join("report.png");
+    let image = chart::draw(report)
+        .map_err(std::io::Error::other)
+        .map_err(err(&png))?;
+    crate::atomic_write::save_png(&png, &image).map_err(err(&png))?;
+    Ok(())
+}
