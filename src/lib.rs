@@ -19,6 +19,7 @@ pub mod atomic_write;
 pub mod attenuation;
 pub mod check;
 pub mod cube;
+pub mod fuzz;
 pub mod guards;
 pub mod reference;
 pub mod render;

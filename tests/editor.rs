@@ -3,7 +3,7 @@
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use lightlab::app::LightlabApp;
+use lightlab::app::{AppOptions, LightlabApp};
 use lightlab::attenuation::coefficients_for_range;
 
 fn scratch(name: &str) -> std::path::PathBuf {
@@ -17,6 +17,11 @@ fn scratch(name: &str) -> std::path::PathBuf {
 
 /// The editor in a harness, or None (with a printed reason) without an adapter.
 fn editor() -> Option<Harness<'static, LightlabApp>> {
+    editor_with(None)
+}
+
+/// The editor keeping its session and recovery files in `data_dir`.
+fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, LightlabApp>> {
     if let Err(e) = lightlab::render::headless::Gpu::new(None) {
         assert!(
             std::env::var("CI").as_deref() != Ok("true"),
@@ -28,13 +33,26 @@ fn editor() -> Option<Harness<'static, LightlabApp>> {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         .wgpu()
-        .build_eframe(|cc| {
-            let mut app = LightlabApp::new(cc);
-            app.set_native_dialogs(false);
-            app
+        .build_eframe(move |cc| {
+            LightlabApp::with_options(
+                cc,
+                AppOptions {
+                    data_dir,
+                    native_dialogs: Some(false),
+                },
+            )
         });
     harness.run();
     Some(harness)
+}
+
+fn latest(harness: &Harness<'_, LightlabApp>) -> String {
+    harness
+        .state()
+        .messages()
+        .latest()
+        .map(|m| m.text.clone())
+        .unwrap_or_default()
 }
 
 fn select(harness: &mut Harness<'_, LightlabApp>, light: &str) {
@@ -317,4 +335,336 @@ fn the_quality_window_runs_the_quick_report_without_freezing() {
     );
     let report = harness.state().quality.report().expect("done");
     assert!(report.configs.len() >= 7);
+}
+
+#[test]
+fn a_failed_save_keeps_the_old_file_and_the_unsaved_mark() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("failed-save");
+    let good = dir.join("good.ron");
+    harness.state_mut().save_to(&good);
+    let before = std::fs::read(&good).expect("saved");
+    select(&mut harness, "Point light 0");
+    harness
+        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+        .set_value_accesskit(3.0);
+    harness.run();
+    assert!(harness.state().is_dirty());
+    for bad in [good.join("below-a-file.ron"), dir.clone()] {
+        harness.state_mut().save_to(&bad);
+        harness.run();
+        let message = latest(&harness);
+        assert!(message.starts_with(&bad.display().to_string()), "{message}");
+        assert!(message.contains("cannot save"), "{message}");
+        assert!(
+            harness.state().is_dirty(),
+            "still unsaved after failing to write {}",
+            bad.display()
+        );
+        assert_eq!(
+            harness.state().path(),
+            Some(good.as_path()),
+            "the document still belongs to its file"
+        );
+    }
+    assert_eq!(std::fs::read(&good).expect("read"), before);
+}
+
+#[test]
+fn screenshot_failures_are_reported_and_the_editor_carries_on() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("screenshot-fail");
+    // The path is a folder.
+    assert!(
+        harness
+            .state_mut()
+            .export_screenshot(Some(dir.clone()))
+            .is_none()
+    );
+    let message = latest(&harness);
+    assert!(
+        message.starts_with(&dir.display().to_string()) && message.contains("cannot save"),
+        "{message}"
+    );
+    // Larger than the memory budget (an out-of-memory stand-in).
+    let big = dir.join("huge.png");
+    harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .renderer
+        .image_budget_bytes = 16 << 20;
+    harness.state_mut().screenshot_settings().size = lightlab::app::ScreenshotSize::UltraHd;
+    assert!(
+        harness
+            .state_mut()
+            .export_screenshot(Some(big.clone()))
+            .is_none()
+    );
+    let message = latest(&harness);
+    assert!(
+        message.contains("huge.png") && message.contains("MiB"),
+        "{message}"
+    );
+    assert!(!big.exists());
+    // The viewport still renders after an edit.
+    let frames = harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .frames_rendered;
+    select(&mut harness, "Point light 1");
+    harness
+        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+        .set_value_accesskit(2.0);
+    harness.run();
+    assert!(
+        harness
+            .state()
+            .viewport()
+            .expect("viewport")
+            .frames_rendered
+            > frames
+    );
+}
+
+#[test]
+fn unsaved_work_is_autosaved_and_offered_after_a_crash() {
+    let data = scratch("recovery");
+    let recovery = data.join("recovery.ron");
+    let edited = {
+        let Some(mut harness) = editor_with(Some(data.clone())) else {
+            return;
+        };
+        select(&mut harness, "Point light 0");
+        for i in 0..5 {
+            harness
+                .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+                .set_value_accesskit(1.0 + f64::from(i));
+            harness.run();
+        }
+        assert!(recovery.is_file(), "five edits write the recovery file");
+        harness.state().scene().clone()
+        // The harness is dropped here without on_exit: a crash.
+    };
+    let Some(mut harness) = editor_with(Some(data.clone())) else {
+        return;
+    };
+    assert_ne!(
+        harness.state().scene(),
+        &edited,
+        "not restored before the user says so"
+    );
+    harness.get_by_label("Recover").click();
+    harness.run();
+    assert_eq!(harness.state().scene(), &edited);
+    assert!(
+        harness.state().is_dirty(),
+        "recovered changes are still unsaved"
+    );
+    // A clean exit writes the session and removes the recovery file.
+    eframe::App::on_exit(harness.state_mut());
+    assert!(!recovery.exists());
+    let session = std::fs::read_to_string(data.join("session.ron")).expect("session written");
+    assert!(session.contains("Point light 0"));
+
+    // Declining an offer removes the file.
+    std::fs::write(&recovery, &session).expect("write");
+    let Some(mut harness) = editor_with(Some(data.clone())) else {
+        return;
+    };
+    harness.get_by_label("Discard them").click();
+    harness.run();
+    assert!(!recovery.exists());
+}
+
+#[test]
+fn a_broken_session_file_is_reported_and_left_alone() {
+    let data = scratch("bad-session");
+    let session = data.join("session.ron");
+    std::fs::write(&session, "(scene: (camera: (near: ").expect("write");
+    let Some(harness) = editor_with(Some(data.clone())) else {
+        return;
+    };
+    let text: Vec<String> = harness
+        .state()
+        .messages()
+        .all()
+        .iter()
+        .map(|m| m.text.clone())
+        .collect();
+    assert!(
+        text.iter()
+            .any(|t| t.contains(&session.display().to_string())),
+        "{text:?}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&session).expect("read"),
+        "(scene: (camera: (near: "
+    );
+}
+
+#[test]
+fn a_preset_with_a_missing_texture_opens_with_a_warning_and_keeps_the_path() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("missing-texture");
+    let path = dir.join("lost.ron");
+    let text = lightlab::scene::preset::BUILTIN_PRESETS[0].text.replace(
+        "specular_map: Builtin(ContainerSpecular)",
+        "specular_map: File(\"maps/steel.png\")",
+    );
+    std::fs::write(&path, &text).expect("write");
+    harness.state_mut().open_path(&path);
+    harness.run();
+    let all: Vec<String> = harness
+        .state()
+        .messages()
+        .all()
+        .iter()
+        .map(|m| m.text.clone())
+        .collect();
+    let missing = dir.join("maps/steel.png").display().to_string();
+    assert!(
+        all.iter()
+            .any(|m| m.contains(&missing) && m.contains("placeholder")),
+        "{all:?}"
+    );
+    harness.state_mut().save_to(&path);
+    assert!(
+        std::fs::read_to_string(&path)
+            .expect("read")
+            .contains("File(\"maps/steel.png\")")
+    );
+}
+
+#[test]
+fn a_lost_device_is_reported_the_scene_saved_and_rendering_goes_on() {
+    let data = scratch("device-lost");
+    let Some(mut harness) = editor_with(Some(data.clone())) else {
+        return;
+    };
+    select(&mut harness, "Point light 0");
+    harness
+        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+        .set_value_accesskit(4.0);
+    harness.run();
+    harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .simulate_device_loss();
+    for _ in 0..3 {
+        harness.step();
+    }
+    let all: Vec<String> = harness
+        .state()
+        .messages()
+        .all()
+        .iter()
+        .map(|m| m.text.clone())
+        .collect();
+    assert!(all.iter().any(|m| m.contains("device was lost")), "{all:?}");
+    assert!(
+        data.join("recovery.ron").is_file(),
+        "the scene was saved at once"
+    );
+    assert!(
+        harness
+            .state()
+            .viewport()
+            .expect("viewport")
+            .on_fallback_device()
+    );
+    let frames = harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .frames_rendered;
+    harness
+        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+        .set_value_accesskit(1.0);
+    harness.run();
+    assert!(
+        harness
+            .state()
+            .viewport()
+            .expect("viewport")
+            .frames_rendered
+            > frames
+    );
+    let pixels = harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .read_pixels()
+        .expect("a frame");
+    assert!(pixels.pixels().any(|p| p[0] > 100));
+    let shot = data.join("after-loss.png");
+    assert!(
+        harness
+            .state_mut()
+            .export_screenshot(Some(shot.clone()))
+            .is_some(),
+        "{}",
+        latest(&harness)
+    );
+    assert!(shot.is_file());
+}
+
+#[test]
+fn a_broken_shader_reload_keeps_the_last_good_shader() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("shaders");
+    let path = dir.join("lighting.wgsl");
+    std::fs::write(
+        &path,
+        lightlab::render::shader::LIGHTING_WGSL.replace("fn attenuation(", "fn attenuation((("),
+    )
+    .expect("write");
+    let before = frame(&harness);
+    harness.state_mut().reload_shaders_from(&dir);
+    harness.run();
+    let message = latest(&harness);
+    assert!(
+        message.starts_with(&path.display().to_string()) && message.contains("last good shader"),
+        "{message}"
+    );
+    // Edits still render with the old shader.
+    select(&mut harness, "Point light 0");
+    harness
+        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+        .set_value_accesskit(0.8);
+    harness.run();
+    assert_eq!(
+        frame(&harness),
+        before,
+        "the same shader drew the same scene"
+    );
+    std::fs::write(&path, lightlab::render::shader::LIGHTING_WGSL).expect("write");
+    harness.state_mut().reload_shaders_from(&dir);
+    harness.run();
+    assert!(
+        latest(&harness).starts_with("Reloaded"),
+        "{}",
+        latest(&harness)
+    );
+}
+
+#[test]
+fn the_most_point_lights_are_all_the_editor_adds() {
+    let Some(mut harness) = editor() else { return };
+    let full = lightlab::render::bench::with_point_lights(
+        harness.state().scene(),
+        lightlab::scene::MAX_POINT_LIGHTS,
+    );
+    let dir = scratch("crowded");
+    let path = dir.join("crowded.ron");
+    lightlab::scene::preset::save(&full, &path).expect("save");
+    harness.state_mut().open_path(&path);
+    harness.run();
+    assert_eq!(harness.state().scene().point_lights.len(), 128);
+    harness.get_by_label("+ Point light").click();
+    harness.run();
+    assert_eq!(harness.state().scene().point_lights.len(), 128);
+    harness.get_by_label_contains("most point lights it can hold (128)");
 }

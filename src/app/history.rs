@@ -18,6 +18,8 @@ pub struct History {
     redo: Vec<Scene>,
     /// The scene before the gesture in progress.
     pending: Option<Scene>,
+    /// Steps recorded since the start (for "autosave every few edits").
+    steps: u64,
 }
 
 impl History {
@@ -33,6 +35,7 @@ impl History {
     /// Ends the gesture in progress, if any, making it one undo step.
     pub fn settle(&mut self) {
         if let Some(before) = self.pending.take() {
+            self.steps += 1;
             self.undo.push(before);
             if self.undo.len() > MAX_STEPS {
                 self.undo.remove(0);
@@ -68,9 +71,17 @@ impl History {
         !self.redo.is_empty()
     }
 
-    /// Forgets everything (a new document).
+    /// How many edit steps were recorded since the start.
+    #[must_use]
+    pub const fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Forgets the stacks (a new document); the step count goes on.
     pub fn clear(&mut self) {
-        *self = Self::default();
+        self.undo.clear();
+        self.redo.clear();
+        self.pending = None;
     }
 }
 

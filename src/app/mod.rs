@@ -14,6 +14,7 @@ pub mod history;
 pub mod messages;
 pub mod panels;
 pub mod quality;
+pub mod recovery;
 mod screenshot;
 pub mod smoke;
 pub mod viewport;
@@ -36,8 +37,6 @@ use viewport::Viewport;
 use crate::scene::preset::{self, BUILTIN_PRESETS};
 use crate::scene::{Camera, Map, Scene};
 
-/// The key of the persisted session.
-pub const SESSION_KEY: &str = "lightlab-session";
 /// The most recent files remembered.
 const RECENT: usize = 8;
 
@@ -99,8 +98,7 @@ pub struct LightlabApp {
     thumbs: Thumbnails,
     dialogs: files::Dialogs,
     confirm: Option<Replace>,
-    screenshot_open: bool,
-    messages_open: bool,
+    windows: Windows,
     title: String,
     allow_close: bool,
     /// The last screenshot written (for tests and the status bar).
@@ -108,6 +106,26 @@ pub struct LightlabApp {
     smoke: Option<smoke::Smoke>,
     /// The Quality window (the quick accuracy/cost report).
     pub quality: quality::Quality,
+    data: Option<recovery::DataDir>,
+    recovery_offer: Option<Session>,
+    autosaved_at: u64,
+    recovery_written: bool,
+}
+
+/// Which of the editor's optional windows are open.
+#[derive(Clone, Copy, Debug, Default)]
+struct Windows {
+    screenshot: bool,
+    messages: bool,
+}
+
+/// How the editor starts.
+#[derive(Clone, Debug, Default)]
+pub struct AppOptions {
+    /// Where the session and recovery files live (None: nowhere, nothing persists).
+    pub data_dir: Option<PathBuf>,
+    /// Native file dialogs (true), the path field (false), or decide by the desktop (None).
+    pub native_dialogs: Option<bool>,
 }
 
 impl std::fmt::Debug for LightlabApp {
@@ -152,23 +170,58 @@ impl LightlabApp {
     /// The editor, restoring the last session when there is one.
     #[must_use]
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        // A smoke run neither restores nor overwrites the user's files.
+        let data_dir = if smoke::Smoke::from_env().is_some() {
+            None
+        } else {
+            recovery::DataDir::from_env().map(|d| d.0)
+        };
+        Self::with_options(
+            cc,
+            AppOptions {
+                data_dir,
+                native_dialogs: None,
+            },
+        )
+    }
+
+    /// The editor with explicit options (tests use their own data folder and the path field).
+    #[must_use]
+    pub fn with_options(cc: &eframe::CreationContext<'_>, options: AppOptions) -> Self {
         let mut messages = Messages::default();
-        // A smoke run neither restores nor overwrites the user's session.
-        let smoke = smoke::Smoke::from_env().is_some();
-        let session = cc
-            .storage
-            .filter(|_| !smoke)
-            .and_then(|s| eframe::get_value::<Session>(s, SESSION_KEY))
-            .unwrap_or_default();
+        let data = options.data_dir.map(recovery::DataDir);
+        let session = match data.as_ref().map(recovery::DataDir::load_session) {
+            Some(Ok(Some(s))) => s,
+            Some(Err(e)) => {
+                messages.warn(format!(
+                    "the last session could not be read ({e}); starting with the classic scene"
+                ));
+                Session::default()
+            }
+            _ => Session::default(),
+        };
         let viewport = cc.wgpu_render_state.as_ref().map(Viewport::new);
         if viewport.is_none() {
             messages.error("lightlab needs eframe's wgpu renderer; the viewport is off.");
         }
         let mut app = Self::with_session(session, viewport, messages);
+        if let Some(native) = options.native_dialogs {
+            app.dialogs.use_native = native;
+        }
         if let Some(v) = &app.viewport {
             let name = v.adapter_name();
             app.messages.info(format!("Rendering on {name}"));
         }
+        if let Some(d) = &data {
+            match d.load_recovery() {
+                Ok(Some(s)) => app.recovery_offer = Some(s),
+                Ok(None) => {}
+                Err(e) => app.messages.warn(format!(
+                    "a recovery file exists but cannot be read ({e}); it was left in place"
+                )),
+            }
+        }
+        app.data = data;
         app
     }
 
@@ -181,13 +234,16 @@ impl LightlabApp {
             thumbs: Thumbnails::default(),
             dialogs: files::Dialogs::new(),
             confirm: None,
-            screenshot_open: false,
-            messages_open: false,
+            windows: Windows::default(),
             title: String::new(),
             allow_close: false,
             last_screenshot: None,
             smoke: smoke::Smoke::from_env(),
             quality: quality::Quality::default(),
+            data: None,
+            recovery_offer: None,
+            autosaved_at: 0,
+            recovery_written: false,
         };
         app.update_asset_dir();
         app
@@ -230,6 +286,16 @@ impl LightlabApp {
     #[must_use]
     pub fn viewport(&self) -> Option<&Viewport> {
         self.viewport.as_ref()
+    }
+
+    /// The viewport, to change (None without wgpu).
+    pub fn viewport_mut(&mut self) -> Option<&mut Viewport> {
+        self.viewport.as_mut()
+    }
+
+    /// The screenshot settings, to change.
+    pub fn screenshot_settings(&mut self) -> &mut ScreenshotSettings {
+        &mut self.session.screenshot
     }
 
     /// Uses the native file dialogs (true) or the built-in path field (false).
@@ -426,6 +492,147 @@ impl LightlabApp {
         }
     }
 
+    /// Writes the session file; a failure is reported and changes nothing else.
+    fn save_session(&mut self) {
+        if let Some(d) = &self.data
+            && let Err(e) = d.save_session(&self.session)
+        {
+            self.messages
+                .error(format!("the session could not be saved: {e}"));
+        }
+    }
+
+    /// Every few edits with unsaved changes, writes the recovery file; once the scene is
+    /// saved (or back to saved), removes it.
+    fn autosave(&mut self) {
+        let Some(d) = &self.data else { return };
+        if !self.is_dirty() {
+            if self.recovery_written {
+                d.remove_recovery();
+                self.recovery_written = false;
+            }
+            self.autosaved_at = self.history.steps();
+            return;
+        }
+        if self.history.steps() >= self.autosaved_at + recovery::AUTOSAVE_EVERY {
+            match d.save_recovery(&self.session) {
+                Ok(()) => self.recovery_written = true,
+                Err(e) => self.messages.error(format!("autosave failed: {e}")),
+            }
+            self.autosaved_at = self.history.steps();
+        }
+    }
+
+    /// The recovery file, if the editor keeps one.
+    #[must_use]
+    pub fn recovery_path(&self) -> Option<PathBuf> {
+        self.data.as_ref().map(recovery::DataDir::recovery_path)
+    }
+
+    /// Reacts to a lost GPU device: saves the scene to the recovery file at once and moves
+    /// rendering to a fresh device.
+    fn device_loss(&mut self) {
+        let Some(v) = &mut self.viewport else { return };
+        let Some((reason, switched)) = v.take_device_loss() else {
+            return;
+        };
+        let saved = match &self.data {
+            Some(d) => match d.save_recovery(&self.session) {
+                Ok(()) => {
+                    self.recovery_written = true;
+                    format!("the scene was saved to {}", d.recovery_path().display())
+                }
+                Err(e) => format!("the recovery file could not be written ({e})"),
+            },
+            None => "the scene is kept in memory".to_owned(),
+        };
+        match switched {
+            Ok(name) => self.messages.error(format!(
+                "The GPU device was lost ({reason}); {saved}. Rendering now continues on {name}."
+            )),
+            Err(e) => self.messages.error(format!(
+                "The GPU device was lost ({reason}) and no new one could be opened ({e}); {saved}."
+            )),
+        }
+        self.update_asset_dir();
+    }
+
+    /// Where shaders are reloaded from: `LIGHTLAB_SHADER_DIR`, else the source tree's
+    /// `shaders/` when it exists.
+    #[must_use]
+    pub fn shader_dir() -> Option<PathBuf> {
+        std::env::var_os("LIGHTLAB_SHADER_DIR")
+            .map(PathBuf::from)
+            .or_else(|| Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders")))
+            .filter(|d| d.join("lighting.wgsl").is_file())
+    }
+
+    /// Reloads `lighting.wgsl` from `dir`; a broken shader keeps the last good one and the
+    /// error (naming the file) is shown.
+    pub fn reload_shaders_from(&mut self, dir: &Path) {
+        let path = dir.join("lighting.wgsl");
+        let text = match std::fs::read_to_string(&path) {
+            Ok(t) => t,
+            Err(e) => {
+                self.messages
+                    .error(format!("{}: cannot read the shader: {e}", path.display()));
+                return;
+            }
+        };
+        let scene = self.render_scene();
+        let Some(v) = &mut self.viewport else { return };
+        match v.reload_shader(text, &scene) {
+            Ok(()) => self.messages.info(format!("Reloaded {}", path.display())),
+            Err(e) => self.messages.error(format!(
+                "{}: {e}; the last good shader stays in use",
+                path.display()
+            )),
+        }
+    }
+
+    fn recovery_window(&mut self, ctx: &egui::Context) {
+        let Some(offer) = &self.recovery_offer else {
+            return;
+        };
+        let name = offer.path.as_ref().map_or_else(
+            || "an untitled scene".to_owned(),
+            |p| p.display().to_string(),
+        );
+        let mut choice = None;
+        egui::Modal::new(egui::Id::unique("recover")).show(ctx, |ui| {
+            ui.heading("Recover unsaved changes?");
+            ui.label(format!(
+                "lightlab did not close cleanly last time. Unsaved changes to {name} were kept."
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Recover").clicked() {
+                    choice = Some(true);
+                }
+                if ui.button("Discard them").clicked() {
+                    choice = Some(false);
+                }
+            });
+        });
+        match choice {
+            Some(true) => {
+                if let Some(s) = self.recovery_offer.take() {
+                    self.session = s;
+                    self.history.clear();
+                    self.update_asset_dir();
+                    self.messages
+                        .info(format!("Recovered the unsaved changes to {name}"));
+                }
+            }
+            Some(false) => {
+                self.recovery_offer = None;
+                if let Some(d) = &self.data {
+                    d.remove_recovery();
+                }
+            }
+            None => {}
+        }
+    }
+
     /// Starts the quick quality report of the current view on a helper thread.
     pub fn start_quality_report(&mut self) {
         let Some(v) = &self.viewport else {
@@ -510,6 +717,11 @@ impl LightlabApp {
         if pressed(Modifiers::NONE, Key::F12) {
             self.export_screenshot(None);
         }
+        if pressed(Modifiers::COMMAND, Key::R)
+            && let Some(dir) = Self::shader_dir()
+        {
+            self.reload_shaders_from(&dir);
+        }
     }
 
     fn dropped_files(&mut self, ctx: &egui::Context) {
@@ -562,12 +774,28 @@ impl LightlabApp {
                 }
                 ui.separator();
                 if ui.button("Export screenshot…").clicked() {
-                    self.screenshot_open = true;
+                    self.windows.screenshot = true;
                 }
                 ui.checkbox(&mut self.dialogs.use_native, "Use system file dialogs");
                 ui.separator();
                 if ui.button("Quit").clicked() {
                     commands.push(Replace::Quit);
+                }
+            });
+            ui.menu_button("View", |ui| {
+                let dir = Self::shader_dir();
+                if ui
+                    .add_enabled(dir.is_some(), egui::Button::new("Reload shaders  Ctrl+R"))
+                    .on_disabled_hover_text(
+                        "Set LIGHTLAB_SHADER_DIR to a folder with lighting.wgsl",
+                    )
+                    .clicked()
+                    && let Some(d) = dir
+                {
+                    self.reload_shaders_from(&d);
+                }
+                if ui.button("Quality…").clicked() {
+                    self.quality.open = true;
                 }
             });
             ui.menu_button("Edit", |ui| {
@@ -601,7 +829,7 @@ impl LightlabApp {
                 .on_hover_text("F12 exports at once")
                 .clicked()
             {
-                self.screenshot_open = true;
+                self.windows.screenshot = true;
             }
             if ui
                 .button("Quality…")
@@ -621,7 +849,7 @@ impl LightlabApp {
                 .button(format!("Messages ({})", self.messages.all().len()))
                 .clicked()
             {
-                self.messages_open = !self.messages_open;
+                self.windows.messages = !self.windows.messages;
             }
             if let Some(m) = self.messages.latest() {
                 let color = match m.level {
@@ -645,7 +873,7 @@ impl LightlabApp {
     }
 
     fn messages_window(&mut self, ctx: &egui::Context) {
-        let mut open = self.messages_open;
+        let mut open = self.windows.messages;
         egui::Window::new("Messages")
             .open(&mut open)
             .default_width(520.0)
@@ -663,7 +891,7 @@ impl LightlabApp {
                         }
                     });
             });
-        self.messages_open = open;
+        self.windows.messages = open;
     }
 
     fn confirm_window(&mut self, ctx: &egui::Context) {
@@ -794,7 +1022,7 @@ impl eframe::App for LightlabApp {
                 });
             });
 
-        // The one place edits land: undo, unsaved mark, new frame.
+        // The one place edits land: undo, unsaved mark, new frame, autosave.
         if edited != before {
             self.history.record(&before);
             self.session.scene = edited;
@@ -803,6 +1031,8 @@ impl eframe::App for LightlabApp {
         if !ctx.input(|i| i.pointer.any_down()) {
             self.history.settle();
         }
+        self.autosave();
+        self.device_loss();
         self.commands(commands);
         for r in replace {
             self.replace(r, &ctx);
@@ -819,6 +1049,7 @@ impl eframe::App for LightlabApp {
         }
         self.messages_window(&ctx);
         self.confirm_window(&ctx);
+        self.recovery_window(&ctx);
         let title = self.title();
         if title != self.title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
@@ -826,9 +1057,16 @@ impl eframe::App for LightlabApp {
         }
     }
 
-    fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        if self.smoke.is_none() {
-            eframe::set_value(storage, SESSION_KEY, &self.session);
+    fn save(&mut self, _storage: &mut dyn eframe::Storage) {
+        // eframe's storage keeps the UI layout; the session goes to our own atomic file.
+        self.save_session();
+    }
+
+    fn on_exit(&mut self) {
+        self.save_session();
+        // A clean exit: nothing to recover next time.
+        if let Some(d) = &self.data {
+            d.remove_recovery();
         }
     }
 
@@ -908,7 +1146,7 @@ impl LightlabApp {
     }
 
     fn screenshot_window(&mut self, ctx: &egui::Context) {
-        if !self.screenshot_open {
+        if !self.windows.screenshot {
             return;
         }
         let mut open = true;
@@ -942,7 +1180,7 @@ impl LightlabApp {
             }
             None => {}
         }
-        self.screenshot_open = open;
+        self.windows.screenshot = open;
     }
 }
 

@@ -8,13 +8,23 @@
 //! saves. A new frame is rendered only when
 //! something changed (`request`), never while idle.
 
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use eframe::egui_wgpu::{self, wgpu};
 
-use crate::render::headless::sample_counts;
+use crate::render::headless::{Gpu, render_image, sample_counts};
 use crate::render::{RenderError, RenderTarget, Renderer, TargetKind};
 use crate::scene::Scene;
+
+/// After the window's device was lost: a fresh headless device whose frames reach the screen
+/// through the CPU (slower, but the editor carries on).
+struct Fallback {
+    /// Keeps the new device alive.
+    _gpu: Gpu,
+    texture: Option<egui::TextureHandle>,
+    image: Option<image::RgbaImage>,
+}
 
 /// The viewport's renderer, target and egui texture.
 pub struct Viewport {
@@ -29,6 +39,8 @@ pub struct Viewport {
     /// Time of the last frame: recording, submitting and waiting for the GPU.
     pub last_frame_time: Option<Duration>,
     last_error: Option<String>,
+    lost: Arc<Mutex<Option<String>>>,
+    fallback: Option<Fallback>,
 }
 
 impl std::fmt::Debug for Viewport {
@@ -44,6 +56,15 @@ impl Viewport {
     #[must_use]
     pub fn new(render_state: &egui_wgpu::RenderState) -> Self {
         crate::render::headless::install_error_handler(&render_state.device);
+        let lost = Arc::new(Mutex::new(None));
+        let flag = Arc::clone(&lost);
+        render_state
+            .device
+            .set_device_lost_callback(move |reason, message| {
+                if let Ok(mut l) = flag.lock() {
+                    *l = Some(format!("{reason:?}: {message}"));
+                }
+            });
         let renderer = Renderer::new(
             render_state.device.clone(),
             render_state.queue.clone(),
@@ -58,7 +79,51 @@ impl Viewport {
             frames_rendered: 0,
             last_frame_time: None,
             last_error: None,
+            lost,
+            fallback: None,
         }
+    }
+
+    /// If the device was lost since the last call: switches to a fresh headless device (the
+    /// renderer is replaced, so screenshots and reports keep working) and returns the reason
+    /// and whether the switch worked.
+    pub fn take_device_loss(&mut self) -> Option<(String, Result<String, RenderError>)> {
+        let reason = self.lost.lock().ok()?.take()?;
+        let switched = Gpu::new(None).map(|gpu| {
+            let name = crate::render::headless::describe(&gpu.info);
+            self.renderer = gpu.renderer();
+            self.fallback = Some(Fallback {
+                _gpu: gpu,
+                texture: None,
+                image: None,
+            });
+            self.needs_render = true;
+            name
+        });
+        Some((reason, switched))
+    }
+
+    /// Destroys the device, as a driver reset would (for the fault-injection tests).
+    pub fn simulate_device_loss(&self) {
+        self.render_state.device.destroy();
+        let _ = self.render_state.device.poll(wgpu::PollType::Poll);
+    }
+
+    /// Whether frames come from the fallback device.
+    #[must_use]
+    pub fn on_fallback_device(&self) -> bool {
+        self.fallback.is_some()
+    }
+
+    /// Replaces the lighting shader template; on error the last good shader stays.
+    pub fn reload_shader(&mut self, template: String, scene: &Scene) -> Result<(), RenderError> {
+        let Some(target) = &self.target else {
+            return Err(RenderError::Gpu("no frame yet".into()));
+        };
+        self.renderer
+            .set_lighting_template(template, scene, target)?;
+        self.needs_render = true;
+        Ok(())
     }
 
     /// Asks for a new frame (the scene, camera or options changed).
@@ -124,6 +189,9 @@ impl Viewport {
             ((rect.height() * ppp).round() as u32).clamp(1, 16_384),
         ];
         let samples = self.renderer.supported_samples(scene.render.msaa);
+        if self.fallback.is_some() {
+            return self.paint_fallback(ui, rect, scene, size, samples);
+        }
         self.ensure_target(size, samples);
         let mut error = None;
         if self.needs_render
@@ -161,14 +229,84 @@ impl Viewport {
         error
     }
 
+    /// Renders on the fallback device and shows the frame through an egui texture.
+    fn paint_fallback(
+        &mut self,
+        ui: &egui::Ui,
+        rect: egui::Rect,
+        scene: &Scene,
+        size: [u32; 2],
+        samples: u32,
+    ) -> Option<RenderError> {
+        let mut error = None;
+        let stale = self
+            .fallback
+            .as_ref()
+            .and_then(|f| f.image.as_ref())
+            .is_none_or(|i| i.dimensions() != (size[0], size[1]));
+        if self.needs_render || stale {
+            let start = Instant::now();
+            match render_image(
+                &mut self.renderer,
+                scene,
+                size[0],
+                size[1],
+                samples,
+                &mut |_, _| {},
+            ) {
+                Ok(image) => {
+                    let color = egui::ColorImage::from_rgba_unmultiplied(
+                        [image.width() as usize, image.height() as usize],
+                        image.as_raw(),
+                    );
+                    if let Some(f) = &mut self.fallback {
+                        match &mut f.texture {
+                            Some(t) => t.set(color, egui::TextureOptions::LINEAR),
+                            None => {
+                                f.texture = Some(ui.ctx().load_texture(
+                                    "lightlab fallback frame",
+                                    color,
+                                    egui::TextureOptions::LINEAR,
+                                ));
+                            }
+                        }
+                        f.image = Some(image);
+                    }
+                    self.last_frame_time = Some(start.elapsed());
+                    self.frames_rendered += 1;
+                }
+                Err(e) => error = Some(e),
+            }
+            self.needs_render = false;
+        }
+        if let Some(t) = self.fallback.as_ref().and_then(|f| f.texture.as_ref()) {
+            ui.painter().image(
+                t.id(),
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                egui::Color32::WHITE,
+            );
+        }
+        error
+    }
+
     /// The size of the current frame in physical pixels.
     #[must_use]
     pub fn size(&self) -> Option<(u32, u32)> {
+        if let Some(image) = self.fallback.as_ref().and_then(|f| f.image.as_ref()) {
+            return Some(image.dimensions());
+        }
         self.target.as_ref().map(|t| (t.width, t.height))
     }
 
     /// Reads the last frame back (for tests and "copy frame").
     pub fn read_pixels(&self) -> Result<image::RgbaImage, RenderError> {
+        if let Some(f) = &self.fallback {
+            return f
+                .image
+                .clone()
+                .ok_or_else(|| RenderError::Gpu("no frame yet".into()));
+        }
         let target = self
             .target
             .as_ref()

@@ -81,6 +81,15 @@ impl Gpu {
     /// Opens an adapter without a window. `name` picks the first adapter whose name
     /// contains it (case-insensitive).
     pub fn new(name: Option<&str>) -> Result<Self, RenderError> {
+        Self::with_limits(name, None)
+    }
+
+    /// [`Gpu::new`] with the device limited to `limits` (None: all the adapter offers), e.g.
+    /// to try what a smaller GPU would do.
+    pub fn with_limits(
+        name: Option<&str>,
+        limits: Option<wgpu::Limits>,
+    ) -> Result<Self, RenderError> {
         let start = Instant::now();
         // Vulkan, Metal and DX12 first; GL only when none of them has an adapter (or when
         // WGPU_BACKEND asks for it), which also keeps EGL's start-up noise away.
@@ -126,7 +135,7 @@ impl Gpu {
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("lightlab device"),
             required_features,
-            required_limits: adapter.limits(),
+            required_limits: limits.unwrap_or_else(|| adapter.limits()),
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(format!("{}: {e}", describe(&info))))?;
@@ -193,7 +202,21 @@ pub fn render_image_in_tiles(
     let samples = renderer.supported_samples(samples);
     let (cols, rows) = (width.div_ceil(side), height.div_ceil(side));
     let full_aspect = f64::from(width) / f64::from(height);
-    let mut out = RgbaImage::new(width, height);
+    let bytes = u64::from(width) * u64::from(height) * 4;
+    if bytes > renderer.image_budget_bytes {
+        return Err(RenderError::Gpu(format!(
+            "a {width}×{height} image needs {} MiB, more than the {} MiB allowed",
+            bytes >> 20,
+            renderer.image_budget_bytes >> 20
+        )));
+    }
+    let mut buffer: Vec<u8> = Vec::new();
+    buffer.try_reserve_exact(bytes as usize).map_err(|e| {
+        RenderError::Gpu(format!("out of memory for a {width}×{height} image: {e}"))
+    })?;
+    buffer.resize(bytes as usize, 0);
+    let mut out = RgbaImage::from_raw(width, height, buffer)
+        .ok_or_else(|| RenderError::Gpu("image buffer has the wrong size".into()))?;
     let mut target: Option<RenderTarget> = None;
     for row in 0..rows {
         for col in 0..cols {
@@ -221,8 +244,14 @@ pub fn render_image_in_tiles(
                         label: Some("lightlab tile"),
                     });
             let tile = tile_transform(width, height, x0, y0, w, h);
+            let scope = renderer
+                .device()
+                .push_error_scope(wgpu::ErrorFilter::OutOfMemory);
             renderer.encode(scene, t, &mut encoder, tile, Some(full_aspect), None)?;
             renderer.queue().submit([encoder.finish()]);
+            if let Some(e) = pollster::block_on(scope.pop()) {
+                return Err(RenderError::Gpu(format!("the GPU ran out of memory: {e}")));
+            }
             let pixels = t.read_rgba8(renderer.device(), renderer.queue())?;
             image::imageops::replace(&mut out, &pixels, i64::from(x0), i64::from(y0));
             progress(row * cols + col + 1, rows * cols);

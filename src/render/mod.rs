@@ -127,6 +127,9 @@ pub struct Renderer {
     pub mode: ShaderMode,
     /// What the lighting shader writes (default: the colour).
     pub probe: shader::Probe,
+    /// The most memory a whole image read back from the GPU may take (default 2 GiB): a
+    /// screenshot larger than this fails with a message instead of exhausting memory.
+    pub image_budget_bytes: u64,
 }
 
 /// The NDC transform that makes a projection draw only the tile (x0, y0, w, h) of a
@@ -223,6 +226,7 @@ impl Renderer {
             asset_dir: None,
             mode: ShaderMode::Specialized,
             probe: shader::Probe::Color,
+            image_budget_bytes: 2 << 30,
         }
     }
 

@@ -11,6 +11,7 @@ mod camera;
 pub mod extremes;
 mod light;
 mod material;
+mod migrate;
 pub mod preset;
 mod sanitize;
 pub mod validate;

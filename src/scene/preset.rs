@@ -4,7 +4,9 @@
 //! parse the RON into the scene's shape ([`PresetError::Syntax`], with line and column, also for
 //! unknown fields and wrong types), then check the values ([`PresetError::Invalid`], every
 //! problem with its field path). The `version` is read first, so a file from a newer lightlab
-//! says so instead of failing on a field this build does not know.
+//! says so instead of failing on a field this build does not know, and a file of an older
+//! version goes through its migration step ([`super::migrate`]); saving writes the current
+//! version.
 //!
 //! Saving writes the whole scene except empty light sections, deterministically (the same scene
 //! gives the same bytes), through [`crate::atomic_write`]. Image paths in a preset are relative
@@ -195,7 +197,13 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, PresetError> {
             found: probe.version,
         });
     }
-    let scene: Scene = options.from_str(text).map_err(|e| syntax_error(path, &e))?;
+    let scene: Scene = if probe.version == 0 {
+        let old: super::migrate::SceneV0 =
+            options.from_str(text).map_err(|e| syntax_error(path, &e))?;
+        super::migrate::v0_to_v1(old)
+    } else {
+        options.from_str(text).map_err(|e| syntax_error(path, &e))?
+    };
     let problems = validate(&scene);
     if problems.is_empty() {
         Ok(scene)

@@ -102,12 +102,30 @@ fn list_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
             },
         );
     }
+    buttons_ui(ui, scene, selection);
+    if scene.point_lights.len() >= MAX_POINT_LIGHTS {
+        ui.small(format!(
+            "The scene has the most point lights it can hold ({MAX_POINT_LIGHTS})."
+        ));
+    }
+    if scene.spot_lights.len() >= MAX_SPOT_LIGHTS {
+        ui.small(format!(
+            "The scene has the most spotlights it can hold ({MAX_SPOT_LIGHTS})."
+        ));
+    }
+}
+
+/// The buttons under the list: add, duplicate, remove, solo, all on.
+fn buttons_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
     ui.horizontal_wrapped(|ui| {
         if ui
             .add_enabled(
                 scene.point_lights.len() < MAX_POINT_LIGHTS,
                 egui::Button::new("+ Point light"),
             )
+            .on_disabled_hover_text(format!(
+                "A scene holds at most {MAX_POINT_LIGHTS} point lights"
+            ))
             .clicked()
         {
             let n = scene.point_lights.len();
@@ -123,6 +141,9 @@ fn list_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
                 scene.spot_lights.len() < MAX_SPOT_LIGHTS,
                 egui::Button::new("+ Spotlight"),
             )
+            .on_disabled_hover_text(format!(
+                "A scene holds at most {MAX_SPOT_LIGHTS} spotlights"
+            ))
             .clicked()
         {
             let n = scene.spot_lights.len();

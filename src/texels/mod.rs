@@ -13,6 +13,9 @@ use image::{ImageReader, RgbaImage};
 
 use crate::scene::{BuiltinTexture, Map};
 
+mod samples;
+pub use samples::{header_only_png, sample_images};
+
 /// Largest accepted image side, in pixels; larger headers fail before any pixel is decoded.
 pub const MAX_IMAGE_SIDE: u32 = 16_384;
 /// Largest allocation the decoder may make, in bytes.
@@ -47,15 +50,46 @@ fn limits() -> image::Limits {
     limits
 }
 
+/// The size check every image passes before any pixel is decoded: each side within
+/// [`MAX_IMAGE_SIDE`], the decoded RGBA within [`MAX_IMAGE_BYTES`].
+fn check_size(w: u32, h: u32, path: &Path) -> Result<(), TextureError> {
+    let fail = |message: String| {
+        Err(TextureError::Decode {
+            path: path.to_owned(),
+            message,
+        })
+    };
+    if w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
+        return fail(format!(
+            "{w}×{h} is larger than {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}"
+        ));
+    }
+    let bytes = u64::from(w) * u64::from(h) * 4;
+    if bytes > MAX_IMAGE_BYTES {
+        return fail(format!(
+            "{w}×{h} would need {} MiB decoded, more than the {} MiB limit",
+            bytes >> 20,
+            MAX_IMAGE_BYTES >> 20
+        ));
+    }
+    Ok(())
+}
+
 /// Decodes PNG or JPEG bytes into RGBA8 under the size limits; `path` names it in errors.
+/// The header is read first, so a forged size is refused before anything is allocated.
 pub fn decode(bytes: &[u8], path: &Path) -> Result<RgbaImage, TextureError> {
     let decode_error = |e: &dyn std::fmt::Display| TextureError::Decode {
         path: path.to_owned(),
         message: e.to_string(),
     };
-    let mut reader = ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| decode_error(&e))?;
+    let reader = || {
+        ImageReader::new(Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| decode_error(&e))
+    };
+    let (w, h) = reader()?.into_dimensions().map_err(|e| decode_error(&e))?;
+    check_size(w, h, path)?;
+    let mut reader = reader()?;
     reader.limits(limits());
     let image = reader.decode().map_err(|e| decode_error(&e))?;
     Ok(image.into_rgba8())
@@ -63,7 +97,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RgbaImage, TextureError> {
 
 /// Reads an image file's header only: its size, or why it would fail to load.
 pub fn probe(path: &Path) -> Result<(u32, u32), TextureError> {
-    let mut reader = ImageReader::open(path)
+    let reader = ImageReader::open(path)
         .map_err(|source| TextureError::Read {
             path: path.to_owned(),
             source,
@@ -73,17 +107,11 @@ pub fn probe(path: &Path) -> Result<(u32, u32), TextureError> {
             path: path.to_owned(),
             source,
         })?;
-    reader.limits(limits());
     let (w, h) = reader.into_dimensions().map_err(|e| TextureError::Decode {
         path: path.to_owned(),
         message: e.to_string(),
     })?;
-    if w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
-        return Err(TextureError::Decode {
-            path: path.to_owned(),
-            message: format!("{w}×{h} is larger than {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}"),
-        });
-    }
+    check_size(w, h, path)?;
     Ok((w, h))
 }
 
@@ -91,9 +119,9 @@ pub fn probe(path: &Path) -> Result<(u32, u32), TextureError> {
 #[must_use]
 pub const fn builtin_png(texture: BuiltinTexture) -> &'static [u8] {
     match texture {
-        BuiltinTexture::ContainerDiffuse => include_bytes!("../assets/container_diffuse.png"),
-        BuiltinTexture::ContainerSpecular => include_bytes!("../assets/container_specular.png"),
-        BuiltinTexture::ContainerEmission => include_bytes!("../assets/container_emission.png"),
+        BuiltinTexture::ContainerDiffuse => include_bytes!("../../assets/container_diffuse.png"),
+        BuiltinTexture::ContainerSpecular => include_bytes!("../../assets/container_specular.png"),
+        BuiltinTexture::ContainerEmission => include_bytes!("../../assets/container_emission.png"),
     }
 }
 

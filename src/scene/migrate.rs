@@ -1,0 +1,183 @@
+//! Reading presets of older versions: each old format has its types here and one explicit
+//! step to the next version.
+//!
+//! Version 0 is the lecture's own layout, as the first lightlab prototypes wrote it: the
+//! light structs of the "multiple lights" shader with their fields side by side
+//! (`DirLight { direction, ambient, diffuse, specular }`, `PointLight { position, constant,
+//! linear, quadratic, ambient, … }`, `SpotLight { …, cut_off_deg, outer_cut_off_deg }`),
+//! under the keys `dir_light`, `point_lights` and `spot_lights`, and no names or enable flags.
+//! Version 1 groups the colours (`colors`) and the terms (`attenuation`) and names every light.
+
+use serde::Deserialize;
+
+use super::{
+    Attenuation, Camera, DirectionalLight, LightColors, Material, Object, PointLight,
+    RenderOptions, Scene, SpotLight,
+};
+
+/// Version 0's directional light.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct DirLightV0 {
+    direction: [f32; 3],
+    ambient: [f32; 3],
+    diffuse: [f32; 3],
+    specular: [f32; 3],
+}
+
+impl Default for DirLightV0 {
+    fn default() -> Self {
+        let d = DirectionalLight::default();
+        Self {
+            direction: d.direction,
+            ambient: d.colors.ambient,
+            diffuse: d.colors.diffuse,
+            specular: d.colors.specular,
+        }
+    }
+}
+
+/// Version 0's point light.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct PointLightV0 {
+    position: [f32; 3],
+    constant: f32,
+    linear: f32,
+    quadratic: f32,
+    ambient: [f32; 3],
+    diffuse: [f32; 3],
+    specular: [f32; 3],
+}
+
+impl Default for PointLightV0 {
+    fn default() -> Self {
+        let p = PointLight::default();
+        Self {
+            position: p.position,
+            constant: p.attenuation.constant,
+            linear: p.attenuation.linear,
+            quadratic: p.attenuation.quadratic,
+            ambient: p.colors.ambient,
+            diffuse: p.colors.diffuse,
+            specular: p.colors.specular,
+        }
+    }
+}
+
+/// Version 0's spotlight.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct SpotLightV0 {
+    position: [f32; 3],
+    direction: [f32; 3],
+    attach_to_camera: bool,
+    cut_off_deg: f32,
+    outer_cut_off_deg: f32,
+    constant: f32,
+    linear: f32,
+    quadratic: f32,
+    ambient: [f32; 3],
+    diffuse: [f32; 3],
+    specular: [f32; 3],
+}
+
+impl Default for SpotLightV0 {
+    fn default() -> Self {
+        let s = SpotLight::default();
+        Self {
+            position: s.position,
+            direction: s.direction,
+            attach_to_camera: s.attach_to_camera,
+            cut_off_deg: s.inner_cutoff_deg,
+            outer_cut_off_deg: s.outer_cutoff_deg,
+            constant: s.attenuation.constant,
+            linear: s.attenuation.linear,
+            quadratic: s.attenuation.quadratic,
+            ambient: s.colors.ambient,
+            diffuse: s.colors.diffuse,
+            specular: s.colors.specular,
+        }
+    }
+}
+
+/// A version 0 preset.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub(super) struct SceneV0 {
+    version: u32,
+    description: String,
+    camera: Camera,
+    material: Material,
+    dir_light: Option<DirLightV0>,
+    point_lights: Vec<PointLightV0>,
+    spot_lights: Vec<SpotLightV0>,
+    objects: Vec<Object>,
+    background: Option<[f32; 3]>,
+    render: RenderOptions,
+}
+
+/// The one step from version 0 to version 1: group colours and terms, name the lights.
+pub(super) fn v0_to_v1(old: SceneV0) -> Scene {
+    let SceneV0 {
+        version: _,
+        description,
+        camera,
+        material,
+        dir_light,
+        point_lights,
+        spot_lights,
+        objects,
+        background,
+        render,
+    } = old;
+    let colors = |ambient, diffuse, specular| LightColors {
+        ambient,
+        diffuse,
+        specular,
+    };
+    Scene {
+        version: 1,
+        description,
+        camera,
+        material,
+        directional_light: dir_light.map(|d| DirectionalLight {
+            direction: d.direction,
+            colors: colors(d.ambient, d.diffuse, d.specular),
+            ..DirectionalLight::default()
+        }),
+        point_lights: point_lights
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| PointLight {
+                name: format!("Point light {i}"),
+                enabled: true,
+                position: p.position,
+                colors: colors(p.ambient, p.diffuse, p.specular),
+                attenuation: Attenuation::new(p.constant, p.linear, p.quadratic),
+            })
+            .collect(),
+        spot_lights: spot_lights
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| SpotLight {
+                name: if s.attach_to_camera {
+                    "Flashlight".to_owned()
+                } else {
+                    format!("Spotlight {i}")
+                },
+                enabled: true,
+                attach_to_camera: s.attach_to_camera,
+                position: s.position,
+                direction: s.direction,
+                inner_cutoff_deg: s.cut_off_deg,
+                outer_cutoff_deg: s.outer_cut_off_deg,
+                colors: colors(s.ambient, s.diffuse, s.specular),
+                attenuation: Attenuation::new(s.constant, s.linear, s.quadratic),
+            })
+            .collect(),
+        objects,
+        background: background.unwrap_or([0.1; 3]),
+        render,
+    }
+}
