@@ -222,6 +222,14 @@ impl LightlabApp {
             }
         }
         app.data = data;
+        // A smoke run can show a point light's editor (for the README's screenshot).
+        if let Ok(i) = std::env::var("LIGHTLAB_SMOKE_SELECT_POINT")
+            && let Ok(i) = i.parse::<usize>()
+            && app.smoke.is_some()
+            && i < app.session.scene.point_lights.len()
+        {
+            app.session.selection = Selection::Point(i);
+        }
         app
     }
 

@@ -2,7 +2,8 @@
 //! set to a PNG path, the editor renders `LIGHTLAB_SMOKE_FRAMES` frames (default 30) back to
 //! back, prints what they cost, captures the window's own framebuffer into the PNG and quits.
 //! The capture comes from eframe's screenshot command, so it shows exactly what a user sees.
-//! `LIGHTLAB_SMOKE_WINDOW=WxH` sets the window size for measurements.
+//! `LIGHTLAB_SMOKE_WINDOW=WxH` sets the window size for measurements, and
+//! `LIGHTLAB_SMOKE_SELECT_POINT=i` opens point light i's editor.
 
 use std::path::PathBuf;
 use std::sync::OnceLock;

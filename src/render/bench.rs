@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use super::target::{RenderTarget, TargetKind};
 use super::{RenderError, Renderer, ShaderMode, wgpu};
-use crate::scene::Scene;
+use crate::scene::{MAX_POINT_LIGHTS, Scene};
 
 /// One configuration to time.
 #[derive(Clone, Debug)]
@@ -72,7 +72,8 @@ pub fn with_point_lights(scene: &Scene, n: usize) -> Scene {
 
 /// The configurations `lightlab bench` times: the scene at each size (or only `size`),
 /// each shader mode, 0 to 64 point lights, and MSAA 1 against 4, the last three at `size`
-/// (default 1280×720). All at MSAA 1 unless MSAA is what varies.
+/// (default 1280×720), then the most point lights and 1000 instanced containers. All at
+/// MSAA 1 unless MSAA is what varies.
 #[must_use]
 pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchConfig> {
     let sizes = size.map_or_else(|| vec![(800, 600), (1280, 720), (1920, 1080)], |s| vec![s]);
@@ -125,6 +126,24 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             ShaderMode::Specialized,
         ));
     }
+    out.push(config(
+        format!("{MAX_POINT_LIGHTS} point lights (the most)"),
+        with_point_lights(scene, MAX_POINT_LIGHTS),
+        (w, h),
+        1,
+        ShaderMode::Specialized,
+    ));
+    let crowd = crate::scene::extremes::extreme_cases()
+        .into_iter()
+        .find(|c| c.name == "thousand_containers")
+        .map_or_else(|| scene.clone(), |c| c.scene);
+    out.push(config(
+        "1000 containers (instanced)".into(),
+        crowd,
+        (w, h),
+        1,
+        ShaderMode::Specialized,
+    ));
     out
 }
 

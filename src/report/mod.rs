@@ -287,6 +287,11 @@ pub fn run(
     renderer.set_asset_dir(preset_dir.map(Path::to_owned));
     let mut downsampler = Downsampler::new(renderer.device());
     let mut configs = Vec::new();
+    // One untimed run first, so the first configuration does not pay for the driver's and
+    // the thread pool's warm-up.
+    if let (Some(first), Some((_, reference))) = (specs.first(), frames.first()) {
+        measure(renderer, &mut downsampler, scene, first, options, reference)?;
+    }
     for spec in &specs {
         progress(done / steps, &spec.label);
         let s = Scene {
@@ -365,7 +370,7 @@ fn measure(
     let old_mode = renderer.mode;
     renderer.mode = spec.mode;
     let (mut gpu, mut wall, mut prepare) = (Vec::new(), Vec::new(), Vec::new());
-    let warmup = 2;
+    let warmup = 4;
     let result = (|| -> Result<(), ReportError> {
         for frame in 0..warmup + options.frames() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
