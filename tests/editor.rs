@@ -668,3 +668,83 @@ fn the_most_point_lights_are_all_the_editor_adds() {
     assert_eq!(harness.state().scene().point_lights.len(), 128);
     harness.get_by_label_contains("most point lights it can hold (128)");
 }
+
+#[test]
+fn replacing_an_unsaved_scene_asks_first() {
+    let Some(mut harness) = editor() else { return };
+    select(&mut harness, "Point light 0");
+    harness
+        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+        .set_value_accesskit(6.0);
+    harness.run();
+    let edited = harness.state().scene().clone();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::N);
+    harness.run();
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    assert_eq!(harness.state().scene(), &edited, "cancel keeps the work");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::N);
+    harness.run();
+    harness.get_by_label("Discard changes").click();
+    harness.run();
+    assert_eq!(
+        harness.state().scene(),
+        &lightlab::scene::preset::default_scene()
+    );
+    assert!(!harness.state().is_dirty());
+}
+
+#[test]
+fn an_unreadable_image_keeps_the_old_map() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("bad-image");
+    let bad = dir.join("not-really.png");
+    std::fs::write(&bad, b"\x89PNG but not at all").expect("write");
+    let before = harness.state().scene().material.clone();
+    harness.state_mut().set_map_file(0, &bad);
+    harness.run();
+    assert_eq!(harness.state().scene().material, before);
+    let message = latest(&harness);
+    assert!(
+        message.starts_with(&bad.display().to_string())
+            && message.contains("the map was not changed"),
+        "{message}"
+    );
+    // A readable one is taken, and undo gives the old map back.
+    let good = dir.join("wood.png");
+    std::fs::write(
+        &good,
+        lightlab::texels::builtin_png(lightlab::scene::BuiltinTexture::ContainerEmission),
+    )
+    .expect("write");
+    harness.state_mut().set_map_file(0, &good);
+    harness.run();
+    assert_eq!(
+        harness.state().scene().material.diffuse_map,
+        lightlab::scene::Map::File(good.clone())
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().material, before);
+}
+
+#[test]
+fn a_session_that_cannot_be_written_is_reported() {
+    let dir = scratch("session-unwritable");
+    let blocker = dir.join("data");
+    std::fs::write(&blocker, "a file where the data folder should be").expect("write");
+    let Some(mut harness) = editor_with(Some(blocker.clone())) else {
+        return;
+    };
+    eframe::App::on_exit(harness.state_mut());
+    let message = latest(&harness);
+    assert!(
+        message.contains("session could not be saved")
+            && message.contains(&blocker.display().to_string()),
+        "{message}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&blocker).expect("read"),
+        "a file where the data folder should be"
+    );
+}
