@@ -202,12 +202,35 @@ fn specular_factor(n: vec3f, l: vec3f, v: vec3f) -> f32 {
     return 0.0;
 }
 
+// A light's three terms, each scaled by k (F_att, times I for a spotlight; 1 for the sun).
+fn light_terms(ambient: vec3f, diffuse: vec3f, specular: vec3f, diff: f32, spec: f32, k: f32) -> Terms {
+    return Terms(ambient * k, diffuse * (diff * k), specular * (spec * k));
+}
+
 //#if DIR_LIGHT
 fn dir_light(light: DirLight, n: vec3f, v: vec3f) -> Terms {
     let l = light.to_light.xyz;
     let diff = max(dot(n, l), 0.0);
     let spec = specular_factor(n, l, v);
-    return Terms(light.ambient.rgb, light.diffuse.rgb * diff, light.specular.rgb * spec);
+    return light_terms(light.ambient.rgb, light.diffuse.rgb, light.specular.rgb, diff, spec, 1.0);
+}
+//#endif
+
+//#if ATTENUATED
+// How light from a point reaches the fragment: L, d, max(N·L, 0) and the specular factor.
+struct Incidence {
+    l: vec3f,
+    distance: f32,
+    diff: f32,
+    spec: f32,
+}
+
+// A fragment at the light's position takes L = N.
+fn incidence(light_pos: vec3f, n: vec3f, frag_pos: vec3f, v: vec3f) -> Incidence {
+    let to_light = light_pos - frag_pos;
+    let distance = length(to_light);
+    let l = safe_normalize(to_light, n);
+    return Incidence(l, distance, max(dot(n, l), 0.0), specular_factor(n, l, v));
 }
 //#endif
 
@@ -217,19 +240,10 @@ struct PointResult {
     att: f32,
 }
 
-// A fragment at the light's position takes L = N.
 fn point_light(light: PointLight, n: vec3f, frag_pos: vec3f, v: vec3f) -> PointResult {
-    let to_light = light.position.xyz - frag_pos;
-    let distance = length(to_light);
-    let l = safe_normalize(to_light, n);
-    let diff = max(dot(n, l), 0.0);
-    let spec = specular_factor(n, l, v);
-    let att = attenuation(light.attenuation.xyz, distance);
-    let terms = Terms(
-        light.ambient.rgb * att,
-        light.diffuse.rgb * (diff * att),
-        light.specular.rgb * (spec * att),
-    );
+    let i = incidence(light.position.xyz, n, frag_pos, v);
+    let att = attenuation(light.attenuation.xyz, i.distance);
+    let terms = light_terms(light.ambient.rgb, light.diffuse.rgb, light.specular.rgb, i.diff, i.spec, att);
     return PointResult(terms, att);
 }
 //#endif
@@ -242,20 +256,11 @@ struct SpotResult {
 }
 
 fn spot_light(light: SpotLight, n: vec3f, frag_pos: vec3f, v: vec3f) -> SpotResult {
-    let to_light = light.position.xyz - frag_pos;
-    let distance = length(to_light);
-    let l = safe_normalize(to_light, n);
-    let diff = max(dot(n, l), 0.0);
-    let spec = specular_factor(n, l, v);
-    let att = attenuation(light.attenuation.xyz, distance);
-    let theta = dot(l, -light.direction.xyz);
+    let i = incidence(light.position.xyz, n, frag_pos, v);
+    let att = attenuation(light.attenuation.xyz, i.distance);
+    let theta = dot(i.l, -light.direction.xyz);
     let intensity = spot_intensity(theta, light.cone.x, light.cone.y);
-    let k = att * intensity;
-    let terms = Terms(
-        light.ambient.rgb * k,
-        light.diffuse.rgb * (diff * k),
-        light.specular.rgb * (spec * k),
-    );
+    let terms = light_terms(light.ambient.rgb, light.diffuse.rgb, light.specular.rgb, i.diff, i.spec, att * intensity);
     return SpotResult(terms, att, intensity);
 }
 //#endif

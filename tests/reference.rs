@@ -1,10 +1,12 @@
 //! The f64 reference: finite on every extreme scene, and the classic frame shows what the
 //! classic scene has where it has it.
 
+mod common;
+
 use std::path::Path;
 
 use glam::DVec3;
-use lightlab::reference::{self, FrameOptions, ReferenceFrame};
+use lightlab::reference::ReferenceFrame;
 use lightlab::scene::extremes::extreme_cases;
 use lightlab::scene::preset::default_scene;
 use lightlab::scene::{CLASSIC_POINT_LIGHT_POSITIONS, Scene};
@@ -16,17 +18,7 @@ fn out_dir() -> std::path::PathBuf {
 }
 
 fn frame(scene: &Scene, width: u32, height: u32, samples: u32) -> ReferenceFrame {
-    reference::render(
-        scene,
-        None,
-        FrameOptions {
-            width,
-            height,
-            samples,
-        },
-        &|_| {},
-    )
-    .expect("built-in textures load")
+    common::reference_frame(scene, width, height, samples)
 }
 
 #[test]

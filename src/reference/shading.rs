@@ -1,7 +1,8 @@
 //! Per-fragment shading in f64, function for function what `shaders/lighting.wgsl` does.
 //!
 //! Keep in sync with `shaders/lighting.wgsl`: the same names (`dir_light`, `point_light`,
-//! `spot_light`, `attenuation`, `spot_intensity`, `specular_factor`, `shade`), the same order
+//! `spot_light`, `incidence`, `light_terms`, `attenuation`, `spot_intensity`,
+//! `specular_factor`, `shade`), the same order
 //! of operations, the same guards ([`crate::guards`]). Each light returns its three terms
 //! *without* the texels; `shade` multiplies the sums by the texels once (the GPU samples each
 //! map once per fragment).
@@ -237,20 +238,74 @@ pub fn reflect(i: DVec3, n: DVec3) -> DVec3 {
     i - 2.0 * n.dot(i) * n
 }
 
+/// A light's three terms, each scaled by `k` (F_att, times I for a spotlight; 1 for the sun).
+#[must_use]
+pub fn light_terms(
+    ambient: DVec3,
+    diffuse: DVec3,
+    specular: DVec3,
+    diff: f64,
+    spec: f64,
+    k: f64,
+) -> Terms {
+    Terms {
+        ambient: ambient * k,
+        diffuse: diffuse * (diff * k),
+        specular: specular * (spec * k),
+    }
+}
+
+/// How light from a point reaches a fragment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Incidence {
+    /// Unit vector to the light (N at the light's own position).
+    pub l: DVec3,
+    /// Distance to the light.
+    pub distance: f64,
+    /// max(N·L, 0).
+    pub diff: f64,
+    /// The specular factor.
+    pub spec: f64,
+}
+
+/// L, d, the Lambert and the specular factor for a light at `light_pos`. A fragment at the
+/// light's position takes L = N.
+#[must_use]
+pub fn incidence(
+    light_pos: DVec3,
+    n: DVec3,
+    frag_pos: DVec3,
+    v: DVec3,
+    p: &SpecularParams,
+) -> Incidence {
+    let to_light = light_pos - frag_pos;
+    let distance = to_light.length();
+    let l = safe_normalize(to_light, n);
+    Incidence {
+        l,
+        distance,
+        diff: n.dot(l).max(0.0),
+        spec: specular_factor(n, l, v, p),
+    }
+}
+
 /// A directional light's terms.
 #[must_use]
 pub fn dir_light(light: &DirLight, n: DVec3, v: DVec3, p: &SpecularParams) -> Terms {
     let l = light.to_light;
     let diff = n.dot(l).max(0.0);
     let spec = specular_factor(n, l, v, p);
-    Terms {
-        ambient: light.ambient,
-        diffuse: light.diffuse * diff,
-        specular: light.specular * spec,
-    }
+    light_terms(
+        light.ambient,
+        light.diffuse,
+        light.specular,
+        diff,
+        spec,
+        1.0,
+    )
 }
 
-/// A point light's terms and its F_att. A fragment at the light's position takes L = N.
+/// A point light's terms and its F_att.
 #[must_use]
 pub fn point_light(
     light: &PointLight,
@@ -259,17 +314,16 @@ pub fn point_light(
     v: DVec3,
     p: &SpecularParams,
 ) -> (Terms, f64) {
-    let to_light = light.position - frag_pos;
-    let distance = to_light.length();
-    let l = safe_normalize(to_light, n);
-    let diff = n.dot(l).max(0.0);
-    let spec = specular_factor(n, l, v, p);
-    let att = attenuation(light.attenuation, distance);
-    let terms = Terms {
-        ambient: light.ambient * att,
-        diffuse: light.diffuse * (diff * att),
-        specular: light.specular * (spec * att),
-    };
+    let i = incidence(light.position, n, frag_pos, v, p);
+    let att = attenuation(light.attenuation, i.distance);
+    let terms = light_terms(
+        light.ambient,
+        light.diffuse,
+        light.specular,
+        i.diff,
+        i.spec,
+        att,
+    );
     (terms, att)
 }
 
@@ -282,20 +336,18 @@ pub fn spot_light(
     v: DVec3,
     p: &SpecularParams,
 ) -> (Terms, f64, f64) {
-    let to_light = light.position - frag_pos;
-    let distance = to_light.length();
-    let l = safe_normalize(to_light, n);
-    let diff = n.dot(l).max(0.0);
-    let spec = specular_factor(n, l, v, p);
-    let att = attenuation(light.attenuation, distance);
-    let theta = l.dot(-light.direction);
+    let i = incidence(light.position, n, frag_pos, v, p);
+    let att = attenuation(light.attenuation, i.distance);
+    let theta = i.l.dot(-light.direction);
     let intensity = spot_intensity(theta, light.cos_outer, light.epsilon);
-    let k = att * intensity;
-    let terms = Terms {
-        ambient: light.ambient * k,
-        diffuse: light.diffuse * (diff * k),
-        specular: light.specular * (spec * k),
-    };
+    let terms = light_terms(
+        light.ambient,
+        light.diffuse,
+        light.specular,
+        i.diff,
+        i.spec,
+        att * intensity,
+    );
     (terms, att, intensity)
 }
 

@@ -334,25 +334,14 @@ fn time_frames(
 
 /// The difference of the two timestamps in `read`, in ticks.
 fn read_timestamps(device: &wgpu::Device, read: &wgpu::Buffer) -> Result<f64, RenderError> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    read.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Gpu(format!("waiting for timestamps: {e}")))?;
-    rx.recv()
-        .map_err(|e| RenderError::Gpu(format!("timestamp callback lost: {e}")))?
-        .map_err(|e| RenderError::Gpu(format!("mapping timestamps: {e}")))?;
-    let ticks = {
-        let view = read
-            .get_mapped_range(..)
-            .map_err(|e| RenderError::Gpu(format!("reading timestamps: {e}")))?;
-        let t: &[u64] = bytemuck::cast_slice(&view);
-        t[1].saturating_sub(t[0]) as f64
+    let bytes = super::target::read_buffer(device, read)?;
+    let stamp = |i: usize| {
+        bytes
+            .get(i * 8..i * 8 + 8)
+            .and_then(|b| b.try_into().ok())
+            .map_or(0, u64::from_le_bytes)
     };
-    read.unmap();
-    Ok(ticks)
+    Ok(stamp(1).saturating_sub(stamp(0)) as f64)
 }
 
 #[cfg(test)]

@@ -45,6 +45,29 @@ pub struct RenderTarget {
 /// The depth format of every target.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// Waits for the submitted work, maps `buffer` for reading and copies its bytes out.
+pub(crate) fn read_buffer(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+) -> Result<Vec<u8>, RenderError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Gpu(format!("waiting for a read-back: {e}")))?;
+    rx.recv()
+        .map_err(|e| RenderError::Gpu(format!("read-back callback lost: {e}")))?
+        .map_err(|e| RenderError::Gpu(format!("mapping a read-back buffer: {e}")))?;
+    let bytes = buffer
+        .get_mapped_range(..)
+        .map_err(|e| RenderError::Gpu(format!("reading a read-back buffer: {e}")))?
+        .to_vec();
+    buffer.unmap();
+    Ok(bytes)
+}
+
 impl RenderTarget {
     /// Creates a target; `samples` must be one the adapter supports for the format (see
     /// `Renderer::supported_samples`).
@@ -223,25 +246,11 @@ impl RenderTarget {
             },
         );
         queue.submit([encoder.finish()]);
-        let (tx, rx) = std::sync::mpsc::channel();
-        buffer.map_async(wgpu::MapMode::Read, .., move |r| {
-            let _ = tx.send(r);
-        });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Gpu(format!("waiting for the read-back: {e}")))?;
-        rx.recv()
-            .map_err(|e| RenderError::Gpu(format!("read-back callback lost: {e}")))?
-            .map_err(|e| RenderError::Gpu(format!("mapping the read-back buffer: {e}")))?;
-        let mapped = buffer
-            .get_mapped_range(..)
-            .map_err(|e| RenderError::Gpu(format!("reading the read-back buffer: {e}")))?;
+        let mapped = read_buffer(device, &buffer)?;
         let mut out = Vec::with_capacity((unpadded * self.height) as usize);
         for row in mapped.chunks(padded as usize) {
             out.extend_from_slice(&row[..unpadded as usize]);
         }
-        drop(mapped);
-        buffer.unmap();
         Ok(out)
     }
 
