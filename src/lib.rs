@@ -9,10 +9,13 @@
 //! - [`scene`]: the scene as plain data, which is also the preset format (RON);
 //! - [`attenuation`]: F_att, the Ogre3D table, coefficients for a range, the rated range;
 //! - [`guards`]: the numeric guards shared by the WGSL and the reference;
+//! - [`cube`]: the classic cube's faces and texture coordinates;
 //! - [`texels`]: decoding images with limits, sRGB, mip chains;
-//! - [`reference`]: f64 shading and ray-cast reference frames;
-//! - [`check`]: the problems of a preset file, for `lightlab check`;
-//! - [`atomic_write`]: saves that never damage the previous file.
+//! - [`reference`]: f64 shading, ray-cast reference frames, and comparing GPU frames to them;
+//! - [`render`]: the wgpu renderer, headless devices, benchmarks;
+//! - [`report`]: the accuracy/cost report;
+//! - [`app`]: the eframe editor;
+//! - [`check`], [`fuzz`], [`atomic_write`]: `lightlab check`, the fuzzer, safe saves.
 
 pub mod app;
 pub mod atomic_write;
