@@ -146,19 +146,6 @@ fn monotone_cubic(x: f64, value: impl Fn(&OgreRow) -> f64, end_slope: f64) -> f6
     h00 * ys[i] + h10 * h * slopes[i] + h01 * ys[i + 1] + h11 * h * slopes[i + 1]
 }
 
-/// The table row whose distance is nearest to `range` (for the editor's dropdown).
-#[must_use]
-pub fn nearest_row(range: f64) -> &'static OgreRow {
-    OGRE_TABLE
-        .iter()
-        .min_by(|a, b| {
-            let da = (a.distance.ln() - range.max(1e-9).ln()).abs();
-            let db = (b.distance.ln() - range.max(1e-9).ln()).abs();
-            da.total_cmp(&db)
-        })
-        .unwrap_or(&OGRE_TABLE[0])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -271,12 +258,5 @@ mod tests {
                 r.distance
             );
         }
-    }
-
-    #[test]
-    fn nearest_row_picks_by_ratio() {
-        assert_eq!(nearest_row(50.0).distance, 50.0);
-        assert_eq!(nearest_row(1.0).distance, 7.0);
-        assert_eq!(nearest_row(1e9).distance, 3250.0);
     }
 }

@@ -73,12 +73,6 @@ impl ReferenceFrame {
             image::Rgba([encode(c.x), encode(c.y), encode(c.z), 255])
         })
     }
-
-    /// The number of pixels that are not on an edge.
-    #[must_use]
-    pub fn interior_count(&self) -> usize {
-        self.edge.iter().filter(|e| !**e).count()
-    }
 }
 
 /// What a box is in the frame.

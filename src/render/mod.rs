@@ -311,12 +311,6 @@ impl Renderer {
         }
     }
 
-    /// The key the frame of `scene` into `target` would use.
-    #[must_use]
-    pub fn key_for(&self, scene: &Scene, target: &RenderTarget) -> PipelineKey {
-        self.pipeline_key(&scene.sanitized(), target)
-    }
-
     /// Draws `scene` into `target` and submits the work.
     pub fn render(
         &mut self,

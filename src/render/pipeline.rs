@@ -140,11 +140,6 @@ impl Pipelines {
         self.lighting.len()
     }
 
-    /// Drops every cached lighting pipeline (after the template changed).
-    pub fn clear(&mut self) {
-        self.lighting.clear();
-    }
-
     /// Switches to a new lighting template if it builds `key`; otherwise keeps the old
     /// template and every cached pipeline, and returns the error.
     pub fn try_template(
