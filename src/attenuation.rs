@@ -38,7 +38,8 @@ const fn row(distance: f64, linear: f64, quadratic: f64) -> OgreRow {
     }
 }
 
-/// The Ogre3D attenuation table (`shared/reference/ogre_attenuation.csv`), by distance.
+/// The Ogre3D attenuation table, by distance: the triplets Ogre3D's wiki lists for lights
+/// of a given range ("Point Light Attenuation"), exact as published.
 pub const OGRE_TABLE: [OgreRow; 12] = [
     row(7.0, 0.7, 1.8),
     row(13.0, 0.35, 0.44),

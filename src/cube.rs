@@ -63,7 +63,13 @@ pub fn vertices() -> Vec<CubeVertex> {
             corner(1.0, 1.0),
             corner(-1.0, 1.0),
         ];
-        out.extend([quad[0], quad[1], quad[2], quad[2], quad[3], quad[0]]);
+        // Counter-clockwise seen from outside: the corners above run counter-clockwise
+        // around +axis, so faces looking down −axis take them in reverse.
+        if face % 2 == 1 {
+            out.extend([quad[0], quad[1], quad[2], quad[2], quad[3], quad[0]]);
+        } else {
+            out.extend([quad[0], quad[3], quad[2], quad[2], quad[1], quad[0]]);
+        }
     }
     out
 }
@@ -84,6 +90,17 @@ mod tests {
             for c in vertex.uv {
                 assert!(c == 0.0 || c == 1.0);
             }
+        }
+    }
+
+    #[test]
+    fn every_triangle_winds_counter_clockwise_seen_from_outside() {
+        let v = vertices();
+        for (t, tri) in v.chunks_exact(3).enumerate() {
+            let p: Vec<glam::Vec3> = tri.iter().map(|x| glam::Vec3::from(x.position)).collect();
+            let winding = (p[1] - p[0]).cross(p[2] - p[0]);
+            let n = glam::Vec3::from(tri[0].normal);
+            assert!(winding.dot(n) > 0.0, "triangle {t} winds inwards");
         }
     }
 

@@ -274,6 +274,44 @@ pub struct FuzzReport {
     pub slowest: Duration,
 }
 
+thread_local! {
+    /// Whether panics on this thread are being caught and reported by a fuzz run.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Silences the panic hook on the current thread while alive.
+///
+/// The process-wide hook is wrapped once (the first time a run starts): the wrapper stays
+/// silent on a thread inside a fuzz run and calls the hook that was there before everywhere
+/// else. Nothing swaps the hook back and forth, so runs on parallel threads (the tests) can
+/// neither leave a silent hook behind nor hide another thread's panic.
+struct QuietPanics {
+    was: bool,
+}
+
+impl QuietPanics {
+    fn begin() -> Self {
+        static WRAP: std::sync::Once = std::sync::Once::new();
+        WRAP.call_once(|| {
+            let previous = std::panic::take_hook();
+            std::panic::set_hook(Box::new(move |info| {
+                if !QUIET.with(std::cell::Cell::get) {
+                    previous(info);
+                }
+            }));
+        });
+        Self {
+            was: QUIET.with(|q| q.replace(true)),
+        }
+    }
+}
+
+impl Drop for QuietPanics {
+    fn drop(&mut self) {
+        QUIET.with(|q| q.set(self.was));
+    }
+}
+
 /// Fuzzes `target` from `seeds` for `cases` executions or until `deadline`, whichever comes
 /// first.
 #[must_use]
@@ -317,9 +355,9 @@ pub fn run(
             seen.insert(sig);
         }
     }
-    // Panics are caught and reported; keep the default hook from printing each one.
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
+    // Panics are caught and reported; keep the hook from printing each one, on this thread
+    // only (other threads, other tests, still report theirs).
+    let _quiet = QuietPanics::begin();
     while report.executions < cases && deadline.is_none_or(|d| Instant::now() < d) {
         if corpus.is_empty() {
             break;
@@ -333,7 +371,6 @@ pub fn run(
             corpus.push(child);
         }
     }
-    std::panic::set_hook(hook);
     report.corpus = corpus.len();
     report.outcomes = seen.len();
     report

@@ -52,8 +52,9 @@ enum Command {
         /// Frame size as WIDTHxHEIGHT.
         #[arg(long, default_value = "800x600", value_parser = parse_size)]
         size: (u32, u32),
-        /// MSAA samples per pixel (default: the preset's; clamped to what the adapter offers).
-        #[arg(long)]
+        /// MSAA samples per pixel: 1, 2, 4 or 8 (default: the preset's). When the adapter
+        /// offers fewer, the largest it offers is used, and the command says so.
+        #[arg(long, value_parser = parse_msaa)]
         msaa: Option<u32>,
         /// Use the first adapter whose name contains this (e.g. llvmpipe).
         #[arg(long)]
@@ -85,8 +86,8 @@ enum Command {
         /// Only this frame size (default: 800x600, 1280x720 and 1920x1080).
         #[arg(long, value_parser = parse_size)]
         size: Option<(u32, u32)>,
-        /// Counted frames per configuration.
-        #[arg(long, default_value_t = 100)]
+        /// Counted frames per configuration (at least 1).
+        #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..))]
         frames: u32,
         /// Use the first adapter whose name contains this.
         #[arg(long)]
@@ -109,17 +110,51 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((parse(w)?, parse(h)?))
 }
 
+/// Parses an MSAA count: one of the counts a frame may ask for.
+fn parse_msaa(s: &str) -> Result<u32, String> {
+    let n: u32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected a sample count, got {s:?}"))?;
+    if lightlab::scene::MSAA_COUNTS.contains(&n) {
+        Ok(n)
+    } else {
+        Err(format!(
+            "{n} is not a sample count: use {}",
+            lightlab::scene::validate::msaa_choices()
+        ))
+    }
+}
+
 /// Loads a preset argument: a file, or a built-in preset's name. Returns the scene and the
 /// folder its relative image paths start from.
 fn load_preset(arg: &str) -> Result<(Scene, Option<PathBuf>)> {
     let path = Path::new(arg);
-    if !path.exists()
-        && let Some(builtin) = preset::builtin(arg)
-    {
-        return Ok((builtin.scene()?, None));
+    if !path.exists() {
+        if let Some(builtin) = preset::builtin(arg) {
+            return Ok((builtin.scene()?, None));
+        }
+        let names: Vec<&str> = preset::BUILTIN_PRESETS.iter().map(|p| p.name).collect();
+        bail!(
+            "{arg}: no such preset file, and not a built-in preset (those are: {})",
+            names.join(", ")
+        );
     }
     let scene = preset::load(path)?;
     Ok((scene, path.parent().map(Path::to_owned)))
+}
+
+/// An error and its causes, each said once (a cause already in the text is not repeated).
+fn error_text(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let cause = cause.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+    }
+    text
 }
 
 /// A progress bar on a terminal (hidden otherwise).
@@ -216,7 +251,13 @@ fn render(
     let gpu = Gpu::new(adapter)?;
     let mut renderer = gpu.renderer();
     renderer.set_asset_dir(dir);
-    let samples = renderer.supported_samples(msaa.unwrap_or(scene.render.msaa));
+    let requested = msaa.unwrap_or(scene.render.msaa);
+    let samples = renderer.supported_samples(requested);
+    if samples != requested {
+        eprintln!(
+            "note: the adapter does not offer MSAA {requested}; rendering with MSAA {samples}, the most it offers below that"
+        );
+    }
     let tiles = {
         let side = lightlab::render::headless::tile_side(&gpu.device);
         u64::from(width.div_ceil(side) * height.div_ceil(side))
@@ -381,7 +422,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_text(&e));
             ExitCode::FAILURE
         }
     }

@@ -170,3 +170,34 @@ fn bench_prints_a_table() {
         assert!(stdout.contains(needle), "{needle} missing in\n{stdout}");
     }
 }
+
+#[test]
+fn bad_arguments_are_refused_with_what_would_be_right() {
+    let png = out("refused.png");
+    let png = png.to_str().expect("utf8");
+    // An MSAA count no frame can have: refused, naming the counts.
+    let o = lightlab(&["render", "learnopengl", "-o", png, "--msaa", "3"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("1, 2, 4 or 8"), "{err}");
+    // Neither a file nor a built-in name: said once, with the built-in names.
+    let o = lightlab(&["render", "nosuchpreset", "-o", png]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("nosuchpreset"), "{err}");
+    assert!(err.contains("learnopengl, desert"), "{err}");
+    assert_eq!(err.matches("os error").count(), 0, "{err}");
+    // A real file that cannot be read names its cause once.
+    let dir = out("a-folder.ron");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let o = lightlab(&["render", dir.to_str().expect("utf8"), "-o", png]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.matches("os error").count() <= 1, "{err}");
+    // Zero frames cannot be timed.
+    let o = lightlab(&["bench", "--frames", "0"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(!String::from_utf8_lossy(&o.stdout).contains("NaN"));
+    assert!(err.contains("--frames"), "{err}");
+}

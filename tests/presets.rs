@@ -222,7 +222,7 @@ fn broken_presets_give_precise_messages() {
         ("too_many_lights", many_lights.into(), vec!["point_lights: at most 128 allowed, got 129".into()]),
         ("near_zero", classic_with("near: 0.1", "near: 0.0").into(), vec!["camera.near: must be > 0, got 0".into()]),
         ("far_below_near", classic_with("far: 100.0", "far: 0.05").into(), vec!["camera.far: must be greater than camera.near (0.1), got 0.05".into()]),
-        ("fov_180", classic_with("fov_deg: 45.0", "fov_deg: 180.0").into(), vec!["camera.fov_deg: must be greater than 0 and less than 180, got 180".into()]),
+        ("fov_180", classic_with("fov_deg: 45.0", "fov_deg: 180.0").into(), vec!["camera.fov_deg: must be < 180, got 180".into()]),
         ("pitch_95", classic_with("pitch_deg: 0.0", "pitch_deg: 95.0").into(), vec!["camera.pitch_deg: must be <= 89, got 95".into()]),
         ("zero_scale", classic_with("scale: (1.0, 1.0, 1.0)", "scale: (1.0, 0.0, 1.0)").into(), vec!["objects[0].scale.y: must be non-zero".into()]),
         ("negative_colour", classic_with("diffuse: (0.4, 0.4, 0.4)", "diffuse: (0.4, -0.4, 0.4)").into(), vec!["directional_light.colors.diffuse.g: must be >= 0, got -0.4".into()]),

@@ -87,12 +87,17 @@ fn keys() -> Vec<ShaderKey> {
     keys
 }
 
+/// The composed WGSL of `key` (the embedded template always composes).
+fn source_of(key: &ShaderKey) -> String {
+    lighting_source(key).unwrap_or_else(|e| panic!("{key:?}: {e}"))
+}
+
 #[test]
 fn every_specialisation_validates() {
     let keys = keys();
     assert!(keys.len() > 1000);
     for key in &keys {
-        let source = lighting_source(key);
+        let source = source_of(key);
         if let Err(e) = validate(&source) {
             panic!("{key:?}:\n{e}");
         }
@@ -126,7 +131,7 @@ fn a_directional_only_scene_has_no_point_or_spot_code() {
     let mut scene = Scene::classic();
     scene.point_lights.clear();
     scene.spot_lights.clear();
-    let source = lighting_source(&ShaderKey::for_scene(&scene, ShaderMode::Specialized));
+    let source = source_of(&ShaderKey::for_scene(&scene, ShaderMode::Specialized));
     let module = validate(&source).expect("valid");
     let functions = function_names(&module);
     assert!(functions.contains(&"dir_light".to_owned()), "{functions:?}");
@@ -151,7 +156,7 @@ fn disabled_lights_leave_their_code_out_too() {
     if let Some(d) = &mut scene.directional_light {
         d.enabled = false;
     }
-    let module = validate(&lighting_source(&ShaderKey::for_scene(
+    let module = validate(&source_of(&ShaderKey::for_scene(
         &scene,
         ShaderMode::Specialized,
     )))
@@ -169,7 +174,7 @@ fn disabled_lights_leave_their_code_out_too() {
 fn flat_maps_bind_and_sample_no_texture() {
     let mut scene = Scene::classic();
     scene.material.specular_map = Map::Flat([0.5; 3]);
-    let module = validate(&lighting_source(&ShaderKey::for_scene(
+    let module = validate(&source_of(&ShaderKey::for_scene(
         &scene,
         ShaderMode::Specialized,
     )))
@@ -180,7 +185,7 @@ fn flat_maps_bind_and_sample_no_texture() {
     assert!(!globals.contains(&"emission_map".to_owned()), "{globals:?}");
 
     scene.material.diffuse_map = Map::Flat([0.5; 3]);
-    let source = lighting_source(&ShaderKey::for_scene(&scene, ShaderMode::Specialized));
+    let source = source_of(&ShaderKey::for_scene(&scene, ShaderMode::Specialized));
     let module = validate(&source).expect("valid");
     assert!(!source.contains("textureSample"));
     assert!(!global_names(&module).contains(&"map_sampler".to_owned()));
@@ -188,7 +193,7 @@ fn flat_maps_bind_and_sample_no_texture() {
 
 #[test]
 fn the_general_shader_has_everything() {
-    let module = validate(&lighting_source(&ShaderKey::general())).expect("valid");
+    let module = validate(&source_of(&ShaderKey::general())).expect("valid");
     let functions = function_names(&module);
     for present in ["dir_light", "point_light", "spot_light"] {
         assert!(functions.contains(&present.to_owned()));

@@ -2,8 +2,8 @@
 //!
 //! Fly: W/A/S/D move along the view and sideways, Q/E down and up, at the camera's move
 //! speed, while the viewport has keyboard focus (click it); right-drag looks around
-//! (mouse sensitivity in degrees per pixel, pitch clamped to ±89°); the wheel zooms the field
-//! of view between 1° and 45°. Orbit: left-drag turns around the target, middle-drag (or
+//! (mouse sensitivity in degrees per pixel, pitch within `scene::PITCH_DEG`); the wheel zooms the
+//! field of view within `scene::FOV_DEG`'s editor range. Orbit: left-drag turns around the target, middle-drag (or
 //! Shift+left-drag) pans it, the wheel dollies. Both act on the *view* camera; the preset's
 //! camera changes only when the user says so.
 
@@ -11,7 +11,7 @@ use egui::{Key, PointerButton};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::scene::Camera;
+use crate::scene::{Camera, FOV_DEG, PITCH_DEG};
 
 /// How the mouse moves the camera.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -42,21 +42,27 @@ impl Default for CameraControl {
     }
 }
 
-/// The field of view's zoom range, in degrees.
-pub const ZOOM_RANGE: std::ops::RangeInclusive<f32> = 1.0..=45.0;
+/// How far ahead of the eye the orbit target is put when orbiting starts.
+const ORBIT_DISTANCE: f32 = 3.0;
 
 fn front(camera: &Camera) -> Vec3 {
     camera.front()
 }
 
 impl CameraControl {
-    /// Switches mode; entering orbit puts the target three units ahead of the eye.
+    /// Switches mode; entering orbit puts the target a few units ahead of the eye.
     pub fn set_mode(&mut self, mode: CameraMode, camera: &Camera) {
         if mode == CameraMode::Orbit && self.mode != CameraMode::Orbit {
-            let eye = Vec3::from(camera.position);
-            self.target = (eye + front(camera) * 3.0).to_array();
+            self.follow(camera);
         }
         self.mode = mode;
+    }
+
+    /// The camera was set from outside (reset, a new document): orbit around the point
+    /// ahead of its eye from now on.
+    pub fn follow(&mut self, camera: &Camera) {
+        let eye = Vec3::from(camera.position);
+        self.target = (eye + front(camera) * ORBIT_DISTANCE).to_array();
     }
 
     /// Applies this frame's input on the viewport to `camera`. Returns (changed, animating):
@@ -89,8 +95,8 @@ impl CameraControl {
                     look(camera, d.x, d.y);
                 }
                 if scroll != 0.0 {
-                    camera.fov_deg = (camera.fov_deg - scroll * 0.05)
-                        .clamp(*ZOOM_RANGE.start(), *ZOOM_RANGE.end());
+                    camera.fov_deg =
+                        (camera.fov_deg - scroll * 0.05).clamp(FOV_DEG.ui.0, FOV_DEG.ui.1);
                 }
             }
             CameraMode::Orbit => {
@@ -98,6 +104,9 @@ impl CameraControl {
                 let mut distance = (Vec3::from(camera.position) - target).length().max(0.05);
                 let panning = response.dragged_by(PointerButton::Middle)
                     || (shift && response.dragged_by(PointerButton::Primary));
+                let turning = !panning
+                    && (response.dragged_by(PointerButton::Primary)
+                        || response.dragged_by(PointerButton::Secondary));
                 if panning {
                     let d = response.drag_delta();
                     let f = front(camera);
@@ -106,17 +115,18 @@ impl CameraControl {
                     let scale = distance * 0.002;
                     let shift = (-right * d.x + up * d.y) * scale;
                     self.target = (target + shift).to_array();
-                } else if response.dragged_by(PointerButton::Primary)
-                    || response.dragged_by(PointerButton::Secondary)
-                {
+                } else if turning {
                     let d = response.drag_delta();
                     look(camera, d.x, d.y);
                 }
                 if scroll != 0.0 {
                     distance = (distance * (-scroll * 0.002).exp()).clamp(0.1, 1.0e4);
                 }
-                let eye = Vec3::from(self.target) - front(camera) * distance;
-                camera.position = eye.to_array();
+                // Only input moves the eye: a camera set from outside (reset) stays exact.
+                if panning || turning || scroll != 0.0 {
+                    let eye = Vec3::from(self.target) - front(camera) * distance;
+                    camera.position = eye.to_array();
+                }
             }
         }
         (*camera != before, animating)
@@ -153,5 +163,6 @@ impl CameraControl {
 /// Mouse look: the classic program's yaw and pitch update.
 fn look(camera: &mut Camera, dx: f32, dy: f32) {
     camera.yaw_deg += dx * camera.mouse_sensitivity;
-    camera.pitch_deg = (camera.pitch_deg - dy * camera.mouse_sensitivity).clamp(-89.0, 89.0);
+    camera.pitch_deg =
+        (camera.pitch_deg - dy * camera.mouse_sensitivity).clamp(PITCH_DEG.ui.0, PITCH_DEG.ui.1);
 }

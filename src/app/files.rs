@@ -8,6 +8,8 @@
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
+use crate::scene::MapSlot;
+
 /// What a path is wanted for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Purpose {
@@ -15,8 +17,8 @@ pub enum Purpose {
     OpenPreset,
     /// Save the preset under a new name.
     SavePreset,
-    /// Open an image for map 0 (diffuse), 1 (specular) or 2 (emission).
-    OpenMap(usize),
+    /// Open an image for a map.
+    OpenMap(MapSlot),
     /// Where to write a screenshot.
     Screenshot,
 }
@@ -26,9 +28,9 @@ impl Purpose {
         match self {
             Self::OpenPreset => "Open preset",
             Self::SavePreset => "Save preset as",
-            Self::OpenMap(0) => "Open diffuse map",
-            Self::OpenMap(1) => "Open specular map",
-            Self::OpenMap(_) => "Open emission map",
+            Self::OpenMap(MapSlot::Diffuse) => "Open diffuse map",
+            Self::OpenMap(MapSlot::Specular) => "Open specular map",
+            Self::OpenMap(MapSlot::Emission) => "Open emission map",
             Self::Screenshot => "Save screenshot as",
         }
     }
@@ -78,7 +80,8 @@ impl Dialogs {
         self.native.is_some() || self.field.is_some()
     }
 
-    /// Asks for a path; `suggested` pre-fills the field or names the default file.
+    /// Asks for a path; `suggested` pre-fills the field or names the default file (a folder,
+    /// ending with a separator, is where the dialog opens).
     pub fn ask(&mut self, purpose: Purpose, suggested: Option<PathBuf>) {
         if self.busy() {
             return;
@@ -96,7 +99,9 @@ impl Dialogs {
                     Purpose::OpenMap(_) => dialog.add_filter("image", &["png", "jpg", "jpeg"]),
                     Purpose::Screenshot => dialog.add_filter("PNG image", &["png"]),
                 };
-                if let Some(s) = &suggested {
+                if let Some(s) = suggested.as_ref().filter(|s| s.is_dir()) {
+                    dialog = dialog.set_directory(s);
+                } else if let Some(s) = &suggested {
                     if let Some(dir) = s.parent().filter(|d| d.is_dir()) {
                         dialog = dialog.set_directory(dir);
                     }

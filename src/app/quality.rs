@@ -160,20 +160,23 @@ impl Quality {
 
 fn report_ui(ui: &mut egui::Ui, report: &Report) {
     for r in &report.references {
-        ui.small(format!(
-            "{} reference {}×{} rays/pixel, {:.3} RMSE from its {}×{} check ({})",
-            r.output,
-            r.samples,
-            r.samples,
-            r.difference_all,
-            r.check_samples,
-            r.check_samples,
-            if r.converged {
-                "converged"
-            } else {
-                "not converged"
-            }
-        ));
+        super::panels::note(
+            ui,
+            &format!(
+                "{} reference {}×{} rays/pixel, {:.3} RMSE from its {}×{} check ({})",
+                r.output,
+                r.samples,
+                r.samples,
+                r.difference_all,
+                r.check_samples,
+                r.check_samples,
+                if r.converged {
+                    "converged"
+                } else {
+                    "not converged"
+                }
+            ),
+        );
     }
     egui::Grid::new("quality table")
         .striped(true)
@@ -184,7 +187,7 @@ fn report_ui(ui: &mut egui::Ui, report: &Report) {
                 "RMSE",
                 "p99",
                 "edge RMSE",
-                "Pareto",
+                "Pareto (per output)",
             ] {
                 ui.strong(h);
             }
@@ -199,30 +202,68 @@ fn report_ui(ui: &mut egui::Ui, report: &Report) {
                 ui.end_row();
             }
         });
+    chart_ui(ui, report);
+}
+
+/// Error against cost: one colour and one Pareto front per output (each output is measured
+/// against its own reference, so only like is compared with like), the legend under the plot.
+fn chart_ui(ui: &mut egui::Ui, report: &Report) {
     let log = |x: f64| x.max(1e-3).log10();
-    let mut front: Vec<[f64; 2]> = report
-        .configs
-        .iter()
-        .filter(|c| c.pareto)
-        .map(|c| [c.gpu_median_ms, log(c.all.rmse)])
-        .collect();
-    front.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let outputs = [
+        ("classic", egui::Color32::from_rgb(70, 130, 230)),
+        ("gamma-correct", egui::Color32::from_rgb(60, 180, 90)),
+    ];
     egui_plot::Plot::new("quality chart")
         .height(240.0)
-        .x_axis_label("GPU ms per frame")
-        .y_axis_label("RMSE (log)")
+        .x_axis_label("GPU time per frame (ms)")
+        .y_axis_label("RMSE (8-bit steps, log scale)")
         .y_axis_formatter(|mark, _| format!("{:.2}", 10_f64.powf(mark.value)))
-        .legend(egui_plot::Legend::default())
+        .include_x(0.0)
         .show(ui, |plot| {
-            plot.line(egui_plot::Line::new("Pareto front", front));
-            for c in &report.configs {
-                plot.points(
-                    egui_plot::Points::new(
-                        c.label.clone(),
-                        vec![[c.gpu_median_ms, log(c.all.rmse)]],
-                    )
-                    .radius(4.0),
+            for (output, color) in outputs {
+                let rows: Vec<_> = report
+                    .configs
+                    .iter()
+                    .filter(|c| c.output == output)
+                    .collect();
+                let mut front: Vec<[f64; 2]> = rows
+                    .iter()
+                    .filter(|c| c.pareto)
+                    .map(|c| [c.gpu_median_ms, log(c.all.rmse)])
+                    .collect();
+                front.sort_by(|a, b| a[0].total_cmp(&b[0]));
+                plot.line(
+                    egui_plot::Line::new(format!("{output} Pareto front"), front)
+                        .color(color)
+                        .width(2.0)
+                        .allow_band(false),
                 );
+                for c in rows {
+                    plot.points(
+                        egui_plot::Points::new(
+                            c.label.clone(),
+                            vec![[c.gpu_median_ms, log(c.all.rmse)]],
+                        )
+                        .color(color)
+                        .radius(if c.pareto { 5.0 } else { 3.5 }),
+                    );
+                }
             }
         });
+    ui.horizontal_wrapped(|ui| {
+        for (output, color) in outputs {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(18.0, 10.0), egui::Sense::hover());
+            ui.painter().line_segment(
+                [rect.left_center(), rect.right_center()],
+                egui::Stroke::new(2.0, color),
+            );
+            ui.painter().circle_filled(rect.center(), 4.0, color);
+            ui.label(format!("{output} output and its Pareto front"));
+        }
+    });
+    super::panels::note(
+        ui,
+        "Large dots are on their output's front: no configuration of that output is both \
+         faster and closer to its reference.",
+    );
 }

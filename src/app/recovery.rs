@@ -1,10 +1,11 @@
 //! The files that keep a user's work across restarts and crashes.
 //!
-//! `session.ron` (the scene, its file, the view, recent files) is written atomically when
-//! eframe asks the app to save and at exit; eframe's own storage keeps only the UI layout.
-//! `recovery.ron` is written every [`AUTOSAVE_EVERY`] edits while there are unsaved changes
-//! (and at once when the GPU device is lost) and removed at a clean exit or once the scene is
-//! saved; finding it at start means the last session ended badly, and the editor offers it.
+//! `session.ron` (the document as last saved, its file, the view, recent files) is written
+//! atomically when eframe asks the app to save and at exit; eframe's own storage keeps only
+//! the UI layout. Unsaved changes are never in it: `recovery.ron` holds them, written every
+//! [`AUTOSAVE_EVERY`] edits while there are unsaved changes (and at once when the GPU device
+//! is lost) and removed at a clean exit, once the scene is saved, or when the user discards
+//! them; finding it at start means the last session ended badly, and the editor offers it.
 
 use std::path::{Path, PathBuf};
 
@@ -18,17 +19,56 @@ pub const AUTOSAVE_EVERY: u64 = 5;
 #[derive(Clone, Debug)]
 pub struct DataDir(pub PathBuf);
 
-fn ron_text(session: &Session) -> Result<String, String> {
-    ron::ser::to_string_pretty(session, ron::ser::PrettyConfig::new()).map_err(|e| e.to_string())
+/// Why a session or recovery file could not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    /// Reading failed (other than the file not being there).
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not a session lightlab can read.
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// RON's words, with line and column.
+        message: String,
+    },
+    /// The session could not be put into words (nothing was written).
+    #[error("{}: {message}", path.display())]
+    Encode {
+        /// The file.
+        path: PathBuf,
+        /// RON's words.
+        message: String,
+    },
+    /// Writing failed; the file on disk is as it was.
+    #[error("{}: {source}", path.display())]
+    Write {
+        /// The file (or the folder that could not be made).
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
 }
 
-fn read(path: &Path) -> Result<Option<Session>, String> {
+fn read(path: &Path) -> Result<Option<Session>, SessionError> {
     match std::fs::read_to_string(path) {
         Ok(text) => ron::from_str(&text)
             .map(Some)
-            .map_err(|e| format!("{}: {e}", path.display())),
+            .map_err(|e| SessionError::Parse {
+                path: path.to_owned(),
+                message: e.to_string(),
+            }),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(format!("{}: {e}", path.display())),
+        Err(source) => Err(SessionError::Read {
+            path: path.to_owned(),
+            source,
+        }),
     }
 }
 
@@ -54,29 +94,41 @@ impl DataDir {
         self.0.join("recovery.ron")
     }
 
-    fn write(&self, path: &Path, session: &Session) -> Result<(), String> {
-        std::fs::create_dir_all(&self.0).map_err(|e| format!("{}: {e}", self.0.display()))?;
-        let text = ron_text(session)?;
-        write_atomic(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+    fn write(&self, path: &Path, session: &Session) -> Result<(), SessionError> {
+        std::fs::create_dir_all(&self.0).map_err(|source| SessionError::Write {
+            path: self.0.clone(),
+            source,
+        })?;
+        let text =
+            ron::ser::to_string_pretty(session, ron::ser::PrettyConfig::new()).map_err(|e| {
+                SessionError::Encode {
+                    path: path.to_owned(),
+                    message: e.to_string(),
+                }
+            })?;
+        write_atomic(path, text.as_bytes()).map_err(|source| SessionError::Write {
+            path: path.to_owned(),
+            source,
+        })
     }
 
     /// Saves the session atomically.
-    pub fn save_session(&self, session: &Session) -> Result<(), String> {
+    pub fn save_session(&self, session: &Session) -> Result<(), SessionError> {
         self.write(&self.session_path(), session)
     }
 
     /// The last session, if there is a readable one.
-    pub fn load_session(&self) -> Result<Option<Session>, String> {
+    pub fn load_session(&self) -> Result<Option<Session>, SessionError> {
         read(&self.session_path())
     }
 
     /// Writes the recovery file.
-    pub fn save_recovery(&self, session: &Session) -> Result<(), String> {
+    pub fn save_recovery(&self, session: &Session) -> Result<(), SessionError> {
         self.write(&self.recovery_path(), session)
     }
 
     /// The recovery file left by a session that did not end cleanly.
-    pub fn load_recovery(&self) -> Result<Option<Session>, String> {
+    pub fn load_recovery(&self) -> Result<Option<Session>, SessionError> {
         read(&self.recovery_path())
     }
 

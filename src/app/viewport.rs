@@ -5,8 +5,9 @@
 //! native texture. It is registered through its plain Rgba8Unorm view: egui treats texels as
 //! gamma-encoded bytes and blends in gamma space, so the bytes the renderer wrote are the
 //! bytes the user sees, in classic and gamma-correct mode alike; it is what a screenshot
-//! saves. A new frame is rendered only when
-//! something changed (`request`), never while idle.
+//! saves. A new frame is rendered only when the scene differs from the last one drawn, the
+//! size changed, or something outside the scene changed (`request`: a texture or shader
+//! reload), never while idle.
 
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -34,6 +35,10 @@ pub struct Viewport {
     target: Option<RenderTarget>,
     texture: Option<egui::TextureId>,
     needs_render: bool,
+    /// The scene of the frame on screen.
+    drawn: Option<Scene>,
+    /// The adapter that renders now (the fallback's after a device loss).
+    adapter: String,
     /// How many frames were rendered since start (an idle editor renders none).
     pub frames_rendered: u64,
     /// Time of the last frame: recording, submitting and waiting for the GPU.
@@ -76,6 +81,8 @@ impl Viewport {
             target: None,
             texture: None,
             needs_render: true,
+            drawn: None,
+            adapter: crate::render::headless::describe(&render_state.adapter.get_info()),
             frames_rendered: 0,
             last_frame_time: None,
             last_error: None,
@@ -91,6 +98,7 @@ impl Viewport {
         let reason = self.lost.lock().ok()?.take()?;
         let switched = Gpu::new(None).map(|gpu| {
             let name = crate::render::headless::describe(&gpu.info);
+            self.adapter.clone_from(&name);
             self.renderer = gpu.renderer();
             self.fallback = Some(Fallback {
                 _gpu: gpu,
@@ -118,7 +126,7 @@ impl Viewport {
     /// Replaces the lighting shader template; on error the last good shader stays.
     pub fn reload_shader(&mut self, template: String, scene: &Scene) -> Result<(), RenderError> {
         let Some(target) = &self.target else {
-            return Err(RenderError::Gpu("no frame yet".into()));
+            return Err(RenderError::NoFrame);
         };
         self.renderer
             .set_lighting_template(template, scene, target)?;
@@ -131,21 +139,22 @@ impl Viewport {
         self.needs_render = true;
     }
 
-    /// The device, queue and MSAA counts, for work on another thread.
+    /// The device, queue and MSAA counts that render now (after a device loss, the
+    /// fallback's), for work on another thread.
     #[must_use]
     pub fn gpu_handles(&self) -> super::quality::GpuHandles {
         super::quality::GpuHandles {
-            device: self.render_state.device.clone(),
-            queue: self.render_state.queue.clone(),
+            device: self.renderer.device().clone(),
+            queue: self.renderer.queue().clone(),
             sample_counts: self.renderer.sample_counts().to_vec(),
-            adapter: self.adapter_name(),
+            adapter: self.adapter.clone(),
         }
     }
 
-    /// The adapter's name and backend.
+    /// The name and backend of the adapter that renders now.
     #[must_use]
-    pub fn adapter_name(&self) -> String {
-        crate::render::headless::describe(&self.render_state.adapter.get_info())
+    pub fn adapter_name(&self) -> &str {
+        &self.adapter
     }
 
     /// Makes sure the target matches `size` (physical pixels) and `samples`.
@@ -194,7 +203,7 @@ impl Viewport {
         }
         self.ensure_target(size, samples);
         let mut error = None;
-        if self.needs_render
+        if (self.needs_render || self.drawn.as_ref() != Some(scene))
             && let Some(target) = &self.target
         {
             let start = Instant::now();
@@ -217,6 +226,7 @@ impl Viewport {
                 }
             }
             self.needs_render = false;
+            self.drawn = Some(scene.clone());
         }
         if let Some(id) = self.texture {
             ui.painter().image(
@@ -244,7 +254,7 @@ impl Viewport {
             .as_ref()
             .and_then(|f| f.image.as_ref())
             .is_none_or(|i| i.dimensions() != (size[0], size[1]));
-        if self.needs_render || stale {
+        if self.needs_render || stale || self.drawn.as_ref() != Some(scene) {
             let start = Instant::now();
             match render_image(
                 &mut self.renderer,
@@ -278,6 +288,7 @@ impl Viewport {
                 Err(e) => error = Some(e),
             }
             self.needs_render = false;
+            self.drawn = Some(scene.clone());
         }
         if let Some(t) = self.fallback.as_ref().and_then(|f| f.texture.as_ref()) {
             ui.painter().image(
@@ -299,18 +310,12 @@ impl Viewport {
         self.target.as_ref().map(|t| (t.width, t.height))
     }
 
-    /// Reads the last frame back (for tests and "copy frame").
+    /// Reads the last frame back (for the tests).
     pub fn read_pixels(&self) -> Result<image::RgbaImage, RenderError> {
         if let Some(f) = &self.fallback {
-            return f
-                .image
-                .clone()
-                .ok_or_else(|| RenderError::Gpu("no frame yet".into()));
+            return f.image.clone().ok_or(RenderError::NoFrame);
         }
-        let target = self
-            .target
-            .as_ref()
-            .ok_or_else(|| RenderError::Gpu("no frame yet".into()))?;
+        let target = self.target.as_ref().ok_or(RenderError::NoFrame)?;
         target.read_rgba8(&self.render_state.device, &self.render_state.queue)
     }
 }

@@ -1,143 +1,147 @@
-//! The editor's menus, status bar, viewport area and windows (screenshot, messages, the
-//! discard and recovery prompts): the parts of [`LightlabApp`] that draw, kept apart from the
-//! state and the one place edits are applied (`app/mod.rs`).
+//! The editor's frame, drawn: menus, status bar, side panels, the viewport area and the
+//! windows (screenshot, messages, quality, the discard and recovery prompts).
+//!
+//! Everything here reads the document and pushes [`Action`]s; what it may change itself is
+//! UI state only (which window is open, the screenshot settings, the view while navigating).
 
-use std::path::PathBuf;
-
+use super::action::{Action, Decision, Origin};
 use super::messages::Level;
+use super::panels;
+use super::shortcuts;
 use super::viewport::Viewport;
-use super::{LightlabApp, Purpose, Replace, camera_control};
-use crate::scene::Camera;
+use super::{LightlabApp, Window, camera_control};
 use crate::scene::preset::BUILTIN_PRESETS;
 
+/// The side panels' widths: what they start at and how far the user may drag them.
+const LEFT_WIDTH: (f32, f32, f32) = (340.0, 280.0, 560.0);
+const RIGHT_WIDTH: (f32, f32, f32) = (320.0, 280.0, 560.0);
+
 impl LightlabApp {
-    pub(super) fn recovery_window(&mut self, ctx: &egui::Context) {
-        let Some(offer) = &self.recovery_offer else {
-            return;
-        };
-        let name = offer.path.as_ref().map_or_else(
-            || "an untitled scene".to_owned(),
-            |p| p.display().to_string(),
-        );
-        let mut choice = None;
-        egui::Modal::new(egui::Id::unique("recover")).show(ctx, |ui| {
-            ui.heading("Recover unsaved changes?");
-            ui.label(format!(
-                "lightlab did not close cleanly last time. Unsaved changes to {name} were kept."
-            ));
-            ui.horizontal(|ui| {
-                if ui.button("Recover").clicked() {
-                    choice = Some(true);
-                }
-                if ui.button("Discard them").clicked() {
-                    choice = Some(false);
-                }
+    /// The menu bar, the status bar and the two side panels.
+    pub(super) fn side_panels(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, actions));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        let doc = &self.doc;
+        egui::Panel::left("lights")
+            .resizable(true)
+            .default_size(LEFT_WIDTH.0)
+            .size_range(LEFT_WIDTH.1..=LEFT_WIDTH.2)
+            .show(ui, |ui| {
+                scroll(ui, "lights scroll", |ui| {
+                    panels::lights::ui(ui, doc, actions);
+                });
             });
-        });
-        match choice {
-            Some(true) => {
-                if let Some(s) = self.recovery_offer.take() {
-                    self.session = s;
-                    self.history.clear();
-                    self.update_asset_dir();
-                    self.messages
-                        .info(format!("Recovered the unsaved changes to {name}"));
-                }
-            }
-            Some(false) => {
-                self.recovery_offer = None;
-                if let Some(d) = &self.data {
-                    d.remove_recovery();
-                }
-            }
-            None => {}
-        }
+        let samples: Vec<u32> = self
+            .viewport
+            .as_ref()
+            .map_or_else(|| vec![1], |v| v.renderer.sample_counts().to_vec());
+        let thumbs = &mut self.ui.thumbs;
+        let nav = &self.nav;
+        egui::Panel::right("material")
+            .resizable(true)
+            .default_size(RIGHT_WIDTH.0)
+            .size_range(RIGHT_WIDTH.1..=RIGHT_WIDTH.2)
+            .show(ui, |ui| {
+                scroll(ui, "material scroll", |ui| {
+                    panels::material::ui(ui, doc, thumbs, actions);
+                    ui.separator();
+                    panels::render_options::ui(ui, doc, &samples, actions);
+                    ui.separator();
+                    panels::render_options::camera_ui(ui, &nav.view, &nav.control, actions);
+                });
+            });
     }
 
-    pub(super) fn menu_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Replace>) {
+    fn menu_ui(&self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
-                if ui.button("New").clicked() {
-                    commands.push(Replace::New);
-                }
-                if ui.button("Open…  Ctrl+O").clicked() {
-                    commands.push(Replace::Open);
-                }
+                let item =
+                    |ui: &mut egui::Ui, actions: &mut Vec<Action>, text, shortcut, action| {
+                        if ui.add(shortcuts::button(ui, text, shortcut)).clicked() {
+                            actions.push(action);
+                        }
+                    };
+                item(ui, actions, "New", &shortcuts::NEW, Action::New);
+                item(ui, actions, "Open…", &shortcuts::OPEN, Action::Open);
                 ui.menu_button("Open recent", |ui| {
-                    if self.session.recent.is_empty() {
+                    if self.recent.is_empty() {
                         ui.label("(none yet)");
                     }
-                    for p in self.session.recent.clone() {
+                    for p in &self.recent {
                         if ui.button(p.display().to_string()).clicked() {
-                            commands.push(Replace::OpenPath(p));
+                            actions.push(Action::OpenPath(p.clone()));
                         }
                     }
                 });
-                if ui.button("Save  Ctrl+S").clicked() {
-                    self.save();
-                }
-                if ui.button("Save As…  Ctrl+Shift+S").clicked() {
-                    self.dialogs
-                        .ask(Purpose::SavePreset, self.session.path.clone());
+                item(ui, actions, "Save", &shortcuts::SAVE, Action::Save);
+                item(ui, actions, "Save As…", &shortcuts::SAVE_AS, Action::SaveAs);
+                ui.separator();
+                item(
+                    ui,
+                    actions,
+                    "Export screenshot…",
+                    &shortcuts::SCREENSHOT,
+                    Action::Show(Window::Screenshot),
+                );
+                let mut native = self.ui.dialogs.use_native;
+                if ui
+                    .checkbox(&mut native, "Use system file dialogs")
+                    .changed()
+                {
+                    actions.push(Action::UseNativeDialogs(native));
                 }
                 ui.separator();
-                if ui.button("Export screenshot…").clicked() {
-                    self.windows.screenshot = true;
+                item(ui, actions, "Quit", &shortcuts::QUIT, Action::Quit);
+            });
+            ui.menu_button("Edit", |ui| {
+                let undo = shortcuts::button(ui, "Undo", &shortcuts::UNDO);
+                if ui.add_enabled(self.doc.can_undo(), undo).clicked() {
+                    actions.push(Action::Undo);
                 }
-                ui.checkbox(&mut self.dialogs.use_native, "Use system file dialogs");
-                ui.separator();
-                if ui.button("Quit").clicked() {
-                    commands.push(Replace::Quit);
+                let redo = shortcuts::button(ui, "Redo", &shortcuts::REDO);
+                if ui.add_enabled(self.doc.can_redo(), redo).clicked() {
+                    actions.push(Action::Redo);
+                }
+            });
+            ui.menu_button("Presets", |ui| {
+                for p in &BUILTIN_PRESETS {
+                    let current =
+                        matches!(self.doc.origin(), Origin::Builtin(b) if b.name == p.name);
+                    if ui.selectable_label(current, p.label).clicked() {
+                        actions.push(Action::OpenBuiltin(p.name));
+                        ui.close();
+                    }
                 }
             });
             ui.menu_button("View", |ui| {
                 let dir = Self::shader_dir();
+                let reload = shortcuts::button(ui, "Reload shaders", &shortcuts::RELOAD_SHADERS);
                 if ui
-                    .add_enabled(dir.is_some(), egui::Button::new("Reload shaders  Ctrl+R"))
+                    .add_enabled(dir.is_some(), reload)
                     .on_disabled_hover_text(
                         "Set LIGHTLAB_SHADER_DIR to a folder with lighting.wgsl",
                     )
                     .clicked()
-                    && let Some(d) = dir
                 {
-                    self.reload_shaders_from(&d);
+                    actions.push(Action::ReloadShaders);
                 }
                 if ui.button("Quality…").clicked() {
-                    self.quality.open = true;
+                    actions.push(Action::Show(Window::Quality));
+                }
+                if ui.button("Messages…").clicked() {
+                    actions.push(Action::Show(Window::Messages));
                 }
             });
-            ui.menu_button("Edit", |ui| {
-                if ui
-                    .add_enabled(self.history.can_undo(), egui::Button::new("Undo  Ctrl+Z"))
-                    .clicked()
-                {
-                    self.undo();
-                }
-                if ui
-                    .add_enabled(
-                        self.history.can_redo(),
-                        egui::Button::new("Redo  Ctrl+Shift+Z"),
-                    )
-                    .clicked()
-                {
-                    self.redo();
-                }
-            });
-            egui::ComboBox::from_label("Preset")
-                .selected_text("built-in…")
-                .show_ui(ui, |ui| {
-                    for p in &BUILTIN_PRESETS {
-                        if ui.selectable_label(false, p.label).clicked() {
-                            commands.push(Replace::Builtin(p.name));
-                        }
-                    }
-                });
+            ui.separator();
             if ui
                 .button("Screenshot…")
-                .on_hover_text("F12 exports at once")
+                .on_hover_text(format!(
+                    "{} exports at once",
+                    ui.ctx().format_shortcut(&shortcuts::SCREENSHOT)
+                ))
                 .clicked()
             {
-                self.windows.screenshot = true;
+                actions.push(Action::Show(Window::Screenshot));
             }
             if ui
                 .button("Quality…")
@@ -146,112 +150,41 @@ impl LightlabApp {
                 )
                 .clicked()
             {
-                self.quality.open = true;
+                actions.push(Action::Show(Window::Quality));
             }
         });
     }
 
-    pub(super) fn status_ui(&mut self, ui: &mut egui::Ui) {
+    fn status_ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             if ui
                 .button(format!("Messages ({})", self.messages.all().len()))
                 .clicked()
             {
-                self.windows.messages = !self.windows.messages;
+                self.ui.windows.messages = !self.ui.windows.messages;
             }
             if let Some(m) = self.messages.latest() {
-                let color = match m.level {
-                    Level::Info => ui.visuals().text_color(),
-                    Level::Warning => egui::Color32::from_rgb(230, 180, 60),
-                    Level::Error => egui::Color32::from_rgb(240, 90, 80),
-                };
                 let first = m.text.lines().next().unwrap_or_default();
                 let more = m.text.lines().count() > 1;
-                ui.colored_label(
-                    color,
-                    if more {
-                        format!("{first} (+ more, see Messages)")
-                    } else {
-                        first.to_owned()
-                    },
+                let text = if more {
+                    format!("{first} (+ more, see Messages)")
+                } else {
+                    first.to_owned()
+                };
+                ui.add(
+                    egui::Label::new(egui::RichText::new(text).color(color(ui, m.level)))
+                        .truncate(),
                 )
                 .on_hover_text(&m.text);
             }
         });
     }
 
-    pub(super) fn messages_window(&mut self, ctx: &egui::Context) {
-        let mut open = self.windows.messages;
-        egui::Window::new("Messages")
-            .open(&mut open)
-            .default_width(520.0)
-            .show(ctx, |ui| {
-                egui::ScrollArea::vertical()
-                    .max_height(300.0)
-                    .show(ui, |ui| {
-                        for m in self.messages.all().iter().rev() {
-                            let prefix = match m.level {
-                                Level::Info => "ℹ",
-                                Level::Warning => "⚠",
-                                Level::Error => "✖",
-                            };
-                            ui.label(format!("{prefix} {}", m.text));
-                        }
-                    });
-            });
-        self.windows.messages = open;
-    }
-
-    pub(super) fn confirm_window(&mut self, ctx: &egui::Context) {
-        let Some(action) = self.confirm.clone() else {
-            return;
-        };
-        let mut decided: Option<bool> = None;
-        let mut save_first = false;
-        egui::Modal::new(egui::Id::unique("discard changes")).show(ctx, |ui| {
-            ui.heading("Unsaved changes");
-            ui.label(format!(
-                "Discard the changes to {}?",
-                self.title().trim_start_matches("lightlab — ")
-            ));
-            ui.horizontal(|ui| {
-                if ui.button("Save").clicked() {
-                    save_first = true;
-                }
-                if ui.button("Discard changes").clicked() {
-                    decided = Some(true);
-                }
-                if ui.button("Cancel").clicked() {
-                    decided = Some(false);
-                }
-            });
-        });
-        if save_first {
-            self.save();
-            if !self.is_dirty() {
-                decided = Some(true);
-            }
-        }
-        match decided {
-            Some(true) => {
-                self.confirm = None;
-                self.do_replace(action, ctx);
-            }
-            Some(false) => self.confirm = None,
-            None => {}
-        }
-    }
-
-    pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui, view_before: &Camera) {
+    /// The viewport: navigation, the frame, its overlay.
+    pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui) {
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
-        let (moved, animating) = self
-            .session
-            .camera
-            .update(&mut self.session.view, &response);
-        if moved || self.session.view != *view_before {
-            self.request_render();
-        }
+        let (_, animating) = self.nav.control.update(&mut self.nav.view, &response);
         if animating {
             ui.ctx().request_repaint();
         }
@@ -285,16 +218,14 @@ impl LightlabApp {
             ),
             _ => String::new(),
         };
-        let painter = ui.painter();
-        let gray = egui::Color32::from_gray(220);
-        painter.text(
+        overlay_text(
+            ui,
             rect.left_top() + egui::vec2(8.0, 6.0),
             egui::Align2::LEFT_TOP,
-            info,
-            egui::FontId::monospace(12.0),
-            gray,
+            &info,
+            egui::FontId::monospace(13.0),
         );
-        let hint = match self.session.camera.mode {
+        let hint = match self.nav.control.mode {
             camera_control::CameraMode::Fly => {
                 "click, then W A S D Q E to fly · right-drag to look · wheel zooms"
             }
@@ -302,50 +233,172 @@ impl LightlabApp {
                 "drag to orbit · Shift+drag or middle-drag to pan · wheel dollies"
             }
         };
-        painter.text(
+        overlay_text(
+            ui,
             rect.left_bottom() + egui::vec2(8.0, -6.0),
             egui::Align2::LEFT_BOTTOM,
             hint,
-            egui::FontId::proportional(12.0),
-            egui::Color32::from_gray(170),
+            egui::FontId::proportional(13.0),
         );
     }
 
-    pub(super) fn screenshot_window(&mut self, ctx: &egui::Context) {
-        if !self.windows.screenshot {
+    /// The windows and prompts.
+    pub(super) fn windows(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        self.screenshot_window(ctx, actions);
+        if let Some(e) = self.quality.poll(ctx) {
+            self.messages.error(e);
+        }
+        if self.quality.open && self.quality.ui(ctx) {
+            actions.push(Action::RunQualityReport);
+        }
+        self.messages_window(ctx);
+        self.confirm_window(ctx, actions);
+        self.recovery_window(ctx, actions);
+    }
+
+    fn recovery_window(&self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        let Some(offer) = &self.ui.recovery_offer else {
+            return;
+        };
+        let name = offer.path.as_ref().map_or_else(
+            || "an untitled scene".to_owned(),
+            |p| p.display().to_string(),
+        );
+        egui::Modal::new(egui::Id::unique("recover")).show(ctx, |ui| {
+            ui.heading("Recover unsaved changes?");
+            ui.label(format!(
+                "lightlab did not close cleanly last time. Unsaved changes to {name} were kept."
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Recover").clicked() {
+                    actions.push(Action::Recover(true));
+                }
+                if ui.button("Discard them").clicked() {
+                    actions.push(Action::Recover(false));
+                }
+            });
+        });
+    }
+
+    fn messages_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.ui.windows.messages;
+        egui::Window::new("Messages")
+            .open(&mut open)
+            .default_width(560.0)
+            .show(ctx, |ui| {
+                egui::ScrollArea::vertical()
+                    .max_height(320.0)
+                    .show(ui, |ui| {
+                        egui::Grid::new("messages")
+                            .num_columns(2)
+                            .striped(true)
+                            .show(ui, |ui| {
+                                for m in self.messages.all().iter().rev() {
+                                    let word = match m.level {
+                                        Level::Info => "info",
+                                        Level::Warning => "warning",
+                                        Level::Error => "error",
+                                    };
+                                    ui.colored_label(color(ui, m.level), word);
+                                    ui.add(egui::Label::new(&m.text).wrap());
+                                    ui.end_row();
+                                }
+                            });
+                    });
+            });
+        self.ui.windows.messages = open;
+    }
+
+    fn confirm_window(&self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        if self.ui.confirm.is_none() {
+            return;
+        }
+        egui::Modal::new(egui::Id::unique("discard changes")).show(ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!("Discard the changes to {}?", self.doc.name()));
+            ui.horizontal(|ui| {
+                for (text, decision) in [
+                    ("Save", Decision::Save),
+                    ("Discard changes", Decision::Discard),
+                    ("Cancel", Decision::Cancel),
+                ] {
+                    if ui.button(text).clicked() {
+                        actions.push(Action::Confirm(decision));
+                    }
+                }
+            });
+        });
+    }
+
+    fn screenshot_window(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        if !self.ui.windows.screenshot {
             return;
         }
         let mut open = true;
-        let mut export: Option<Option<PathBuf>> = None;
         let viewport_size = self.viewport.as_ref().and_then(Viewport::size);
+        let settings = &mut self.screenshot;
         egui::Window::new("Export screenshot")
             .open(&mut open)
             .resizable(false)
             .show(ctx, |ui| {
-                self.session.screenshot.ui(ui, viewport_size);
+                settings.ui(ui, viewport_size);
                 ui.horizontal(|ui| {
                     if ui.button("Export").clicked() {
-                        export = Some(None);
+                        actions.push(Action::ExportScreenshot(None));
                     }
                     if ui.button("Export as…").clicked() {
-                        export = Some(Some(PathBuf::new()));
+                        actions.push(Action::ExportScreenshotAs);
                     }
                 });
-                ui.small(format!(
-                    "Default file: {}",
-                    self.session.screenshot.default_path().display()
-                ));
+                panels::note(
+                    ui,
+                    &format!("Default file: {}", settings.default_path().display()),
+                );
             });
-        match export {
-            Some(None) => {
-                self.export_screenshot(None);
-            }
-            Some(Some(_)) => {
-                let suggested = self.session.screenshot.default_path();
-                self.dialogs.ask(Purpose::Screenshot, Some(suggested));
-            }
-            None => {}
-        }
-        self.windows.screenshot = open;
+        self.ui.windows.screenshot = open;
     }
+}
+
+/// A panel's content in a scroll area that fills it: taller content scrolls, and nothing
+/// inside can widen the panel (a vertical-only area would grow to its widest row, and the
+/// panel with it, for good).
+fn scroll(ui: &mut egui::Ui, id: &str, add: impl FnOnce(&mut egui::Ui)) {
+    egui::ScrollArea::both()
+        .id_salt(id)
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            ui.set_max_width(ui.available_width());
+            add(ui);
+        });
+}
+
+/// The colour of a message level.
+fn color(ui: &egui::Ui, level: Level) -> egui::Color32 {
+    match level {
+        Level::Info => ui.visuals().text_color(),
+        Level::Warning => egui::Color32::from_rgb(230, 180, 60),
+        Level::Error => egui::Color32::from_rgb(240, 90, 80),
+    }
+}
+
+/// Text over the viewport on a dark backing, readable on any background.
+fn overlay_text(
+    ui: &egui::Ui,
+    pos: egui::Pos2,
+    align: egui::Align2,
+    text: &str,
+    font: egui::FontId,
+) {
+    if text.is_empty() {
+        return;
+    }
+    let painter = ui.painter();
+    let galley = painter.layout_no_wrap(text.to_owned(), font, egui::Color32::from_gray(235));
+    let rect = align.anchor_size(pos, galley.size());
+    painter.rect_filled(
+        rect.expand2(egui::vec2(5.0, 2.0)),
+        3.0,
+        egui::Color32::from_black_alpha(170),
+    );
+    painter.galley(rect.min, galley, egui::Color32::from_gray(235));
 }

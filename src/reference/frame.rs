@@ -5,8 +5,10 @@
 //! so as n grows the frame converges to the exact box-filtered picture; at n = 1 the
 //! footprint is the pixel, as for the GPU's fragment. A ray's parameter t is the view-space depth (the ray direction has unit length
 //! along the camera's front), so the near and far planes clip exactly as the rasteriser's
-//! depth range does. Boxes are not culled: where the eye is inside a box (or closer than the
-//! near plane to its front face), its far side is what the ray sees, as on the GPU. Rows are
+//! depth range does. Containers are not culled: where the eye is inside one (or closer than
+//! the near plane to its front face), its far side is what the ray sees, as on the GPU. Light
+//! cubes are culled like the GPU's: a ray only meets one through a front face, so from inside
+//! a light's cube the scene shows. Rows are
 //! shaded in parallel (rayon).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -133,7 +135,8 @@ fn scene_boxes(scene: &Scene) -> Vec<SceneBox> {
 }
 
 /// Slab test of the unit box ±0.5 in model space; returns the visible (t, face) at t >= near.
-fn intersect_box(o: DVec3, d: DVec3, near: f64) -> Option<(f64, usize)> {
+/// A `culled` box is only seen through its front faces (where the ray enters it).
+fn intersect_box(o: DVec3, d: DVec3, near: f64, culled: bool) -> Option<(f64, usize)> {
     let mut t_enter = f64::NEG_INFINITY;
     let mut t_exit = f64::INFINITY;
     let mut enter_face = 0;
@@ -169,7 +172,7 @@ fn intersect_box(o: DVec3, d: DVec3, near: f64) -> Option<(f64, usize)> {
     }
     if t_enter >= near {
         Some((t_enter, enter_face))
-    } else if t_exit >= near {
+    } else if t_exit >= near && !culled {
         Some((t_exit, exit_face))
     } else {
         None
@@ -231,7 +234,8 @@ impl Tracer<'_> {
         for (box_index, b) in self.boxes.iter().enumerate() {
             let o = b.model_from_world.transform_point3(self.rays.eye);
             let dm = b.model_from_world.transform_vector3(d);
-            if let Some((t, face)) = intersect_box(o, dm, self.near)
+            let culled = matches!(b.kind, BoxKind::LightCube(_));
+            if let Some((t, face)) = intersect_box(o, dm, self.near, culled)
                 && t <= self.far
                 && best.is_none_or(|h| t < h.t)
             {
@@ -395,16 +399,21 @@ mod tests {
 
     #[test]
     fn slab_test_enters_through_the_facing_side() {
-        let (t, face) = intersect_box(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, 0.1).expect("hit");
-        assert!((t - 2.5).abs() < 1e-12);
-        assert_eq!(face, 5); // +Z
-        assert!(intersect_box(DVec3::new(2.0, 0.0, 3.0), DVec3::NEG_Z, 0.1).is_none());
+        for culled in [false, true] {
+            let (t, face) =
+                intersect_box(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, 0.1, culled).expect("hit");
+            assert!((t - 2.5).abs() < 1e-12);
+            assert_eq!(face, 5); // +Z
+            assert!(intersect_box(DVec3::new(2.0, 0.0, 3.0), DVec3::NEG_Z, 0.1, culled).is_none());
+        }
     }
 
     #[test]
     fn from_inside_the_far_side_is_seen() {
-        let (t, face) = intersect_box(DVec3::ZERO, DVec3::X, 0.1).expect("hit");
+        let (t, face) = intersect_box(DVec3::ZERO, DVec3::X, 0.1, false).expect("hit");
         assert!((t - 0.5).abs() < 1e-12);
         assert_eq!(face, 1); // +X, seen from inside
+        // A culled box (a light cube) is not seen from inside.
+        assert!(intersect_box(DVec3::ZERO, DVec3::X, 0.1, true).is_none());
     }
 }

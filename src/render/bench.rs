@@ -274,7 +274,7 @@ impl GpuTimer {
 pub fn wait_ms(device: &wgpu::Device, start: Instant) -> Result<f64, RenderError> {
     device
         .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Gpu(format!("waiting for a frame: {e}")))?;
+        .map_err(|e| RenderError::ReadBack(format!("waiting for a frame: {e}")))?;
     Ok(start.elapsed().as_secs_f64() * 1e3)
 }
 

@@ -204,19 +204,20 @@ pub fn render_image_in_tiles(
     let full_aspect = f64::from(width) / f64::from(height);
     let bytes = u64::from(width) * u64::from(height) * 4;
     if bytes > renderer.image_budget_bytes {
-        return Err(RenderError::Gpu(format!(
-            "a {width}×{height} image needs {} MiB, more than the {} MiB allowed",
-            bytes >> 20,
-            renderer.image_budget_bytes >> 20
-        )));
+        return Err(RenderError::TooLarge {
+            width,
+            height,
+            bytes,
+            budget: renderer.image_budget_bytes,
+        });
     }
     let mut buffer: Vec<u8> = Vec::new();
-    buffer.try_reserve_exact(bytes as usize).map_err(|e| {
-        RenderError::Gpu(format!("out of memory for a {width}×{height} image: {e}"))
-    })?;
+    buffer
+        .try_reserve_exact(bytes as usize)
+        .map_err(|e| RenderError::OutOfMemory(format!("a {width}×{height} image: {e}")))?;
     buffer.resize(bytes as usize, 0);
     let mut out = RgbaImage::from_raw(width, height, buffer)
-        .ok_or_else(|| RenderError::Gpu("image buffer has the wrong size".into()))?;
+        .ok_or_else(|| RenderError::WrongTarget("image buffer has the wrong size".into()))?;
     let mut target: Option<RenderTarget> = None;
     for row in 0..rows {
         for col in 0..cols {
@@ -250,7 +251,7 @@ pub fn render_image_in_tiles(
             renderer.encode(scene, t, &mut encoder, tile, Some(full_aspect), None)?;
             renderer.queue().submit([encoder.finish()]);
             if let Some(e) = pollster::block_on(scope.pop()) {
-                return Err(RenderError::Gpu(format!("the GPU ran out of memory: {e}")));
+                return Err(RenderError::OutOfMemory(format!("the GPU: {e}")));
             }
             let pixels = t.read_rgba8(renderer.device(), renderer.queue())?;
             image::imageops::replace(&mut out, &pixels, i64::from(x0), i64::from(y0));

@@ -43,9 +43,34 @@ pub enum RenderError {
     /// A shader failed to compose or compile; the last good pipeline is kept.
     #[error("shader error: {0}")]
     Shader(String),
-    /// Anything else the GPU reported.
-    #[error("GPU error: {0}")]
-    Gpu(String),
+    /// An image larger than the renderer's memory budget was asked for.
+    #[error(
+        "a {width}×{height} image needs {} MiB, more than the {} MiB allowed",
+        bytes >> 20,
+        budget >> 20
+    )]
+    TooLarge {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+        /// The memory it needs.
+        bytes: u64,
+        /// The budget ([`Renderer::image_budget_bytes`]).
+        budget: u64,
+    },
+    /// The GPU (or the host, for an image's buffer) ran out of memory.
+    #[error("out of memory: {0}")]
+    OutOfMemory(String),
+    /// Waiting for the GPU or mapping a read-back buffer failed (a lost device, usually).
+    #[error("reading the frame back failed: {0}")]
+    ReadBack(String),
+    /// Nothing has been rendered yet, so there is nothing to read or reload against.
+    #[error("no frame has been rendered yet")]
+    NoFrame,
+    /// A target or pass was used for what it cannot do (a bug in the caller, not the user's).
+    #[error("wrong target: {0}")]
+    WrongTarget(String),
 }
 
 /// What happened in one frame.
@@ -284,16 +309,24 @@ impl Renderer {
         self.pipelines.cached()
     }
 
-    /// Replaces the lighting template (hot reload). The new template is tried on `scene`
-    /// first; if it fails, the old template and its pipelines stay and the error is returned.
+    /// Replaces the lighting template (hot reload). The new template must build `scene`'s
+    /// shader and every key of [`shader::coverage_keys`] (so a block the scene does not use
+    /// is checked too); if one fails, the old template and its pipelines stay and the error
+    /// is returned.
     pub fn set_lighting_template(
         &mut self,
         template: String,
         scene: &Scene,
         target: &RenderTarget,
     ) -> Result<(), RenderError> {
-        let key = self.pipeline_key(&scene.sanitized(), target);
-        self.pipelines.try_template(&self.device, template, &key)?;
+        let current = self.pipeline_key(&scene.sanitized(), target);
+        let mut keys = vec![current];
+        keys.extend(
+            shader::coverage_keys()
+                .into_iter()
+                .map(|shader| PipelineKey { shader, ..current }),
+        );
+        self.pipelines.try_template(&self.device, template, &keys)?;
         self.maps = None;
         Ok(())
     }
@@ -398,7 +431,8 @@ impl Renderer {
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: target.depth_view(),
                 depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
+                    // Reversed depth: 0 is the far plane.
+                    load: wgpu::LoadOp::Clear(0.0),
                     store: wgpu::StoreOp::Discard,
                 }),
                 stencil_ops: None,

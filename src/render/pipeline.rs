@@ -86,23 +86,39 @@ fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-/// The depth test of every pipeline: less, with writes (no face culling anywhere).
+/// The depth test of every pipeline, for reversed depth (near is 1, far 0, cleared to 0):
+/// greater passes, with writes.
 fn depth_state() -> wgpu::DepthStencilState {
     wgpu::DepthStencilState {
         format: DEPTH_FORMAT,
         depth_write_enabled: Some(true),
-        depth_compare: Some(wgpu::CompareFunction::Less),
+        depth_compare: Some(wgpu::CompareFunction::Greater),
         stencil: wgpu::StencilState::default(),
         bias: wgpu::DepthBiasState::default(),
     }
 }
 
-fn primitive() -> wgpu::PrimitiveState {
+/// Triangles; `cull_back` leaves out faces seen from behind. Containers are drawn whole, as
+/// in the classic program (from inside one you see its walls); light cubes are culled, so
+/// from inside a light's cube you see the scene (the reference casts rays the same way).
+fn primitive(cull_back: bool) -> wgpu::PrimitiveState {
     wgpu::PrimitiveState {
         topology: wgpu::PrimitiveTopology::TriangleList,
-        cull_mode: None,
+        front_face: wgpu::FrontFace::Ccw,
+        cull_mode: cull_back.then_some(wgpu::Face::Back),
         ..Default::default()
     }
+}
+
+/// A key in words, for errors: "specialised shader: sun, 4 point and 1 spot lights".
+fn describe_key(key: &ShaderKey) -> String {
+    format!(
+        "{} shader: {}{} point and {} spot lights",
+        key.mode.label(),
+        if key.dir_light { "sun, " } else { "" },
+        key.point_lights,
+        key.spot_lights
+    )
 }
 
 /// Runs `f` inside a validation error scope and turns a captured error into [`RenderError`].
@@ -140,18 +156,23 @@ impl Pipelines {
         self.lighting.len()
     }
 
-    /// Switches to a new lighting template if it builds `key`; otherwise keeps the old
-    /// template and every cached pipeline, and returns the error.
+    /// Switches to a new lighting template if it builds every one of `keys`; otherwise keeps
+    /// the old template and every cached pipeline, and returns the first error.
     pub fn try_template(
         &mut self,
         device: &wgpu::Device,
         template: String,
-        key: &PipelineKey,
+        keys: &[PipelineKey],
     ) -> Result<(), RenderError> {
         let old_template = std::mem::replace(&mut self.template, template);
         let old_cache = std::mem::take(&mut self.lighting);
-        match self.lighting(device, key) {
-            Ok(_) => Ok(()),
+        let built = keys.iter().try_for_each(|key| {
+            self.lighting(device, key).map(|_| ()).map_err(|e| {
+                RenderError::Shader(format!("{e} (in the {})", describe_key(&key.shader)))
+            })
+        });
+        match built {
+            Ok(()) => Ok(()),
             Err(e) => {
                 self.template = old_template;
                 self.lighting = old_cache;
@@ -228,7 +249,7 @@ impl Pipelines {
                         }),
                     ],
                 },
-                primitive: primitive(),
+                primitive: primitive(false),
                 depth_stencil: Some(depth_state()),
                 multisample: wgpu::MultisampleState {
                     count: key.samples,
@@ -297,7 +318,7 @@ impl Pipelines {
                         }),
                     ],
                 },
-                primitive: primitive(),
+                primitive: primitive(true),
                 depth_stencil: Some(depth_state()),
                 multisample: wgpu::MultisampleState {
                     count: samples,

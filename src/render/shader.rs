@@ -320,27 +320,70 @@ fn wgsl_float(x: f64) -> String {
     s
 }
 
+/// The `//#if` flags `key` turns on.
+#[must_use]
+pub fn flags(key: &ShaderKey) -> HashSet<&'static str> {
+    let (point_len, spot_len) = key.array_lengths();
+    let (diffuse_tex, specular_tex, emission_tex) = key.textures();
+    [
+        ("DIR_LIGHT", key.has_dir_slot()),
+        ("POINT_LIGHTS", point_len > 0),
+        ("SPOT_LIGHTS", spot_len > 0),
+        ("ATTENUATED", point_len > 0 || spot_len > 0),
+        ("DIFFUSE_TEXTURE", diffuse_tex),
+        ("SPECULAR_TEXTURE", specular_tex),
+        ("EMISSION", key.emission != EmissionKind::None),
+        ("EMISSION_TEXTURE", emission_tex),
+        ("ANY_TEXTURE", diffuse_tex || specular_tex || emission_tex),
+        ("GENERAL", key.mode != ShaderMode::Specialized),
+        ("OVERRIDES", key.mode == ShaderMode::Overrides),
+    ]
+    .into_iter()
+    .filter_map(|(name, on)| on.then_some(name))
+    .collect()
+}
+
+/// Keys that between them keep every block of the template at least once and leave every
+/// block out at least once: the general shader, the overrides shader, and specialisations
+/// with everything, with nothing, and with flat maps, flat emission and only spotlights. A
+/// new template must build them all before it replaces the old one (hot reload), so a
+/// mistake in a block the current scene does not use is found at once, not later.
+#[must_use]
+pub fn coverage_keys() -> Vec<ShaderKey> {
+    let everything = ShaderKey {
+        mode: ShaderMode::Specialized,
+        point_lights: 4,
+        spot_lights: 1,
+        ..ShaderKey::general()
+    };
+    let nothing = ShaderKey {
+        dir_light: false,
+        point_lights: 0,
+        spot_lights: 0,
+        diffuse: MapKind::Flat,
+        specular: MapKind::Flat,
+        emission: EmissionKind::None,
+        ..everything
+    };
+    let flat = ShaderKey {
+        spot_lights: 2,
+        emission: EmissionKind::Flat,
+        shading: ShadingModel::BlinnPhong,
+        gate: SpecularGate::FacingLight,
+        debug_view: DebugView::Attenuation,
+        ..nothing
+    };
+    let overrides = ShaderKey {
+        mode: ShaderMode::Overrides,
+        ..everything
+    };
+    vec![ShaderKey::general(), overrides, everything, nothing, flat]
+}
+
 /// The WGSL of the lighting shader for `key`, from `template` (normally [`LIGHTING_WGSL`]).
 pub fn lighting_source_from(template: &str, key: &ShaderKey) -> Result<String, TemplateError> {
     let (point_len, spot_len) = key.array_lengths();
-    let (diffuse_tex, specular_tex, emission_tex) = key.textures();
-    let mut flags: HashSet<&str> = HashSet::new();
-    let mut flag = |name: &'static str, on: bool| {
-        if on {
-            flags.insert(name);
-        }
-    };
-    flag("DIR_LIGHT", key.has_dir_slot());
-    flag("POINT_LIGHTS", point_len > 0);
-    flag("SPOT_LIGHTS", spot_len > 0);
-    flag("ATTENUATED", point_len > 0 || spot_len > 0);
-    flag("DIFFUSE_TEXTURE", diffuse_tex);
-    flag("SPECULAR_TEXTURE", specular_tex);
-    flag("EMISSION", key.emission != EmissionKind::None);
-    flag("EMISSION_TEXTURE", emission_tex);
-    flag("ANY_TEXTURE", diffuse_tex || specular_tex || emission_tex);
-    flag("GENERAL", key.mode != ShaderMode::Specialized);
-    flag("OVERRIDES", key.mode == ShaderMode::Overrides);
+    let flags = flags(key);
 
     let bool_lit = |b: bool| if b { "true" } else { "false" }.to_owned();
     let switches: [(&str, String, String, String); 6] = [
@@ -402,11 +445,9 @@ pub fn lighting_source_from(template: &str, key: &ShaderKey) -> Result<String, T
     Ok(format!("{GLOBALS_WGSL}\n{body}"))
 }
 
-/// The WGSL of the lighting shader for `key`.
-#[must_use]
-pub fn lighting_source(key: &ShaderKey) -> String {
-    // The embedded template is checked by the tests for every key; a failure here is a bug.
-    lighting_source_from(LIGHTING_WGSL, key).unwrap_or_else(|e| format!("// {e}\n"))
+/// The WGSL of the lighting shader for `key`, from the embedded template.
+pub fn lighting_source(key: &ShaderKey) -> Result<String, TemplateError> {
+    lighting_source_from(LIGHTING_WGSL, key)
 }
 
 /// The WGSL of the light-cube shader.
@@ -444,6 +485,22 @@ mod tests {
         assert_eq!(out, "a\nb\nc\ne 1\n");
         let out = preprocess(t, &HashSet::new(), &[("V", "1".into())]).expect("ok");
         assert_eq!(out, "a\ne 1\n");
+    }
+
+    #[test]
+    fn coverage_keys_keep_and_drop_every_block_of_the_template() {
+        let keys = coverage_keys();
+        let sets: Vec<HashSet<&str>> = keys.iter().map(flags).collect();
+        let names: HashSet<&str> = LIGHTING_WGSL
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("//#if "))
+            .map(|c| c.trim().trim_start_matches('!'))
+            .collect();
+        assert!(names.len() >= 8, "{names:?}");
+        for name in names {
+            assert!(sets.iter().any(|s| s.contains(name)), "{name} never on");
+            assert!(sets.iter().any(|s| !s.contains(name)), "{name} never off");
+        }
     }
 
     #[test]

@@ -105,7 +105,7 @@ impl Downsampler {
             || large.height != small.height * factor
             || small.samples != 1
         {
-            return Err(RenderError::Gpu(format!(
+            return Err(RenderError::WrongTarget(format!(
                 "downsample needs a {factor}× larger frame and a single-sampled output, got {}×{} → {}×{}",
                 large.width, large.height, small.width, small.height
             )));

@@ -56,13 +56,13 @@ pub(crate) fn read_buffer(
     });
     device
         .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Gpu(format!("waiting for a read-back: {e}")))?;
+        .map_err(|e| RenderError::ReadBack(format!("waiting for the GPU: {e}")))?;
     rx.recv()
-        .map_err(|e| RenderError::Gpu(format!("read-back callback lost: {e}")))?
-        .map_err(|e| RenderError::Gpu(format!("mapping a read-back buffer: {e}")))?;
+        .map_err(|e| RenderError::ReadBack(format!("the callback was lost: {e}")))?
+        .map_err(|e| RenderError::ReadBack(format!("mapping the buffer: {e}")))?;
     let bytes = buffer
         .get_mapped_range(..)
-        .map_err(|e| RenderError::Gpu(format!("reading a read-back buffer: {e}")))?
+        .map_err(|e| RenderError::ReadBack(format!("reading the buffer: {e}")))?
         .to_vec();
     buffer.unmap();
     Ok(bytes)
@@ -261,11 +261,13 @@ impl RenderTarget {
         queue: &wgpu::Queue,
     ) -> Result<RgbaImage, RenderError> {
         if self.kind != TargetKind::Display {
-            return Err(RenderError::Gpu("read_rgba8 needs a display target".into()));
+            return Err(RenderError::WrongTarget(
+                "read_rgba8 needs a display target".into(),
+            ));
         }
         let bytes = self.read_bytes(device, queue, 4)?;
         RgbaImage::from_raw(self.width, self.height, bytes)
-            .ok_or_else(|| RenderError::Gpu("read-back has the wrong size".into()))
+            .ok_or_else(|| RenderError::WrongTarget("the read-back has the wrong size".into()))
     }
 
     /// Reads a float target back: RGBA f32 per pixel, row by row.
@@ -275,7 +277,9 @@ impl RenderTarget {
         queue: &wgpu::Queue,
     ) -> Result<Vec<[f32; 4]>, RenderError> {
         if self.kind != TargetKind::Float {
-            return Err(RenderError::Gpu("read_f32 needs a float target".into()));
+            return Err(RenderError::WrongTarget(
+                "read_f32 needs a float target".into(),
+            ));
         }
         let bytes = self.read_bytes(device, queue, 16)?;
         Ok(bytes

@@ -65,17 +65,20 @@ fn draw_into(
         .label_style((family, 14))
         .axis_desc_style((family, 16))
         .draw()?;
-    let mut front: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.pareto)
-        .map(|r| (r.gpu_median_ms, r.all.rmse.max(1e-3)))
-        .collect();
-    front.sort_by(|a, b| a.0.total_cmp(&b.0));
-    chart
-        .draw_series(LineSeries::new(front, RED.stroke_width(2)))?
-        .label("Pareto front")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
+    // One front and one colour per output: each is measured against its own reference.
     for (output, color) in [("classic", BLUE), ("gamma-correct", GREEN)] {
+        let mut front: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.pareto && r.output == output)
+            .map(|r| (r.gpu_median_ms, r.all.rmse.max(1e-3)))
+            .collect();
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart
+            .draw_series(LineSeries::new(front, color.stroke_width(2)))?
+            .label(format!("{output} Pareto front"))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
         let points: Vec<(f64, f64)> = rows
             .iter()
             .filter(|r| r.output == output)
@@ -108,6 +111,7 @@ fn draw_into(
     }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .label_font((family, 14))
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)

@@ -55,6 +55,9 @@ pub enum ReportError {
     /// The scene's maps could not be loaded.
     #[error(transparent)]
     Texture(#[from] crate::texels::TextureError),
+    /// A configuration's output encoding has no reference frame (a bug in the spec list).
+    #[error("no reference frame for {0:?} output")]
+    MissingReference(OutputEncoding),
     /// A report file could not be written.
     #[error("{}: cannot write the report: {source}", path.display())]
     Write {
@@ -112,7 +115,8 @@ pub struct ConfigRow {
     pub all: ErrorStats,
     /// Error over edge pixels.
     pub edges: ErrorStats,
-    /// Whether no other configuration is both faster and more accurate (RMSE over all).
+    /// Whether no other configuration of the same output is both faster and more accurate
+    /// (RMSE over all pixels; each output is measured against its own reference).
     pub pareto: bool,
 }
 
@@ -305,7 +309,7 @@ pub fn run(
             .iter()
             .find(|(o, _)| *o == spec.output)
             .map(|(_, f)| f)
-            .ok_or_else(|| RenderError::Gpu("missing reference".into()))?;
+            .ok_or(ReportError::MissingReference(spec.output))?;
         configs.push(measure(
             renderer,
             &mut downsampler,
@@ -446,15 +450,25 @@ fn measure(
     })
 }
 
-/// Marks the configurations no other beats in both time and RMSE over all pixels.
+/// Marks the configurations no other of the same output beats in both time and RMSE over
+/// all pixels. Outputs are compared only with themselves: each is measured against its own
+/// reference, so their errors are not on one scale.
 fn mark_pareto(rows: &mut [ConfigRow]) {
-    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.gpu_median_ms, r.all.rmse)).collect();
-    for (i, row) in rows.iter_mut().enumerate() {
-        let (t, e) = points[i];
-        row.pareto = !points
-            .iter()
-            .enumerate()
-            .any(|(j, &(tj, ej))| j != i && tj <= t && ej <= e && (tj < t || ej < e));
+    let points: Vec<(&str, f64, f64)> = rows
+        .iter()
+        .map(|r| (r.output.as_str(), r.gpu_median_ms, r.all.rmse))
+        .collect();
+    let beaten: Vec<bool> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &(o, t, e))| {
+            points.iter().enumerate().any(|(j, &(oj, tj, ej))| {
+                j != i && oj == o && tj <= t && ej <= e && (tj < t || ej < e)
+            })
+        })
+        .collect();
+    for (row, beaten) in rows.iter_mut().zip(beaten) {
+        row.pareto = !beaten;
     }
 }
 
@@ -506,7 +520,7 @@ pub fn markdown(r: &Report) -> String {
     );
     let _ = writeln!(
         md,
-        "| configuration | GPU ms | p90 ms | prepare ms | RMSE | mean | p99 | max | edge RMSE | edge mean | edge p99 | edge max | Pareto |"
+        "| configuration | GPU ms | p90 ms | prepare ms | RMSE | mean | p99 | max | edge RMSE | edge mean | edge p99 | edge max | Pareto (per output) |"
     );
     let _ = writeln!(
         md,

@@ -8,27 +8,68 @@
 use glam::{DVec3, Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
+use super::MAX_COORDINATE;
+use super::limits::{Bound, Limit};
+
+/// Heading in degrees: any finite value (sanitising keeps it within ±1e6).
+pub const YAW_DEG: Limit = Limit {
+    default: -90.0,
+    min: Bound::Unbounded,
+    max: Bound::Unbounded,
+    ui: (-180.0, 180.0),
+    clamp: (-1.0e6, 1.0e6),
+};
+/// Elevation in degrees, ±89: keeps the view off the poles, where yaw loses its meaning.
+pub const PITCH_DEG: Limit = Limit::closed(0.0, -89.0, 89.0);
+/// Vertical field of view in degrees, strictly between 0 and 180; the editor's zoom keeps 1 to
+/// 45 (the classic program's).
+pub const FOV_DEG: Limit = Limit {
+    default: 45.0,
+    min: Bound::Open(0.0),
+    max: Bound::Open(180.0),
+    ui: (1.0, 45.0),
+    clamp: (0.01, 179.0),
+};
+/// Near clip distance: > 0 (and below `far`). Drawn with at least 1e-6.
+pub const NEAR: Limit = Limit {
+    default: 0.1,
+    min: Bound::Open(0.0),
+    max: Bound::Unbounded,
+    ui: (1.0e-6, 1.0e6),
+    clamp: (1.0e-6, 1.0e6),
+};
+/// Far clip distance: above `near`, at most 1e9.
+pub const FAR: Limit = Limit {
+    default: 100.0,
+    min: Bound::Unbounded,
+    max: Bound::Closed(1.0e9),
+    ui: (1.0, 1.0e9),
+    clamp: (1.0e-6, 1.0e9),
+};
+/// Fly speed in world units per second; the editor offers 0.1 to 50.
+pub const MOVE_SPEED: Limit = Limit::closed(2.5, 0.0, MAX_COORDINATE).with_ui(0.1, 50.0);
+/// Mouse-look rate in degrees per pixel.
+pub const MOUSE_SENSITIVITY: Limit = Limit::closed(0.1, 0.0, 360.0).with_ui(0.01, 1.0);
+
 /// A perspective fly camera with world up +Y.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Camera {
-    /// Eye position in world units; each coordinate within ±[`crate::scene::MAX_COORDINATE`].
-    /// Default (0, 0, 3).
+    /// Eye position in world units, each coordinate in [`super::COORDINATE`]. Default (0, 0, 3).
     pub position: [f32; 3],
-    /// Heading in degrees, any finite value; −90 looks down −Z. Default −90.
+    /// Heading in degrees; −90 looks down −Z. Default and range: [`YAW_DEG`].
     pub yaw_deg: f32,
-    /// Elevation in degrees, −89 to 89 (keeps the view off the poles). Default 0.
+    /// Elevation in degrees. Default and range: [`PITCH_DEG`].
     pub pitch_deg: f32,
-    /// Vertical field of view in degrees, 0 < fov < 180 (the editor's zoom keeps 1 to 45).
-    /// Default 45.
+    /// Vertical field of view in degrees. Default and range: [`FOV_DEG`].
     pub fov_deg: f32,
-    /// Near clip distance in world units, 0 < near < far. Default 0.1.
+    /// Near clip distance in world units, below `far`. Default and range: [`NEAR`].
     pub near: f32,
-    /// Far clip distance in world units. Default 100.
+    /// Far clip distance in world units, above `near`. Default and range: [`FAR`].
     pub far: f32,
-    /// Fly speed in world units per second, >= 0. Default 2.5.
+    /// Fly speed in world units per second. Default and range: [`MOVE_SPEED`].
     pub move_speed: f32,
-    /// Mouse-look rate in degrees per pixel, >= 0. Default 0.1.
+    /// Mouse-look rate in degrees per pixel. Default and range: [`MOUSE_SENSITIVITY`].
     pub mouse_sensitivity: f32,
 }
 
@@ -36,13 +77,13 @@ impl Default for Camera {
     fn default() -> Self {
         Self {
             position: [0.0, 0.0, 3.0],
-            yaw_deg: -90.0,
-            pitch_deg: 0.0,
-            fov_deg: 45.0,
-            near: 0.1,
-            far: 100.0,
-            move_speed: 2.5,
-            mouse_sensitivity: 0.1,
+            yaw_deg: YAW_DEG.default,
+            pitch_deg: PITCH_DEG.default,
+            fov_deg: FOV_DEG.default,
+            near: NEAR.default,
+            far: FAR.default,
+            move_speed: MOVE_SPEED.default,
+            mouse_sensitivity: MOUSE_SENSITIVITY.default,
         }
     }
 }
@@ -101,10 +142,15 @@ impl Camera {
         Mat4::look_to_rh(eye, self.front(), Vec3::Y)
     }
 
-    /// `clip_from_view` for the given aspect ratio (width / height), depth 0..1 as wgpu expects.
+    /// `clip_from_view` for the given aspect ratio (width / height), with reversed depth:
+    /// the near plane maps to 1 and the far plane to 0 (the renderer clears depth to 0 and
+    /// keeps the greater). With a float depth buffer this spreads precision evenly over
+    /// distance, so no near/far ratio the user picks makes surfaces fight. Keep in sync with
+    /// `render::gpu_types::clip_from_rel`.
     #[must_use]
     pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
-        Mat4::perspective_rh(self.fov_deg.to_radians(), aspect, self.near, self.far)
+        // perspective_rh with near and far swapped is exactly the reversed projection.
+        Mat4::perspective_rh(self.fov_deg.to_radians(), aspect, self.far, self.near)
     }
 
     /// `clip_from_world` for the given aspect ratio.

@@ -104,6 +104,11 @@ pub fn extreme_cases() -> Vec<ExtremeCase> {
     light_in_box.point_lights[0].position = [0.0, 0.0, 0.0];
     let mut light_on_face = base();
     light_on_face.point_lights[0].position = [0.0, 0.0, 0.5];
+    let mut depth_range = base();
+    depth_range.camera.near = 1.0e-6;
+    depth_range.camera.far = 1.0e7;
+    let mut light_at_eye = base();
+    light_at_eye.point_lights[0].position = light_at_eye.camera.position;
     vec![
         case(
             "attenuation_tiny",
@@ -188,6 +193,18 @@ pub fn extreme_cases() -> Vec<ExtremeCase> {
             "1000 containers in a 10×10×10 grid",
             true,
             crowd,
+        ),
+        case(
+            "depth_range_1e13",
+            "near 1e-6, far 1e7: a depth range of 13 decades, no surfaces fighting",
+            true,
+            depth_range,
+        ),
+        case(
+            "light_at_eye",
+            "a point light at the eye: from inside its cube the scene shows",
+            true,
+            light_at_eye,
         ),
         case(
             "inner_above_outer",

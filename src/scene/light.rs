@@ -1,11 +1,27 @@
 //! Light casters as the user edits them: a directional "sun", point lights and spotlights.
 //!
-//! These are the first of the three layers per light (DESIGN.md): plain data in the user's
+//! These are the first of the three layers per light (see `ARCHITECTURE.md`): plain data in the user's
 //! units (degrees, world units, linear RGB). The renderer's `to_gpu` and the reference's
 //! preparation turn them into shader values; validation (`scene::validate`) states the ranges.
 //! A light's `direction` always points *from the light into the scene*, as in the lecture.
 
 use serde::{Deserialize, Serialize};
+
+use super::limits::{Bound, Limit};
+
+/// A spotlight's inner cutoff in degrees: above 0 and below 90 (and at most the outer).
+pub const INNER_CUTOFF_DEG: Limit = Limit {
+    default: 12.5,
+    min: Bound::Open(0.0),
+    max: Bound::Open(90.0),
+    ui: (0.1, 89.9),
+    clamp: (0.0, 89.99),
+};
+/// A spotlight's outer cutoff in degrees: above 0 and below 90 (and at least the inner).
+pub const OUTER_CUTOFF_DEG: Limit = Limit {
+    default: 15.0,
+    ..INNER_CUTOFF_DEG
+};
 
 /// The three Phong colour terms every light carries, in linear RGB.
 ///
@@ -53,7 +69,7 @@ impl Default for LightColors {
 
 /// The constant, linear and quadratic terms of F_att = 1 / (Kc + Kl·d + Kq·d²).
 ///
-/// Valid: each term >= 0 (and at most [`crate::scene::MAX_ATTENUATION_TERM`]), not all zero.
+/// Valid: each term in [`crate::scene::ATTENUATION_TERM`], not all zero.
 /// Default (1, 0.09, 0.032), the Ogre3D row for a range of 50 units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -159,9 +175,11 @@ pub struct SpotLight {
     /// Direction the cone points, from the light into the scene; non-zero (ignored while
     /// attached). Default (0, 0, −1).
     pub direction: [f32; 3],
-    /// Half-angle of the fully lit cone in degrees, 0 < inner <= outer. Default 12.5.
+    /// Half-angle of the fully lit cone in degrees, at most the outer. Default and range:
+    /// [`INNER_CUTOFF_DEG`].
     pub inner_cutoff_deg: f32,
-    /// Half-angle where the light reaches zero in degrees, inner <= outer < 90. Default 15.
+    /// Half-angle where the light reaches zero in degrees, at least the inner. Default and
+    /// range: [`OUTER_CUTOFF_DEG`].
     pub outer_cutoff_deg: f32,
     /// Phong colours. Default ambient 0, diffuse 1, specular 1 grey.
     pub colors: LightColors,
@@ -177,8 +195,8 @@ impl Default for SpotLight {
             attach_to_camera: false,
             position: [0.0; 3],
             direction: [0.0, 0.0, -1.0],
-            inner_cutoff_deg: 12.5,
-            outer_cutoff_deg: 15.0,
+            inner_cutoff_deg: INNER_CUTOFF_DEG.default,
+            outer_cutoff_deg: OUTER_CUTOFF_DEG.default,
             colors: LightColors::grey(0.0, 1.0, 1.0),
             attenuation: Attenuation::default(),
         }

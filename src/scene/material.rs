@@ -8,6 +8,12 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use super::limits::Limit;
+
+/// The Phong exponent: 1 to 4096 (below 1 the highlight inverts; 0 makes pow(0, 0)). The
+/// renderers still draw 0, through their guards.
+pub const SHININESS: Limit = Limit::closed(32.0, 1.0, 4096.0).with_clamp(0.0, 4096.0);
+
 /// The textures the program carries inside its binary (see `assets/`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum BuiltinTexture {
@@ -73,6 +79,61 @@ impl Map {
     }
 }
 
+/// One of the material's three maps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MapSlot {
+    /// [`Material::diffuse_map`].
+    Diffuse,
+    /// [`Material::specular_map`].
+    Specular,
+    /// [`Material::emission_map`].
+    Emission,
+}
+
+impl MapSlot {
+    /// The three, in the panel's order.
+    pub const ALL: [Self; 3] = [Self::Diffuse, Self::Specular, Self::Emission];
+
+    /// "Diffuse map", for messages and headings.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::Diffuse => "Diffuse map",
+            Self::Specular => "Specular map",
+            Self::Emission => "Emission map",
+        }
+    }
+
+    /// "Diffuse", for compact labels.
+    #[must_use]
+    pub const fn short(self) -> &'static str {
+        match self {
+            Self::Diffuse => "Diffuse",
+            Self::Specular => "Specular",
+            Self::Emission => "Emission",
+        }
+    }
+
+    /// The map in `material`.
+    #[must_use]
+    pub const fn get(self, material: &Material) -> &Map {
+        match self {
+            Self::Diffuse => &material.diffuse_map,
+            Self::Specular => &material.specular_map,
+            Self::Emission => &material.emission_map,
+        }
+    }
+
+    /// The map in `material`, to change.
+    pub const fn get_mut(self, material: &mut Material) -> &mut Map {
+        match self {
+            Self::Diffuse => &mut material.diffuse_map,
+            Self::Specular => &mut material.specular_map,
+            Self::Emission => &mut material.emission_map,
+        }
+    }
+}
+
 /// The surface of the containers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -84,8 +145,8 @@ pub struct Material {
     /// Light the surface gives off by itself, added unlit. Default flat black (no emission:
     /// its code is left out).
     pub emission_map: Map,
-    /// Phong exponent: higher is a smaller, sharper highlight. Unitless, 1 to
-    /// [`crate::scene::MAX_SHININESS`]; default 32.
+    /// Phong exponent: higher is a smaller, sharper highlight. Unitless; default and range:
+    /// [`SHININESS`].
     pub shininess: f32,
 }
 
@@ -95,7 +156,7 @@ impl Default for Material {
             diffuse_map: Map::Builtin(BuiltinTexture::ContainerDiffuse),
             specular_map: Map::Builtin(BuiltinTexture::ContainerSpecular),
             emission_map: Map::Flat([0.0; 3]),
-            shininess: 32.0,
+            shininess: SHININESS.default,
         }
     }
 }

@@ -10,15 +10,22 @@
 mod camera;
 pub mod extremes;
 mod light;
+pub mod limits;
 mod material;
 mod migrate;
 pub mod preset;
 mod sanitize;
 pub mod validate;
 
-pub use camera::{Camera, CameraBasis};
-pub use light::{Attenuation, DirectionalLight, LightColors, PointLight, SpotLight};
-pub use material::{BuiltinTexture, Map, Material};
+pub use camera::{
+    Camera, CameraBasis, FAR, FOV_DEG, MOUSE_SENSITIVITY, MOVE_SPEED, NEAR, PITCH_DEG, YAW_DEG,
+};
+pub use light::{
+    Attenuation, DirectionalLight, INNER_CUTOFF_DEG, LightColors, OUTER_CUTOFF_DEG, PointLight,
+    SpotLight,
+};
+pub use limits::{Bound, Limit};
+pub use material::{BuiltinTexture, Map, MapSlot, Material, SHININESS};
 
 use glam::{DMat4, DVec3, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
@@ -34,16 +41,29 @@ pub const MAX_OBJECTS: usize = 4096;
 /// The largest allowed absolute value of a coordinate, in world units. Keeps squared
 /// distances far from f32 overflow.
 pub const MAX_COORDINATE: f32 = 1.0e7;
+/// Every coordinate (positions, direction components): within ±[`MAX_COORDINATE`].
+pub const COORDINATE: Limit = Limit::closed(0.0, -MAX_COORDINATE, MAX_COORDINATE);
 /// The largest allowed colour channel (a light's intensity).
 pub const MAX_COLOR: f32 = 1.0e6;
+/// Every colour channel: 0 to [`MAX_COLOR`]. The editor's ranges differ by use, below.
+pub const COLOR: Limit = Limit::closed(0.0, 0.0, MAX_COLOR);
+/// A light's colour: the editor's intensity slider goes to 10 000.
+pub const LIGHT_COLOR: Limit = COLOR.with_ui(0.0, 1.0e4);
+/// A flat map's colour: the editor offers up to 100.
+pub const FLAT_COLOR: Limit = COLOR.with_ui(0.0, 100.0);
+/// The background: the editor offers 0 to 1.
+pub const BACKGROUND: Limit = COLOR.with_ui(0.0, 1.0);
 /// The largest allowed attenuation term.
 pub const MAX_ATTENUATION_TERM: f32 = 1.0e9;
-/// The smallest allowed shininess (0 would make pow(0, 0) undefined).
-pub const MIN_SHININESS: f32 = 1.0;
-/// The largest allowed shininess.
-pub const MAX_SHININESS: f32 = 4096.0;
+/// Each attenuation term (Kc, Kl, Kq): 0 to [`MAX_ATTENUATION_TERM`], not all three 0.
+pub const ATTENUATION_TERM: Limit =
+    Limit::closed(0.0, 0.0, MAX_ATTENUATION_TERM).with_ui(0.0, 1.0e6);
+/// The smallest allowed |scale| of a container axis (0 would flatten it).
+pub const MIN_SCALE: f32 = 1.0e-6;
+/// The sample counts a multisampled frame may ask for (the adapter may offer fewer).
+pub const MSAA_COUNTS: [u32; 4] = [1, 2, 4, 8];
 /// The most samples per pixel a multisampled frame may ask for.
-pub const MAX_MSAA: u32 = 8;
+pub const MAX_MSAA: u32 = MSAA_COUNTS[3];
 
 /// A whole scene: camera, material, lights, containers and render options.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -69,7 +89,9 @@ pub struct Scene {
     pub spot_lights: Vec<SpotLight>,
     /// The containers, 0 to [`MAX_OBJECTS`].
     pub objects: Vec<Object>,
-    /// Clear colour behind everything, linear RGB, each channel >= 0. Default 0.1 grey.
+    /// Clear colour behind everything, each channel in [`BACKGROUND`]. Default 0.1 grey. Like
+    /// every colour it is linear: the classic output writes it as it is (0.1 is byte 26),
+    /// gamma-correct output encodes it to sRGB (0.1 is byte 89).
     pub background: [f32; 3],
     /// How the frame is shaded and written.
     pub render: RenderOptions,
@@ -187,7 +209,8 @@ pub struct RenderOptions {
     pub specular_gate: SpecularGate,
     /// Classic or gamma-correct output. Default classic.
     pub output: OutputEncoding,
-    /// Samples per pixel: 1, 2, 4 or 8 (clamped to what the adapter offers). Default 4.
+    /// Samples per pixel, one of [`MSAA_COUNTS`] (the adapter may offer fewer: then the
+    /// largest it offers below this). Default 4.
     pub msaa: u32,
     /// Which term is shown. Default the full result.
     pub debug_view: DebugView,
@@ -251,7 +274,8 @@ impl Default for Scene {
 }
 
 impl Scene {
-    /// The classic "multiple lights" scene of `shared/reference/classic_scene.md`, in code.
+    /// The classic "multiple lights" scene of the lecture (LearnOpenGL's "Multiple lights"
+    /// chapter: ten containers, a sun, four point lights and a flashlight), in code.
     /// `presets/learnopengl.ron` holds the same values (a test keeps them equal).
     #[must_use]
     pub fn classic() -> Self {

@@ -96,7 +96,7 @@ impl PresetError {
 }
 
 /// A preset shipped inside the binary.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BuiltinPreset {
     /// File stem under `presets/`, e.g. `learnopengl`.
     pub name: &'static str,

@@ -9,21 +9,17 @@
 //! those are what the shader's and the reference's guards ([`crate::guards`]) handle.
 
 use super::{
-    Attenuation, LightColors, MAX_ATTENUATION_TERM, MAX_COLOR, MAX_COORDINATE, MAX_OBJECTS,
-    MAX_SHININESS, Map, Scene,
+    ATTENUATION_TERM, Attenuation, COLOR, COORDINATE, FAR, FOV_DEG, INNER_CUTOFF_DEG, LightColors,
+    MAX_OBJECTS, MIN_SCALE, MOUSE_SENSITIVITY, MOVE_SPEED, Map, NEAR, OUTER_CUTOFF_DEG, PITCH_DEG,
+    SHININESS, Scene, YAW_DEG,
 };
 
-/// `x` (NaN replaced by `default`) clamped to `lo..=hi`; ±∞ become the bounds.
-fn num(x: f32, default: f32, lo: f32, hi: f32) -> f32 {
-    if x.is_nan() { default } else { x }.clamp(lo, hi)
-}
-
 fn coords(p: [f32; 3]) -> [f32; 3] {
-    p.map(|x| num(x, 0.0, -MAX_COORDINATE, MAX_COORDINATE))
+    p.map(|x| COORDINATE.sanitize(x))
 }
 
 fn color(c: [f32; 3]) -> [f32; 3] {
-    c.map(|x| num(x, 0.0, 0.0, MAX_COLOR))
+    c.map(|x| COLOR.sanitize(x))
 }
 
 fn colors(c: &LightColors) -> LightColors {
@@ -35,7 +31,7 @@ fn colors(c: &LightColors) -> LightColors {
 }
 
 fn attenuation(a: &Attenuation) -> Attenuation {
-    let t = |x| num(x, 0.0, 0.0, MAX_ATTENUATION_TERM);
+    let t = |x| ATTENUATION_TERM.sanitize(x);
     Attenuation::new(t(a.constant), t(a.linear), t(a.quadratic))
 }
 
@@ -53,17 +49,19 @@ impl Scene {
         let mut s = self.clone();
         let c = &mut s.camera;
         c.position = coords(c.position);
-        c.yaw_deg = num(c.yaw_deg, -90.0, -1.0e6, 1.0e6);
-        c.pitch_deg = num(c.pitch_deg, 0.0, -89.9, 89.9);
-        c.fov_deg = num(c.fov_deg, 45.0, 0.01, 179.0);
-        c.near = num(c.near, 0.1, 1.0e-6, 1.0e6);
-        c.far = num(c.far, 100.0, c.near * 1.001, 1.0e9);
+        c.yaw_deg = YAW_DEG.sanitize(c.yaw_deg);
+        c.pitch_deg = PITCH_DEG.sanitize(c.pitch_deg);
+        c.fov_deg = FOV_DEG.sanitize(c.fov_deg);
+        c.near = NEAR.sanitize(c.near);
+        c.far = FAR.sanitize(c.far).max(c.near * 1.001);
+        c.move_speed = MOVE_SPEED.sanitize(c.move_speed);
+        c.mouse_sensitivity = MOUSE_SENSITIVITY.sanitize(c.mouse_sensitivity);
 
         let m = &mut s.material;
         m.diffuse_map = map(&m.diffuse_map);
         m.specular_map = map(&m.specular_map);
         m.emission_map = map(&m.emission_map);
-        m.shininess = num(m.shininess, 32.0, 0.0, MAX_SHININESS);
+        m.shininess = SHININESS.sanitize(m.shininess);
 
         if let Some(d) = &mut s.directional_light {
             d.direction = coords(d.direction);
@@ -77,8 +75,8 @@ impl Scene {
         for l in &mut s.spot_lights {
             l.position = coords(l.position);
             l.direction = coords(l.direction);
-            l.inner_cutoff_deg = num(l.inner_cutoff_deg, 12.5, 0.0, 89.99);
-            l.outer_cutoff_deg = num(l.outer_cutoff_deg, 15.0, 0.0, 89.99);
+            l.inner_cutoff_deg = INNER_CUTOFF_DEG.sanitize(l.inner_cutoff_deg);
+            l.outer_cutoff_deg = OUTER_CUTOFF_DEG.sanitize(l.outer_cutoff_deg);
             l.colors = colors(&l.colors);
             l.attenuation = attenuation(&l.attenuation);
         }
@@ -86,11 +84,11 @@ impl Scene {
         for o in &mut s.objects {
             o.position = coords(o.position);
             o.rotation_axis = coords(o.rotation_axis);
-            o.rotation_deg = num(o.rotation_deg, 0.0, -1.0e6, 1.0e6);
+            o.rotation_deg = YAW_DEG.with_default(0.0).sanitize(o.rotation_deg);
             o.scale = o.scale.map(|x| {
-                let x = num(x, 1.0, -MAX_COORDINATE, MAX_COORDINATE);
-                if x.abs() < 1.0e-6 {
-                    1.0e-6_f32.copysign(x)
+                let x = COORDINATE.with_default(1.0).sanitize(x);
+                if x.abs() < MIN_SCALE {
+                    MIN_SCALE.copysign(x)
                 } else {
                     x
                 }
@@ -104,6 +102,7 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::MAX_COLOR;
 
     #[test]
     fn non_finite_values_become_finite() {

@@ -9,8 +9,10 @@
 use std::fmt;
 
 use super::{
-    Attenuation, Camera, LightColors, MAX_ATTENUATION_TERM, MAX_COLOR, MAX_COORDINATE, MAX_MSAA,
-    MAX_OBJECTS, MAX_POINT_LIGHTS, MAX_SHININESS, MAX_SPOT_LIGHTS, MIN_SHININESS, Map, Scene,
+    ATTENUATION_TERM, Attenuation, BACKGROUND, COORDINATE, Camera, FAR, FLAT_COLOR, FOV_DEG,
+    INNER_CUTOFF_DEG, LIGHT_COLOR, LightColors, Limit, MAX_COORDINATE, MAX_OBJECTS,
+    MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, MIN_SCALE, MOUSE_SENSITIVITY, MOVE_SPEED, MSAA_COUNTS, Map,
+    NEAR, OUTER_CUTOFF_DEG, PITCH_DEG, SHININESS, Scene, YAW_DEG,
 };
 
 /// One broken rule: where, and what is wrong.
@@ -51,33 +53,20 @@ impl Checker {
         }
     }
 
-    /// Within `min..=max`; the message names the side that was crossed.
-    fn range(&mut self, field: &str, x: f32, min: f32, max: f32) {
-        if !self.finite(field, x) {
-        } else if x < min {
-            self.fail(field, format!("must be >= {min}, got {x}"));
-        } else if x > max {
-            self.fail(field, format!("must be <= {max}, got {x}"));
-        }
-    }
-
-    fn exclusive(&mut self, field: &str, x: f32, min: f32, max: f32) {
-        if self.finite(field, x) && !(x > min && x < max) {
-            self.fail(
-                field,
-                format!("must be greater than {min} and less than {max}, got {x}"),
-            );
+    /// Within the field's [`Limit`]; returns whether it was.
+    fn limit(&mut self, field: &str, x: f32, limit: &Limit) -> bool {
+        match limit.problem(x) {
+            Some(message) => {
+                self.fail(field, message);
+                false
+            }
+            None => true,
         }
     }
 
     fn position(&mut self, field: &str, p: [f32; 3]) {
         for (axis, &x) in ["x", "y", "z"].iter().zip(&p) {
-            self.range(
-                &format!("{field}.{axis}"),
-                x,
-                -MAX_COORDINATE,
-                MAX_COORDINATE,
-            );
+            self.limit(&format!("{field}.{axis}"), x, &COORDINATE);
         }
     }
 
@@ -100,16 +89,20 @@ impl Checker {
         }
     }
 
-    fn color(&mut self, field: &str, c: [f32; 3]) {
+    fn color(&mut self, field: &str, c: [f32; 3], limit: &Limit) {
         for (channel, &x) in ["r", "g", "b"].iter().zip(&c) {
-            self.range(&format!("{field}.{channel}"), x, 0.0, MAX_COLOR);
+            self.limit(&format!("{field}.{channel}"), x, limit);
         }
     }
 
     fn colors(&mut self, field: &str, c: &LightColors) {
-        self.color(&format!("{field}.colors.ambient"), c.ambient);
-        self.color(&format!("{field}.colors.diffuse"), c.diffuse);
-        self.color(&format!("{field}.colors.specular"), c.specular);
+        self.color(&format!("{field}.colors.ambient"), c.ambient, &LIGHT_COLOR);
+        self.color(&format!("{field}.colors.diffuse"), c.diffuse, &LIGHT_COLOR);
+        self.color(
+            &format!("{field}.colors.specular"),
+            c.specular,
+            &LIGHT_COLOR,
+        );
     }
 
     fn attenuation(&mut self, field: &str, a: &Attenuation) {
@@ -119,12 +112,7 @@ impl Checker {
             ("quadratic", a.quadratic),
         ];
         for (name, x) in terms {
-            self.range(
-                &format!("{field}.attenuation.{name}"),
-                x,
-                0.0,
-                MAX_ATTENUATION_TERM,
-            );
+            self.limit(&format!("{field}.attenuation.{name}"), x, &ATTENUATION_TERM);
         }
         if terms.iter().all(|&(_, x)| x == 0.0) {
             self.fail(
@@ -136,7 +124,7 @@ impl Checker {
 
     fn map(&mut self, field: &str, map: &Map) {
         match map {
-            Map::Flat(c) => self.color(&format!("{field}.Flat"), *c),
+            Map::Flat(c) => self.color(&format!("{field}.Flat"), *c, &FLAT_COLOR),
             Map::File(path) if path.as_os_str().is_empty() => {
                 self.fail(field, "the image path must not be empty");
             }
@@ -152,13 +140,11 @@ impl Checker {
 
     fn camera(&mut self, c: &Camera) {
         self.position("camera.position", c.position);
-        self.finite("camera.yaw_deg", c.yaw_deg);
-        self.range("camera.pitch_deg", c.pitch_deg, -89.0, 89.0);
-        self.exclusive("camera.fov_deg", c.fov_deg, 0.0, 180.0);
-        if self.finite("camera.near", c.near) && c.near <= 0.0 {
-            self.fail("camera.near", format!("must be > 0, got {}", c.near));
-        }
-        if self.finite("camera.far", c.far) && c.near.is_finite() && c.far <= c.near {
+        self.limit("camera.yaw_deg", c.yaw_deg, &YAW_DEG);
+        self.limit("camera.pitch_deg", c.pitch_deg, &PITCH_DEG);
+        self.limit("camera.fov_deg", c.fov_deg, &FOV_DEG);
+        let near_ok = self.limit("camera.near", c.near, &NEAR);
+        if self.limit("camera.far", c.far, &FAR) && near_ok && c.far <= c.near {
             self.fail(
                 "camera.far",
                 format!(
@@ -167,8 +153,12 @@ impl Checker {
                 ),
             );
         }
-        self.range("camera.move_speed", c.move_speed, 0.0, MAX_COORDINATE);
-        self.range("camera.mouse_sensitivity", c.mouse_sensitivity, 0.0, 360.0);
+        self.limit("camera.move_speed", c.move_speed, &MOVE_SPEED);
+        self.limit(
+            "camera.mouse_sensitivity",
+            c.mouse_sensitivity,
+            &MOUSE_SENSITIVITY,
+        );
     }
 }
 
@@ -184,12 +174,7 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
     c.map("material.diffuse_map", &m.diffuse_map);
     c.map("material.specular_map", &m.specular_map);
     c.map("material.emission_map", &m.emission_map);
-    c.range(
-        "material.shininess",
-        m.shininess,
-        MIN_SHININESS,
-        MAX_SHININESS,
-    );
+    c.limit("material.shininess", m.shininess, &SHININESS);
 
     if let Some(d) = &scene.directional_light {
         c.direction("directional_light.direction", d.direction);
@@ -209,20 +194,16 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
         let f = format!("spot_lights[{i}]");
         c.position(&format!("{f}.position"), s.position);
         c.direction(&format!("{f}.direction"), s.direction);
-        let inner_ok = c.finite(&format!("{f}.inner_cutoff_deg"), s.inner_cutoff_deg);
-        let outer_ok = c.finite(&format!("{f}.outer_cutoff_deg"), s.outer_cutoff_deg);
-        if inner_ok && s.inner_cutoff_deg <= 0.0 {
-            c.fail(
-                format!("{f}.inner_cutoff_deg"),
-                format!("must be > 0, got {}", s.inner_cutoff_deg),
-            );
-        }
-        if outer_ok && s.outer_cutoff_deg >= 90.0 {
-            c.fail(
-                format!("{f}.outer_cutoff_deg"),
-                format!("must be < 90, got {}", s.outer_cutoff_deg),
-            );
-        }
+        let inner_ok = c.limit(
+            &format!("{f}.inner_cutoff_deg"),
+            s.inner_cutoff_deg,
+            &INNER_CUTOFF_DEG,
+        );
+        let outer_ok = c.limit(
+            &format!("{f}.outer_cutoff_deg"),
+            s.outer_cutoff_deg,
+            &OUTER_CUTOFF_DEG,
+        );
         if inner_ok && outer_ok && s.inner_cutoff_deg > s.outer_cutoff_deg {
             c.fail(
                 format!("{f}.inner_cutoff_deg"),
@@ -244,21 +225,36 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
         c.finite(&format!("{f}.rotation_deg"), o.rotation_deg);
         for (axis, &s) in ["x", "y", "z"].iter().zip(&o.scale) {
             let field = format!("{f}.scale.{axis}");
-            if c.finite(&field, s) && (s.abs() < 1.0e-6 || s.abs() > MAX_COORDINATE) {
+            if c.finite(&field, s) && (s.abs() < MIN_SCALE || s.abs() > MAX_COORDINATE) {
                 c.fail(
                     field,
-                    format!("must be non-zero (|s| >= 1e-6) and |s| <= {MAX_COORDINATE}, got {s}"),
+                    format!(
+                        "must be non-zero (|s| >= {MIN_SCALE:e}) and |s| <= {MAX_COORDINATE}, got {s}"
+                    ),
                 );
             }
         }
     }
 
-    c.color("background", scene.background);
+    c.color("background", scene.background, &BACKGROUND);
     let msaa = scene.render.msaa;
-    if !(msaa.is_power_of_two() && msaa <= MAX_MSAA) {
-        c.fail("render.msaa", format!("must be 1, 2, 4 or 8, got {msaa}"));
+    if !MSAA_COUNTS.contains(&msaa) {
+        c.fail(
+            "render.msaa",
+            format!("must be {}, got {msaa}", msaa_choices()),
+        );
     }
     c.problems
+}
+
+/// The sample counts as words: "1, 2, 4 or 8".
+#[must_use]
+pub fn msaa_choices() -> String {
+    let n: Vec<String> = MSAA_COUNTS.iter().map(ToString::to_string).collect();
+    match n.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => n.join(""),
+    }
 }
 
 #[cfg(test)]

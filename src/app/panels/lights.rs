@@ -1,21 +1,26 @@
 //! The lights panel: the list of lights and the editor of the selected one.
 //!
-//! The list adds, duplicates, removes, enables, solos and renames lights; the editor below it
-//! shows every parameter of the selected light. Attenuation is picked by distance three ways:
-//! the Ogre3D table's rows (a dropdown that sets the triplet), a continuous range slider (the
-//! foundation's coefficients-for-range), or the three terms themselves; a plot shows F_att
-//! over distance with the rated range marked.
+//! The list enables, selects, adds, duplicates, removes and solos lights (each an action of
+//! its own, undone in one step); the editor below it shows every parameter of the selected
+//! light. Attenuation is picked by distance three ways: the Ogre3D table's rows (a dropdown
+//! that sets the triplet), a continuous range slider (the foundation's coefficients-for-range),
+//! or the three terms themselves; a plot shows F_att over distance with the rated range marked.
 
 use egui::{ComboBox, Slider, Ui};
 use serde::{Deserialize, Serialize};
 
-use super::{color_ui, drag, labelled, vec3_ui};
+use super::{
+    SLIDER_ROOM, color_row, drag_row, grid, note, one_decimal, push_edit, row, slider, vec3_row,
+    vec3_widgets, wide_slider,
+};
+use crate::app::action::{Action, Document};
 use crate::attenuation::{
     DEFAULT_THRESHOLD, OGRE_TABLE, coefficients_for_range, f_att, rated_range,
 };
 use crate::scene::{
-    Attenuation, DirectionalLight, LightColors, MAX_COLOR, MAX_COORDINATE, MAX_POINT_LIGHTS,
-    MAX_SPOT_LIGHTS, OutputEncoding, PointLight, Scene, SpotLight,
+    ATTENUATION_TERM, Attenuation, COORDINATE, DirectionalLight, INNER_CUTOFF_DEG, LIGHT_COLOR,
+    LightColors, Limit, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, OUTER_CUTOFF_DEG, OutputEncoding,
+    PointLight, Scene, SpotLight,
 };
 
 /// Which light the editor shows.
@@ -30,19 +35,30 @@ pub enum Selection {
     Spot(usize),
 }
 
+/// A direction's component: any finite value (only its direction matters).
+const DIRECTION: Limit = Limit::closed(0.0, -1.0e3, 1.0e3);
+/// The sun's elevation as the editor offers it, just short of the poles (where the azimuth
+/// would be undefined).
+const ELEVATION_DEG: (f32, f32) = (-89.9, 89.9);
+/// The range slider's distances, in world units (the Ogre3D table spans 7 to 3250).
+const RANGE_SLIDER: (f64, f64) = (1.0, 5000.0);
+
 /// The whole panel.
-pub fn ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
-    list_ui(ui, scene, selection);
+pub fn ui(ui: &mut Ui, doc: &Document, actions: &mut Vec<Action>) {
+    let original = doc.scene();
+    let mut scene = original.clone();
+    let selection = doc.selection();
+    list_ui(ui, &mut scene, selection, actions);
     ui.separator();
     let encoding = scene.render.output;
-    match *selection {
+    match selection {
         Selection::Sun => {
             if let Some(sun) = &mut scene.directional_light {
                 sun_ui(ui, sun, encoding);
             } else {
                 ui.label("This scene has no directional light.");
                 if ui.button("Add a sun").clicked() {
-                    scene.directional_light = Some(DirectionalLight::default());
+                    actions.push(Action::AddSun);
                 }
             }
         }
@@ -53,71 +69,71 @@ pub fn ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
         }
         Selection::Spot(i) => {
             if let Some(light) = scene.spot_lights.get_mut(i) {
-                spot_ui(ui, light, encoding);
+                spot_ui(ui, i, light, encoding, actions);
             }
         }
     }
+    push_edit(original, scene, actions);
 }
 
 /// The list of lights with its buttons.
-fn list_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
+fn list_ui(ui: &mut Ui, scene: &mut Scene, selection: Selection, actions: &mut Vec<Action>) {
     ui.heading("Lights");
     if let Some(sun) = &mut scene.directional_light {
         row_ui(
             ui,
-            &sun.name.clone(),
             &mut sun.enabled,
-            *selection == Selection::Sun,
-            || {
-                *selection = Selection::Sun;
-            },
+            &sun.name,
+            Selection::Sun,
+            selection,
+            actions,
         );
     } else if ui
-        .selectable_label(*selection == Selection::Sun, "(no sun)")
+        .selectable_label(selection == Selection::Sun, "(no sun)")
         .clicked()
     {
-        *selection = Selection::Sun;
+        actions.push(Action::Select(Selection::Sun));
     }
     for (i, light) in scene.point_lights.iter_mut().enumerate() {
-        let selected = *selection == Selection::Point(i);
+        let this = Selection::Point(i);
         row_ui(
             ui,
-            &light.name.clone(),
             &mut light.enabled,
-            selected,
-            || {
-                *selection = Selection::Point(i);
-            },
+            &light.name,
+            this,
+            selection,
+            actions,
         );
     }
     for (i, light) in scene.spot_lights.iter_mut().enumerate() {
-        let selected = *selection == Selection::Spot(i);
+        let this = Selection::Spot(i);
         row_ui(
             ui,
-            &light.name.clone(),
             &mut light.enabled,
-            selected,
-            || {
-                *selection = Selection::Spot(i);
-            },
+            &light.name,
+            this,
+            selection,
+            actions,
         );
     }
-    buttons_ui(ui, scene, selection);
+    buttons_ui(ui, scene, actions);
     if scene.point_lights.len() >= MAX_POINT_LIGHTS {
-        ui.small(format!(
-            "The scene has the most point lights it can hold ({MAX_POINT_LIGHTS})."
-        ));
+        note(
+            ui,
+            &format!("The scene has the most point lights it can hold ({MAX_POINT_LIGHTS})."),
+        );
     }
     if scene.spot_lights.len() >= MAX_SPOT_LIGHTS {
-        ui.small(format!(
-            "The scene has the most spotlights it can hold ({MAX_SPOT_LIGHTS})."
-        ));
+        note(
+            ui,
+            &format!("The scene has the most spotlights it can hold ({MAX_SPOT_LIGHTS})."),
+        );
     }
 }
 
-/// The buttons under the list: add, duplicate, remove, solo, all on.
-fn buttons_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
-    ui.horizontal_wrapped(|ui| {
+/// The buttons under the list, in two rows that fit the panel.
+fn buttons_ui(ui: &mut Ui, scene: &Scene, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
         if ui
             .add_enabled(
                 scene.point_lights.len() < MAX_POINT_LIGHTS,
@@ -128,13 +144,7 @@ fn buttons_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
             ))
             .clicked()
         {
-            let n = scene.point_lights.len();
-            scene.point_lights.push(PointLight {
-                name: unique_name(scene, "Point light"),
-                position: [0.0, 1.0, 1.0],
-                ..PointLight::default()
-            });
-            *selection = Selection::Point(n);
+            actions.push(Action::AddPointLight);
         }
         if ui
             .add_enabled(
@@ -146,36 +156,38 @@ fn buttons_ui(ui: &mut Ui, scene: &mut Scene, selection: &mut Selection) {
             ))
             .clicked()
         {
-            let n = scene.spot_lights.len();
-            scene.spot_lights.push(SpotLight {
-                name: unique_name(scene, "Spotlight"),
-                position: [0.0, 2.0, 2.0],
-                direction: [0.0, -0.6, -1.0],
-                ..SpotLight::default()
-            });
-            *selection = Selection::Spot(n);
+            actions.push(Action::AddSpotLight);
         }
+    });
+    ui.horizontal(|ui| {
         if ui.button("Duplicate").clicked() {
-            duplicate(scene, selection);
+            actions.push(Action::DuplicateLight);
         }
         if ui.button("Remove").clicked() {
-            remove(scene, selection);
+            actions.push(Action::RemoveLight);
         }
         if ui
             .button("Solo")
             .on_hover_text("Enable only the selected light")
             .clicked()
         {
-            solo(scene, *selection);
+            actions.push(Action::SoloLight);
         }
         if ui.button("All on").clicked() {
-            set_all(scene, true);
+            actions.push(Action::AllLightsOn);
         }
     });
 }
 
 /// One row: an enable checkbox and a selectable name.
-fn row_ui(ui: &mut Ui, name: &str, enabled: &mut bool, selected: bool, select: impl FnOnce()) {
+fn row_ui(
+    ui: &mut Ui,
+    enabled: &mut bool,
+    name: &str,
+    this: Selection,
+    selection: Selection,
+    actions: &mut Vec<Action>,
+) {
     ui.horizontal(|ui| {
         let on = *enabled;
         ui.checkbox(enabled, "")
@@ -183,11 +195,45 @@ fn row_ui(ui: &mut Ui, name: &str, enabled: &mut bool, selected: bool, select: i
             .widget_info(|| {
                 egui::WidgetInfo::selected(egui::Role::CheckBox, true, on, format!("Enable {name}"))
             });
-        let s = ui.selectable_label(selected, name);
-        if s.clicked() {
-            select();
+        if ui.selectable_label(selection == this, name).clicked() {
+            actions.push(Action::Select(this));
         }
     });
+}
+
+/// Carries out a list action (add, duplicate, remove, solo, all on) on `scene`, moving the
+/// selection the way the user expects (to the new light, to a neighbour of the removed one).
+pub fn change_list(action: &Action, scene: &mut Scene, selection: &mut Selection) {
+    match action {
+        Action::AddPointLight if scene.point_lights.len() < MAX_POINT_LIGHTS => {
+            scene.point_lights.push(PointLight {
+                name: unique_name(scene, "Point light"),
+                position: [0.0, 1.0, 1.0],
+                ..PointLight::default()
+            });
+            *selection = Selection::Point(scene.point_lights.len() - 1);
+        }
+        Action::AddSpotLight if scene.spot_lights.len() < MAX_SPOT_LIGHTS => {
+            scene.spot_lights.push(SpotLight {
+                name: unique_name(scene, "Spotlight"),
+                position: [0.0, 2.0, 2.0],
+                direction: [0.0, -0.6, -1.0],
+                ..SpotLight::default()
+            });
+            *selection = Selection::Spot(scene.spot_lights.len() - 1);
+        }
+        Action::AddSun => {
+            scene
+                .directional_light
+                .get_or_insert_with(DirectionalLight::default);
+            *selection = Selection::Sun;
+        }
+        Action::DuplicateLight => duplicate(scene, selection),
+        Action::RemoveLight => remove(scene, selection),
+        Action::SoloLight => solo(scene, *selection),
+        Action::AllLightsOn => set_all(scene, true),
+        _ => {}
+    }
 }
 
 fn unique_name(scene: &Scene, base: &str) -> String {
@@ -275,124 +321,153 @@ fn set_all(scene: &mut Scene, on: bool) {
     scene.spot_lights.iter_mut().for_each(|l| l.enabled = on);
 }
 
-fn name_ui(ui: &mut Ui, name: &mut String, enabled: &mut bool) {
-    labelled(ui, "Name", |ui| ui.text_edit_singleline(name));
+fn name_rows(ui: &mut Ui, name: &mut String, enabled: &mut bool) {
+    row(ui, "Name", |ui| {
+        ui.add(egui::TextEdit::singleline(name).desired_width(ui.available_width()))
+    });
+    ui.label("");
     ui.checkbox(enabled, "Enabled");
+    ui.end_row();
 }
 
-fn colors_ui(ui: &mut Ui, c: &mut LightColors, encoding: OutputEncoding) {
-    color_ui(
-        ui,
-        "Ambient",
-        &mut c.ambient,
-        MAX_COLOR.min(1.0e4),
-        encoding,
-    );
-    color_ui(
-        ui,
-        "Diffuse",
-        &mut c.diffuse,
-        MAX_COLOR.min(1.0e4),
-        encoding,
-    );
-    color_ui(
-        ui,
-        "Specular",
-        &mut c.specular,
-        MAX_COLOR.min(1.0e4),
-        encoding,
-    );
+fn color_rows(ui: &mut Ui, c: &mut LightColors, encoding: OutputEncoding) {
+    color_row(ui, "Ambient", &mut c.ambient, &LIGHT_COLOR, encoding);
+    color_row(ui, "Diffuse", &mut c.diffuse, &LIGHT_COLOR, encoding);
+    color_row(ui, "Specular", &mut c.specular, &LIGHT_COLOR, encoding);
+}
+
+/// The sun's azimuth and elevation from its direction. The values the user set are kept
+/// while the direction is the one they made, so the slider never jumps (at ±180° the
+/// direction alone cannot say which end it is).
+fn sun_angles(ui: &Ui, direction: [f32; 3]) -> (f32, f32) {
+    let d = glam::Vec3::from(direction);
+    let len = d.length().max(1e-6);
+    let elevation = (-d.y / len).clamp(-1.0, 1.0).asin().to_degrees();
+    let azimuth = d.z.atan2(d.x).to_degrees();
+    let id = ui.scope_id().with("sun angles");
+    let remembered: Option<(f32, f32)> = ui.data(|m| m.get_temp(id));
+    remembered
+        .filter(|&(az, el)| (direction_of(az, el, len) - d).length() <= 1e-4 * len)
+        .unwrap_or((azimuth, elevation))
+}
+
+fn direction_of(azimuth_deg: f32, elevation_deg: f32, len: f32) -> glam::Vec3 {
+    let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+    glam::Vec3::new(az.cos() * el.cos(), -el.sin(), az.sin() * el.cos()) * len
 }
 
 fn sun_ui(ui: &mut Ui, sun: &mut DirectionalLight, encoding: OutputEncoding) {
     ui.heading("Directional light");
-    name_ui(ui, &mut sun.name, &mut sun.enabled);
-    let d = glam::Vec3::from(sun.direction);
-    let len = d.length().max(1e-6);
-    let mut elevation = (-d.y / len).clamp(-1.0, 1.0).asin().to_degrees();
-    let mut azimuth = d.z.atan2(d.x).to_degrees();
-    let mut changed = ui
-        .add(
-            Slider::new(&mut azimuth, -180.0..=180.0)
-                .suffix("°")
-                .text("Azimuth"),
-        )
-        .on_hover_text("Compass direction the light travels towards")
+    let (mut azimuth, mut elevation) = sun_angles(ui, sun.direction);
+    let id = ui.scope_id().with("sun angles");
+    grid(ui, "sun", |ui| {
+        name_rows(ui, &mut sun.name, &mut sun.enabled);
+        let mut changed = row(ui, "Azimuth", |ui| {
+            wide_slider(
+                ui,
+                slider(&mut azimuth, -180.0..=180.0)
+                    .suffix("°")
+                    .custom_formatter(one_decimal),
+            )
+            .on_hover_text("Compass direction the light travels towards")
+        })
         .changed();
-    changed |= ui
-        .add(
-            Slider::new(&mut elevation, -89.9..=89.9)
-                .suffix("°")
-                .text("Elevation"),
-        )
-        .on_hover_text("How steeply the light comes down: 90° is straight down")
+        changed |= row(ui, "Elevation", |ui| {
+            wide_slider(
+                ui,
+                slider(&mut elevation, ELEVATION_DEG.0..=ELEVATION_DEG.1)
+                    .suffix("°")
+                    .custom_formatter(one_decimal),
+            )
+            .on_hover_text("How steeply the light comes down: 90° is straight down")
+        })
         .changed();
-    if changed {
-        let (az, el) = (azimuth.to_radians(), elevation.to_radians());
-        sun.direction = [
-            az.cos() * el.cos() * len,
-            -el.sin() * len,
-            az.sin() * el.cos() * len,
-        ];
-    }
-    vec3_ui(ui, "Direction", &mut sun.direction, 0.01, -1.0e3..=1.0e3);
-    ui.small("Points from the light into the scene.");
-    colors_ui(ui, &mut sun.colors, encoding);
+        if changed {
+            let len = glam::Vec3::from(sun.direction).length().max(1e-6);
+            sun.direction = direction_of(azimuth, elevation, len).to_array();
+            ui.data_mut(|m| m.insert_temp(id, (azimuth, elevation)));
+        }
+        vec3_row(ui, "Direction", &mut sun.direction, 0.01, &DIRECTION);
+        color_rows(ui, &mut sun.colors, encoding);
+    });
+    note(ui, "The direction points from the light into the scene.");
 }
 
 fn point_ui(ui: &mut Ui, light: &mut PointLight, encoding: OutputEncoding) {
     ui.heading("Point light");
-    name_ui(ui, &mut light.name, &mut light.enabled);
-    vec3_ui(
-        ui,
-        "Position",
-        &mut light.position,
-        0.05,
-        -MAX_COORDINATE..=MAX_COORDINATE,
-    );
-    colors_ui(ui, &mut light.colors, encoding);
+    grid(ui, "point light", |ui| {
+        name_rows(ui, &mut light.name, &mut light.enabled);
+        vec3_row(ui, "Position", &mut light.position, 0.05, &COORDINATE);
+        color_rows(ui, &mut light.colors, encoding);
+    });
     attenuation_ui(ui, &mut light.attenuation);
 }
 
-fn spot_ui(ui: &mut Ui, light: &mut SpotLight, encoding: OutputEncoding) {
+fn spot_ui(
+    ui: &mut Ui,
+    index: usize,
+    light: &mut SpotLight,
+    encoding: OutputEncoding,
+    actions: &mut Vec<Action>,
+) {
     ui.heading("Spotlight");
-    name_ui(ui, &mut light.name, &mut light.enabled);
-    ui.checkbox(&mut light.attach_to_camera, "Attach to camera")
-        .on_hover_text("A flashlight: at the eye, pointing where you look");
-    ui.add_enabled_ui(!light.attach_to_camera, |ui| {
-        vec3_ui(
-            ui,
-            "Position",
-            &mut light.position,
-            0.05,
-            -MAX_COORDINATE..=MAX_COORDINATE,
-        );
-        vec3_ui(ui, "Direction", &mut light.direction, 0.01, -1.0e3..=1.0e3);
+    grid(ui, "spotlight", |ui| {
+        name_rows(ui, &mut light.name, &mut light.enabled);
+        ui.label("");
+        // Attaching and detaching move the light (to the eye, or where the eye put it): an
+        // action of its own, not a field edit.
+        let mut attached = light.attach_to_camera;
+        if ui
+            .checkbox(&mut attached, "Attach to camera")
+            .on_hover_text("A flashlight: at the eye, pointing where you look")
+            .changed()
+        {
+            actions.push(Action::AttachToCamera {
+                spot: index,
+                attached,
+            });
+        }
+        ui.end_row();
+        let free = !light.attach_to_camera;
+        ui.add_enabled_ui(free, |ui| ui.label("Position"));
+        ui.add_enabled_ui(free, |ui| {
+            vec3_widgets(ui, "Position", &mut light.position, 0.05, &COORDINATE);
+        });
+        ui.end_row();
+        ui.add_enabled_ui(free, |ui| ui.label("Direction"));
+        ui.add_enabled_ui(free, |ui| {
+            vec3_widgets(ui, "Direction", &mut light.direction, 0.01, &DIRECTION);
+        });
+        ui.end_row();
+        cutoff_rows(ui, &mut light.inner_cutoff_deg, &mut light.outer_cutoff_deg);
+        color_rows(ui, &mut light.colors, encoding);
     });
-    cutoffs_ui(ui, &mut light.inner_cutoff_deg, &mut light.outer_cutoff_deg);
-    colors_ui(ui, &mut light.colors, encoding);
     attenuation_ui(ui, &mut light.attenuation);
 }
 
 /// Inner and outer cutoff sliders; the outer never goes below the inner: dragging one past
 /// the other pushes it along.
-pub fn cutoffs_ui(ui: &mut Ui, inner: &mut f32, outer: &mut f32) {
-    let inner_changed = ui
-        .add(
-            Slider::new(inner, 0.1..=89.9)
+pub fn cutoff_rows(ui: &mut Ui, inner: &mut f32, outer: &mut f32) {
+    let inner_changed = row(ui, "Inner cutoff", |ui| {
+        wide_slider(
+            ui,
+            slider(inner, INNER_CUTOFF_DEG.ui_range())
                 .suffix("°")
-                .text("Inner cutoff"),
+                .custom_formatter(one_decimal),
         )
         .on_hover_text("Fully lit inside this half-angle")
-        .changed();
-    let outer_changed = ui
-        .add(
-            Slider::new(outer, 0.1..=89.9)
+    })
+    .changed();
+    let outer_changed = row(ui, "Outer cutoff", |ui| {
+        wide_slider(
+            ui,
+            slider(outer, OUTER_CUTOFF_DEG.ui_range())
                 .suffix("°")
-                .text("Outer cutoff"),
+                .custom_formatter(one_decimal),
         )
         .on_hover_text("Dark outside this half-angle; the edge fades in between")
-        .changed();
+    })
+    .changed();
     if inner_changed && *inner > *outer {
         *outer = *inner;
     }
@@ -404,7 +479,11 @@ pub fn cutoffs_ui(ui: &mut Ui, inner: &mut f32, outer: &mut f32) {
 /// The attenuation editor: table rows, range slider, terms and plot.
 pub fn attenuation_ui(ui: &mut Ui, a: &mut Attenuation) {
     ui.separator();
-    ui.label("Attenuation F_att = 1 / (Kc + Kl·d + Kq·d²)");
+    ui.strong("Attenuation");
+    note(
+        ui,
+        "F_att = 1 / (Kc + Kl·d + Kq·d²), d the distance in world units",
+    );
     let rated = rated_range(
         f64::from(a.constant),
         f64::from(a.linear),
@@ -412,55 +491,91 @@ pub fn attenuation_ui(ui: &mut Ui, a: &mut Attenuation) {
         DEFAULT_THRESHOLD,
     );
     // Table values pass through f32 when set, so compare them as f32.
-    let row = OGRE_TABLE.iter().find(|r| {
+    let row_now = OGRE_TABLE.iter().find(|r| {
         (r.constant as f32, r.linear as f32, r.quadratic as f32)
             == (a.constant, a.linear, a.quadratic)
     });
-    let selected_text = row.map_or_else(|| "custom".to_owned(), |r| format!("{}", r.distance));
-    let combo = ComboBox::from_label("Ogre3D range")
-        .selected_text(selected_text)
-        .show_ui(ui, |ui| {
-            for r in &OGRE_TABLE {
-                let label = format!("{}", r.distance);
-                let is = row.is_some_and(|x| x.distance == r.distance);
-                if ui.selectable_label(is, label).clicked() {
-                    *a = Attenuation::new(r.constant as f32, r.linear as f32, r.quadratic as f32);
+    grid(ui, "attenuation", |ui| {
+        let label = ui.label("Ogre3D range");
+        let selected_text =
+            row_now.map_or_else(|| "custom".to_owned(), |r| format!("{}", r.distance));
+        let combo = ComboBox::from_id_salt("Ogre3D range")
+            .selected_text(selected_text)
+            .show_ui(ui, |ui| {
+                for r in &OGRE_TABLE {
+                    let is = row_now.is_some_and(|x| x.distance == r.distance);
+                    if ui.selectable_label(is, format!("{}", r.distance)).clicked() {
+                        *a = Attenuation::new(
+                            r.constant as f32,
+                            r.linear as f32,
+                            r.quadratic as f32,
+                        );
+                    }
                 }
-            }
-        });
-    combo
-        .response
-        .on_hover_text("The Ogre3D table's tried triplets, by the distance a light should reach");
+            });
+        combo.response.labelled_by(label.id).on_hover_text(
+            "The Ogre3D table's tried triplets, by the distance a light should reach",
+        );
+        ui.end_row();
 
-    // The range slider keeps the value the user chose while the triplet is the one it made.
-    let id = ui.scope_id().with("range_slider");
-    let remembered: Option<f64> = ui.data(|d| d.get_temp(id));
-    let from_memory = remembered.filter(|&r| {
-        let (_, l, q) = coefficients_for_range(r);
-        (l as f32, q as f32) == (a.linear, a.quadratic) && a.constant == 1.0
+        // The range slider keeps the value the user chose while the triplet is the one it made.
+        let id = ui.scope_id().with("range_slider");
+        let remembered: Option<f64> = ui.data(|d| d.get_temp(id));
+        let from_memory = remembered.filter(|&r| {
+            let (_, l, q) = coefficients_for_range(r);
+            (l as f32, q as f32) == (a.linear, a.quadratic) && a.constant == 1.0
+        });
+        let mut range = from_memory.unwrap_or(if rated.is_finite() {
+            rated
+        } else {
+            RANGE_SLIDER.1
+        });
+        let r = row(ui, "Range", |ui| {
+            // The value field reads "5000.00 units": give it more room.
+            ui.spacing_mut().slider_width =
+                (ui.available_width() - SLIDER_ROOM - 30.0).clamp(80.0, 320.0);
+            ui.add(
+                Slider::new(&mut range, RANGE_SLIDER.0..=RANGE_SLIDER.1)
+                    .clamping(egui::SliderClamping::Edits)
+                    .logarithmic(true)
+                    .custom_formatter(one_decimal)
+                    .suffix(" units"),
+            )
+        });
+        if r.changed() {
+            let (c, l, q) = coefficients_for_range(range);
+            *a = Attenuation::new(c as f32, l as f32, q as f32);
+            ui.data_mut(|d| d.insert_temp(id, range));
+        }
+        drag_row(
+            ui,
+            "Kc (constant)",
+            &mut a.constant,
+            0.005,
+            &ATTENUATION_TERM,
+        );
+        drag_row(ui, "Kl (linear)", &mut a.linear, 0.001, &ATTENUATION_TERM);
+        drag_row(
+            ui,
+            "Kq (quadratic)",
+            &mut a.quadratic,
+            0.0005,
+            &ATTENUATION_TERM,
+        );
     });
-    let mut range = from_memory.unwrap_or(if rated.is_finite() { rated } else { 5000.0 });
-    let r = ui.add(
-        Slider::new(&mut range, 1.0..=5000.0)
-            .logarithmic(true)
-            .text("Range")
-            .suffix(" units"),
-    );
-    if r.changed() {
-        let (c, l, q) = coefficients_for_range(range);
-        *a = Attenuation::new(c as f32, l as f32, q as f32);
-        ui.data_mut(|d| d.insert_temp(id, range));
-    }
-    drag(ui, "Kc (constant)", &mut a.constant, 0.005, 0.0..=1.0e6);
-    drag(ui, "Kl (linear)", &mut a.linear, 0.001, 0.0..=1.0e6);
-    drag(ui, "Kq (quadratic)", &mut a.quadratic, 0.0005, 0.0..=1.0e6);
     if rated.is_finite() {
-        ui.label(format!(
-            "Rated range {rated:.1} units (where F_att falls to 1/{:.1})",
-            1.0 / DEFAULT_THRESHOLD
-        ));
+        note(
+            ui,
+            &format!(
+                "Rated range {rated:.1} units (where F_att falls to 1/{:.1})",
+                1.0 / DEFAULT_THRESHOLD
+            ),
+        );
     } else {
-        ui.label("Never falls below 1/80: Kl = Kq = 0 lights everything equally.");
+        note(
+            ui,
+            "Never falls below 1/80: Kl = Kq = 0 lights everything equally.",
+        );
     }
     plot_ui(ui, a, rated);
 }
@@ -484,15 +599,16 @@ fn plot_ui(ui: &mut Ui, a: &Attenuation, rated: f64) {
         .collect();
     egui_plot::Plot::new(ui.scope_id().with("attenuation_plot"))
         .height(130.0)
+        .width(ui.available_width() - 8.0)
         .allow_scroll(false)
         .allow_drag(false)
         .allow_zoom(false)
-        .x_axis_label("distance")
+        .x_axis_label("distance (world units)")
         .y_axis_label("F_att")
         .include_y(0.0)
         .include_y(1.0)
         .show(ui, |plot| {
-            plot.line(egui_plot::Line::new("F_att", points));
+            plot.line(egui_plot::Line::new("F_att", points).allow_band(false));
             if rated.is_finite() {
                 plot.vline(egui_plot::VLine::new("rated range", rated));
             }

@@ -1,22 +1,21 @@
 //! The material panel: the diffuse, specular and emission maps, and shininess.
 //!
-//! Each map shows a thumbnail and where it comes from, and can be opened from a file, set to
-//! a built-in texture, made a flat colour or cleared. A flat map is a uniform (no texture is
-//! sampled). Images are checked when picked: an unreadable one leaves the old map and says
-//! why (see the app's map loading).
+//! Each map shows a thumbnail (a fixed-size box, whatever the map is, so the panel never
+//! reflows) and where it comes from, and can be opened from a file, set to a built-in
+//! texture, made a flat colour or cleared. A flat map is a uniform (no texture is sampled).
+//! Images are checked when picked: an unreadable one leaves the old map and says why.
 
 use std::collections::HashMap;
 use std::path::Path;
 
-use egui::{ComboBox, Slider, Ui};
+use egui::{ComboBox, Ui};
 
-use super::{Command, color_ui};
-use crate::scene::{BuiltinTexture, MAX_SHININESS, MIN_SHININESS, Map, Scene};
+use super::{color_row, grid, push_edit, row, slider, wide_slider};
+use crate::app::action::{Action, Document};
+use crate::scene::{BuiltinTexture, FLAT_COLOR, Map, MapSlot, SHININESS};
 
-/// The three maps, in the order of [`Command::OpenMap`]'s index.
-pub const MAP_NAMES: [&str; 3] = ["Diffuse map", "Specular map", "Emission map"];
-/// Short names for the built-in pickers.
-const SHORT_NAMES: [&str; 3] = ["Diffuse", "Specular", "Emission"];
+/// The thumbnails' side, in points.
+const THUMB: f32 = 48.0;
 
 /// Thumbnails of maps, made once per source.
 #[derive(Default)]
@@ -79,51 +78,75 @@ fn describe(map: &Map) -> String {
     }
 }
 
+/// The thumbnail box: the image, a flat colour's swatch, or "missing" for an unreadable file.
+fn thumbnail_ui(ui: &mut Ui, thumb: Option<&egui::TextureHandle>, map: &Map) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(THUMB, THUMB), egui::Sense::hover());
+    let painter = ui.painter();
+    match (thumb, map) {
+        (Some(t), _) => {
+            painter.image(
+                t.id(),
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                egui::Color32::WHITE,
+            );
+        }
+        (None, Map::Flat(c)) => {
+            let [r, g, b] = c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
+            painter.rect_filled(rect, 2.0, egui::Color32::from_rgb(r, g, b));
+        }
+        (None, _) => {
+            painter.rect_filled(rect, 2.0, egui::Color32::from_rgb(255, 0, 255));
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "missing",
+                egui::FontId::proportional(11.0),
+                egui::Color32::BLACK,
+            );
+        }
+    }
+    ui.painter().rect_stroke(
+        rect,
+        2.0,
+        ui.visuals().widgets.noninteractive.bg_stroke,
+        egui::StrokeKind::Inside,
+    );
+}
+
 /// The panel.
-pub fn ui(
-    ui: &mut Ui,
-    scene: &mut Scene,
-    dir: Option<&Path>,
-    thumbs: &mut Thumbnails,
-    commands: &mut Vec<Command>,
-) {
+pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Vec<Action>) {
+    let original = doc.scene();
+    let mut scene = original.clone();
+    let dir = doc.asset_dir();
     ui.heading("Material");
     let encoding = scene.render.output;
-    let m = &mut scene.material;
-    for (i, map) in [&mut m.diffuse_map, &mut m.specular_map, &mut m.emission_map]
-        .into_iter()
-        .enumerate()
-    {
-        let name = MAP_NAMES[i];
-        ui.push_id(name, |ui| {
+    for slot in MapSlot::ALL {
+        let map = slot.get_mut(&mut scene.material);
+        ui.push_id(slot.label(), |ui| {
             ui.horizontal(|ui| {
-                if let Some(t) = thumbs.get(ui.ctx(), map, dir) {
-                    ui.image((t.id(), egui::vec2(48.0, 48.0)));
-                } else if map.is_texture() {
-                    ui.colored_label(egui::Color32::from_rgb(255, 0, 255), "missing");
-                }
+                let thumb = thumbs.get(ui.ctx(), map, dir.as_deref());
+                thumbnail_ui(ui, thumb.as_ref(), map);
                 ui.vertical(|ui| {
-                    ui.strong(name);
-                    ui.label(describe(map)).on_hover_text(match map {
-                        Map::File(p) => p.display().to_string(),
-                        _ => String::new(),
-                    });
+                    ui.strong(slot.label());
+                    let source = ui.add(egui::Label::new(describe(map)).truncate());
+                    if let Map::File(p) = map {
+                        source.on_hover_text(p.display().to_string());
+                    }
                 });
             });
-            ui.horizontal_wrapped(|ui| {
+            ui.horizontal(|ui| {
                 if ui
                     .button("Open…")
                     .on_hover_text("Pick an image file (or drop one on the window)")
                     .clicked()
                 {
-                    commands.push(Command::OpenMap(i));
+                    actions.push(Action::PickMap(slot));
                 }
-                let picker = ui.label("Built-in");
-                let combo = ComboBox::from_id_salt((name, "built-in"))
-                    .selected_text(match map {
-                        Map::Builtin(b) => b.label(),
-                        _ => "choose",
-                    })
+                // The line above names the map; the picker's own text stays short, so the row
+                // keeps its width whatever is picked.
+                ComboBox::from_id_salt("built-in")
+                    .selected_text("Built-in…")
                     .show_ui(ui, |ui| {
                         for b in BuiltinTexture::ALL {
                             if ui
@@ -133,26 +156,21 @@ pub fn ui(
                                 *map = Map::Builtin(b);
                             }
                         }
-                    });
-                let short = SHORT_NAMES[i];
-                combo.response.labelled_by(picker.id).widget_info(|| {
-                    egui::WidgetInfo::labeled(
-                        egui::Role::ComboBox,
-                        true,
-                        format!("{short} built-in"),
-                    )
-                });
-                let flat_now = matches!(map, Map::Flat(_)) && !(i == 2 && map.is_black());
-                if !flat_now
-                    && ui
-                        .button("Flat")
-                        .on_hover_text("A single colour instead of an image")
-                        .clicked()
+                    })
+                    .response
+                    .accessible_name(format!("{} built-in", slot.short()))
+                    .on_hover_text("A texture that comes with lightlab");
+                let is_emission = slot == MapSlot::Emission;
+                let flat_now = matches!(map, Map::Flat(_)) && !(is_emission && map.is_black());
+                if ui
+                    .add_enabled(!flat_now, egui::Button::new("Flat"))
+                    .on_hover_text("A single colour instead of an image")
+                    .clicked()
                 {
-                    *map = Map::Flat(if i == 2 { [0.1; 3] } else { [0.5; 3] });
+                    *map = Map::Flat(if is_emission { [0.1; 3] } else { [0.5; 3] });
                 }
                 if ui
-                    .button("Clear")
+                    .add_enabled(!map.is_black(), egui::Button::new("Clear"))
                     .on_hover_text("No map: black (no specular, no emission)")
                     .clicked()
                 {
@@ -160,23 +178,24 @@ pub fn ui(
                 }
             });
             if let Map::Flat(c) = map
-                && !(i == 2 && c.iter().all(|&x| x == 0.0))
+                && !(slot == MapSlot::Emission && c.iter().all(|&x| x == 0.0))
             {
-                color_ui(
-                    ui,
-                    &format!("{} colour", SHORT_NAMES[i]),
-                    c,
-                    100.0,
-                    encoding,
-                );
+                grid(ui, "flat colour", |ui| {
+                    let label = format!("{} colour", slot.short());
+                    color_row(ui, &label, c, &FLAT_COLOR, encoding);
+                });
             }
         });
         ui.add_space(4.0);
     }
-    ui.add(
-        Slider::new(&mut m.shininess, MIN_SHININESS..=MAX_SHININESS)
-            .logarithmic(true)
-            .text("Shininess"),
-    )
-    .on_hover_text("The Phong exponent: higher is a smaller, sharper highlight");
+    grid(ui, "shininess", |ui| {
+        row(ui, "Shininess", |ui| {
+            wide_slider(
+                ui,
+                slider(&mut scene.material.shininess, SHININESS.ui_range()).logarithmic(true),
+            )
+            .on_hover_text("The Phong exponent: higher is a smaller, sharper highlight")
+        });
+    });
+    push_edit(original, scene, actions);
 }

@@ -1,9 +1,10 @@
 //! The editor's side panels and the small widgets they share.
 //!
-//! Every panel function reads the scene and edits a copy of it (or returns a [`Command`]);
-//! the app compares, applies and records the change in one place per frame. Every input
-//! widget carries an accessible name (a label it is `labelled_by`, or its own text), which
-//! screen readers and the kittest UI tests both rely on.
+//! A panel reads the document and returns [`Action`]s: the value widgets edit a copy of the
+//! scene, which becomes one [`Action::Edit`]; buttons and selections are actions of their own.
+//! Rows are laid out in two-column grids (label, widget) sized to the panel, so nothing wraps
+//! or widens it. Every input widget carries an accessible name (the label it is
+//! `labelled_by`, or its own text), which screen readers and the kittest UI tests both use.
 
 pub mod lights;
 pub mod material;
@@ -11,69 +12,113 @@ pub mod render_options;
 
 use egui::{DragValue, Response, Ui};
 
-use crate::scene::OutputEncoding;
+use super::action::Action;
+use crate::scene::{Limit, OutputEncoding, Scene};
 use crate::texels::{linear_to_srgb, srgb_to_linear};
 
-/// Something a panel asks the app to do beyond editing the scene.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Command {
-    /// Pick an image file for a map (`which`: 0 diffuse, 1 specular, 2 emission).
-    OpenMap(usize),
-    /// Reset the view to the preset's camera.
-    ResetCamera,
-    /// Store the view as the preset's camera.
-    StoreCamera,
+/// Pushes an [`Action::Edit`] when the widgets changed the copy `edited` of `original`.
+pub fn push_edit(original: &Scene, edited: Scene, actions: &mut Vec<Action>) {
+    if edited != *original {
+        actions.push(Action::Edit(Box::new(edited)));
+    }
 }
 
-/// A widget with a visible label that is also its accessible name.
-pub fn labelled(ui: &mut Ui, label: &str, add: impl FnOnce(&mut Ui) -> Response) -> Response {
-    ui.horizontal(|ui| {
-        let l = ui.label(label);
-        add(ui).labelled_by(l.id)
-    })
-    .inner
+/// The two-column grid every panel section uses: labels left, widgets right.
+pub fn grid(ui: &mut Ui, id: &str, add: impl FnOnce(&mut Ui)) {
+    egui::Grid::new(id)
+        .num_columns(2)
+        .spacing([8.0, 4.0])
+        .min_col_width(LABEL_WIDTH)
+        .show(ui, add);
 }
 
-/// A drag value with its own accessible label.
-pub fn drag(
-    ui: &mut Ui,
-    label: &str,
-    value: &mut f32,
-    speed: f64,
-    range: std::ops::RangeInclusive<f32>,
-) -> bool {
-    labelled(ui, label, |ui| {
-        ui.add(
-            DragValue::new(value)
-                .speed(speed)
-                .range(range)
-                .max_decimals(6),
-        )
-    })
-    .changed()
+/// The width of the grids' label column.
+pub const LABEL_WIDTH: f32 = 84.0;
+
+/// What a slider's value field and spacing take beside it.
+pub const SLIDER_ROOM: f32 = 90.0;
+
+/// A slider as wide as the grid's widget column allows, leaving room for its value field.
+pub fn wide_slider(ui: &mut Ui, slider: egui::Slider<'_>) -> Response {
+    ui.spacing_mut().slider_width = (ui.available_width() - SLIDER_ROOM).clamp(80.0, 320.0);
+    ui.add(slider)
 }
 
-/// Three drag values for a vector after `label`, each labelled by its axis (x, y, z).
-pub fn vec3_ui(
-    ui: &mut Ui,
-    label: &str,
-    v: &mut [f32; 3],
-    speed: f64,
-    range: std::ops::RangeInclusive<f32>,
-) -> bool {
+/// One grid row: `label`, then the widget `add` makes, named by the label.
+pub fn row(ui: &mut Ui, label: &str, add: impl FnOnce(&mut Ui) -> Response) -> Response {
+    let l = ui.label(label);
+    let r = add(ui).labelled_by(l.id);
+    ui.end_row();
+    r
+}
+
+/// A drag value for a number: committed once when typed (Enter or leaving the field), so a
+/// typed value is one undo step, never one per keystroke; the range bounds what the user
+/// drags or types, never the value shown (showing a field must not edit the scene).
+pub fn drag_value<'a>(value: &'a mut f32, speed: f64, limit: &Limit) -> DragValue<'a> {
+    DragValue::new(value)
+        .speed(speed)
+        .range(limit.ui_range())
+        .clamp_existing_to_range(false)
+        .max_decimals(6)
+        .update_while_editing(false)
+}
+
+/// A slider whose range bounds what the user drags or types, never the value shown: a value
+/// outside it (from a file, or another control) stays as it is until the user moves it.
+pub fn slider(value: &mut f32, range: std::ops::RangeInclusive<f32>) -> egui::Slider<'_> {
+    egui::Slider::new(value, range).clamping(egui::SliderClamping::Edits)
+}
+
+/// `x` with one decimal, for sliders (display only: the value keeps its precision).
+#[must_use]
+pub fn one_decimal(x: f64, _: std::ops::RangeInclusive<usize>) -> String {
+    format!("{x:.1}")
+}
+
+/// A grid row with a drag value.
+pub fn drag_row(ui: &mut Ui, label: &str, value: &mut f32, speed: f64, limit: &Limit) -> bool {
+    row(ui, label, |ui| ui.add(drag_value(value, speed, limit))).changed()
+}
+
+/// `x` with three decimals and no "-0.000".
+#[must_use]
+pub fn three_decimals(x: f64) -> String {
+    let s = format!("{x:.3}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_owned()
+    } else {
+        s
+    }
+}
+
+/// A grid row with three drag values for a vector.
+pub fn vec3_row(ui: &mut Ui, label: &str, v: &mut [f32; 3], speed: f64, limit: &Limit) -> bool {
+    ui.label(label);
+    let changed = vec3_widgets(ui, label, v, speed, limit);
+    ui.end_row();
+    changed
+}
+
+/// Three drag values for a vector in a row, each named "`label` x" (y, z).
+pub fn vec3_widgets(ui: &mut Ui, label: &str, v: &mut [f32; 3], speed: f64, limit: &Limit) -> bool {
     let mut changed = false;
     ui.horizontal(|ui| {
-        ui.label(label);
         for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-            let name = ui.label(*axis);
             let r = ui
                 .add(
                     DragValue::new(&mut v[i])
                         .speed(speed)
-                        .range(range.clone())
-                        .max_decimals(4),
+                        .range(limit.ui_range())
+                        .clamp_existing_to_range(false)
+                        .custom_formatter(|x, _| three_decimals(x))
+                        .update_while_editing(false)
+                        .prefix(format!("{axis} ")),
                 )
-                .labelled_by(name.id);
+                .accessible_name(format!("{label} {axis}"));
             changed |= r.changed();
         }
     });
@@ -107,15 +152,26 @@ pub fn kelvin_to_rgb(kelvin: f32) -> [f32; 3] {
     lin.map(|c| (c / max) as f32)
 }
 
-/// A colour as a swatch (hue, brightest channel 1) times an intensity, since egui's picker
-/// stops at 1. The swatch shows what the renderer will write: in the classic look a value is
-/// written as-is (so the picker treats it as sRGB-encoded), gamma-correct output treats it as
-/// linear. A "K" menu sets the hue from a colour temperature. Returns whether it changed.
-pub fn color_ui(
+/// The colour temperatures the "K" menu offers.
+const TEMPERATURES: [(&str, f32); 6] = [
+    ("Candle 1900 K", 1900.0),
+    ("Tungsten 2700 K", 2700.0),
+    ("Halogen 3200 K", 3200.0),
+    ("Daylight 5600 K", 5600.0),
+    ("Overcast 6500 K", 6500.0),
+    ("Blue sky 10000 K", 10_000.0),
+];
+
+/// A grid row for a colour: a swatch (hue, brightest channel 1) times an intensity, since
+/// egui's picker stops at 1, and a "K" menu that sets the hue from a colour temperature. The
+/// swatch shows what the renderer will write: in the classic look a value is written as-is
+/// (so the picker treats it as sRGB-encoded), gamma-correct output treats it as linear.
+/// The intensity slider is named "`label` intensity". Returns whether it changed.
+pub fn color_row(
     ui: &mut Ui,
     label: &str,
     c: &mut [f32; 3],
-    max_intensity: f32,
+    limit: &Limit,
     encoding: OutputEncoding,
 ) -> bool {
     let intensity = c.iter().copied().fold(0.0_f32, f32::max);
@@ -135,33 +191,28 @@ pub fn color_ui(
     let mut changed = false;
     let mut new_hue = hue;
     let mut new_intensity = intensity;
+    let l = ui.label(label);
     ui.horizontal(|ui| {
-        let l = ui.label(label);
         let mut picker = hue.map(to_picker);
         let r = ui.color_edit_button_rgb(&mut picker).labelled_by(l.id);
         if r.changed() {
             new_hue = picker.map(from_picker);
             changed = true;
         }
-        let s = ui.add(
-            egui::Slider::new(&mut new_intensity, 0.0..=max_intensity)
-                .logarithmic(true)
-                .smallest_positive(1e-3),
-        );
-        // Compact on screen, but with its own accessible name.
-        let value = f64::from(new_intensity);
-        s.widget_info(|| egui::WidgetInfo::slider(true, value, format!("{label} intensity")));
+        // Room for the swatch, the value field and the K menu.
+        ui.spacing_mut().slider_width =
+            (ui.available_width() - SLIDER_ROOM - 60.0).clamp(60.0, 240.0);
+        let s = ui
+            .add(
+                slider(&mut new_intensity, limit.ui_range())
+                    .logarithmic(true)
+                    .smallest_positive(1e-3),
+            )
+            .accessible_name(format!("{label} intensity"));
         changed |= s.changed();
         ui.menu_button("K", |ui| {
             ui.label("Set the colour by temperature");
-            for (name, k) in [
-                ("Candle 1900 K", 1900.0),
-                ("Tungsten 2700 K", 2700.0),
-                ("Halogen 3200 K", 3200.0),
-                ("Daylight 5600 K", 5600.0),
-                ("Overcast 6500 K", 6500.0),
-                ("Blue sky 10000 K", 10_000.0),
-            ] {
+            for (name, k) in TEMPERATURES {
                 if ui.button(name).clicked() {
                     new_hue = match encoding {
                         OutputEncoding::GammaCorrect => kelvin_to_rgb(k),
@@ -180,15 +231,21 @@ pub fn color_ui(
         .response
         .on_hover_text("Colour temperature");
     });
+    ui.end_row();
     if changed {
         *c = new_hue.map(|h| h * new_intensity);
     }
     changed
 }
 
+/// A short explanation under a control, at the body text's size (small text is hard to read).
+pub fn note(ui: &mut Ui, text: &str) {
+    ui.add(egui::Label::new(egui::RichText::new(text).weak()).wrap());
+}
+
 #[cfg(test)]
 mod tests {
-    use super::kelvin_to_rgb;
+    use super::{kelvin_to_rgb, three_decimals};
 
     #[test]
     fn kelvin_runs_from_orange_to_blue() {
@@ -200,5 +257,14 @@ mod tests {
         assert!(sky[0] < 0.9);
         let white = kelvin_to_rgb(6600.0);
         assert!(white.iter().all(|&c| c > 0.85), "{white:?}");
+    }
+
+    #[test]
+    fn numbers_keep_three_decimals_and_no_negative_zero() {
+        assert_eq!(three_decimals(-0.0001), "0.000");
+        assert_eq!(three_decimals(-0.0), "0.000");
+        assert_eq!(three_decimals(0.5), "0.500");
+        assert_eq!(three_decimals(-0.25), "-0.250");
+        assert_eq!(three_decimals(-12.0), "-12.000");
     }
 }

@@ -5,6 +5,9 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lightlab::app::{AppOptions, LightlabApp};
 use lightlab::attenuation::coefficients_for_range;
+use lightlab::scene::MapSlot;
+
+mod edits;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
@@ -60,6 +63,14 @@ fn select(harness: &mut Harness<'_, LightlabApp>, light: &str) {
     harness.run();
 }
 
+/// Sets a slider through accessibility (as a screen reader would) and lets the frame run.
+fn slide(harness: &mut Harness<'_, LightlabApp>, label: &str, value: f64) {
+    harness
+        .get_by_role_and_label(Role::Slider, label)
+        .set_value_accesskit(value);
+    harness.run();
+}
+
 fn frame(harness: &Harness<'_, LightlabApp>) -> image::RgbaImage {
     harness
         .state()
@@ -75,10 +86,7 @@ fn diffuse_slider_changes_the_scene_and_the_frame() {
     select(&mut harness, "Point light 0");
     let before_frame = frame(&harness);
     let before = harness.state().scene().point_lights[0].colors.diffuse;
-    harness
-        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-        .set_value_accesskit(5.0);
-    harness.run();
+    slide(&mut harness, "Diffuse intensity", 5.0);
     let after = harness.state().scene().point_lights[0].colors.diffuse;
     assert_eq!(before, [0.8; 3]);
     assert!((after[0] - 5.0).abs() < 1e-4, "{after:?}");
@@ -98,14 +106,13 @@ fn ogre_dropdown_sets_the_triplet() {
     let Some(mut harness) = editor() else { return };
     select(&mut harness, "Point light 1");
     // Move away from the 50-unit row first, with the range slider.
-    harness
-        .get_by_role_and_label(Role::Slider, "Range")
-        .set_value_accesskit(200.0);
-    harness.run();
+    slide(&mut harness, "Range", 200.0);
     let a = harness.state().scene().point_lights[1].attenuation;
     let (_, l, q) = coefficients_for_range(200.0);
     assert_eq!((a.linear, a.quadratic), (l as f32, q as f32));
-    harness.get_by_label("Ogre3D range").click();
+    harness
+        .get_by_role_and_label(Role::ComboBox, "Ogre3D range")
+        .click();
     harness.run();
     harness.get_by_label("50").click();
     harness.run();
@@ -117,17 +124,11 @@ fn ogre_dropdown_sets_the_triplet() {
 fn inner_cutoff_pushes_the_outer() {
     let Some(mut harness) = editor() else { return };
     select(&mut harness, "Flashlight");
-    harness
-        .get_by_role_and_label(Role::Slider, "Inner cutoff")
-        .set_value_accesskit(25.0);
-    harness.run();
+    slide(&mut harness, "Inner cutoff", 25.0);
     let spot = &harness.state().scene().spot_lights[0];
     assert_eq!(spot.inner_cutoff_deg, 25.0);
     assert_eq!(spot.outer_cutoff_deg, 25.0);
-    harness
-        .get_by_role_and_label(Role::Slider, "Outer cutoff")
-        .set_value_accesskit(10.0);
-    harness.run();
+    slide(&mut harness, "Outer cutoff", 10.0);
     let spot = &harness.state().scene().spot_lights[0];
     assert_eq!((spot.inner_cutoff_deg, spot.outer_cutoff_deg), (10.0, 10.0));
 }
@@ -145,7 +146,7 @@ fn a_broken_preset_shows_its_error_and_keeps_the_scene() {
     let before = harness.state().scene().clone();
     harness.get_by_label("File").click();
     harness.run();
-    harness.get_by_label("Open…  Ctrl+O").click();
+    harness.get_by_label("Open… Ctrl+O").click();
     harness.run();
     harness
         .get_by_role_and_label(Role::TextInput, "Path")
@@ -271,10 +272,7 @@ fn an_idle_editor_renders_no_frames() {
     select(&mut harness, "Point light 0");
     harness.get_by_label("Point light 0").click();
     harness.run();
-    harness
-        .get_by_role_and_label(Role::Slider, "Ambient intensity")
-        .set_value_accesskit(0.5);
-    harness.run();
+    slide(&mut harness, "Ambient intensity", 0.5);
     for _ in 0..10 {
         harness.step();
     }
@@ -294,10 +292,7 @@ fn save_and_reopen_round_trips() {
     let dir = scratch("save");
     let path = dir.join("mine.ron");
     select(&mut harness, "Point light 3");
-    harness
-        .get_by_role_and_label(Role::Slider, "Range")
-        .set_value_accesskit(13.0);
-    harness.run();
+    slide(&mut harness, "Range", 13.0);
     harness.state_mut().save_to(&path);
     harness.run();
     assert!(!harness.state().is_dirty());
@@ -345,10 +340,7 @@ fn a_failed_save_keeps_the_old_file_and_the_unsaved_mark() {
     harness.state_mut().save_to(&good);
     let before = std::fs::read(&good).expect("saved");
     select(&mut harness, "Point light 0");
-    harness
-        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-        .set_value_accesskit(3.0);
-    harness.run();
+    slide(&mut harness, "Diffuse intensity", 3.0);
     assert!(harness.state().is_dirty());
     for bad in [good.join("below-a-file.ron"), dir.clone()] {
         harness.state_mut().save_to(&bad);
@@ -414,10 +406,7 @@ fn screenshot_failures_are_reported_and_the_editor_carries_on() {
         .expect("viewport")
         .frames_rendered;
     select(&mut harness, "Point light 1");
-    harness
-        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-        .set_value_accesskit(2.0);
-    harness.run();
+    slide(&mut harness, "Diffuse intensity", 2.0);
     assert!(
         harness
             .state()
@@ -438,10 +427,7 @@ fn unsaved_work_is_autosaved_and_offered_after_a_crash() {
         };
         select(&mut harness, "Point light 0");
         for i in 0..5 {
-            harness
-                .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-                .set_value_accesskit(1.0 + f64::from(i));
-            harness.run();
+            slide(&mut harness, "Diffuse intensity", 1.0 + f64::from(i));
         }
         assert!(recovery.is_file(), "five edits write the recovery file");
         harness.state().scene().clone()
@@ -544,10 +530,7 @@ fn a_lost_device_is_reported_the_scene_saved_and_rendering_goes_on() {
         return;
     };
     select(&mut harness, "Point light 0");
-    harness
-        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-        .set_value_accesskit(4.0);
-    harness.run();
+    slide(&mut harness, "Diffuse intensity", 4.0);
     harness
         .state()
         .viewport()
@@ -580,10 +563,7 @@ fn a_lost_device_is_reported_the_scene_saved_and_rendering_goes_on() {
         .viewport()
         .expect("viewport")
         .frames_rendered;
-    harness
-        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-        .set_value_accesskit(1.0);
-    harness.run();
+    slide(&mut harness, "Diffuse intensity", 1.0);
     assert!(
         harness
             .state()
@@ -631,10 +611,7 @@ fn a_broken_shader_reload_keeps_the_last_good_shader() {
     );
     // Edits still render with the old shader.
     select(&mut harness, "Point light 0");
-    harness
-        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-        .set_value_accesskit(0.8);
-    harness.run();
+    slide(&mut harness, "Diffuse intensity", 0.8);
     assert_eq!(
         frame(&harness),
         before,
@@ -673,10 +650,7 @@ fn the_most_point_lights_are_all_the_editor_adds() {
 fn replacing_an_unsaved_scene_asks_first() {
     let Some(mut harness) = editor() else { return };
     select(&mut harness, "Point light 0");
-    harness
-        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
-        .set_value_accesskit(6.0);
-    harness.run();
+    slide(&mut harness, "Diffuse intensity", 6.0);
     let edited = harness.state().scene().clone();
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::N);
     harness.run();
@@ -701,7 +675,7 @@ fn an_unreadable_image_keeps_the_old_map() {
     let bad = dir.join("not-really.png");
     std::fs::write(&bad, b"\x89PNG but not at all").expect("write");
     let before = harness.state().scene().material.clone();
-    harness.state_mut().set_map_file(0, &bad);
+    harness.state_mut().set_map_file(MapSlot::Diffuse, &bad);
     harness.run();
     assert_eq!(harness.state().scene().material, before);
     let message = latest(&harness);
@@ -717,7 +691,7 @@ fn an_unreadable_image_keeps_the_old_map() {
         lightlab::texels::builtin_png(lightlab::scene::BuiltinTexture::ContainerEmission),
     )
     .expect("write");
-    harness.state_mut().set_map_file(0, &good);
+    harness.state_mut().set_map_file(MapSlot::Diffuse, &good);
     harness.run();
     assert_eq!(
         harness.state().scene().material.diffuse_map,
