@@ -6,6 +6,7 @@
 //! or widens it. Every input widget carries an accessible name (the label it is
 //! `labelled_by`, or its own text), which screen readers and the kittest UI tests both use.
 
+pub mod attenuation;
 pub mod lights;
 pub mod material;
 pub mod render_options;
