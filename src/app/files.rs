@@ -145,29 +145,35 @@ impl Dialogs {
         let purpose = *purpose;
         let mut result = None;
         let mut close = false;
-        egui::Window::new(purpose.title())
-            .collapsible(false)
-            .resizable(false)
-            .show(ctx, |ui| {
-                let label = ui.label("Path");
-                let edit = ui
-                    .add(egui::TextEdit::singleline(text).desired_width(420.0))
-                    .labelled_by(label.id);
-                let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-                ui.horizontal(|ui| {
-                    let verb = if purpose.saves() { "Save" } else { "Open" };
-                    if (ui.button(verb).clicked() || enter) && !text.trim().is_empty() {
-                        result = Some(Chosen {
-                            purpose,
-                            path: PathBuf::from(text.trim()),
-                        });
-                        close = true;
-                    }
-                    if ui.button("Cancel").clicked() {
-                        close = true;
-                    }
-                });
+        // Modal: nothing behind it changes while a path is being asked for; Escape or a click
+        // outside cancels.
+        let modal = egui::Modal::new(egui::Id::unique("path field")).show(ctx, |ui| {
+            ui.heading(purpose.title());
+            let label = ui.label("Path");
+            let edit = ui
+                .add(egui::TextEdit::singleline(text).desired_width(480.0))
+                .labelled_by(label.id);
+            if !edit.has_focus() && !edit.lost_focus() && ui.memory(|m| m.focused().is_none()) {
+                edit.request_focus();
+            }
+            let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            ui.horizontal(|ui| {
+                let verb = if purpose.saves() { "Save" } else { "Open" };
+                if (ui.button(verb).clicked() || enter) && !text.trim().is_empty() {
+                    result = Some(Chosen {
+                        purpose,
+                        path: PathBuf::from(text.trim()),
+                    });
+                    close = true;
+                }
+                if ui.button("Cancel").clicked() {
+                    close = true;
+                }
             });
+        });
+        if modal.should_close() {
+            close = true;
+        }
         if close {
             self.field = None;
         }

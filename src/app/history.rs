@@ -2,19 +2,22 @@
 //!
 //! The document hands [`History::record`] its state *before* each change. During a gesture
 //! (a drag, a held pointer, typing in a field) only the first of those is kept, as the pending
-//! step; when the gesture ends ([`History::settle`]) that one state goes on the undo stack,
-//! however many frames the gesture lasted. A discrete action (a button) records and settles at
-//! once. States are small (a scene of a few KB and the selection), so storing them whole keeps
-//! undo exact and simple.
+//! step; when the gesture ends ([`History::settle`], given the state after it) the pair
+//! (before, after) goes on the undo stack, however many frames the gesture lasted; a gesture
+//! that changed nothing in the end leaves no step. A discrete action (a button) records and
+//! settles at once. Undo returns a step's *before*, redo its *after*, so each brings back the
+//! state as it was then (the selection included), whatever was selected in between. States
+//! are small (a scene of a few KB and the selection), so storing them whole keeps undo exact
+//! and simple.
 
 /// The most steps kept.
 pub const MAX_STEPS: usize = 200;
 
-/// Undo and redo stacks of states.
+/// Undo and redo stacks of (before, after) states.
 #[derive(Debug)]
 pub struct History<T> {
-    undo: Vec<T>,
-    redo: Vec<T>,
+    undo: Vec<(T, T)>,
+    redo: Vec<(T, T)>,
     /// The state before the gesture in progress.
     pending: Option<T>,
     /// Steps recorded since the start (for "autosave every few edits").
@@ -32,7 +35,7 @@ impl<T> Default for History<T> {
     }
 }
 
-impl<T: Clone> History<T> {
+impl<T: Clone + PartialEq> History<T> {
     /// Notes that the state is about to change from `before`. During a gesture only its first
     /// `before` is kept.
     pub fn record(&mut self, before: &T) {
@@ -42,31 +45,37 @@ impl<T: Clone> History<T> {
         self.redo.clear();
     }
 
-    /// Ends the gesture in progress, if any, making it one undo step.
-    pub fn settle(&mut self) {
+    /// Ends the gesture in progress, if any, at state `after`: one undo step, unless
+    /// `same(before, after)` says it changed nothing.
+    pub fn settle(&mut self, after: &T, same: impl Fn(&T, &T) -> bool) {
         if let Some(before) = self.pending.take() {
+            if same(&before, after) {
+                return;
+            }
             self.steps += 1;
-            self.undo.push(before);
+            self.undo.push((before, after.clone()));
             if self.undo.len() > MAX_STEPS {
                 self.undo.remove(0);
             }
         }
     }
 
-    /// The state to go back to from `current`, if any.
-    pub fn undo(&mut self, current: &T) -> Option<T> {
-        self.settle();
-        let previous = self.undo.pop()?;
-        self.redo.push(current.clone());
-        Some(previous)
+    /// The state before the last step, if any (`current` ends a gesture in progress).
+    pub fn undo(&mut self, current: &T, same: impl Fn(&T, &T) -> bool) -> Option<T> {
+        self.settle(current, same);
+        let step = self.undo.pop()?;
+        let before = step.0.clone();
+        self.redo.push(step);
+        Some(before)
     }
 
-    /// The state to go forward to from `current`, if any.
-    pub fn redo(&mut self, current: &T) -> Option<T> {
-        self.settle();
-        let next = self.redo.pop()?;
-        self.undo.push(current.clone());
-        Some(next)
+    /// The state after the last undone step, if any.
+    pub fn redo(&mut self, current: &T, same: impl Fn(&T, &T) -> bool) -> Option<T> {
+        self.settle(current, same);
+        let step = self.redo.pop()?;
+        let after = step.1.clone();
+        self.undo.push(step);
+        Some(after)
     }
 
     /// Whether there is something to undo.
@@ -105,6 +114,14 @@ impl<T: Clone> History<T> {
 mod tests {
     use super::*;
 
+    #[expect(
+        clippy::trivially_copy_pass_by_ref,
+        reason = "the signature History::settle asks for"
+    )]
+    fn same(a: &i32, b: &i32) -> bool {
+        a == b
+    }
+
     #[test]
     fn a_gesture_is_one_step() {
         let mut h = History::default();
@@ -112,20 +129,31 @@ mod tests {
         h.record(&0);
         h.record(&1);
         h.record(&2);
-        h.settle();
-        assert_eq!(h.undo(&3), Some(0));
-        assert_eq!(h.undo(&0), None);
-        assert_eq!(h.redo(&0), Some(3));
+        h.settle(&3, same);
+        assert_eq!(h.undo(&3, same), Some(0));
+        assert_eq!(h.undo(&0, same), None);
+        assert_eq!(h.redo(&0, same), Some(3));
     }
 
     #[test]
     fn a_new_edit_clears_redo() {
         let mut h = History::default();
         h.record(&0);
-        h.settle();
-        assert!(h.undo(&1).is_some());
+        h.settle(&1, same);
+        assert!(h.undo(&1, same).is_some());
         assert!(h.can_redo());
         h.record(&0);
         assert!(!h.can_redo());
+    }
+
+    #[test]
+    fn a_gesture_that_changed_nothing_leaves_no_step() {
+        let mut h = History::default();
+        // Typed a letter, then deleted it.
+        h.record(&0);
+        h.record(&1);
+        h.settle(&0, same);
+        assert!(!h.can_undo());
+        assert_eq!(h.steps(), 0);
     }
 }

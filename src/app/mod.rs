@@ -179,10 +179,15 @@ pub fn run() -> eframe::Result<()> {
             .with_min_inner_size([800.0, 500.0])
             .with_drag_and_drop(true),
         renderer: eframe::Renderer::Wgpu,
-        // A smoke run must not take the window size the user last had, nor touch their files.
-        persistence_path: std::env::var_os("LIGHTLAB_SMOKE_CAPTURE").map(|_| {
-            std::env::temp_dir().join(format!("lightlab-smoke-{}.ron", std::process::id()))
-        }),
+        // A smoke run must not take the window size the user last had, nor touch their files;
+        // with LIGHTLAB_DATA_DIR the layout lives there too, beside the session.
+        persistence_path: std::env::var_os("LIGHTLAB_SMOKE_CAPTURE")
+            .map(|_| {
+                std::env::temp_dir().join(format!("lightlab-smoke-{}.ron", std::process::id()))
+            })
+            .or_else(|| {
+                std::env::var_os("LIGHTLAB_DATA_DIR").map(|d| PathBuf::from(d).join("app.ron"))
+            }),
         ..Default::default()
     };
     eframe::run_native(
@@ -503,7 +508,7 @@ impl eframe::App for LightlabApp {
         if !ctx.input(|i| i.pointer.any_down()) && !ctx.text_edit_focused() {
             self.apply(Action::EndGesture);
         }
-        self.autosave();
+        self.autosave(false);
         self.device_loss();
 
         egui::CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
@@ -527,8 +532,11 @@ impl eframe::App for LightlabApp {
     }
 
     fn save(&mut self, _storage: &mut dyn eframe::Storage) {
-        // eframe's storage keeps the UI layout; the session goes to our own atomic file.
+        // eframe's storage keeps the UI layout; the session goes to our own atomic file, and
+        // unsaved work not yet in the recovery file goes there: a crash loses at most the
+        // last autosave interval.
         self.save_session();
+        self.autosave(true);
     }
 
     fn on_exit(&mut self) {
@@ -540,7 +548,7 @@ impl eframe::App for LightlabApp {
     }
 
     fn auto_save_interval(&self) -> Duration {
-        Duration::from_secs(30)
+        Duration::from_secs(10)
     }
 }
 
@@ -605,6 +613,68 @@ mod tests {
         assert_eq!(app.scene().point_lights[2].colors.diffuse, [0.8; 3]);
         app.apply(Action::Redo);
         assert_eq!(app.scene().point_lights[2].colors.diffuse, [3.0; 3]);
+    }
+
+    #[test]
+    fn redo_and_undo_bring_back_the_selection_of_their_step() {
+        let mut app = app();
+        app.apply(Action::Select(Selection::Point(0)));
+        let mut scene = app.scene().clone();
+        scene.point_lights[0].colors.diffuse = [2.0; 3];
+        app.apply(Action::Edit(Box::new(scene)));
+        app.apply(Action::EndGesture);
+        app.apply(Action::Select(Selection::Point(2)));
+        app.apply(Action::Undo);
+        assert_eq!(app.document().selection(), Selection::Point(0));
+        app.apply(Action::Select(Selection::Sun));
+        app.apply(Action::Redo);
+        assert_eq!(app.document().selection(), Selection::Point(0));
+        app.apply(Action::Select(Selection::Point(3)));
+        app.apply(Action::Undo);
+        assert_eq!(app.document().selection(), Selection::Point(0));
+    }
+
+    #[test]
+    fn an_edit_undone_by_hand_leaves_no_undo_step() {
+        let mut app = app();
+        let original = app.scene().clone();
+        let mut scene = original.clone();
+        scene.point_lights[0].name.push('X');
+        app.apply(Action::Edit(Box::new(scene)));
+        app.apply(Action::Edit(Box::new(original)));
+        app.apply(Action::EndGesture);
+        assert!(!app.document().can_undo());
+        assert!(!app.is_dirty());
+    }
+
+    #[test]
+    fn copies_are_named_after_their_light() {
+        let mut app = app();
+        app.apply(Action::Select(Selection::Point(1)));
+        app.apply(Action::DuplicateLight);
+        app.apply(Action::Select(Selection::Point(1)));
+        app.apply(Action::DuplicateLight);
+        let names: Vec<&str> = app.scene().point_lights[1..4]
+            .iter()
+            .map(|l| l.name.as_str())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "Point light 1",
+                "Point light 1 copy 2",
+                "Point light 1 copy"
+            ]
+        );
+    }
+
+    #[test]
+    fn the_session_never_selects_a_light_only_the_unsaved_scene_has() {
+        let mut app = app();
+        app.apply(Action::AddPointLight);
+        assert_eq!(app.document().selection(), Selection::Point(4));
+        assert_eq!(app.session(false).selection, Selection::Sun);
+        assert_eq!(app.session(true).selection, Selection::Point(4));
     }
 
     #[test]

@@ -127,6 +127,8 @@ impl Quality {
         let mut open = self.open;
         egui::Window::new("Quality")
             .open(&mut open)
+            .default_pos(super::windows::below_menu(ctx))
+            .pivot(egui::Align2::CENTER_TOP)
             .default_width(640.0)
             .show(ctx, |ui| {
                 ui.label(format!(

@@ -1,10 +1,11 @@
 //! The files that keep a user's work across restarts and crashes.
 //!
 //! `session.ron` (the document as last saved, its file, the view, recent files) is written
-//! atomically when eframe asks the app to save and at exit; eframe's own storage keeps only
-//! the UI layout. Unsaved changes are never in it: `recovery.ron` holds them, written every
-//! [`AUTOSAVE_EVERY`] edits while there are unsaved changes (and at once when the GPU device
-//! is lost) and removed at a clean exit, once the scene is saved, or when the user discards
+//! atomically when eframe asks the app to save (every 10 s while it runs) and at exit;
+//! eframe's own storage keeps only the UI layout. Unsaved changes are never in it:
+//! `recovery.ron` holds them, written every [`AUTOSAVE_EVERY`] edits and at each of those
+//! 10-second saves while there are unsaved changes not yet in it (and at once when the GPU
+//! device is lost), and removed at a clean exit, once the scene is saved, or when the user discards
 //! them; finding it at start means the last session ended badly, and the editor offers it.
 
 use std::path::{Path, PathBuf};

@@ -92,6 +92,7 @@ impl ScreenshotSettings {
         std::env::var_os("HOME")
             .map(|h| PathBuf::from(h).join("Pictures"))
             .filter(|p| p.is_dir())
+            .or_else(|| std::env::current_dir().ok())
             .unwrap_or_else(|| PathBuf::from("."))
     }
 

@@ -13,7 +13,7 @@ use super::{LightlabApp, Window, camera_control};
 use crate::scene::preset::BUILTIN_PRESETS;
 
 /// The side panels' widths: what they start at and how far the user may drag them.
-const LEFT_WIDTH: (f32, f32, f32) = (340.0, 280.0, 560.0);
+const LEFT_WIDTH: (f32, f32, f32) = (360.0, 280.0, 560.0);
 const RIGHT_WIDTH: (f32, f32, f32) = (320.0, 280.0, 560.0);
 
 impl LightlabApp {
@@ -22,13 +22,14 @@ impl LightlabApp {
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, actions));
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
         let doc = &self.doc;
+        let nav = &self.nav;
         egui::Panel::left("lights")
             .resizable(true)
             .default_size(LEFT_WIDTH.0)
             .size_range(LEFT_WIDTH.1..=LEFT_WIDTH.2)
             .show(ui, |ui| {
                 scroll(ui, "lights scroll", |ui| {
-                    panels::lights::ui(ui, doc, actions);
+                    panels::lights::ui(ui, doc, &nav.view, actions);
                 });
             });
         let samples: Vec<u32> = self
@@ -36,7 +37,6 @@ impl LightlabApp {
             .as_ref()
             .map_or_else(|| vec![1], |v| v.renderer.sample_counts().to_vec());
         let thumbs = &mut self.ui.thumbs;
-        let nav = &self.nav;
         egui::Panel::right("material")
             .resizable(true)
             .default_size(RIGHT_WIDTH.0)
@@ -284,6 +284,8 @@ impl LightlabApp {
         let mut open = self.ui.windows.messages;
         egui::Window::new("Messages")
             .open(&mut open)
+            .default_pos(below_menu(ctx))
+            .pivot(egui::Align2::CENTER_TOP)
             .default_width(560.0)
             .show(ctx, |ui| {
                 egui::ScrollArea::vertical()
@@ -339,6 +341,8 @@ impl LightlabApp {
         let settings = &mut self.screenshot;
         egui::Window::new("Export screenshot")
             .open(&mut open)
+            .default_pos(below_menu(ctx))
+            .pivot(egui::Align2::CENTER_TOP)
             .resizable(false)
             .show(ctx, |ui| {
                 settings.ui(ui, viewport_size);
@@ -370,6 +374,11 @@ fn scroll(ui: &mut egui::Ui, id: &str, add: impl FnOnce(&mut egui::Ui)) {
             ui.set_max_width(ui.available_width());
             add(ui);
         });
+}
+
+/// Where windows first open: centred, below the menu bar (never over it).
+pub(super) fn below_menu(ctx: &egui::Context) -> egui::Pos2 {
+    ctx.content_rect().center_top() + egui::vec2(0.0, 60.0)
 }
 
 /// The colour of a message level.

@@ -47,8 +47,9 @@ pub const COORDINATE: Limit = Limit::closed(0.0, -MAX_COORDINATE, MAX_COORDINATE
 pub const MAX_COLOR: f32 = 1.0e6;
 /// Every colour channel: 0 to [`MAX_COLOR`]. The editor's ranges differ by use, below.
 pub const COLOR: Limit = Limit::closed(0.0, 0.0, MAX_COLOR);
-/// A light's colour: the editor's intensity slider goes to 10 000.
-pub const LIGHT_COLOR: Limit = COLOR.with_ui(0.0, 1.0e4);
+/// A light's colour: the editor's intensity slider goes to 100 (five decades on a log scale,
+/// fine enough to drag; brighter values can come from a file and stay as they are).
+pub const LIGHT_COLOR: Limit = COLOR.with_ui(0.0, 100.0);
 /// A flat map's colour: the editor offers up to 100.
 pub const FLAT_COLOR: Limit = COLOR.with_ui(0.0, 100.0);
 /// The background: the editor offers 0 to 1.

@@ -364,3 +364,96 @@ fn after_a_device_loss_the_quality_report_uses_the_device_that_renders() {
     );
     assert_eq!(handles.adapter, v.adapter_name());
 }
+
+/// eframe's storage, which the editor leaves to eframe (it keeps the UI layout only).
+struct NoStorage;
+
+impl eframe::Storage for NoStorage {
+    fn get_string(&self, _key: &str) -> Option<String> {
+        None
+    }
+    fn set_string(&mut self, _key: &str, _value: String) {}
+    fn remove_string(&mut self, _key: &str) {}
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn one_edit_survives_a_crash_after_the_periodic_save() {
+    let data = scratch("one-edit-crash");
+    let edited = {
+        let Some(mut harness) = editor_with(Some(data.clone())) else {
+            return;
+        };
+        select(&mut harness, "Point light 0");
+        slide(&mut harness, "Diffuse intensity", 9.0);
+        // eframe's periodic save (every few seconds while the editor runs).
+        eframe::App::save(harness.state_mut(), &mut NoStorage);
+        assert!(data.join("recovery.ron").is_file());
+        harness.state().scene().clone()
+        // Dropped without on_exit: a crash.
+    };
+    let Some(mut harness) = editor_with(Some(data)) else {
+        return;
+    };
+    assert_ne!(harness.state().scene(), &edited);
+    harness.get_by_label("Recover").click();
+    harness.run();
+    assert_eq!(harness.state().scene(), &edited);
+}
+
+#[test]
+fn the_path_field_is_modal_and_escape_cancels_it() {
+    let Some(mut harness) = editor() else { return };
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    harness.run();
+    assert!(harness.query_by_label("Path").is_some());
+    harness.key_press(egui::Key::Escape);
+    harness.run();
+    assert!(harness.query_by_label("Path").is_none());
+    assert_eq!(
+        harness.state().scene(),
+        &lightlab::scene::preset::default_scene()
+    );
+}
+
+#[test]
+fn windows_open_below_the_menu_bar() {
+    let Some(mut harness) = editor() else { return };
+    let menu_bottom = harness.get_by_label("File").rect().bottom();
+    harness.get_by_label("Screenshot…").click();
+    harness.run();
+    let title = harness.get_by_label("Export screenshot").rect();
+    assert!(
+        title.top() > menu_bottom,
+        "{title:?} over the menu ({menu_bottom})"
+    );
+}
+
+#[test]
+fn clear_means_no_map_for_every_map() {
+    let Some(mut harness) = editor() else { return };
+    for node in harness.query_all_by_label("Clear").collect::<Vec<_>>() {
+        if !node.accesskit_node().is_disabled() {
+            node.click();
+        }
+    }
+    harness.run();
+    let m = &harness.state().scene().material;
+    assert!(m.diffuse_map.is_black() && m.specular_map.is_black() && m.emission_map.is_black());
+    // No colour rows for "no map", and Flat can give each a colour again.
+    assert!(harness.query_by_label("Diffuse colour").is_none());
+    let flats: Vec<_> = harness.query_all_by_label("Flat").collect();
+    assert_eq!(flats.len(), 3);
+    assert!(flats.iter().all(|f| !f.accesskit_node().is_disabled()));
+}
+
+#[test]
+fn an_attached_flashlight_shows_where_the_camera_puts_it() {
+    let Some(mut harness) = editor() else { return };
+    select(&mut harness, "Flashlight");
+    let z = harness
+        .get_by_role_and_label(Role::SpinButton, "Position z")
+        .value()
+        .unwrap_or_default();
+    assert!(z.contains("3.000"), "{z}");
+}

@@ -52,6 +52,7 @@ impl Document {
     /// A document as a session left it: `scene` edited from `saved`.
     #[must_use]
     pub fn restored(scene: Scene, saved: Scene, origin: Origin, selection: Selection) -> Self {
+        let selection = selection.within(&scene);
         Self {
             now: Snapshot { scene, selection },
             saved,
@@ -146,19 +147,19 @@ impl Document {
 
     /// One discrete step: the state becomes (`scene`, `selection`), undone in one go.
     pub(super) fn step(&mut self, scene: Scene, selection: Selection) {
-        self.history.settle();
+        self.settle();
         if scene == self.now.scene {
             self.now.selection = selection;
         } else {
             self.history.record(&self.now);
             self.now = Snapshot { scene, selection };
-            self.history.settle();
+            self.settle();
         }
     }
 
-    /// Ends the gesture in progress, if any.
+    /// Ends the gesture in progress, if any (a gesture that changed nothing leaves no step).
     pub(super) fn settle(&mut self) {
-        self.history.settle();
+        self.history.settle(&self.now, same_scene);
     }
 
     /// Selects a light (not an edit: no undo step, nothing unsaved).
@@ -168,7 +169,7 @@ impl Document {
 
     /// Goes back one step; returns whether there was one.
     pub(super) fn undo(&mut self) -> bool {
-        match self.history.undo(&self.now) {
+        match self.history.undo(&self.now, same_scene) {
             Some(previous) => {
                 self.now = previous;
                 true
@@ -179,7 +180,7 @@ impl Document {
 
     /// Goes forward one step; returns whether there was one.
     pub(super) fn redo(&mut self) -> bool {
-        match self.history.redo(&self.now) {
+        match self.history.redo(&self.now, same_scene) {
             Some(next) => {
                 self.now = next;
                 true
@@ -199,7 +200,7 @@ impl Document {
 
     /// The scene was written to `path` as `scene` (its image paths rebased there).
     pub(super) fn saved_as(&mut self, scene: Scene, path: PathBuf) {
-        self.history.settle();
+        self.settle();
         self.now.scene = scene.clone();
         self.saved = scene;
         self.origin = Origin::File(path);
@@ -207,10 +208,16 @@ impl Document {
 
     /// Drops the unsaved changes: back to the scene as last saved.
     pub(super) fn revert(&mut self) {
-        self.history.settle();
+        self.settle();
         self.now.scene = self.saved.clone();
         self.history.clear();
     }
+}
+
+/// Whether two states hold the same scene (a step is a change of the scene; the selection
+/// alone is not one).
+fn same_scene(a: &Snapshot, b: &Snapshot) -> bool {
+    a.scene == b.scene
 }
 
 /// The origin a session remembered: a file, a built-in preset's name, or neither.

@@ -505,15 +505,19 @@ impl LightlabApp {
             },
             view: self.nav.view.clone(),
             camera: self.nav.control.clone(),
-            selection: self.doc.selection(),
+            selection: if with_unsaved {
+                self.doc.selection()
+            } else {
+                self.doc.selection().within(self.doc.saved())
+            },
             recent: self.recent.clone(),
             screenshot: self.screenshot.clone(),
         }
     }
 
-    /// Every few edits with unsaved changes, writes the recovery file; once the scene is
-    /// saved (or back to saved), removes it.
-    pub(super) fn autosave(&mut self) {
+    /// Every few edits with unsaved changes (or, with `now`, on any edit not yet in it), writes
+    /// the recovery file; once the scene is saved (or back to saved), removes it.
+    pub(super) fn autosave(&mut self, now: bool) {
         let Some(d) = &self.data else { return };
         let steps = self.doc.steps();
         if !self.doc.is_dirty() {
@@ -524,7 +528,12 @@ impl LightlabApp {
             self.autosaved_at = steps;
             return;
         }
-        if steps >= self.autosaved_at + recovery::AUTOSAVE_EVERY {
+        let due = if now {
+            steps > self.autosaved_at || !self.recovery_written
+        } else {
+            steps >= self.autosaved_at + recovery::AUTOSAVE_EVERY
+        };
+        if due {
             match d.save_recovery(&self.session(true)) {
                 Ok(()) => self.recovery_written = true,
                 Err(e) => self.messages.error(format!("autosave failed: {e}")),

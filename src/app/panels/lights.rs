@@ -12,7 +12,7 @@ use super::{
 };
 use crate::app::action::{Action, Document};
 use crate::scene::{
-    COORDINATE, DirectionalLight, INNER_CUTOFF_DEG, LIGHT_COLOR, LightColors, Limit,
+    COORDINATE, Camera, DirectionalLight, INNER_CUTOFF_DEG, LIGHT_COLOR, LightColors, Limit,
     MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, OUTER_CUTOFF_DEG, OutputEncoding, PointLight, Scene,
     SpotLight,
 };
@@ -29,14 +29,29 @@ pub enum Selection {
     Spot(usize),
 }
 
+impl Selection {
+    /// This selection if `scene` has that light, else the sun (a session or a removed light
+    /// can leave an index behind).
+    #[must_use]
+    pub fn within(self, scene: &Scene) -> Self {
+        let exists = match self {
+            Self::Sun => true,
+            Self::Point(i) => i < scene.point_lights.len(),
+            Self::Spot(i) => i < scene.spot_lights.len(),
+        };
+        if exists { self } else { Self::Sun }
+    }
+}
+
 /// A direction's component: any finite value (only its direction matters).
 const DIRECTION: Limit = Limit::closed(0.0, -1.0e3, 1.0e3);
 /// The sun's elevation as the editor offers it, just short of the poles (where the azimuth
 /// would be undefined).
 const ELEVATION_DEG: (f32, f32) = (-89.9, 89.9);
 
-/// The whole panel.
-pub fn ui(ui: &mut Ui, doc: &Document, actions: &mut Vec<Action>) {
+/// The whole panel. `view` is the camera the user looks through (where an attached
+/// flashlight is).
+pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>) {
     let original = doc.scene();
     let mut scene = original.clone();
     let selection = doc.selection();
@@ -61,7 +76,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, actions: &mut Vec<Action>) {
         }
         Selection::Spot(i) => {
             if let Some(light) = scene.spot_lights.get_mut(i) {
-                spot_ui(ui, i, light, encoding, actions);
+                spot_ui(ui, i, light, view, encoding, actions);
             }
         }
     }
@@ -228,30 +243,44 @@ pub fn change_list(action: &Action, scene: &mut Scene, selection: &mut Selection
     }
 }
 
+/// `base` followed by the first number that makes a name no light has ("Point light 4").
 fn unique_name(scene: &Scene, base: &str) -> String {
-    let taken = |n: &str| {
-        scene.point_lights.iter().any(|l| l.name == n)
-            || scene.spot_lights.iter().any(|l| l.name == n)
-    };
     // There are at most MAX_POINT_LIGHTS + MAX_SPOT_LIGHTS names, so one of these is free.
     (0..=MAX_POINT_LIGHTS + MAX_SPOT_LIGHTS)
         .map(|i| format!("{base} {i}"))
-        .find(|n| !taken(n))
+        .find(|n| !name_taken(scene, n))
         .unwrap_or_else(|| base.to_owned())
+}
+
+fn name_taken(scene: &Scene, name: &str) -> bool {
+    scene.point_lights.iter().any(|l| l.name == name)
+        || scene.spot_lights.iter().any(|l| l.name == name)
+}
+
+/// The name of a copy: "Lamp copy", then "Lamp copy 2", "Lamp copy 3"…
+fn copy_name(scene: &Scene, original: &str) -> String {
+    let first = format!("{original} copy");
+    if !name_taken(scene, &first) {
+        return first;
+    }
+    (2..=MAX_POINT_LIGHTS + MAX_SPOT_LIGHTS + 1)
+        .map(|i| format!("{first} {i}"))
+        .find(|n| !name_taken(scene, n))
+        .unwrap_or(first)
 }
 
 fn duplicate(scene: &mut Scene, selection: &mut Selection) {
     match *selection {
         Selection::Point(i) if scene.point_lights.len() < MAX_POINT_LIGHTS => {
             if let Some(l) = scene.point_lights.get(i).cloned() {
-                let name = unique_name(scene, &format!("{} copy", l.name));
+                let name = copy_name(scene, &l.name);
                 scene.point_lights.insert(i + 1, PointLight { name, ..l });
                 *selection = Selection::Point(i + 1);
             }
         }
         Selection::Spot(i) if scene.spot_lights.len() < MAX_SPOT_LIGHTS => {
             if let Some(l) = scene.spot_lights.get(i).cloned() {
-                let name = unique_name(scene, &format!("{} copy", l.name));
+                let name = copy_name(scene, &l.name);
                 scene.spot_lights.insert(i + 1, SpotLight { name, ..l });
                 *selection = Selection::Spot(i + 1);
             }
@@ -399,6 +428,7 @@ fn spot_ui(
     ui: &mut Ui,
     index: usize,
     light: &mut SpotLight,
+    view: &Camera,
     encoding: OutputEncoding,
     actions: &mut Vec<Action>,
 ) {
@@ -420,15 +450,30 @@ fn spot_ui(
             });
         }
         ui.end_row();
+        // While attached, the fields show where the camera puts it (read-only).
         let free = !light.attach_to_camera;
+        let on_camera = Scene {
+            camera: view.clone(),
+            ..Scene::default()
+        }
+        .spot_pose_f64(light);
+        let mut shown = (
+            on_camera.0.as_vec3().to_array(),
+            on_camera.1.as_vec3().to_array(),
+        );
+        let (position, direction) = if free {
+            (&mut light.position, &mut light.direction)
+        } else {
+            (&mut shown.0, &mut shown.1)
+        };
         ui.add_enabled_ui(free, |ui| ui.label("Position"));
         ui.add_enabled_ui(free, |ui| {
-            vec3_widgets(ui, "Position", &mut light.position, 0.05, &COORDINATE);
+            vec3_widgets(ui, "Position", position, 0.05, &COORDINATE);
         });
         ui.end_row();
         ui.add_enabled_ui(free, |ui| ui.label("Direction"));
         ui.add_enabled_ui(free, |ui| {
-            vec3_widgets(ui, "Direction", &mut light.direction, 0.01, &DIRECTION);
+            vec3_widgets(ui, "Direction", direction, 0.01, &DIRECTION);
         });
         ui.end_row();
         cutoff_rows(ui, &mut light.inner_cutoff_deg, &mut light.outer_cutoff_deg);

@@ -161,7 +161,8 @@ pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Ve
                     .accessible_name(format!("{} built-in", slot.short()))
                     .on_hover_text("A texture that comes with lightlab");
                 let is_emission = slot == MapSlot::Emission;
-                let flat_now = matches!(map, Map::Flat(_)) && !(is_emission && map.is_black());
+                // A black map is "no map" (Clear): Flat gives it a colour again.
+                let flat_now = matches!(map, Map::Flat(_)) && !map.is_black();
                 if ui
                     .add_enabled(!flat_now, egui::Button::new("Flat"))
                     .on_hover_text("A single colour instead of an image")
@@ -178,7 +179,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Ve
                 }
             });
             if let Map::Flat(c) = map
-                && !(slot == MapSlot::Emission && c.iter().all(|&x| x == 0.0))
+                && c.iter().any(|&x| x != 0.0)
             {
                 grid(ui, "flat colour", |ui| {
                     let label = format!("{} colour", slot.short());

@@ -71,6 +71,14 @@ pub fn slider(value: &mut f32, range: std::ops::RangeInclusive<f32>) -> egui::Sl
     egui::Slider::new(value, range).clamping(egui::SliderClamping::Edits)
 }
 
+/// `x` with three significant digits (0.0500, 0.800, 12.5, 100), for intensities.
+#[must_use]
+pub fn significant(x: f64) -> String {
+    let magnitude = if x > 0.0 { x.log10().floor() } else { 0.0 };
+    let decimals = (2.0 - magnitude).clamp(0.0, 6.0) as usize;
+    format!("{x:.decimals$}")
+}
+
 /// `x` with one decimal, for sliders (display only: the value keeps its precision).
 #[must_use]
 pub fn one_decimal(x: f64, _: std::ops::RangeInclusive<usize>) -> String {
@@ -206,6 +214,7 @@ pub fn color_row(
         let s = ui
             .add(
                 slider(&mut new_intensity, limit.ui_range())
+                    .custom_formatter(|x, _| significant(x))
                     .logarithmic(true)
                     .smallest_positive(1e-3),
             )
@@ -258,6 +267,16 @@ mod tests {
         assert!(sky[0] < 0.9);
         let white = kelvin_to_rgb(6600.0);
         assert!(white.iter().all(|&c| c > 0.85), "{white:?}");
+    }
+
+    #[test]
+    fn intensities_show_three_significant_digits() {
+        assert_eq!(super::significant(0.05), "0.0500");
+        assert_eq!(super::significant(0.8), "0.800");
+        assert_eq!(super::significant(1.0), "1.00");
+        assert_eq!(super::significant(12.5), "12.5");
+        assert_eq!(super::significant(100.0), "100");
+        assert_eq!(super::significant(0.0), "0.00");
     }
 
     #[test]
