@@ -89,6 +89,13 @@ enum Command {
         /// Counted frames per configuration (at least 1).
         #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..))]
         frames: u32,
+        /// Only the configurations whose label contains this (repeatable; e.g. "scene",
+        /// "point lights", "edit one light").
+        #[arg(long = "config")]
+        configs: Vec<String>,
+        /// Print one JSON object per configuration instead of the table.
+        #[arg(long)]
+        json: bool,
         /// Use the first adapter whose name contains this.
         #[arg(long)]
         adapter: Option<String>,
@@ -297,12 +304,37 @@ fn render(
     Ok(())
 }
 
-fn bench(preset: &str, size: Option<(u32, u32)>, frames: u32, adapter: Option<&str>) -> Result<()> {
+/// What `lightlab bench` was asked for.
+struct BenchArgs<'a> {
+    preset: &'a str,
+    size: Option<(u32, u32)>,
+    frames: u32,
+    configs: &'a [String],
+    json: bool,
+    adapter: Option<&'a str>,
+}
+
+fn bench(args: &BenchArgs<'_>) -> Result<()> {
+    let BenchArgs {
+        preset,
+        size,
+        frames,
+        configs: wanted,
+        json,
+        adapter,
+    } = *args;
     let (scene, dir) = load_preset(preset)?;
     let gpu = Gpu::new(adapter)?;
     let mut renderer = gpu.renderer();
     renderer.set_asset_dir(dir);
-    println!("adapter: {}", describe(&gpu.info));
+    let say = |line: String| {
+        if json {
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
+    };
+    say(format!("adapter: {}", describe(&gpu.info)));
     let timing = if gpu
         .device
         .features()
@@ -312,15 +344,58 @@ fn bench(preset: &str, size: Option<(u32, u32)>, frames: u32, adapter: Option<&s
     } else {
         "wall time to queue completion"
     };
-    println!("timing: {timing}; {frames} frames per configuration after 5 warm-up frames");
-    println!("device start-up: {:.1} ms", gpu.startup.as_secs_f64() * 1e3);
-    let configs = lightlab::render::bench::standard_configs(&scene, size);
-    println!(
-        "{:<34} {:>10} {:>5} {:>10} {:>10} {:>8} {:>11} {:>10}",
-        "configuration", "size", "msaa", "median ms", "p90 ms", "fps", "prepare ms", "build ms"
-    );
+    say(format!(
+        "timing: {timing}; {frames} frames per configuration after 5 warm-up frames"
+    ));
+    say(format!(
+        "device start-up: {:.1} ms",
+        gpu.startup.as_secs_f64() * 1e3
+    ));
+    let configs: Vec<_> = lightlab::render::bench::standard_configs(&scene, size)
+        .into_iter()
+        .filter(|c| {
+            wanted.is_empty()
+                || wanted
+                    .iter()
+                    .any(|w| c.label.to_lowercase().contains(&w.to_lowercase()))
+        })
+        .collect();
+    if configs.is_empty() {
+        bail!(
+            "no configuration matches {}; the labels are: {}",
+            wanted.join(", "),
+            lightlab::render::bench::standard_configs(&scene, size)
+                .iter()
+                .map(|c| c.label.clone())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    if !json {
+        println!(
+            "{:<34} {:>10} {:>5} {:>10} {:>10} {:>8} {:>11} {:>10}",
+            "configuration", "size", "msaa", "median ms", "p90 ms", "fps", "prepare ms", "build ms"
+        );
+    }
     for config in &configs {
         let r = lightlab::render::bench::run(&mut renderer, config, 5, frames)?;
+        if json {
+            println!(
+                "{}",
+                serde_json::json!({
+                    "configuration": r.label,
+                    "width": r.size.0,
+                    "height": r.size.1,
+                    "msaa": r.samples,
+                    "timing": timing,
+                    "median_ms": r.median(),
+                    "p90_ms": r.p90(),
+                    "prepare_ms": lightlab::render::bench::quantile(&r.prepare_ms, 0.5),
+                    "pipeline_build_ms": r.pipeline_build_ms,
+                })
+            );
+            continue;
+        }
         println!(
             "{:<34} {:>10} {:>5} {:>10.2} {:>10.2} {:>8.1} {:>11.3} {:>10.1}",
             r.label,
@@ -416,8 +491,17 @@ fn main() -> ExitCode {
             preset,
             size,
             frames,
+            configs,
+            json,
             adapter,
-        }) => bench(&preset, size, frames, adapter.as_deref()),
+        }) => bench(&BenchArgs {
+            preset: &preset,
+            size,
+            frames,
+            configs: &configs,
+            json,
+            adapter: adapter.as_deref(),
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
