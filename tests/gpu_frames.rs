@@ -334,3 +334,59 @@ fn msaa_smooths_edges_against_the_supersampled_reference() {
     );
     assert!(e4.rmse < e1.rmse * 0.75, "MSAA 4 {e4:?} vs MSAA 1 {e1:?}");
 }
+
+/// Culling containers' back faces and drawing them front to back saves work and changes
+/// nothing but single samples exactly on a silhouette (where a back face's triangle covers a
+/// sample its front faces leave to the background under the rasteriser's fill rule) and depth
+/// ties between touching containers: on every shipped preset and every case of the stability
+/// table (the eye inside a box, on its corner, 1000 containers), with MSAA 1 and 4, at most
+/// 0.05% of the pixels differ.
+#[test]
+fn culling_and_sorting_change_no_pixel() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let mut scenes: Vec<(String, lightlab::scene::Scene)> =
+        lightlab::scene::preset::BUILTIN_PRESETS
+            .iter()
+            .map(|p| (p.name.to_owned(), p.scene().expect("parses")))
+            .collect();
+    scenes.extend(
+        extreme_cases()
+            .into_iter()
+            .map(|c| (c.name.to_owned(), c.scene)),
+    );
+    let mut checked = 0;
+    for (name, scene) in &scenes {
+        for samples in [1, 4] {
+            shared.renderer.cull_and_sort = false;
+            let classic = gpu_frame(&mut shared, scene, w, h, samples);
+            shared.renderer.cull_and_sort = true;
+            let optimized = gpu_frame(&mut shared, scene, w, h, samples);
+            let diffs: Vec<u8> = classic
+                .pixels()
+                .zip(optimized.pixels())
+                .map(|(a, b)| {
+                    a.0.iter()
+                        .zip(b.0.iter())
+                        .map(|(x, y)| x.abs_diff(*y))
+                        .max()
+                        .unwrap_or(0)
+                })
+                .filter(|&d| d > 0)
+                .collect();
+            eprintln!(
+                "{name} MSAA {samples}: {} pixels differ, max {}",
+                diffs.len(),
+                diffs.iter().max().copied().unwrap_or(0)
+            );
+            let allowed = (w * h) as usize / 2000;
+            assert!(
+                diffs.len() <= allowed,
+                "{name}, MSAA {samples}: {} pixels differ (at most {allowed})",
+                diffs.len()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40, "{checked}");
+}

@@ -26,6 +26,9 @@ pub struct BenchConfig {
     pub samples: u32,
     /// Shader specialisation.
     pub mode: ShaderMode,
+    /// Back faces culled and containers sorted (the renderer's default; false: as the classic
+    /// program draws).
+    pub cull_and_sort: bool,
 }
 
 /// Per-frame times of one configuration, in milliseconds.
@@ -86,6 +89,7 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             height,
             samples,
             mode,
+            cull_and_sort: true,
         };
     let mut out: Vec<BenchConfig> = sizes
         .iter()
@@ -99,6 +103,16 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             )
         })
         .collect();
+    out.push(BenchConfig {
+        cull_and_sort: false,
+        ..config(
+            "scene, drawn as the classic program (no culling, file order)".into(),
+            scene.clone(),
+            (w, h),
+            1,
+            ShaderMode::Specialized,
+        )
+    });
     for mode in ShaderMode::ALL {
         out.push(config(
             format!("shader: {}", mode.label()),
@@ -198,10 +212,11 @@ pub fn run(
         samples,
         TargetKind::Display,
     );
-    let old_mode = renderer.mode;
+    let old = (renderer.mode, renderer.cull_and_sort);
     renderer.mode = config.mode;
+    renderer.cull_and_sort = config.cull_and_sort;
     let result = time_frames(renderer, config, &target, warmup, frames);
-    renderer.mode = old_mode;
+    (renderer.mode, renderer.cull_and_sort) = old;
     result
 }
 

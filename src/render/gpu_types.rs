@@ -287,13 +287,14 @@ pub const MAX_LIGHTS_BYTES: usize = 16
     + crate::scene::MAX_POINT_LIGHTS * size_of::<PointLight>()
     + crate::scene::MAX_SPOT_LIGHTS * size_of::<SpotLight>();
 
-/// The container instances of a sanitized scene, eye-relative.
+/// The container instances of a sanitized scene, eye-relative, in the draw order `order`
+/// (indices into `scene.objects`).
 #[must_use]
-pub fn container_instances(scene: &Scene) -> Vec<ContainerInstance> {
+pub fn container_instances(scene: &Scene, order: &[usize]) -> Vec<ContainerInstance> {
     let eye = scene.camera.basis_f64().eye;
-    scene
-        .objects
+    order
         .iter()
+        .map(|&i| &scene.objects[i])
         .map(|o| {
             let world_from_model = o.world_from_model_f64();
             let rel_from_model = DMat4::from_translation(-eye) * world_from_model;

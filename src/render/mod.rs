@@ -10,6 +10,7 @@
 //! It knows nothing of egui.
 
 pub mod bench;
+pub mod draw_order;
 pub mod gpu_types;
 pub mod headless;
 pub mod pipeline;
@@ -155,6 +156,9 @@ pub struct Renderer {
     /// The most memory a whole image read back from the GPU may take (default 2 GiB): a
     /// screenshot larger than this fails with a message instead of exhausting memory.
     pub image_budget_bytes: u64,
+    /// Cull the back faces of containers seen from outside and draw them front to back
+    /// (default true; no pixel changes, see `draw_order`). Off only to measure it.
+    pub cull_and_sort: bool,
 }
 
 /// The NDC transform that makes a projection draw only the tile (x0, y0, w, h) of a
@@ -252,6 +256,7 @@ impl Renderer {
             mode: ShaderMode::Specialized,
             probe: shader::Probe::Color,
             image_budget_bytes: 2 << 30,
+            cull_and_sort: true,
         }
     }
 
@@ -397,7 +402,8 @@ impl Renderer {
             0,
             &gpu_types::lights_bytes(&scene, &key.shader),
         );
-        let containers = gpu_types::container_instances(&scene);
+        let order = draw_order::draw_order(&scene, aspect, self.cull_and_sort);
+        let containers = gpu_types::container_instances(&scene, &order.objects);
         self.containers
             .write(&self.device, &self.queue, bytemuck::cast_slice(&containers));
         let cubes = gpu_types::cube_instances(&scene);
@@ -442,14 +448,21 @@ impl Renderer {
             multiview_mask: None,
         });
         if !containers.is_empty() {
-            pass.set_pipeline(&lighting.pipeline);
             pass.set_bind_group(0, &self.frame_group, &[]);
             if let Some(maps) = &self.maps {
                 pass.set_bind_group(1, &maps.group, &[]);
             }
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.set_vertex_buffer(1, self.containers.buffer.slice(..));
-            pass.draw(0..36, 0..containers.len() as u32);
+            let (n, two_sided) = (containers.len() as u32, order.two_sided as u32);
+            if two_sided > 0 {
+                pass.set_pipeline(&lighting.pipeline);
+                pass.draw(0..36, 0..two_sided);
+            }
+            if n > two_sided {
+                pass.set_pipeline(&lighting.culled);
+                pass.draw(0..36, two_sided..n);
+            }
         }
         if !cubes.is_empty() {
             pass.set_pipeline(&cube_pipeline);

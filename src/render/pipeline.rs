@@ -26,11 +26,14 @@ pub struct PipelineKey {
     pub samples: u32,
 }
 
-/// A lighting pipeline and the layout of its material bind group.
+/// A lighting pipeline (two-sided and back-face culled, one shader) and the layout of its
+/// material bind group.
 #[derive(Debug)]
 pub struct LightingPipeline {
-    /// The pipeline.
+    /// Both faces drawn: containers the eye is in or near, as the classic program draws all.
     pub pipeline: wgpu::RenderPipeline,
+    /// Back faces culled: containers seen from outside (see `draw_order`).
+    pub culled: wgpu::RenderPipeline,
     /// Group 1 (textures and sampler); None when every map is flat.
     pub maps_layout: Option<wgpu::BindGroupLayout>,
     /// How long composing and creating it took.
@@ -98,9 +101,10 @@ fn depth_state() -> wgpu::DepthStencilState {
     }
 }
 
-/// Triangles; `cull_back` leaves out faces seen from behind. Containers are drawn whole, as
-/// in the classic program (from inside one you see its walls); light cubes are culled, so
-/// from inside a light's cube you see the scene (the reference casts rays the same way).
+/// Triangles; `cull_back` leaves out faces seen from behind. Containers the eye is outside
+/// of are culled (their back faces can never show), the others drawn whole as in the classic
+/// program (from inside one you see its walls); light cubes are culled, so from inside a
+/// light's cube you see the scene (the reference casts rays the same way).
 fn primitive(cull_back: bool) -> wgpu::PrimitiveState {
     wgpu::PrimitiveState {
         topology: wgpu::PrimitiveTopology::TriangleList,
@@ -229,48 +233,59 @@ impl Pipelines {
                 constants: &constants,
                 ..Default::default()
             };
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("lightlab lighting pipeline"),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: options.clone(),
-                    buffers: &[
-                        Some(wgpu::VertexBufferLayout {
-                            array_stride: size_of::<Vertex>() as u64,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &VERTEX_ATTRIBUTES,
-                        }),
-                        Some(wgpu::VertexBufferLayout {
-                            array_stride: size_of::<ContainerInstance>() as u64,
-                            step_mode: wgpu::VertexStepMode::Instance,
-                            attributes: &CONTAINER_ATTRIBUTES,
-                        }),
-                    ],
-                },
-                primitive: primitive(false),
-                depth_stencil: Some(depth_state()),
-                multisample: wgpu::MultisampleState {
-                    count: key.samples,
-                    ..Default::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: options,
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: key.format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            let targets = [Some(wgpu::ColorTargetState {
+                format: key.format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })];
+
+            let make = |cull_back: bool| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(if cull_back {
+                        "lightlab lighting pipeline (back faces culled)"
+                    } else {
+                        "lightlab lighting pipeline"
+                    }),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: options.clone(),
+                        buffers: &[
+                            Some(wgpu::VertexBufferLayout {
+                                array_stride: size_of::<Vertex>() as u64,
+                                step_mode: wgpu::VertexStepMode::Vertex,
+                                attributes: &VERTEX_ATTRIBUTES,
+                            }),
+                            Some(wgpu::VertexBufferLayout {
+                                array_stride: size_of::<ContainerInstance>() as u64,
+                                step_mode: wgpu::VertexStepMode::Instance,
+                                attributes: &CONTAINER_ATTRIBUTES,
+                            }),
+                        ],
+                    },
+                    primitive: primitive(cull_back),
+                    depth_stencil: Some(depth_state()),
+                    multisample: wgpu::MultisampleState {
+                        count: key.samples,
+                        ..Default::default()
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: options.clone(),
+                        targets: &targets,
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+            (make(false), make(true))
         })?;
+        let (pipeline, culled) = pipeline;
         let built = Arc::new(LightingPipeline {
             pipeline,
+            culled,
             maps_layout,
             build_time: start.elapsed(),
         });
