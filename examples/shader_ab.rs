@@ -82,10 +82,15 @@ fn main() -> anyhow::Result<()> {
     // (other tenants, clocks) hits both alike.
     let mut renderers = [renderer, gpu.renderer()];
     let classic_a = args.iter().any(|a| a == "--a-unoptimized");
+    let mut a_scene = config.scene.clone();
+    if args.iter().any(|a| a == "--a-no-light-culling") {
+        a_scene.render.light_cull_steps = 0.0;
+    }
     let configs = [
         BenchConfig {
             // A draws the classic way (all two-sided, file order), B culled and sorted.
             cull_and_sort: !classic_a,
+            scene: a_scene,
             ..config.clone()
         },
         config,

@@ -390,3 +390,79 @@ fn culling_and_sorting_change_no_pixel() {
     }
     assert!(checked >= 40, "{checked}");
 }
+
+/// The largest channel difference between two 8-bit frames.
+fn max_step(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
+    a.pixels()
+        .zip(b.pixels())
+        .flat_map(|(p, q)| p.0.iter().zip(q.0.iter()).map(|(x, y)| x.abs_diff(*y)))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Light culling by reach at its default half step leaves every preset's 8-bit frame within
+/// one step of the unculled frame, in both output encodings (the many-lights preset too, where
+/// it culls three quarters of the work).
+#[test]
+fn light_culling_stays_within_a_step_of_the_unculled_frame() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    for preset in &BUILTIN_PRESETS {
+        for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
+            let mut scene = preset.scene().expect("parses");
+            scene.render.output = output;
+            let culled = gpu_frame(&mut shared, &scene, w, h, 1);
+            scene.render.light_cull_steps = 0.0;
+            let unculled = gpu_frame(&mut shared, &scene, w, h, 1);
+            let step = max_step(&culled, &unculled);
+            eprintln!(
+                "{} {output:?}: culled frame within {step} step(s)",
+                preset.name
+            );
+            assert!(step <= 1, "{} {output:?}: {step} steps", preset.name);
+        }
+    }
+}
+
+/// Culling never removes a light that adds a step or more anywhere: one container and one
+/// point light moved away step by step, so its bound crosses the threshold; wherever the light
+/// changes the frame by a step or more, the culled frame equals the unculled one.
+#[test]
+fn culling_never_removes_a_light_that_contributes_a_step() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (128, 96);
+    let mut base = lightlab::scene::Scene::classic();
+    base.objects.truncate(1);
+    base.directional_light = None;
+    base.spot_lights.clear();
+    base.point_lights.truncate(1);
+    base.render.show_light_cubes = false;
+    base.point_lights[0].attenuation = lightlab::scene::Attenuation::new(1.0, 0.7, 1.8);
+    let mut dark = base.clone();
+    dark.point_lights[0].enabled = false;
+    let without = gpu_frame(&mut shared, &dark, w, h, 1);
+    let mut kept_at_a_step = 0;
+    for k in 0..24 {
+        let mut scene = base.clone();
+        // Beside the container, 0.5 to 30 units from its face.
+        scene.point_lights[0].position = [0.0, 0.0, 0.5 + 1.25 * k as f32];
+        let culled = gpu_frame(&mut shared, &scene, w, h, 1);
+        scene.render.light_cull_steps = 0.0;
+        let unculled = gpu_frame(&mut shared, &scene, w, h, 1);
+        let adds = max_step(&unculled, &without);
+        let step = max_step(&culled, &unculled);
+        if adds >= 1 {
+            assert_eq!(
+                step, 0,
+                "a light adding {adds} steps was culled at distance {k}"
+            );
+            kept_at_a_step += 1;
+        } else {
+            assert!(step <= 1);
+        }
+    }
+    assert!(
+        kept_at_a_step >= 3,
+        "the sweep starts where the light shows"
+    );
+}

@@ -147,6 +147,24 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
         1,
         ShaderMode::Specialized,
     ));
+    if let Some(many) = crate::scene::preset::builtin("many_lights").and_then(|p| p.scene().ok()) {
+        let mut unculled = many.clone();
+        unculled.render.light_cull_steps = 0.0;
+        out.push(config(
+            "many lights (128 lamps, 400 containers): culling off".into(),
+            unculled,
+            (w, h),
+            1,
+            ShaderMode::Specialized,
+        ));
+        out.push(config(
+            "many lights (128 lamps, 400 containers): culling 0.5 step".into(),
+            many,
+            (w, h),
+            1,
+            ShaderMode::Specialized,
+        ));
+    }
     let crowd = crate::scene::extremes::extreme_cases()
         .into_iter()
         .find(|c| c.name == "thousand_containers")

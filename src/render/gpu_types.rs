@@ -244,8 +244,37 @@ pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
 #[must_use]
 pub fn lights_bytes(scene: &Scene, key: &ShaderKey) -> Vec<u8> {
     let lights = Lights::prepare(scene);
+    let all = crate::render::light_lists::LightList {
+        points: (0..lights.points.len() as u32).collect(),
+        spots: (0..lights.spots.len() as u32).collect(),
+    };
+    lights_block(scene, &lights, &all, key)
+}
+
+/// The `Lights` uniform of one draw: the sun and the listed point lights and spotlights of
+/// `lights` (prepared from the sanitized `scene`), laid out for `key`.
+#[must_use]
+pub fn lights_block(
+    scene: &Scene,
+    prepared: &Lights,
+    list: &crate::render::light_lists::LightList,
+    key: &ShaderKey,
+) -> Vec<u8> {
     let eye = scene.camera.basis_f64().eye;
     let (point_len, spot_len) = key.array_lengths();
+    let lights = Lights {
+        dir: prepared.dir,
+        points: list
+            .points
+            .iter()
+            .filter_map(|&i| prepared.points.get(i as usize).copied())
+            .collect(),
+        spots: list
+            .spots
+            .iter()
+            .filter_map(|&i| prepared.spots.get(i as usize).copied())
+            .collect(),
+    };
     let counts = [
         lights.points.len() as u32,
         lights.spots.len() as u32,

@@ -13,6 +13,7 @@ pub mod bench;
 pub mod draw_order;
 pub mod gpu_types;
 pub mod headless;
+pub mod light_lists;
 pub mod pipeline;
 pub mod shader;
 pub mod supersample;
@@ -27,7 +28,7 @@ pub use eframe::egui_wgpu::wgpu;
 use glam::DMat4;
 use wgpu::util::DeviceExt;
 
-use crate::scene::{OutputEncoding, Scene};
+use crate::scene::{DebugView, OutputEncoding, Scene};
 pub use pipeline::PipelineKey;
 pub use shader::{ShaderKey, ShaderMode};
 pub use target::{RenderTarget, TargetKind};
@@ -108,20 +109,56 @@ impl GrowingBuffer {
         }
     }
 
-    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) {
-        if bytes.is_empty() {
-            return;
+    /// Makes room for `size` bytes; returns whether the buffer was replaced.
+    fn reserve(&mut self, device: &wgpu::Device, size: u64) -> bool {
+        if size <= self.buffer.size() {
+            return false;
         }
-        if bytes.len() as u64 > self.buffer.size() {
-            self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(self.label),
-                size: (bytes.len() as u64).next_power_of_two(),
-                usage: self.usage,
-                mapped_at_creation: false,
-            });
-        }
-        queue.write_buffer(&self.buffer, 0, bytes);
+        self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(self.label),
+            size: size.next_power_of_two(),
+            usage: self.usage,
+            mapped_at_creation: false,
+        });
+        true
     }
+
+    /// Writes `bytes` at the start; returns whether the buffer was replaced.
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) -> bool {
+        if bytes.is_empty() {
+            return false;
+        }
+        let replaced = self.reserve(device, bytes.len() as u64);
+        queue.write_buffer(&self.buffer, 0, bytes);
+        replaced
+    }
+}
+
+/// Group 0: the globals and a window of one `Lights` block into `lights`.
+fn frame_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    globals: &wgpu::Buffer,
+    lights: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("lightlab frame bind group"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: lights,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(gpu_types::MAX_LIGHTS_BYTES as u64),
+                }),
+            },
+        ],
+    })
 }
 
 /// The maps bind group and what it was made from (held, so the comparison stays valid).
@@ -143,7 +180,8 @@ pub struct Renderer {
     sampler: wgpu::Sampler,
     vertices: wgpu::Buffer,
     globals: wgpu::Buffer,
-    lights: wgpu::Buffer,
+    /// Every draw's `Lights` block, each at a multiple of the offset alignment.
+    lights: GrowingBuffer,
     frame_group: wgpu::BindGroup,
     containers: GrowingBuffer,
     cubes: GrowingBuffer,
@@ -159,6 +197,63 @@ pub struct Renderer {
     /// Cull the back faces of containers seen from outside and draw them front to back
     /// (default true; no pixel changes, see `draw_order`). Off only to measure it.
     pub cull_and_sort: bool,
+}
+
+/// Begins the scene's pass into `target`: colour cleared to `bg`, reversed depth cleared to
+/// the far plane (0).
+fn begin_scene_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    target: &'e RenderTarget,
+    srgb: bool,
+    bg: [f32; 3],
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'e>>,
+) -> wgpu::RenderPass<'e> {
+    let (view, resolve) = target.attachment(srgb);
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("lightlab scene pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: resolve,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: f64::from(bg[0]),
+                    g: f64::from(bg[1]),
+                    b: f64::from(bg[2]),
+                    a: 1.0,
+                }),
+                store: if resolve.is_some() {
+                    wgpu::StoreOp::Discard
+                } else {
+                    wgpu::StoreOp::Store
+                },
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: target.depth_view(),
+            depth_ops: Some(wgpu::Operations {
+                // Reversed depth: 0 is the far plane.
+                load: wgpu::LoadOp::Clear(0.0),
+                store: wgpu::StoreOp::Discard,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// Light culling's threshold in the shading's units: the scene's steps of 1/255, and in
+/// gamma-correct output divided by 12.92, the steepest the sRGB encoding gets (near black), so
+/// a culled light stays below the threshold after encoding too.
+#[must_use]
+pub fn cull_threshold(scene: &Scene) -> f64 {
+    let step = f64::from(scene.render.light_cull_steps) / 255.0;
+    match scene.render.output {
+        OutputEncoding::Classic => step,
+        OutputEncoding::GammaCorrect => step / 12.92,
+    }
 }
 
 /// The NDC transform that makes a projection draw only the tile (x0, y0, w, h) of a
@@ -199,21 +294,10 @@ impl Renderer {
             })
         };
         let globals = uniform("lightlab globals", size_of::<gpu_types::Globals>() as u64);
-        let lights = uniform("lightlab lights", gpu_types::MAX_LIGHTS_BYTES as u64);
-        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("lightlab frame bind group"),
-            layout: &pipelines.frame_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: globals.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: lights.as_entire_binding(),
-                },
-            ],
-        });
+        let mut lights =
+            GrowingBuffer::new(&device, "lightlab lights", wgpu::BufferUsages::UNIFORM);
+        lights.reserve(&device, gpu_types::MAX_LIGHTS_BYTES as u64);
+        let frame_group = frame_group(&device, &pipelines.frame_layout, &globals, &lights.buffer);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("lightlab map sampler (repeat, trilinear)"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -380,9 +464,16 @@ impl Renderer {
         let start = Instant::now();
         let scene = scene.sanitized();
         let key = self.pipeline_key(&scene, target);
+        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let aspect = full_aspect.unwrap_or(f64::from(target.width) / f64::from(target.height));
+        let order = draw_order::draw_order(&scene, aspect, self.cull_and_sort);
         let build_start = Instant::now();
         let had = self.pipelines.cached();
-        let lighting = self.pipelines.lighting(&self.device, &key)?;
+        let (grouped, draws, blocks) = self.draws(&scene, &key, &order, srgb)?;
+        let lighting = match draws.first() {
+            Some((p, _, _)) => Arc::clone(p),
+            None => self.pipelines.lighting(&self.device, &key)?,
+        };
         let cube_pipeline = self
             .pipelines
             .cubes(&self.device, key.format, key.samples)?;
@@ -391,19 +482,19 @@ impl Renderer {
         } else {
             Duration::ZERO
         };
-        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
-        let aspect = full_aspect.unwrap_or(f64::from(target.width) / f64::from(target.height));
 
         let globals = gpu_types::globals(&scene, gpu_types::clip_from_rel(&scene, aspect, tile));
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        self.queue.write_buffer(
-            &self.lights,
-            0,
-            &gpu_types::lights_bytes(&scene, &key.shader),
-        );
-        let order = draw_order::draw_order(&scene, aspect, self.cull_and_sort);
-        let containers = gpu_types::container_instances(&scene, &order.objects);
+        if self.lights.write(&self.device, &self.queue, &blocks) {
+            self.frame_group = frame_group(
+                &self.device,
+                &self.pipelines.frame_layout,
+                &self.globals,
+                &self.lights.buffer,
+            );
+        }
+        let containers = gpu_types::container_instances(&scene, &grouped.objects);
         self.containers
             .write(&self.device, &self.queue, bytemuck::cast_slice(&containers));
         let cubes = gpu_types::cube_instances(&scene);
@@ -412,61 +503,27 @@ impl Renderer {
         self.bind_maps(&scene, &key, &lighting, srgb);
         let prepare_time = start.elapsed().saturating_sub(pipeline_build_time);
 
-        let (view, resolve) = target.attachment(srgb);
-        let bg = scene.background;
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("lightlab scene pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: resolve,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: f64::from(bg[0]),
-                        g: f64::from(bg[1]),
-                        b: f64::from(bg[2]),
-                        a: 1.0,
-                    }),
-                    store: if resolve.is_some() {
-                        wgpu::StoreOp::Discard
-                    } else {
-                        wgpu::StoreOp::Store
-                    },
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: target.depth_view(),
-                depth_ops: Some(wgpu::Operations {
-                    // Reversed depth: 0 is the far plane.
-                    load: wgpu::LoadOp::Clear(0.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = begin_scene_pass(encoder, target, srgb, scene.background, timestamps);
         if !containers.is_empty() {
-            pass.set_bind_group(0, &self.frame_group, &[]);
             if let Some(maps) = &self.maps {
                 pass.set_bind_group(1, &maps.group, &[]);
             }
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.set_vertex_buffer(1, self.containers.buffer.slice(..));
-            let (n, two_sided) = (containers.len() as u32, order.two_sided as u32);
-            if two_sided > 0 {
-                pass.set_pipeline(&lighting.pipeline);
-                pass.draw(0..36, 0..two_sided);
-            }
-            if n > two_sided {
-                pass.set_pipeline(&lighting.culled);
-                pass.draw(0..36, two_sided..n);
+            for (pipeline, offset, g) in &draws {
+                let group = &grouped.groups[*g];
+                pass.set_bind_group(0, &self.frame_group, &[*offset]);
+                pass.set_pipeline(if group.two_sided {
+                    &pipeline.pipeline
+                } else {
+                    &pipeline.culled
+                });
+                pass.draw(0..36, group.first..group.first + group.count);
             }
         }
         if !cubes.is_empty() {
             pass.set_pipeline(&cube_pipeline);
-            pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_bind_group(0, &self.frame_group, &[0]);
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.set_vertex_buffer(1, self.cubes.buffer.slice(..));
             pass.draw(0..36, 0..cubes.len() as u32);
@@ -477,6 +534,103 @@ impl Renderer {
             prepare_time,
             pipeline_build_time,
         })
+    }
+
+    /// The draws of a frame: the containers grouped by their lights (culled by reach where the
+    /// key allows), each group's pipeline (specialised for exactly its lights) and the offset
+    /// of its `Lights` block in `blocks`.
+    #[expect(
+        clippy::type_complexity,
+        reason = "a private helper's three results, taken apart at once"
+    )]
+    fn draws(
+        &mut self,
+        scene: &Scene,
+        key: &PipelineKey,
+        order: &draw_order::DrawOrder,
+        srgb: bool,
+    ) -> Result<
+        (
+            light_lists::Grouped,
+            Vec<(Arc<pipeline::LightingPipeline>, u32, usize)>,
+            Vec<u8>,
+        ),
+        RenderError,
+    > {
+        let prepared = crate::reference::shading::Lights::prepare(scene);
+        let culls = key.shader.mode == ShaderMode::Specialized
+            && scene.render.light_cull_steps > 0.0
+            && matches!(
+                scene.render.debug_view,
+                DebugView::Full | DebugView::Ambient | DebugView::Diffuse | DebugView::Specular
+            );
+        let lists = if culls {
+            let texels = self.max_texels(scene, srgb);
+            light_lists::light_lists(
+                scene,
+                &prepared,
+                &order.objects,
+                texels,
+                cull_threshold(scene),
+            )
+        } else {
+            let all = light_lists::LightList {
+                points: (0..prepared.points.len() as u32).collect(),
+                spots: (0..prepared.spots.len() as u32).collect(),
+            };
+            vec![all; order.objects.len()]
+        };
+        let grouped = light_lists::group(order, &lists);
+
+        // One pipeline per group: specialised for exactly its lights.
+        let mut draws = Vec::with_capacity(grouped.groups.len());
+        let mut blocks = Vec::new();
+        let align = u64::from(self.device.limits().min_uniform_buffer_offset_alignment);
+        for (g, group) in grouped.groups.iter().enumerate() {
+            let shader = if key.shader.mode == ShaderMode::Specialized {
+                ShaderKey {
+                    point_lights: group.lights.points.len() as u32,
+                    spot_lights: group.lights.spots.len() as u32,
+                    ..key.shader
+                }
+            } else {
+                key.shader
+            };
+            let pipeline = self
+                .pipelines
+                .lighting(&self.device, &PipelineKey { shader, ..*key })?;
+            let offset = (blocks.len() as u64).next_multiple_of(align);
+            blocks.resize(offset as usize, 0);
+            blocks.extend(gpu_types::lights_block(
+                scene,
+                &prepared,
+                &group.lights,
+                &shader,
+            ));
+            draws.push((pipeline, offset as u32, g));
+        }
+        // Every window of a block must lie inside the buffer.
+        let end =
+            (blocks.len() as u64).next_multiple_of(align) + gpu_types::MAX_LIGHTS_BYTES as u64;
+        blocks.resize(end as usize, 0);
+        Ok((grouped, draws, blocks))
+    }
+
+    /// The brightest samples the scene's diffuse and specular maps can give (light culling's
+    /// bound), in the shading's units.
+    fn max_texels(&mut self, scene: &Scene, srgb: bool) -> light_lists::MaxTexels {
+        let dir = self.asset_dir.clone();
+        let mut brightest = |map: &crate::scene::Map| match map {
+            crate::scene::Map::Flat(c) => f64::from(c[0].max(c[1]).max(c[2]).max(0.0)),
+            _ => self
+                .textures
+                .get(&self.device, &self.queue, map, dir.as_deref(), srgb)
+                .max_sample(srgb),
+        };
+        light_lists::MaxTexels {
+            diffuse: brightest(&scene.material.diffuse_map),
+            specular: brightest(&scene.material.specular_map),
+        }
     }
 
     /// Makes (or reuses) the bind group of the maps `key`'s pipeline samples.

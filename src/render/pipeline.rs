@@ -43,7 +43,7 @@ pub struct LightingPipeline {
 /// The pipeline cache and the layouts all pipelines share.
 #[derive(Debug)]
 pub struct Pipelines {
-    /// Group 0: globals (binding 0) and lights (binding 1).
+    /// Group 0: globals (binding 0) and one draw's lights (binding 1, dynamic offset).
     pub frame_layout: wgpu::BindGroupLayout,
     lighting: HashMap<PipelineKey, Arc<LightingPipeline>>,
     cubes: HashMap<(wgpu::TextureFormat, u32), Arc<wgpu::RenderPipeline>>,
@@ -63,13 +63,17 @@ const CUBE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
     3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4
 ];
 
-fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+fn uniform_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    has_dynamic_offset: bool,
+) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility,
         ty: wgpu::BindingType::Buffer {
             ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
+            has_dynamic_offset,
             min_binding_size: None,
         },
         count: None,
@@ -142,8 +146,13 @@ impl Pipelines {
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lightlab frame layout"),
             entries: &[
-                uniform_entry(0, wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT),
-                uniform_entry(1, wgpu::ShaderStages::FRAGMENT),
+                uniform_entry(
+                    0,
+                    wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
+                    false,
+                ),
+                // Each draw's lights at its own offset (see `light_lists::group`).
+                uniform_entry(1, wgpu::ShaderStages::FRAGMENT, true),
             ],
         });
         Self {

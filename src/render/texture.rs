@@ -23,6 +23,22 @@ pub struct GpuTexture {
     pub texture: wgpu::Texture,
     /// Its view over all mip levels.
     pub view: wgpu::TextureView,
+    /// The brightest red, green or blue of its full-size level, as stored (sRGB-encoded in an
+    /// sRGB texture): no filtered sample can exceed it (light culling's bound).
+    pub max_rgb: u8,
+}
+
+impl GpuTexture {
+    /// The brightest value a sample can return, in the shader's units.
+    #[must_use]
+    pub fn max_sample(&self, srgb: bool) -> f64 {
+        let stored = f64::from(self.max_rgb) / 255.0;
+        if srgb {
+            crate::texels::srgb_to_linear(stored)
+        } else {
+            stored
+        }
+    }
 }
 
 /// Where a texture's texels came from.
@@ -61,6 +77,11 @@ fn upload(
     srgb: bool,
     label: &str,
 ) -> GpuTexture {
+    let max_rgb = image
+        .pixels()
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .max()
+        .unwrap_or(0);
     let chain = MipChain::build(image, srgb);
     let (w, h) = chain.levels[0].dimensions();
     let format = if srgb {
@@ -108,7 +129,11 @@ fn upload(
         label: Some(label),
         ..Default::default()
     });
-    GpuTexture { texture, view }
+    GpuTexture {
+        texture,
+        view,
+        max_rgb,
+    }
 }
 
 /// Scales `image` down to fit `max` texels on a side, keeping its aspect ratio.

@@ -147,6 +147,22 @@ struct Spec {
     supersample: u32,
     mode: ShaderMode,
     output: OutputEncoding,
+    /// Light culling's budget in steps (None: the scene's own).
+    cull_steps: Option<f32>,
+}
+
+impl Spec {
+    /// `scene` with this configuration's output and culling.
+    fn scene(&self, scene: &Scene) -> Scene {
+        Scene {
+            render: crate::scene::RenderOptions {
+                output: self.output,
+                light_cull_steps: self.cull_steps.unwrap_or(scene.render.light_cull_steps),
+                ..scene.render.clone()
+            },
+            ..scene.clone()
+        }
+    }
 }
 
 fn output_label(o: OutputEncoding) -> &'static str {
@@ -163,6 +179,7 @@ fn specs(sample_counts: &[u32]) -> Vec<Spec> {
         supersample,
         mode,
         output,
+        cull_steps: None,
     };
     let classic = OutputEncoding::Classic;
     let mut out: Vec<Spec> = [1, 2, 4, 8]
@@ -193,6 +210,15 @@ fn specs(sample_counts: &[u32]) -> Vec<Spec> {
         ShaderMode::Overrides,
         classic,
     ));
+    for (label, steps) in [
+        ("MSAA 1, no light culling", 0.0),
+        ("MSAA 1, light culling 2 steps", 2.0),
+    ] {
+        out.push(Spec {
+            cull_steps: Some(steps),
+            ..spec(label.into(), 1, 1, ShaderMode::Specialized, classic)
+        });
+    }
     let gamma = OutputEncoding::GammaCorrect;
     out.push(spec(
         "gamma-correct, MSAA 1".into(),
@@ -298,13 +324,7 @@ pub fn run(
     }
     for spec in &specs {
         progress(done / steps, &spec.label);
-        let s = Scene {
-            render: crate::scene::RenderOptions {
-                output: spec.output,
-                ..scene.render.clone()
-            },
-            ..scene.clone()
-        };
+        let s = spec.scene(scene);
         let reference = frames
             .iter()
             .find(|(o, _)| *o == spec.output)

@@ -127,7 +127,7 @@ pub struct Field {
 }
 
 /// Every scalar field with a limit of its own, and one field of each shared bound.
-pub const FIELDS: [Field; 18] = {
+pub const FIELDS: [Field; 19] = {
     use super::{
         ATTENUATION_TERM, BACKGROUND, COORDINATE, FAR, FLAT_COLOR, FOV_DEG, INNER_CUTOFF_DEG,
         LIGHT_COLOR, MOUSE_SENSITIVITY, MOVE_SPEED, NEAR, OUTER_CUTOFF_DEG, PITCH_DEG, SHININESS,
@@ -148,6 +148,12 @@ pub const FIELDS: [Field; 18] = {
     }
     [
         field("camera.yaw_deg", YAW_DEG, true, |s| &mut s.camera.yaw_deg),
+        field(
+            "render.light_cull_steps",
+            super::LIGHT_CULL_STEPS,
+            true,
+            |s| &mut s.render.light_cull_steps,
+        ),
         field("camera.pitch_deg", PITCH_DEG, true, |s| {
             &mut s.camera.pitch_deg
         }),

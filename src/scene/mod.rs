@@ -217,6 +217,25 @@ pub struct RenderOptions {
     pub debug_view: DebugView,
     /// Draw each enabled light's small cube, tinted by its diffuse colour. Default true.
     pub show_light_cubes: bool,
+    /// Light culling by reach, in 8-bit steps: a light is left out of a container where its
+    /// largest possible contribution there (colours × F_att at the container's nearest point ×
+    /// the maps' brightest texel) stays below this. 0 turns culling off; outside a spotlight's
+    /// outer cone nothing is ever lost. Default and range: [`LIGHT_CULL_STEPS`]; left out of
+    /// the file at its default. The f64 reference never culls.
+    #[serde(skip_serializing_if = "is_default_cull")]
+    pub light_cull_steps: f32,
+}
+
+/// Light culling's threshold in 8-bit steps (half a step by default: a culled light changes no
+/// pixel by more than one step unless several culled lights meet there).
+pub const LIGHT_CULL_STEPS: Limit = Limit::closed(0.5, 0.0, 8.0).with_ui(0.0, 4.0);
+
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "serde's skip_serializing_if passes a reference"
+)]
+fn is_default_cull(steps: &f32) -> bool {
+    *steps == LIGHT_CULL_STEPS.default
 }
 
 impl Default for RenderOptions {
@@ -228,6 +247,7 @@ impl Default for RenderOptions {
             msaa: 4,
             debug_view: DebugView::Full,
             show_light_cubes: true,
+            light_cull_steps: LIGHT_CULL_STEPS.default,
         }
     }
 }

@@ -107,7 +107,7 @@ pub struct BuiltinPreset {
 }
 
 /// The shipped presets, the classic scene first.
-pub const BUILTIN_PRESETS: [BuiltinPreset; 5] = [
+pub const BUILTIN_PRESETS: [BuiltinPreset; 6] = [
     BuiltinPreset {
         name: "learnopengl",
         label: "Classic (LearnOpenGL)",
@@ -132,6 +132,11 @@ pub const BUILTIN_PRESETS: [BuiltinPreset; 5] = [
         name: "biochemical_lab",
         label: "Biochemical lab",
         text: include_str!("../../presets/biochemical_lab.ron"),
+    },
+    BuiltinPreset {
+        name: "many_lights",
+        label: "Many lights (128 lamps)",
+        text: include_str!("../../presets/many_lights.ron"),
     },
 ];
 

@@ -95,6 +95,7 @@ impl Scene {
             });
         }
         s.background = color(s.background);
+        s.render.light_cull_steps = super::LIGHT_CULL_STEPS.sanitize(s.render.light_cull_steps);
         s
     }
 }

@@ -237,6 +237,11 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
     }
 
     c.color("background", scene.background, &BACKGROUND);
+    c.limit(
+        "render.light_cull_steps",
+        scene.render.light_cull_steps,
+        &super::LIGHT_CULL_STEPS,
+    );
     let msaa = scene.render.msaa;
     if !MSAA_COUNTS.contains(&msaa) {
         c.fail(

@@ -7,7 +7,8 @@ use super::{color_row, grid, note, push_edit, row, slider, wide_slider};
 use crate::app::action::{Action, Document};
 use crate::app::camera_control::{CameraControl, CameraMode};
 use crate::scene::{
-    BACKGROUND, Camera, DebugView, FOV_DEG, MOVE_SPEED, OutputEncoding, ShadingModel, SpecularGate,
+    BACKGROUND, Camera, DebugView, FOV_DEG, LIGHT_CULL_STEPS, MOVE_SPEED, OutputEncoding,
+    ShadingModel, SpecularGate,
 };
 
 /// The Rendering section. `samples` are the MSAA counts the adapter offers.
@@ -71,6 +72,20 @@ pub fn ui(ui: &mut Ui, doc: &Document, samples: &[u32], actions: &mut Vec<Action
         ui.label("");
         ui.checkbox(&mut r.show_light_cubes, "Show light cubes");
         ui.end_row();
+        row(ui, "Light culling", |ui| {
+            wide_slider(
+                ui,
+                slider(&mut r.light_cull_steps, LIGHT_CULL_STEPS.ui_range())
+                    .suffix(" steps")
+                    .custom_formatter(|x, _| format!("{x:.2}")),
+            )
+            .on_hover_text(
+                "Each container is drawn only with the lights that can reach it: lights are left \
+                 out, faintest first, while all they could add there stays below this many 8-bit \
+                 steps (0: every light everywhere). A spotlight whose cone misses a container is \
+                 always left out: it adds nothing.",
+            )
+        });
         let encoding = r.output;
         color_row(
             ui,
