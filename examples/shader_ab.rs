@@ -77,6 +77,7 @@ fn main() -> anyhow::Result<()> {
         samples: 1,
         mode: ShaderMode::Specialized,
         cull_and_sort: true,
+        edit_light: false,
     };
     // Two renderers, one per template, alternating frame by frame: the machine's drift
     // (other tenants, clocks) hits both alike.

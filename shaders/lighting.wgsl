@@ -126,7 +126,9 @@ struct VertexIn {
 }
 
 struct VertexOut {
-    @builtin(position) clip: vec4f,
+    // Invariant: every specialisation computes the same depth, so a re-shaded light drawn
+    // onto another pipeline's depth (reshade.rs, greater or equal) hits exactly its samples.
+    @invariant @builtin(position) clip: vec4f,
     @location(0) pos_rel: vec3f,
     @location(1) normal: vec3f,
     @location(2) uv: vec2f,

@@ -466,3 +466,86 @@ fn culling_never_removes_a_light_that_contributes_a_step() {
         "the sweep starts where the light shows"
     );
 }
+
+/// Re-shading only the edited light gives the frame a full render gives, within one 8-bit
+/// step (at MSAA 4, two steps at no more than 0.05% of the pixels, edges): every preset, a
+/// point light and a spotlight edited twice each (the first edit draws the base, the second
+/// reuses it).
+#[test]
+fn reshading_one_light_equals_a_full_frame() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let device = shared.gpu.device.clone();
+    let queue = shared.gpu.queue.clone();
+    let mut reshaded_frames = 0;
+    for preset in &BUILTIN_PRESETS {
+        let scene = preset.scene().expect("parses");
+
+        for samples in [1, 4] {
+            let samples = shared.renderer.supported_samples(samples);
+            let target = lightlab::render::RenderTarget::new(
+                &device,
+                w,
+                h,
+                samples,
+                lightlab::render::TargetKind::Display,
+            );
+            let mut edits: Vec<Scene> = Vec::new();
+            for k in 1..=2 {
+                let mut s = scene.clone();
+                if let Some(p) = s.point_lights.first_mut() {
+                    p.colors.diffuse = p.colors.diffuse.map(|c| c * (1.0 + k as f32));
+                    p.position[0] += 0.3 * k as f32;
+                }
+                edits.push(s);
+            }
+            for k in 1..=2 {
+                let mut s = edits[1].clone();
+                if let Some(l) = s.spot_lights.first_mut() {
+                    l.outer_cutoff_deg += 2.0 * k as f32;
+                    l.colors.specular = [0.5 * k as f32; 3];
+                }
+                edits.push(s);
+            }
+            shared.renderer.reshade_edits = true;
+            shared
+                .renderer
+                .render(&scene, &target)
+                .expect("first frame");
+            for (i, edited) in edits.iter().enumerate() {
+                shared.renderer.reshade_edits = true;
+                shared.renderer.render(edited, &target).expect("reshaded");
+                let reshaded = target.read_rgba8(&device, &queue).expect("read");
+                shared.renderer.reshade_edits = false;
+                shared.renderer.render(edited, &target).expect("full");
+                let full = target.read_rgba8(&device, &queue).expect("read");
+                let step = max_step(&reshaded, &full);
+                let over: usize = reshaded
+                    .pixels()
+                    .zip(full.pixels())
+                    .filter(|(p, q)| p.0.iter().zip(q.0.iter()).any(|(a, b)| a.abs_diff(*b) > 1))
+                    .count();
+                eprintln!(
+                    "{} MSAA {samples} edit {i}: max {step} steps, {over} pixels over 1",
+                    preset.name
+                );
+                // MSAA rounds each sample to 8 bits before the resolve averages them, so a
+                // sample one step off (float rounding of a different sum) can put the average
+                // on the other side of a rounding: two steps, at a few edge pixels.
+                let (most, allowed) = if samples > 1 {
+                    (2, (w * h) as usize / 2000)
+                } else {
+                    (1, 0)
+                };
+                assert!(
+                    step <= most && over <= allowed,
+                    "{} MSAA {samples}, edit {i}: {step} steps, {over} pixels over one step",
+                    preset.name
+                );
+            }
+            reshaded_frames = shared.renderer.reshade.reshaded_frames;
+        }
+    }
+    // Every preset with a point light or a spotlight took the re-shading path.
+    assert!(reshaded_frames >= 20, "{reshaded_frames}");
+}

@@ -70,11 +70,13 @@ impl Viewport {
                     *l = Some(format!("{reason:?}: {message}"));
                 }
             });
-        let renderer = Renderer::new(
+        let mut renderer = Renderer::new(
             render_state.device.clone(),
             render_state.queue.clone(),
             sample_counts(&render_state.adapter),
         );
+        // A slider on one light re-shades only that light.
+        renderer.reshade_edits = true;
         Self {
             render_state: render_state.clone(),
             renderer,

@@ -29,6 +29,9 @@ pub struct BenchConfig {
     /// Back faces culled and containers sorted (the renderer's default; false: as the classic
     /// program draws).
     pub cull_and_sort: bool,
+    /// Each frame changes one light (its diffuse colour), as a slider drag does, and the
+    /// renderer re-shades only that light (timed from submit to completion).
+    pub edit_light: bool,
 }
 
 /// Per-frame times of one configuration, in milliseconds.
@@ -90,6 +93,7 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             samples,
             mode,
             cull_and_sort: true,
+            edit_light: false,
         };
     let mut out: Vec<BenchConfig> = sizes
         .iter()
@@ -103,6 +107,7 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             )
         })
         .collect();
+    out.extend(edit_configs(scene, &sizes));
     out.push(BenchConfig {
         cull_and_sort: false,
         ..config(
@@ -147,24 +152,7 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
         1,
         ShaderMode::Specialized,
     ));
-    if let Some(many) = crate::scene::preset::builtin("many_lights").and_then(|p| p.scene().ok()) {
-        let mut unculled = many.clone();
-        unculled.render.light_cull_steps = 0.0;
-        out.push(config(
-            "many lights (128 lamps, 400 containers): culling off".into(),
-            unculled,
-            (w, h),
-            1,
-            ShaderMode::Specialized,
-        ));
-        out.push(config(
-            "many lights (128 lamps, 400 containers): culling 0.5 step".into(),
-            many,
-            (w, h),
-            1,
-            ShaderMode::Specialized,
-        ));
-    }
+    out.extend(many_light_configs((w, h)));
     let crowd = crate::scene::extremes::extreme_cases()
         .into_iter()
         .find(|c| c.name == "thousand_containers")
@@ -177,6 +165,55 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
         ShaderMode::Specialized,
     ));
     out
+}
+
+/// "Edit one light" at each size: a slider's frames, re-shading only that light.
+fn edit_configs(scene: &Scene, sizes: &[(u32, u32)]) -> Vec<BenchConfig> {
+    sizes
+        .iter()
+        .map(|&(width, height)| BenchConfig {
+            label: "edit one light (re-shade)".into(),
+            scene: scene.clone(),
+            width,
+            height,
+            samples: 1,
+            mode: ShaderMode::Specialized,
+            cull_and_sort: true,
+            edit_light: true,
+        })
+        .collect()
+}
+
+/// The many-lights preset with light culling off and at its default.
+fn many_light_configs((width, height): (u32, u32)) -> Vec<BenchConfig> {
+    let Some(many) = crate::scene::preset::builtin("many_lights").and_then(|p| p.scene().ok())
+    else {
+        return Vec::new();
+    };
+    let mut unculled = many.clone();
+    unculled.render.light_cull_steps = 0.0;
+    [
+        (
+            "many lights (128 lamps, 400 containers): culling off",
+            unculled,
+        ),
+        (
+            "many lights (128 lamps, 400 containers): culling 0.5 step",
+            many,
+        ),
+    ]
+    .into_iter()
+    .map(|(label, scene)| BenchConfig {
+        label: label.into(),
+        scene,
+        width,
+        height,
+        samples: 1,
+        mode: ShaderMode::Specialized,
+        cull_and_sort: true,
+        edit_light: false,
+    })
+    .collect()
 }
 
 /// The `q`-quantile (0..1) of `v` by nearest rank; NaN for an empty slice.
@@ -233,7 +270,11 @@ pub fn run(
     let old = (renderer.mode, renderer.cull_and_sort);
     renderer.mode = config.mode;
     renderer.cull_and_sort = config.cull_and_sort;
-    let result = time_frames(renderer, config, &target, warmup, frames);
+    let result = if config.edit_light {
+        time_edits(renderer, config, &target, warmup, frames)
+    } else {
+        time_frames(renderer, config, &target, warmup, frames)
+    };
     (renderer.mode, renderer.cull_and_sort) = old;
     result
 }
@@ -362,6 +403,56 @@ fn time_frames(
             }
         }
     }
+    Ok(result)
+}
+
+/// Times frames that each change one light (the first point light's diffuse colour, else the
+/// first spotlight's), re-shading only it; wall time from submit to completion.
+fn time_edits(
+    renderer: &mut Renderer,
+    config: &BenchConfig,
+    target: &RenderTarget,
+    warmup: u32,
+    frames: u32,
+) -> Result<BenchResult, RenderError> {
+    let device = renderer.device().clone();
+    let mut result = BenchResult {
+        label: config.label.clone(),
+        size: (config.width, config.height),
+        samples: target.samples,
+        gpu_ms: Vec::new(),
+        wall_ms: Vec::new(),
+        prepare_ms: Vec::new(),
+        pipeline_build_ms: 0.0,
+    };
+    let was = renderer.reshade_edits;
+    renderer.reshade_edits = true;
+    let mut scene = config.scene.clone();
+    for frame in 0..warmup + frames {
+        let k = 1.0 + 0.01 * (frame % 50) as f32;
+        if let Some(p) = scene.point_lights.first_mut() {
+            p.colors.diffuse = config.scene.point_lights[0].colors.diffuse.map(|c| c * k);
+        } else if let Some(s) = scene.spot_lights.first_mut() {
+            s.colors.diffuse = config.scene.spot_lights[0].colors.diffuse.map(|c| c * k);
+        }
+        let start = Instant::now();
+        let info = renderer.render(&scene, target);
+        let wall = wait_ms(&device, start);
+        let (info, wall) = match (info, wall) {
+            (Ok(i), Ok(w)) => (i, w),
+            (Err(e), _) | (_, Err(e)) => {
+                renderer.reshade_edits = was;
+                return Err(e);
+            }
+        };
+        if frame >= warmup {
+            result.wall_ms.push(wall);
+            result
+                .prepare_ms
+                .push(info.prepare_time.as_secs_f64() * 1e3);
+        }
+    }
+    renderer.reshade_edits = was;
     Ok(result)
 }
 

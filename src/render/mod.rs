@@ -15,6 +15,7 @@ pub mod gpu_types;
 pub mod headless;
 pub mod light_lists;
 pub mod pipeline;
+pub mod reshade;
 pub mod shader;
 pub mod supersample;
 pub mod target;
@@ -197,6 +198,30 @@ pub struct Renderer {
     /// Cull the back faces of containers seen from outside and draw them front to back
     /// (default true; no pixel changes, see `draw_order`). Off only to measure it.
     pub cull_and_sort: bool,
+    /// Re-shade only the edited light when a frame differs from the last in one light
+    /// (default false: the editor's viewport turns it on; see `reshade`).
+    pub reshade_edits: bool,
+    /// The re-shading cache.
+    pub reshade: reshade::Reshade,
+}
+
+/// What a pass draws into: the colour format and samples, and whether it adds to what is
+/// there (the re-shading of one light) instead of replacing it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Shape {
+    pub format: wgpu::TextureFormat,
+    pub samples: u32,
+    pub additive: bool,
+}
+
+/// A prepared pass: its pipelines, draws and counts (the uploads are done).
+pub(crate) struct Plan {
+    pub info: FrameInfo,
+    grouped: light_lists::Grouped,
+    draws: Vec<(Arc<pipeline::LightingPipeline>, u32, usize)>,
+    cube_pipeline: Arc<wgpu::RenderPipeline>,
+    containers: usize,
+    cubes: usize,
 }
 
 /// Begins the scene's pass into `target`: colour cleared to `bg`, reversed depth cleared to
@@ -341,6 +366,8 @@ impl Renderer {
             probe: shader::Probe::Color,
             image_budget_bytes: 2 << 30,
             cull_and_sort: true,
+            reshade_edits: false,
+            reshade: reshade::Reshade::default(),
         }
     }
 
@@ -430,15 +457,20 @@ impl Renderer {
             },
             format: target.format(srgb),
             samples: target.samples,
+            additive: false,
         }
     }
 
-    /// Draws `scene` into `target` and submits the work.
+    /// Draws `scene` into `target` and submits the work (re-shading only an edited light when
+    /// [`Self::reshade_edits`] is on).
     pub fn render(
         &mut self,
         scene: &Scene,
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
+        if self.reshade_edits {
+            return self.render_reshaded(scene, target);
+        }
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -461,29 +493,64 @@ impl Renderer {
         full_aspect: Option<f64>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) -> Result<FrameInfo, RenderError> {
-        let start = Instant::now();
         let scene = scene.sanitized();
-        let key = self.pipeline_key(&scene, target);
         let srgb = scene.render.output == OutputEncoding::GammaCorrect;
         let aspect = full_aspect.unwrap_or(f64::from(target.width) / f64::from(target.height));
-        let order = draw_order::draw_order(&scene, aspect, self.cull_and_sort);
+        let plan = self.prepare(
+            &scene,
+            Shape {
+                format: target.format(srgb),
+                samples: target.samples,
+                additive: false,
+            },
+            aspect,
+            tile,
+        )?;
+        let mut pass = begin_scene_pass(encoder, target, srgb, scene.background, timestamps);
+        self.record(&mut pass, &plan, true);
+        drop(pass);
+        Ok(plan.info)
+    }
+
+    /// Converts a sanitized scene for one pass into a target of `shape` and uploads its
+    /// uniforms and instances (building pipelines it lacks). The uploads replace the last
+    /// pass's: submit a pass before preparing the next.
+    pub(crate) fn prepare(
+        &mut self,
+        scene: &Scene,
+        shape: Shape,
+        aspect: f64,
+        tile: DMat4,
+    ) -> Result<Plan, RenderError> {
+        let start = Instant::now();
+        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let key = PipelineKey {
+            shader: ShaderKey {
+                probe: self.probe,
+                ..ShaderKey::for_scene(scene, self.mode)
+            },
+            format: shape.format,
+            samples: shape.samples,
+            additive: shape.additive,
+        };
+        let order = draw_order::draw_order(scene, aspect, self.cull_and_sort);
         let build_start = Instant::now();
         let had = self.pipelines.cached();
-        let (grouped, draws, blocks) = self.draws(&scene, &key, &order, srgb)?;
+        let (grouped, draws, blocks) = self.draws(scene, &key, &order, srgb)?;
         let lighting = match draws.first() {
             Some((p, _, _)) => Arc::clone(p),
             None => self.pipelines.lighting(&self.device, &key)?,
         };
-        let cube_pipeline = self
-            .pipelines
-            .cubes(&self.device, key.format, key.samples)?;
+        let cube_pipeline =
+            self.pipelines
+                .cubes(&self.device, key.format, key.samples, !shape.additive)?;
         let pipeline_build_time = if self.pipelines.cached() > had {
             build_start.elapsed()
         } else {
             Duration::ZERO
         };
 
-        let globals = gpu_types::globals(&scene, gpu_types::clip_from_rel(&scene, aspect, tile));
+        let globals = gpu_types::globals(scene, gpu_types::clip_from_rel(scene, aspect, tile));
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         if self.lights.write(&self.device, &self.queue, &blocks) {
@@ -494,24 +561,37 @@ impl Renderer {
                 &self.lights.buffer,
             );
         }
-        let containers = gpu_types::container_instances(&scene, &grouped.objects);
+        let containers = gpu_types::container_instances(scene, &grouped.objects);
         self.containers
             .write(&self.device, &self.queue, bytemuck::cast_slice(&containers));
-        let cubes = gpu_types::cube_instances(&scene);
+        let cubes = gpu_types::cube_instances(scene);
         self.cubes
             .write(&self.device, &self.queue, bytemuck::cast_slice(&cubes));
-        self.bind_maps(&scene, &key, &lighting, srgb);
-        let prepare_time = start.elapsed().saturating_sub(pipeline_build_time);
+        self.bind_maps(scene, &key, &lighting, srgb);
+        Ok(Plan {
+            info: FrameInfo {
+                key,
+                prepare_time: start.elapsed().saturating_sub(pipeline_build_time),
+                pipeline_build_time,
+            },
+            grouped,
+            draws,
+            cube_pipeline,
+            containers: containers.len(),
+            cubes: cubes.len(),
+        })
+    }
 
-        let mut pass = begin_scene_pass(encoder, target, srgb, scene.background, timestamps);
-        if !containers.is_empty() {
+    /// Records a prepared pass's draws: the containers, then (with `cubes`) the light cubes.
+    pub(crate) fn record(&self, pass: &mut wgpu::RenderPass<'_>, plan: &Plan, cubes: bool) {
+        if plan.containers > 0 {
             if let Some(maps) = &self.maps {
                 pass.set_bind_group(1, &maps.group, &[]);
             }
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.set_vertex_buffer(1, self.containers.buffer.slice(..));
-            for (pipeline, offset, g) in &draws {
-                let group = &grouped.groups[*g];
+            for (pipeline, offset, g) in &plan.draws {
+                let group = &plan.grouped.groups[*g];
                 pass.set_bind_group(0, &self.frame_group, &[*offset]);
                 pass.set_pipeline(if group.two_sided {
                     &pipeline.pipeline
@@ -521,19 +601,20 @@ impl Renderer {
                 pass.draw(0..36, group.first..group.first + group.count);
             }
         }
-        if !cubes.is_empty() {
-            pass.set_pipeline(&cube_pipeline);
+        if cubes {
+            self.record_cubes(pass, plan);
+        }
+    }
+
+    /// Records the light cubes of a prepared pass.
+    pub(crate) fn record_cubes(&self, pass: &mut wgpu::RenderPass<'_>, plan: &Plan) {
+        if plan.cubes > 0 {
+            pass.set_pipeline(&plan.cube_pipeline);
             pass.set_bind_group(0, &self.frame_group, &[0]);
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.set_vertex_buffer(1, self.cubes.buffer.slice(..));
-            pass.draw(0..36, 0..cubes.len() as u32);
+            pass.draw(0..36, 0..plan.cubes as u32);
         }
-        drop(pass);
-        Ok(FrameInfo {
-            key,
-            prepare_time,
-            pipeline_build_time,
-        })
     }
 
     /// The draws of a frame: the containers grouped by their lights (culled by reach where the

@@ -24,6 +24,9 @@ pub struct PipelineKey {
     pub format: wgpu::TextureFormat,
     /// Samples per pixel.
     pub samples: u32,
+    /// Adds to the target (one light re-shaded onto the others, see `reshade`): blending
+    /// one + one, depth tested against the frame's (greater or equal), not written.
+    pub additive: bool,
 }
 
 /// A lighting pipeline (two-sided and back-face culled, one shader) and the layout of its
@@ -46,7 +49,7 @@ pub struct Pipelines {
     /// Group 0: globals (binding 0) and one draw's lights (binding 1, dynamic offset).
     pub frame_layout: wgpu::BindGroupLayout,
     lighting: HashMap<PipelineKey, Arc<LightingPipeline>>,
-    cubes: HashMap<(wgpu::TextureFormat, u32), Arc<wgpu::RenderPipeline>>,
+    cubes: HashMap<(wgpu::TextureFormat, u32, bool), Arc<wgpu::RenderPipeline>>,
     /// The template the lighting shader is composed from (replaceable for hot reload).
     pub template: String,
 }
@@ -130,7 +133,11 @@ fn describe_key(key: &ShaderKey) -> String {
 }
 
 /// Runs `f` inside a validation error scope and turns a captured error into [`RenderError`].
-fn checked<T>(device: &wgpu::Device, what: &str, f: impl FnOnce() -> T) -> Result<T, RenderError> {
+pub(crate) fn checked<T>(
+    device: &wgpu::Device,
+    what: &str,
+    f: impl FnOnce() -> T,
+) -> Result<T, RenderError> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let value = f();
     match pollster::block_on(scope.pop()) {
@@ -242,54 +249,10 @@ impl Pipelines {
                 constants: &constants,
                 ..Default::default()
             };
-            let targets = [Some(wgpu::ColorTargetState {
-                format: key.format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })];
-
-            let make = |cull_back: bool| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(if cull_back {
-                        "lightlab lighting pipeline (back faces culled)"
-                    } else {
-                        "lightlab lighting pipeline"
-                    }),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: options.clone(),
-                        buffers: &[
-                            Some(wgpu::VertexBufferLayout {
-                                array_stride: size_of::<Vertex>() as u64,
-                                step_mode: wgpu::VertexStepMode::Vertex,
-                                attributes: &VERTEX_ATTRIBUTES,
-                            }),
-                            Some(wgpu::VertexBufferLayout {
-                                array_stride: size_of::<ContainerInstance>() as u64,
-                                step_mode: wgpu::VertexStepMode::Instance,
-                                attributes: &CONTAINER_ATTRIBUTES,
-                            }),
-                        ],
-                    },
-                    primitive: primitive(cull_back),
-                    depth_stencil: Some(depth_state()),
-                    multisample: wgpu::MultisampleState {
-                        count: key.samples,
-                        ..Default::default()
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: options.clone(),
-                        targets: &targets,
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            };
-            (make(false), make(true))
+            (
+                lighting_pipeline(device, &module, &layout, key, &options, false),
+                lighting_pipeline(device, &module, &layout, key, &options, true),
+            )
         })?;
         let (pipeline, culled) = pipeline;
         let built = Arc::new(LightingPipeline {
@@ -308,8 +271,9 @@ impl Pipelines {
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
         samples: u32,
+        depth_write: bool,
     ) -> Result<Arc<wgpu::RenderPipeline>, RenderError> {
-        if let Some(p) = self.cubes.get(&(format, samples)) {
+        if let Some(p) = self.cubes.get(&(format, samples, depth_write)) {
             return Ok(Arc::clone(p));
         }
         let pipeline = checked(device, "the light-cube shader", || {
@@ -343,7 +307,10 @@ impl Pipelines {
                     ],
                 },
                 primitive: primitive(true),
-                depth_stencil: Some(depth_state()),
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    depth_write_enabled: Some(depth_write),
+                    ..depth_state()
+                }),
                 multisample: wgpu::MultisampleState {
                     count: samples,
                     ..Default::default()
@@ -363,7 +330,79 @@ impl Pipelines {
             })
         })?;
         let pipeline = Arc::new(pipeline);
-        self.cubes.insert((format, samples), Arc::clone(&pipeline));
+        self.cubes
+            .insert((format, samples, depth_write), Arc::clone(&pipeline));
         Ok(pipeline)
     }
+}
+
+/// One lighting pipeline of `key`'s shader `module`: both faces drawn or back faces culled.
+fn lighting_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    key: &PipelineKey,
+    options: &wgpu::PipelineCompilationOptions<'_>,
+    cull_back: bool,
+) -> wgpu::RenderPipeline {
+    let add = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    };
+    let targets = [Some(wgpu::ColorTargetState {
+        format: key.format,
+        blend: key.additive.then_some(wgpu::BlendState {
+            color: add,
+            alpha: add,
+        }),
+        write_mask: wgpu::ColorWrites::ALL,
+    })];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(if cull_back {
+            "lightlab lighting pipeline (back faces culled)"
+        } else {
+            "lightlab lighting pipeline"
+        }),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: options.clone(),
+            buffers: &[
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &VERTEX_ATTRIBUTES,
+                }),
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<ContainerInstance>() as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &CONTAINER_ATTRIBUTES,
+                }),
+            ],
+        },
+        primitive: primitive(cull_back),
+        depth_stencil: Some(if key.additive {
+            wgpu::DepthStencilState {
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+                ..depth_state()
+            }
+        } else {
+            depth_state()
+        }),
+        multisample: wgpu::MultisampleState {
+            count: key.samples,
+            ..Default::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: options.clone(),
+            targets: &targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }

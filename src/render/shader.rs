@@ -90,6 +90,8 @@ pub enum Probe {
     SpecularTexel,
     /// The emission value.
     Emission,
+    /// The shaded colour, unclamped (the sum of lights a re-shaded frame adds to).
+    Unclamped,
 }
 
 impl Probe {
@@ -102,6 +104,7 @@ impl Probe {
             Self::DiffuseTexel => "vec4f(diffuse_texel, 1.0)",
             Self::SpecularTexel => "vec4f(specular_texel, 1.0)",
             Self::Emission => "vec4f(emission, 1.0)",
+            Self::Unclamped => "vec4f(color, 1.0)",
         }
     }
 }

@@ -38,6 +38,7 @@ pub struct RenderTarget {
     pub view: wgpu::TextureView,
     /// The sRGB view of [`Self::color`] (display targets).
     pub srgb_view: Option<wgpu::TextureView>,
+    msaa_texture: Option<wgpu::Texture>,
     msaa: Option<(wgpu::TextureView, Option<wgpu::TextureView>)>,
     depth: wgpu::TextureView,
 }
@@ -114,6 +115,7 @@ impl RenderTarget {
             format,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST
                 | wgpu::TextureUsages::TEXTURE_BINDING,
             view_formats,
         );
@@ -137,7 +139,7 @@ impl RenderTarget {
                 "lightlab target MSAA colour",
                 samples,
                 format,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST,
                 view_formats,
             );
             let plain = view_of(&t, Some(format), "lightlab MSAA view");
@@ -148,8 +150,12 @@ impl RenderTarget {
                     "lightlab MSAA sRGB view",
                 )
             });
-            (plain, srgb)
+            (t, plain, srgb)
         });
+        let (msaa_texture, msaa) = match msaa {
+            Some((t, plain, srgb)) => (Some(t), Some((plain, srgb))),
+            None => (None, None),
+        };
         let depth = texture(
             "lightlab target depth",
             samples,
@@ -166,9 +172,16 @@ impl RenderTarget {
             color,
             view,
             srgb_view,
+            msaa_texture,
             msaa,
             depth,
         }
+    }
+
+    /// The texture the scene pass draws into: the multisampled one, or the colour itself.
+    #[must_use]
+    pub fn drawn_texture(&self) -> &wgpu::Texture {
+        self.msaa_texture.as_ref().unwrap_or(&self.color)
     }
 
     /// The colour format pipelines must write for this target, through the sRGB view or not.

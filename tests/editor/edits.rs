@@ -457,3 +457,20 @@ fn an_attached_flashlight_shows_where_the_camera_puts_it() {
         .unwrap_or_default();
     assert!(z.contains("3.000"), "{z}");
 }
+
+#[test]
+fn a_slider_on_one_light_re_shades_only_that_light() {
+    let Some(mut harness) = editor() else { return };
+    select(&mut harness, "Point light 1");
+    for v in [2.0, 3.0, 4.0] {
+        slide(&mut harness, "Diffuse intensity", v);
+    }
+    let reshade = &harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .renderer
+        .reshade;
+    assert_eq!(reshade.bases_drawn, 1, "one base for the edited light");
+    assert!(reshade.reshaded_frames >= 3, "{reshade:?}");
+}
