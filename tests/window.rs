@@ -73,7 +73,21 @@ fn the_editor_window_shows_the_lit_containers() {
         status.is_some_and(|s| s.success()),
         "the editor failed or hung:\n{stdout}\n{stderr}"
     );
-    assert!(stdout.contains("smoke: 10 frames rendered"), "{stdout}");
+    let json = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("smoke-json: "))
+        .unwrap_or_else(|| panic!("no smoke-json line in {stdout}"));
+    let figures: serde_json::Value = serde_json::from_str(json).expect("json");
+    for key in [
+        "first_frame_ms",
+        "window_frame_ms",
+        "scene_ms",
+        "drag_updates_per_s",
+        "longest_frame_ms_after_add_light",
+    ] {
+        let v = figures[key].as_f64().unwrap_or(-1.0);
+        assert!(v > 0.0 && v.is_finite(), "{key} = {v} in {json}");
+    }
 
     let img = image::open(&capture)
         .expect("the capture was written")

@@ -138,6 +138,8 @@ pub struct LightlabApp {
     /// The last screenshot written (for tests and the status bar).
     pub last_screenshot: Option<PathBuf>,
     smoke: Option<smoke::Smoke>,
+    /// An edit the smoke run makes, applied after the frame.
+    smoke_action: Option<Action>,
     /// The Quality window (the quick accuracy/cost report).
     pub quality: quality::Quality,
     data: Option<recovery::DataDir>,
@@ -285,6 +287,7 @@ impl LightlabApp {
             close_now: false,
             last_screenshot: None,
             smoke: smoke::Smoke::from_env(),
+            smoke_action: None,
             quality: quality::Quality::default(),
             data: None,
             autosaved_at: 0,
@@ -467,7 +470,12 @@ impl LightlabApp {
 
     /// Closing the window with unsaved changes asks first.
     fn close_request(&self, ctx: &egui::Context, actions: &mut Vec<Action>) {
-        if ctx.input(|i| i.viewport().close_requested()) && self.is_dirty() && !self.allow_close {
+        // A smoke run's edits are its own: it closes without asking.
+        if ctx.input(|i| i.viewport().close_requested())
+            && self.is_dirty()
+            && !self.allow_close
+            && self.smoke.is_none()
+        {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
             actions.push(Action::Quit);
         }
@@ -514,6 +522,7 @@ impl eframe::App for LightlabApp {
         egui::CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
 
         let mut later = Vec::new();
+        later.extend(self.smoke_action.take());
         self.windows(&ctx, &mut later);
         if !later.is_empty() {
             // Their effect shows on the next frame.

@@ -189,10 +189,20 @@ impl LightlabApp {
             ui.ctx().request_repaint();
         }
         let scene = self.render_scene();
-        if let (Some(smoke), Some(v)) = (&mut self.smoke, &mut self.viewport)
-            && smoke.step(ui.ctx(), v.frames_rendered, v.last_frame_time, v.size())
-        {
-            v.request();
+        if let (Some(smoke), Some(v)) = (&mut self.smoke, &mut self.viewport) {
+            let step = smoke.step(
+                ui.ctx(),
+                v.frames_rendered,
+                v.last_frame_time,
+                v.size(),
+                self.doc.scene(),
+            );
+            if step.render {
+                v.request();
+            }
+            if let Some(action) = step.action {
+                self.smoke_action = Some(action);
+            }
         }
         let Some(v) = &mut self.viewport else {
             ui.painter().text(
