@@ -549,3 +549,76 @@ fn reshading_one_light_equals_a_full_frame() {
     // Every preset with a point light or a spotlight took the re-shading path.
     assert!(reshaded_frames >= 20, "{reshaded_frames}");
 }
+
+/// A structural edit with background builds: the frame is drawn at once with the general
+/// shader (nothing built in the frame), then, once the worker has built the specialised
+/// pipeline, the next frame uses it; both frames agree within one 8-bit step.
+#[test]
+fn a_pipeline_built_in_the_background_is_used_once_ready() {
+    let Some(shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let device = shared.gpu.device.clone();
+    let queue = shared.gpu.queue.clone();
+    // A renderer of its own: the shared one's cache already holds these keys.
+    let mut renderer = shared.gpu.renderer();
+    drop(shared);
+    renderer.build_in_background(None);
+    let target = lightlab::render::RenderTarget::new(
+        &device,
+        w,
+        h,
+        1,
+        lightlab::render::TargetKind::Display,
+    );
+    let scene = default_scene();
+    let first = renderer.render(&scene, &target).expect("first frame");
+    assert_eq!(
+        first.key.shader.mode,
+        ShaderMode::Specialized,
+        "nothing to fall back on yet"
+    );
+    renderer.prewarm_general(&scene, &target);
+    let wait = |r: &mut lightlab::render::Renderer| {
+        let start = std::time::Instant::now();
+        while !r.background_idle() {
+            assert!(start.elapsed().as_secs() < 120, "the worker finished");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+    };
+    wait(&mut renderer);
+
+    let mut edited = scene.clone();
+    let mut lamp = edited.point_lights[0].clone();
+    lamp.position = [0.5, -1.0, -2.0];
+    edited.point_lights.push(lamp);
+    let fallback = renderer.render(&edited, &target).expect("fallback frame");
+    assert_eq!(fallback.key.shader.mode, ShaderMode::General);
+    assert_eq!(fallback.pipeline_build_time, std::time::Duration::ZERO);
+    let general = target.read_rgba8(&device, &queue).expect("read");
+    wait(&mut renderer);
+    assert!(
+        renderer.take_background_ready(),
+        "the worker reports its builds"
+    );
+    let ready = renderer
+        .render(&edited, &target)
+        .expect("specialised frame");
+    assert_eq!(ready.key.shader.mode, ShaderMode::Specialized);
+    assert_eq!(ready.key.shader.point_lights, 5);
+    assert_eq!(
+        ready.pipeline_build_time,
+        std::time::Duration::ZERO,
+        "built already"
+    );
+    let specialised = target.read_rgba8(&device, &queue).expect("read");
+    let step = max_step(&general, &specialised);
+    assert!(
+        step <= 1,
+        "general and specialised frames differ by {step} steps"
+    );
+    assert!(
+        renderer.background.built >= 2,
+        "{}",
+        renderer.background.built
+    );
+}

@@ -11,6 +11,7 @@
 
 pub mod action;
 pub mod camera_control;
+mod composite;
 mod files;
 pub mod history;
 pub mod messages;
@@ -138,8 +139,6 @@ pub struct LightlabApp {
     /// The last screenshot written (for tests and the status bar).
     pub last_screenshot: Option<PathBuf>,
     smoke: Option<smoke::Smoke>,
-    /// An edit the smoke run makes, applied after the frame.
-    smoke_action: Option<Action>,
     /// The Quality window (the quick accuracy/cost report).
     pub quality: quality::Quality,
     data: Option<recovery::DataDir>,
@@ -190,6 +189,7 @@ pub fn run() -> eframe::Result<()> {
             .or_else(|| {
                 std::env::var_os("LIGHTLAB_DATA_DIR").map(|d| PathBuf::from(d).join("app.ron"))
             }),
+        wgpu_options: wgpu_options(),
         ..Default::default()
     };
     eframe::run_native(
@@ -197,6 +197,23 @@ pub fn run() -> eframe::Result<()> {
         options,
         Box::new(|cc| Ok(Box::new(LightlabApp::new(cc)))),
     )
+}
+
+/// eframe's wgpu setup, asking for timestamp queries where the adapter has them (the
+/// viewport times its frames with them; see `render::frame_timer`).
+fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
+    use eframe::egui_wgpu::{WgpuConfiguration, WgpuSetup, WgpuSetupCreateNew, wgpu};
+    let mut setup = WgpuSetupCreateNew::without_display_handle();
+    let egui_descriptor = std::sync::Arc::clone(&setup.device_descriptor);
+    setup.device_descriptor = std::sync::Arc::new(move |adapter: &wgpu::Adapter| {
+        let mut descriptor = egui_descriptor(adapter);
+        descriptor.required_features |= adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
+        descriptor
+    });
+    WgpuConfiguration {
+        wgpu_setup: WgpuSetup::CreateNew(setup),
+        ..Default::default()
+    }
 }
 
 impl LightlabApp {
@@ -233,7 +250,10 @@ impl LightlabApp {
             }
             _ => Session::default(),
         };
-        let viewport = cc.wgpu_render_state.as_ref().map(Viewport::new);
+        let viewport = cc
+            .wgpu_render_state
+            .as_ref()
+            .map(|rs| Viewport::new(rs, &cc.egui_ctx));
         if viewport.is_none() {
             messages.error("lightlab needs eframe's wgpu renderer; the viewport is off.");
         }
@@ -287,7 +307,6 @@ impl LightlabApp {
             close_now: false,
             last_screenshot: None,
             smoke: smoke::Smoke::from_env(),
-            smoke_action: None,
             quality: quality::Quality::default(),
             data: None,
             autosaved_at: 0,
@@ -481,6 +500,22 @@ impl LightlabApp {
         }
     }
 
+    /// A smoke run's step: its edit is made before the viewport renders, as a slider's is.
+    fn smoke_step(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        if let (Some(smoke), Some(v)) = (&mut self.smoke, &mut self.viewport) {
+            let step = smoke.step(
+                ctx,
+                (v.frames_rendered, v.readings, v.last_frame_time),
+                v.size(),
+                self.doc.scene(),
+            );
+            if step.render {
+                v.request();
+            }
+            actions.extend(step.action);
+        }
+    }
+
     fn apply_all(&mut self, actions: Vec<Action>) {
         for a in actions {
             self.apply(a);
@@ -510,6 +545,7 @@ impl eframe::App for LightlabApp {
             actions.push(Action::Chosen(chosen));
         }
         self.side_panels(ui, &mut actions);
+        self.smoke_step(&ctx, &mut actions);
         self.apply_all(actions);
         // A drag or a typed value is one undo step: it ends when the pointer is up and no
         // field is being typed in.
@@ -522,7 +558,6 @@ impl eframe::App for LightlabApp {
         egui::CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
 
         let mut later = Vec::new();
-        later.extend(self.smoke_action.take());
         self.windows(&ctx, &mut later);
         if !later.is_empty() {
             // Their effect shows on the next frame.

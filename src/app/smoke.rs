@@ -1,9 +1,12 @@
 //! A self-check of the real window, for CI and for measuring: with `LIGHTLAB_SMOKE_CAPTURE`
 //! set to a PNG path, the editor renders `LIGHTLAB_SMOKE_FRAMES` frames (default 30) back to
-//! back, then simulates a slider drag on one light (20 edits, one per frame) and adds a point
-//! light, prints what each cost (and one `smoke-json: {…}` line with `first_frame_ms`,
-//! `window_frame_ms`, `scene_ms`, `drag_updates_per_s`, `longest_frame_ms_after_add_light`),
-//! captures the window's own framebuffer into the PNG and quits.
+//! back, then 10 window frames without a new scene frame (what egui and the window cost
+//! alone), then simulates a slider drag on one light (20 edits, one per frame, as a gesture)
+//! and adds a point light, prints what each cost (and one `smoke-json: {…}` line with
+//! `first_frame_ms`, `window_frame_ms`, `window_frame_ms_without_scene`, `scene_ms` (the
+//! median of the frames' GPU timestamps), `drag_updates_per_s`, `drag_scene_ms`,
+//! `longest_frame_ms_after_add_light` and `viewport`), captures the window's own framebuffer
+//! into the PNG and quits.
 //! The capture comes from eframe's screenshot command, so it shows exactly what a user sees.
 //! `LIGHTLAB_SMOKE_WINDOW=WxH` sets the window size for measurements, and
 //! `LIGHTLAB_SMOKE_SELECT_POINT=i` opens point light i's editor.
@@ -28,6 +31,8 @@ fn since_launch() -> Duration {
 enum Phase {
     /// Full frames, back to back: the window frame and the scene's share of it.
     Steady,
+    /// Window frames without a new scene frame: what egui and the window cost alone.
+    Still,
     /// A slider drag: one light's colour changes every frame (the editor re-shades it).
     Drag,
     /// A point light added: the frames after it, which build its pipeline.
@@ -56,6 +61,10 @@ pub struct Smoke {
     phase_start: Option<(Instant, u64)>,
     last_frame_at: Option<Instant>,
     steady_ms: f64,
+    still_ms: f64,
+    /// Steps (window frames) so far, and frame readings seen.
+    steps: u64,
+    readings_seen: u64,
     scene_ms: Vec<f64>,
     drag_scene_ms: Vec<f64>,
     drag_updates_per_s: f64,
@@ -66,6 +75,8 @@ pub struct Smoke {
 /// Frames of the drag and of the frames after adding a light.
 const DRAG_FRAMES: u64 = 20;
 const AFTER_ADD_FRAMES: u64 = 6;
+/// Window frames of the still phase.
+const STILL_FRAMES: u64 = 10;
 
 impl Smoke {
     /// The smoke run the environment asks for, if any.
@@ -84,6 +95,9 @@ impl Smoke {
             phase_start: None,
             last_frame_at: None,
             steady_ms: 0.0,
+            still_ms: 0.0,
+            steps: 0,
+            readings_seen: 0,
             scene_ms: Vec::new(),
             drag_scene_ms: Vec::new(),
             drag_updates_per_s: 0.0,
@@ -92,17 +106,20 @@ impl Smoke {
         })
     }
 
-    /// Called every frame with the frames rendered so far, the last one's scene time and the
-    /// scene; says what to do next.
+    /// Called every frame with the frames rendered so far, the number of frame readings and
+    /// the last one's scene time, the frame size and the scene; says what to do next.
     pub fn step(
         &mut self,
         ctx: &egui::Context,
-        rendered: u64,
-        last: Option<Duration>,
+        (rendered, readings, last): (u64, u64, Option<Duration>),
         size: Option<(u32, u32)>,
         scene: &crate::scene::Scene,
     ) -> SmokeStep {
         let now = Instant::now();
+        self.steps += 1;
+        // Each reading once (it arrives a frame or two after its frame).
+        let last =
+            last.filter(|_| std::mem::replace(&mut self.readings_seen, readings) != readings);
         let frame_ms = self
             .last_frame_at
             .map_or(0.0, |t| now.duration_since(t).as_secs_f64() * 1e3);
@@ -133,6 +150,15 @@ impl Smoke {
                     };
                 }
                 self.steady_ms = per_frame_ms(done);
+                self.next(Phase::Still, now, self.steps);
+                SmokeStep::default()
+            }
+            Phase::Still => {
+                let passes = self.steps.saturating_sub(from);
+                if passes < STILL_FRAMES {
+                    return SmokeStep::default();
+                }
+                self.still_ms = per_frame_ms(passes);
                 self.next(Phase::Drag, now, rendered);
                 SmokeStep::default()
             }
@@ -171,6 +197,12 @@ impl Smoke {
         }
     }
 
+    /// Whether the run is in its simulated drag (the viewport treats it as a gesture).
+    #[must_use]
+    pub fn in_gesture(&self) -> bool {
+        self.phase == Phase::Drag
+    }
+
     fn next(&mut self, phase: Phase, now: Instant, rendered: u64) {
         self.phase = phase;
         self.phase_start = Some((now, rendered));
@@ -192,10 +224,12 @@ impl Smoke {
         let (w, h) = size.unwrap_or((0, 0));
         println!(
             "smoke: first lit frame {first_ms:.0} ms after launch; {:.1} ms per window frame \
-             ({:.1} fps), of which the scene {scene_ms:.1} ms, at {w}×{h} px; a drag updates the \
-             viewport {:.1} times a second; the longest frame after adding a light {:.0} ms",
+             ({:.1} fps), of which the scene {scene_ms:.1} ms, at {w}×{h} px ({:.1} ms without \
+             a new scene frame); a drag updates the viewport {:.1} times a second; the longest \
+             frame after adding a light {:.0} ms",
             self.steady_ms,
             1000.0 / self.steady_ms.max(1e-9),
+            self.still_ms,
             self.drag_updates_per_s,
             self.longest_after_add_ms,
         );
@@ -204,6 +238,7 @@ impl Smoke {
             serde_json::json!({
                 "first_frame_ms": first_ms,
                 "window_frame_ms": self.steady_ms,
+                "window_frame_ms_without_scene": self.still_ms,
                 "scene_ms": scene_ms,
                 "drag_updates_per_s": self.drag_updates_per_s,
                 "drag_scene_ms": drag_scene_ms,

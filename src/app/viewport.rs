@@ -1,22 +1,79 @@
 //! The 3D viewport: the scene rendered by the shared [`Renderer`] into a texture egui shows.
 //!
 //! The frame is drawn into our own offscreen target (MSAA colour + depth, resolved into an
-//! Rgba8Unorm texture) at the panel's size in physical pixels, then shown through egui as a
-//! native texture. It is registered through its plain Rgba8Unorm view: egui treats texels as
-//! gamma-encoded bytes and blends in gamma space, so the bytes the renderer wrote are the
-//! bytes the user sees, in classic and gamma-correct mode alike; it is what a screenshot
-//! saves. A new frame is rendered only when the scene differs from the last one drawn, the
-//! size changed, or something outside the scene changed (`request`: a texture or shader
-//! reload), never while idle.
+//! Rgba8Unorm texture) at the panel's size in physical pixels, submitted, and shown inside
+//! egui's render pass by a paint callback ([`super::composite`]): the bytes the renderer
+//! wrote are the bytes the user sees, in classic and gamma-correct mode alike; it is what a
+//! screenshot saves. Nothing waits for the GPU: the frame's cost comes from timestamps read
+//! back on a later frame ([`FrameTimer`]). A new frame is rendered only when the scene
+//! differs from the last one drawn, the size changed, or something outside the scene
+//! changed (`request`: a texture or shader reload), never while idle.
+//!
+//! During a gesture (a slider or camera drag) on a slow adapter, when the last frame cost
+//! more than [`INTERACTIVE_BUDGET`] at full resolution, frames are drawn at a reduced resolution without MSAA
+//! so the viewport keeps up with the hand; the full frame follows when the gesture ends.
 
+use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use eframe::egui_wgpu::{self, wgpu};
 
+use super::composite::{Compositor, ShowFrame};
+use crate::render::frame_timer::{FrameTime, FrameTimer};
 use crate::render::headless::{Gpu, render_image, sample_counts};
 use crate::render::{RenderError, RenderTarget, Renderer, TargetKind};
 use crate::scene::Scene;
+
+/// The most a frame may cost during a gesture before the viewport draws at a reduced
+/// resolution (a scene at 30 updates a second).
+pub const INTERACTIVE_BUDGET: Duration = Duration::from_millis(33);
+
+/// The smallest resolution scale of a gesture's frames.
+const MIN_SCALE: f32 = 0.25;
+
+/// A target and the bind group that composites it.
+struct Shown {
+    target: RenderTarget,
+    bind: Option<Arc<wgpu::BindGroup>>,
+}
+
+/// The viewport's measured rates, for the overlay and the smoke run.
+#[derive(Debug, Default)]
+pub struct Rates {
+    /// When the last frames were rendered (the last second's).
+    updates: VecDeque<Instant>,
+    /// The pass number and time of the last render.
+    last: Option<(u64, Instant)>,
+    /// The time between two frames rendered in consecutive passes of the window.
+    pub window_frame: Option<Duration>,
+}
+
+impl Rates {
+    fn rendered(&mut self, pass: u64) {
+        let now = Instant::now();
+        if let Some((p, t)) = self.last
+            && p + 1 == pass
+        {
+            self.window_frame = Some(now.duration_since(t));
+        }
+        self.last = Some((pass, now));
+        self.updates.push_back(now);
+        while self
+            .updates
+            .front()
+            .is_some_and(|t| now.duration_since(*t) > Duration::from_secs(1))
+        {
+            self.updates.pop_front();
+        }
+    }
+
+    /// Frames rendered in the second up to the last one (the rate of the last burst).
+    #[must_use]
+    pub fn updates_per_second(&self) -> usize {
+        self.updates.len()
+    }
+}
 
 /// After the window's device was lost: a fresh headless device whose frames reach the screen
 /// through the CPU (slower, but the editor carries on).
@@ -27,22 +84,45 @@ struct Fallback {
     image: Option<image::RgbaImage>,
 }
 
-/// The viewport's renderer, target and egui texture.
+/// The viewport's renderer, targets and frame timer.
 pub struct Viewport {
     render_state: egui_wgpu::RenderState,
     /// The renderer every frame, screenshot and quality run goes through.
     pub renderer: Renderer,
-    target: Option<RenderTarget>,
-    texture: Option<egui::TextureId>,
+    /// The full-resolution frame.
+    target: Option<Shown>,
+    /// The reduced frame of a gesture.
+    reduced: Option<Shown>,
+    /// Whether the frame on screen is the reduced one.
+    showing_reduced: bool,
+    /// The resolution scale of the gesture in progress (fixed at its first frame).
+    gesture_scale: Option<f32>,
     needs_render: bool,
+    /// Whether the frame on screen was drawn (in part) with the general shader.
+    drawn_with_fallback: bool,
+    /// Where the frame was last shown, in points.
+    pub shown_rect: Option<egui::Rect>,
     /// The scene of the frame on screen.
     drawn: Option<Scene>,
     /// The adapter that renders now (the fallback's after a device loss).
     adapter: String,
     /// How many frames were rendered since start (an idle editor renders none).
     pub frames_rendered: u64,
-    /// Time of the last frame: recording, submitting and waiting for the GPU.
+    /// The last measured frame's cost (GPU timestamps where the device has them).
     pub last_frame_time: Option<Duration>,
+    /// The last reading in full, and the resolution scale of its frame.
+    pub last_reading: Option<(FrameTime, f32)>,
+    /// How many frames were measured (each reading counts once).
+    pub readings: u64,
+    /// The CPU time to prepare, record and submit the last frame.
+    pub last_record_time: Option<Duration>,
+    timer: FrameTimer,
+    timed_scale: f32,
+    /// Updates per second and the window's frame time.
+    pub rates: Rates,
+    /// The most a frame may cost during a gesture before frames are reduced
+    /// (default [`INTERACTIVE_BUDGET`]).
+    pub interactive_budget: Duration,
     last_error: Option<String>,
     lost: Arc<Mutex<Option<String>>>,
     fallback: Option<Fallback>,
@@ -57,9 +137,9 @@ impl std::fmt::Debug for Viewport {
 }
 
 impl Viewport {
-    /// A viewport on eframe's device.
+    /// A viewport on eframe's device; `ctx` is repainted when a background build is ready.
     #[must_use]
-    pub fn new(render_state: &egui_wgpu::RenderState) -> Self {
+    pub fn new(render_state: &egui_wgpu::RenderState, ctx: &egui::Context) -> Self {
         crate::render::headless::install_error_handler(&render_state.device);
         let lost = Arc::new(Mutex::new(None));
         let flag = Arc::clone(&lost);
@@ -77,16 +157,31 @@ impl Viewport {
         );
         // A slider on one light re-shades only that light.
         renderer.reshade_edits = true;
+        // A structural edit draws with the general shader while its pipeline builds.
+        let wake = ctx.clone();
+        renderer.build_in_background(Some(Arc::new(move || wake.request_repaint())));
+        Compositor::install(render_state);
         Self {
             render_state: render_state.clone(),
+            timer: FrameTimer::new(&render_state.device, &render_state.queue),
+            timed_scale: 1.0,
             renderer,
             target: None,
-            texture: None,
+            reduced: None,
+            showing_reduced: false,
+            gesture_scale: None,
             needs_render: true,
+            shown_rect: None,
+            drawn_with_fallback: false,
             drawn: None,
             adapter: crate::render::headless::describe(&render_state.adapter.get_info()),
             frames_rendered: 0,
             last_frame_time: None,
+            last_reading: None,
+            readings: 0,
+            last_record_time: None,
+            rates: Rates::default(),
+            interactive_budget: INTERACTIVE_BUDGET,
             last_error: None,
             lost,
             fallback: None,
@@ -116,7 +211,11 @@ impl Viewport {
     /// Destroys the device, as a driver reset would (for the fault-injection tests).
     pub fn simulate_device_loss(&self) {
         self.render_state.device.destroy();
-        let _ = self.render_state.device.poll(wgpu::PollType::Poll);
+        // The loss is delivered once the queue has drained.
+        let _ = self
+            .render_state
+            .device
+            .poll(wgpu::PollType::wait_indefinitely());
     }
 
     /// Whether frames come from the fallback device.
@@ -127,11 +226,11 @@ impl Viewport {
 
     /// Replaces the lighting shader template; on error the last good shader stays.
     pub fn reload_shader(&mut self, template: String, scene: &Scene) -> Result<(), RenderError> {
-        let Some(target) = &self.target else {
+        let Some(shown) = &self.target else {
             return Err(RenderError::NoFrame);
         };
         self.renderer
-            .set_lighting_template(template, scene, target)?;
+            .set_lighting_template(template, scene, &shown.target)?;
         self.needs_render = true;
         Ok(())
     }
@@ -159,41 +258,74 @@ impl Viewport {
         &self.adapter
     }
 
-    /// Makes sure the target matches `size` (physical pixels) and `samples`.
-    fn ensure_target(&mut self, size: [u32; 2], samples: u32) {
-        let fits = self
-            .target
-            .as_ref()
-            .is_some_and(|t| t.width == size[0] && t.height == size[1] && t.samples == samples);
-        if fits {
-            return;
+    /// A target of `size` and `samples`: the one in `slot` when it fits, else a new one.
+    fn ensure(
+        render_state: &egui_wgpu::RenderState,
+        slot: &mut Option<Shown>,
+        size: [u32; 2],
+        samples: u32,
+    ) -> bool {
+        let fits = slot.as_ref().is_some_and(|s| {
+            let t = &s.target;
+            t.width == size[0] && t.height == size[1] && t.samples == samples
+        });
+        if !fits {
+            let target = RenderTarget::new(
+                &render_state.device,
+                size[0],
+                size[1],
+                samples,
+                TargetKind::Display,
+            );
+            let bind = Compositor::bind(render_state, &target);
+            *slot = Some(Shown { target, bind });
         }
-        let device = &self.render_state.device;
-        let target = RenderTarget::new(device, size[0], size[1], samples, TargetKind::Display);
-        let view = &target.view;
-        let mut egui_renderer = self.render_state.renderer.write();
-        match self.texture {
-            Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                device,
-                view,
-                wgpu::FilterMode::Linear,
-                id,
-            ),
-            None => {
-                self.texture = Some(egui_renderer.register_native_texture(
-                    device,
-                    view,
-                    wgpu::FilterMode::Linear,
-                ));
-            }
-        }
-        drop(egui_renderer);
-        self.target = Some(target);
-        self.needs_render = true;
+        !fits
     }
 
-    /// Renders (when needed) and shows `scene` in `rect`. Returns an error to report once.
-    pub fn paint(&mut self, ui: &egui::Ui, rect: egui::Rect, scene: &Scene) -> Option<RenderError> {
+    /// The resolution scale of the next frame: below 1 only during a gesture whose frames
+    /// cost more than the budget at full resolution.
+    fn scale(&mut self, gesture: bool) -> f32 {
+        if !gesture {
+            self.gesture_scale = None;
+            return 1.0;
+        }
+        if let Some(s) = self.gesture_scale {
+            return s;
+        }
+        let Some((reading, scale)) = self.last_reading else {
+            return 1.0;
+        };
+        let full = reading.scene().as_secs_f64() / f64::from(scale * scale);
+        let budget = self.interactive_budget.as_secs_f64();
+        let s = if full > budget {
+            ((budget / full).sqrt() as f32).clamp(MIN_SCALE, 1.0)
+        } else {
+            1.0
+        };
+        // Fixed for the whole gesture, so its frames re-shade one target.
+        self.gesture_scale = Some(s);
+        s
+    }
+
+    /// Takes a frame reading that arrived, if any.
+    fn poll_timer(&mut self) {
+        if let Some(t) = self.timer.poll() {
+            self.last_frame_time = Some(t.scene());
+            self.last_reading = Some((t, self.timed_scale));
+            self.readings += 1;
+        }
+    }
+
+    /// Renders (when needed) and shows `scene` in `rect`; `gesture` says a drag is going on.
+    /// Returns an error to report once.
+    pub fn paint(
+        &mut self,
+        ui: &egui::Ui,
+        rect: egui::Rect,
+        scene: &Scene,
+        gesture: bool,
+    ) -> Option<RenderError> {
         let ppp = ui.ctx().pixels_per_point();
         let size = [
             ((rect.width() * ppp).round() as u32).clamp(1, 16_384),
@@ -203,21 +335,39 @@ impl Viewport {
         if self.fallback.is_some() {
             return self.paint_fallback(ui, rect, scene, size, samples);
         }
-        self.ensure_target(size, samples);
+        // Without waiting: fires finished callbacks (timings, a device loss).
+        let _ = self.render_state.device.poll(wgpu::PollType::Poll);
+        self.poll_timer();
+        if self.renderer.take_background_ready() && self.drawn_with_fallback {
+            // The frame on screen is the general shader's: draw it with its own pipelines.
+            self.needs_render = true;
+        }
+        let new_target = Self::ensure(&self.render_state, &mut self.target, size, samples);
+        self.needs_render |= new_target;
+        let scale = self.scale(gesture);
+        let reduce = scale < 1.0;
+        if reduce {
+            let small = size.map(|n| ((n as f32 * scale).round() as u32).max(1));
+            Self::ensure(&self.render_state, &mut self.reduced, small, 1);
+        }
+        let stale = self.needs_render
+            || self.drawn.as_ref() != Some(scene)
+            || self.showing_reduced != reduce;
         let mut error = None;
-        if (self.needs_render || self.drawn.as_ref() != Some(scene))
-            && let Some(target) = &self.target
-        {
+        let shown = if reduce { &self.reduced } else { &self.target };
+        if stale && let Some(shown) = shown {
             let start = Instant::now();
-            match self.renderer.render(scene, target) {
+            let fallbacks = self.renderer.background.fallback_passes;
+            self.timer.begin();
+            let result = self.renderer.render(scene, &shown.target);
+            self.timer.end();
+            self.drawn_with_fallback = self.renderer.background.fallback_passes != fallbacks;
+            match result {
                 Ok(_) => {
-                    // Wait for the frame so the overlay shows what it cost.
-                    let _ = self
-                        .render_state
-                        .device
-                        .poll(wgpu::PollType::wait_indefinitely());
-                    self.last_frame_time = Some(start.elapsed());
+                    self.last_record_time = Some(start.elapsed());
+                    self.timed_scale = scale;
                     self.frames_rendered += 1;
+                    self.rates.rendered(ui.ctx().cumulative_pass_nr());
                     self.last_error = None;
                 }
                 Err(e) => {
@@ -228,15 +378,28 @@ impl Viewport {
                 }
             }
             self.needs_render = false;
+            self.showing_reduced = reduce;
             self.drawn = Some(scene.clone());
         }
-        if let Some(id) = self.texture {
-            ui.painter().image(
-                id,
+        if new_target && let Some(shown) = &self.target {
+            // After the frame, so the first frame does not share the CPU with these builds.
+            self.renderer.prewarm_general(scene, &shown.target);
+        }
+        if self.timer.pending() {
+            // The reading arrives on a later frame.
+            ui.ctx().request_repaint_after(Duration::from_millis(4));
+        }
+        let shown = if self.showing_reduced {
+            &self.reduced
+        } else {
+            &self.target
+        };
+        self.shown_rect = Some(rect);
+        if let Some(bind) = shown.as_ref().and_then(|s| s.bind.clone()) {
+            ui.painter().add(egui_wgpu::Callback::new_paint_callback(
                 rect,
-                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-                egui::Color32::WHITE,
-            );
+                ShowFrame(bind),
+            ));
         }
         error
     }
@@ -309,7 +472,21 @@ impl Viewport {
         if let Some(image) = self.fallback.as_ref().and_then(|f| f.image.as_ref()) {
             return Some(image.dimensions());
         }
-        self.target.as_ref().map(|t| (t.width, t.height))
+        self.target
+            .as_ref()
+            .map(|s| (s.target.width, s.target.height))
+    }
+
+    /// Whether the frame on screen was drawn at a reduced resolution (during a gesture).
+    #[must_use]
+    pub fn showing_reduced(&self) -> bool {
+        self.showing_reduced
+    }
+
+    /// Whether frame times are GPU timestamps (else wall times from submission).
+    #[must_use]
+    pub fn has_timestamps(&self) -> bool {
+        self.timer.has_timestamps()
     }
 
     /// Reads the last frame back (for the tests).
@@ -317,7 +494,12 @@ impl Viewport {
         if let Some(f) = &self.fallback {
             return f.image.clone().ok_or(RenderError::NoFrame);
         }
-        let target = self.target.as_ref().ok_or(RenderError::NoFrame)?;
+        let shown = if self.showing_reduced {
+            &self.reduced
+        } else {
+            &self.target
+        };
+        let target = &shown.as_ref().ok_or(RenderError::NoFrame)?.target;
         target.read_rgba8(&self.render_state.device, &self.render_state.queue)
     }
 }

@@ -189,21 +189,6 @@ impl LightlabApp {
             ui.ctx().request_repaint();
         }
         let scene = self.render_scene();
-        if let (Some(smoke), Some(v)) = (&mut self.smoke, &mut self.viewport) {
-            let step = smoke.step(
-                ui.ctx(),
-                v.frames_rendered,
-                v.last_frame_time,
-                v.size(),
-                self.doc.scene(),
-            );
-            if step.render {
-                v.request();
-            }
-            if let Some(action) = step.action {
-                self.smoke_action = Some(action);
-            }
-        }
         let Some(v) = &mut self.viewport else {
             ui.painter().text(
                 rect.center(),
@@ -214,20 +199,20 @@ impl LightlabApp {
             );
             return;
         };
-        if let Some(e) = v.paint(ui, rect, &scene) {
+        let gesture = animating
+            || response.dragged()
+            || ui.input(|i| i.pointer.any_down())
+            || self
+                .smoke
+                .as_ref()
+                .is_some_and(super::smoke::Smoke::in_gesture);
+        if let Some(e) = v.paint(ui, rect, &scene, gesture) {
             self.messages.error(e.to_string());
         }
         for problem in v.renderer.take_texture_problems() {
             self.messages.warn(problem);
         }
-        let info = match (v.last_frame_time, v.size()) {
-            (Some(t), Some((w, h))) => format!(
-                "{:.1} ms  ·  {w}×{h}  ·  MSAA {}",
-                t.as_secs_f64() * 1e3,
-                v.renderer.supported_samples(scene.render.msaa)
-            ),
-            _ => String::new(),
-        };
+        let info = overlay_info(v, v.renderer.supported_samples(scene.render.msaa));
         overlay_text(
             ui,
             rect.left_top() + egui::vec2(8.0, 6.0),
@@ -420,4 +405,27 @@ fn overlay_text(
         egui::Color32::from_black_alpha(170),
     );
     painter.galley(rect.min, galley, egui::Color32::from_gray(235));
+}
+
+/// The overlay's figures: updates per second, the scene's cost (GPU time where the device
+/// has timestamps), the window's frame time, the size and MSAA.
+fn overlay_info(v: &super::viewport::Viewport, samples: u32) -> String {
+    let Some((w, h)) = v.size() else {
+        return String::new();
+    };
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let mut parts = vec![format!("{} updates/s", v.rates.updates_per_second())];
+    if let Some(t) = v.last_frame_time {
+        let what = if v.has_timestamps() { "GPU" } else { "wall" };
+        parts.push(format!("scene {:.1} ms {what}", ms(t)));
+    }
+    if let Some(t) = v.rates.window_frame {
+        parts.push(format!("window {:.0} ms", ms(t)));
+    }
+    if v.showing_reduced() {
+        parts.push(format!("{w}×{h} (reduced while dragging)"));
+    } else {
+        parts.push(format!("{w}×{h}  ·  MSAA {samples}"));
+    }
+    parts.join("  ·  ")
 }

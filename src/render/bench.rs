@@ -281,52 +281,20 @@ pub fn run(
 
 /// Two timestamp queries around a frame's GPU work, where the device has them.
 #[derive(Debug)]
-pub struct GpuTimer {
-    set: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    read: wgpu::Buffer,
-    period_ns: f64,
-}
+pub struct GpuTimer(super::frame_timer::Stamps);
 
 impl GpuTimer {
     /// A timer, or None when the device has no timestamp queries.
     #[must_use]
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Option<Self> {
-        if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
-            return None;
-        }
-        let set = device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("lightlab timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count: 2,
-        });
-        let buffer = |label, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: 16,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        Some(Self {
-            set,
-            resolve: buffer(
-                "lightlab timestamp resolve",
-                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            ),
-            read: buffer(
-                "lightlab timestamp read",
-                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            ),
-            period_ns: f64::from(queue.get_timestamp_period()),
-        })
+        super::frame_timer::Stamps::new(device, queue).map(Self)
     }
 
     /// Timestamp writes for a pass: at its beginning (`begin`), at its end (`end`), or both.
     #[must_use]
     pub fn writes(&self, begin: bool, end: bool) -> wgpu::RenderPassTimestampWrites<'_> {
         wgpu::RenderPassTimestampWrites {
-            query_set: &self.set,
+            query_set: &self.0.set,
             beginning_of_pass_write_index: begin.then_some(0),
             end_of_pass_write_index: end.then_some(1),
         }
@@ -334,13 +302,12 @@ impl GpuTimer {
 
     /// Copies the timestamps out at the end of the frame's encoder.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
-        encoder.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
-        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
+        self.0.resolve(encoder);
     }
 
     /// The time between the two timestamps of the last submitted frame, in milliseconds.
     pub fn read_ms(&self, device: &wgpu::Device) -> Result<f64, RenderError> {
-        Ok(read_timestamps(device, &self.read)? * self.period_ns / 1e6)
+        Ok(read_timestamps(device, &self.0.read)? * self.0.period_ns / 1e6)
     }
 }
 

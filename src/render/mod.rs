@@ -9,8 +9,10 @@
 //! which it is given ([`headless::Gpu`] makes one without a window; eframe lends its own).
 //! It knows nothing of egui.
 
+pub mod background;
 pub mod bench;
 pub mod draw_order;
+pub mod frame_timer;
 pub mod gpu_types;
 pub mod headless;
 pub mod light_lists;
@@ -203,6 +205,11 @@ pub struct Renderer {
     pub reshade_edits: bool,
     /// The re-shading cache.
     pub reshade: reshade::Reshade,
+    /// Build missing pipelines on a worker and draw with the general shader meanwhile
+    /// (default false; the editor's viewport turns it on, see `background`).
+    pub background_builds: bool,
+    /// The background builds.
+    pub background: background::Background,
 }
 
 /// What a pass draws into: the colour format and samples, and whether it adds to what is
@@ -368,6 +375,8 @@ impl Renderer {
             cull_and_sort: true,
             reshade_edits: false,
             reshade: reshade::Reshade::default(),
+            background_builds: false,
+            background: background::Background::default(),
         }
     }
 
@@ -443,6 +452,7 @@ impl Renderer {
                 .map(|shader| PipelineKey { shader, ..current }),
         );
         self.pipelines.try_template(&self.device, template, &keys)?;
+        self.new_template_generation();
         self.maps = None;
         Ok(())
     }
@@ -524,7 +534,7 @@ impl Renderer {
     ) -> Result<Plan, RenderError> {
         let start = Instant::now();
         let srgb = scene.render.output == OutputEncoding::GammaCorrect;
-        let key = PipelineKey {
+        let mut key = PipelineKey {
             shader: ShaderKey {
                 probe: self.probe,
                 ..ShaderKey::for_scene(scene, self.mode)
@@ -536,7 +546,26 @@ impl Renderer {
         let order = draw_order::draw_order(scene, aspect, self.cull_and_sort);
         let build_start = Instant::now();
         let had = self.pipelines.cached();
-        let (grouped, draws, blocks) = self.draws(scene, &key, &order, srgb)?;
+        let queued = self.draws(scene, &key, &order, srgb, self.background_builds)?;
+        let (grouped, draws, blocks) = if let Some(drawn) = queued {
+            drawn
+        } else {
+            // Some pipeline is being built: the general shader draws this frame when it is
+            // ready, else the frame builds what it needs.
+            let general = PipelineKey {
+                shader: ShaderKey {
+                    probe: self.probe,
+                    ..ShaderKey::general()
+                },
+                ..key
+            };
+            if self.lighting_or_queue(&general)?.is_some() {
+                key = general;
+                self.background.fallback_passes += 1;
+            }
+            self.draws(scene, &key, &order, srgb, false)?
+                .ok_or_else(|| RenderError::Shader("no pipeline".to_owned()))?
+        };
         let lighting = match draws.first() {
             Some((p, _, _)) => Arc::clone(p),
             None => self.pipelines.lighting(&self.device, &key)?,
@@ -619,7 +648,8 @@ impl Renderer {
 
     /// The draws of a frame: the containers grouped by their lights (culled by reach where the
     /// key allows), each group's pipeline (specialised for exactly its lights) and the offset
-    /// of its `Lights` block in `blocks`.
+    /// of its `Lights` block in `blocks`. With `queue_missing`, pipelines not cached are
+    /// queued on the background worker and the result is None.
     #[expect(
         clippy::type_complexity,
         reason = "a private helper's three results, taken apart at once"
@@ -630,12 +660,13 @@ impl Renderer {
         key: &PipelineKey,
         order: &draw_order::DrawOrder,
         srgb: bool,
+        queue_missing: bool,
     ) -> Result<
-        (
+        Option<(
             light_lists::Grouped,
             Vec<(Arc<pipeline::LightingPipeline>, u32, usize)>,
             Vec<u8>,
-        ),
+        )>,
         RenderError,
     > {
         let prepared = crate::reference::shading::Lights::prepare(scene);
@@ -666,6 +697,7 @@ impl Renderer {
         // One pipeline per group: specialised for exactly its lights.
         let mut draws = Vec::with_capacity(grouped.groups.len());
         let mut blocks = Vec::new();
+        let mut missing = false;
         let align = u64::from(self.device.limits().min_uniform_buffer_offset_alignment);
         for (g, group) in grouped.groups.iter().enumerate() {
             let shader = if key.shader.mode == ShaderMode::Specialized {
@@ -677,9 +709,16 @@ impl Renderer {
             } else {
                 key.shader
             };
-            let pipeline = self
-                .pipelines
-                .lighting(&self.device, &PipelineKey { shader, ..*key })?;
+            let pk = PipelineKey { shader, ..*key };
+            let pipeline = if queue_missing {
+                let Some(p) = self.lighting_or_queue(&pk)? else {
+                    missing = true;
+                    continue;
+                };
+                p
+            } else {
+                self.pipelines.lighting(&self.device, &pk)?
+            };
             let offset = (blocks.len() as u64).next_multiple_of(align);
             blocks.resize(offset as usize, 0);
             blocks.extend(gpu_types::lights_block(
@@ -694,7 +733,7 @@ impl Renderer {
         let end =
             (blocks.len() as u64).next_multiple_of(align) + gpu_types::MAX_LIGHTS_BYTES as u64;
         blocks.resize(end as usize, 0);
-        Ok((grouped, draws, blocks))
+        Ok((!missing).then_some((grouped, draws, blocks)))
     }
 
     /// The brightest samples the scene's diffuse and specular maps can give (light culling's

@@ -210,59 +210,25 @@ impl Pipelines {
         if let Some(p) = self.lighting.get(key) {
             return Ok(Arc::clone(p));
         }
-        let start = Instant::now();
-        let source = lighting_source_from(&self.template, &key.shader)
-            .map_err(|e| RenderError::Shader(e.to_string()))?;
-        let (diffuse, specular, emission) = key.shader.textures();
-        let maps_layout = (diffuse || specular || emission).then(|| {
-            let mut entries = Vec::new();
-            for (binding, present) in [(0, diffuse), (1, specular), (2, emission)] {
-                if present {
-                    entries.push(texture_entry(binding));
-                }
-            }
-            entries.push(wgpu::BindGroupLayoutEntry {
-                binding: 3,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            });
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("lightlab maps layout"),
-                entries: &entries,
-            })
-        });
-        let layouts: Vec<Option<&wgpu::BindGroupLayout>> =
-            vec![Some(&self.frame_layout), maps_layout.as_ref()];
-        let constants = override_constants(&key.shader);
-        let pipeline = checked(device, "the lighting shader", || {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("lightlab lighting.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
-            });
-            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("lightlab lighting layout"),
-                bind_group_layouts: &layouts,
-                immediate_size: 0,
-            });
-            let options = wgpu::PipelineCompilationOptions {
-                constants: &constants,
-                ..Default::default()
-            };
-            (
-                lighting_pipeline(device, &module, &layout, key, &options, false),
-                lighting_pipeline(device, &module, &layout, key, &options, true),
-            )
-        })?;
-        let (pipeline, culled) = pipeline;
-        let built = Arc::new(LightingPipeline {
-            pipeline,
-            culled,
-            maps_layout,
-            build_time: start.elapsed(),
-        });
+        let built = Arc::new(build_lighting(
+            device,
+            &self.frame_layout,
+            &self.template,
+            key,
+        )?);
         self.lighting.insert(*key, Arc::clone(&built));
         Ok(built)
+    }
+
+    /// The cached pipeline of `key`, if it is built.
+    #[must_use]
+    pub fn cached_lighting(&self, key: &PipelineKey) -> Option<Arc<LightingPipeline>> {
+        self.lighting.get(key).cloned()
+    }
+
+    /// Adds a pipeline built elsewhere (on the background worker) to the cache.
+    pub fn insert_lighting(&mut self, key: PipelineKey, pipeline: Arc<LightingPipeline>) {
+        self.lighting.insert(key, pipeline);
     }
 
     /// The light-cube pipeline for a target format and sample count.
@@ -334,6 +300,66 @@ impl Pipelines {
             .insert((format, samples, depth_write), Arc::clone(&pipeline));
         Ok(pipeline)
     }
+}
+
+/// Composes and builds the lighting pipeline of `key` from `template` (on any thread).
+pub fn build_lighting(
+    device: &wgpu::Device,
+    frame_layout: &wgpu::BindGroupLayout,
+    template: &str,
+    key: &PipelineKey,
+) -> Result<LightingPipeline, RenderError> {
+    let start = Instant::now();
+    let source = lighting_source_from(template, &key.shader)
+        .map_err(|e| RenderError::Shader(e.to_string()))?;
+    let (diffuse, specular, emission) = key.shader.textures();
+    let maps_layout = (diffuse || specular || emission).then(|| {
+        let mut entries = Vec::new();
+        for (binding, present) in [(0, diffuse), (1, specular), (2, emission)] {
+            if present {
+                entries.push(texture_entry(binding));
+            }
+        }
+        entries.push(wgpu::BindGroupLayoutEntry {
+            binding: 3,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+            count: None,
+        });
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lightlab maps layout"),
+            entries: &entries,
+        })
+    });
+    let layouts: Vec<Option<&wgpu::BindGroupLayout>> =
+        vec![Some(frame_layout), maps_layout.as_ref()];
+    let constants = override_constants(&key.shader);
+    let pipeline = checked(device, "the lighting shader", || {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lightlab lighting.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("lightlab lighting layout"),
+            bind_group_layouts: &layouts,
+            immediate_size: 0,
+        });
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
+        (
+            lighting_pipeline(device, &module, &layout, key, &options, false),
+            lighting_pipeline(device, &module, &layout, key, &options, true),
+        )
+    })?;
+    let (pipeline, culled) = pipeline;
+    Ok(LightingPipeline {
+        pipeline,
+        culled,
+        maps_layout,
+        build_time: start.elapsed(),
+    })
 }
 
 /// One lighting pipeline of `key`'s shader `module`: both faces drawn or back faces culled.

@@ -12,12 +12,7 @@ use super::{editor, editor_with, frame, scratch, select, slide};
 
 /// Drags with the middle button from `from` by `by` (a pan in orbit mode).
 fn middle_drag(harness: &mut Harness<'_, LightlabApp>, from: egui::Pos2, by: egui::Vec2) {
-    let button = |pos, pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Middle,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
+    let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Middle, pressed);
     harness.hover_at(from);
     harness.step();
     harness.event(button(from, true));

@@ -8,6 +8,7 @@ use lightlab::attenuation::coefficients_for_range;
 use lightlab::scene::MapSlot;
 
 mod edits;
+mod viewport;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
@@ -35,6 +36,9 @@ fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, 
     }
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
+        // After an edit the editor repaints a few more times on its own: when the frame's
+        // timing arrives and when a pipeline built in the background is ready.
+        .with_max_steps(32)
         .wgpu()
         .build_eframe(move |cc| {
             LightlabApp::with_options(
@@ -47,6 +51,16 @@ fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, 
         });
     harness.run();
     Some(harness)
+}
+
+/// A press or release of `button` at `pos`.
+fn pointer_button(pos: egui::Pos2, button: egui::PointerButton, pressed: bool) -> egui::Event {
+    egui::Event::PointerButton {
+        pos,
+        button,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    }
 }
 
 fn latest(harness: &Harness<'_, LightlabApp>) -> String {
@@ -268,22 +282,56 @@ fn an_idle_editor_renders_no_frames() {
             .frames_rendered;
         assert_eq!(now, rendered, "a frame was rendered on idle step {i}");
     }
-    // Any edit draws exactly one more frame.
+    // An edit draws one frame, and one more when its pipelines, built in the background
+    // meanwhile, are ready; then the editor is idle again.
     select(&mut harness, "Point light 0");
     harness.get_by_label("Point light 0").click();
     harness.run();
+    let built = |h: &Harness<'_, LightlabApp>| {
+        h.state()
+            .viewport()
+            .expect("viewport")
+            .renderer
+            .background
+            .built
+    };
+    let built_before = built(&harness);
     slide(&mut harness, "Ambient intensity", 0.5);
-    for _ in 0..10 {
+    let start = std::time::Instant::now();
+    while !harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .renderer
+        .background_idle()
+    {
+        assert!(start.elapsed().as_secs() < 60, "the builds finished");
+        std::thread::sleep(std::time::Duration::from_millis(5));
         harness.step();
     }
-    assert_eq!(
-        harness
+    for _ in 0..5 {
+        harness.step();
+    }
+    let after_edit = harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .frames_rendered;
+    // At most one refinement per finished build (the builds finish one by one).
+    let builds = (built(&harness) - built_before) as u64;
+    assert!(
+        (rendered + 1..=rendered + 1 + builds).contains(&after_edit),
+        "{rendered} then {after_edit} frames, {builds} builds"
+    );
+    for i in 0..20 {
+        harness.step();
+        let now = harness
             .state()
             .viewport()
             .expect("viewport")
-            .frames_rendered,
-        rendered + 1
-    );
+            .frames_rendered;
+        assert_eq!(now, after_edit, "a frame was rendered on idle step {i}");
+    }
 }
 
 #[test]
@@ -720,5 +768,49 @@ fn a_session_that_cannot_be_written_is_reported() {
     assert_eq!(
         std::fs::read_to_string(&blocker).expect("read"),
         "a file where the data folder should be"
+    );
+}
+
+#[test]
+fn the_window_shows_the_viewport_frame_byte_for_byte() {
+    let Some(mut harness) = editor() else { return };
+    harness.run();
+    let window = harness.render().expect("the window renders");
+    let frame = frame(&harness);
+    let rect = harness
+        .state()
+        .viewport()
+        .and_then(|v| v.shown_rect)
+        .expect("the viewport was shown");
+    let ppp = harness.ctx.pixels_per_point();
+    let (x0, y0) = (
+        (rect.min.x * ppp).round() as u32,
+        (rect.min.y * ppp).round() as u32,
+    );
+    assert_eq!(
+        (frame.width(), frame.height()),
+        (
+            (rect.width() * ppp).round() as u32,
+            (rect.height() * ppp).round() as u32
+        )
+    );
+    // The composite copies texels: every pixel of the viewport's rectangle in the window is
+    // the renderer's, except where the overlay text lies on it (its top and bottom rows).
+    let mut same = 0_u64;
+    let mut lit = 0_u64;
+    let rows = frame.height() / 8..frame.height() * 7 / 8;
+    for y in rows.clone() {
+        for x in 0..frame.width() {
+            let f = frame.get_pixel(x, y);
+            let w = window.get_pixel(x0 + x, y0 + y);
+            same += u64::from(f.0[..3] == w.0[..3]);
+            lit += u64::from(f.0[..3].iter().map(|&c| u32::from(c)).sum::<u32>() > 150);
+        }
+    }
+    let total = u64::from(frame.width()) * u64::from(rows.len() as u32);
+    assert_eq!(same, total, "{same} of {total} pixels equal the frame");
+    assert!(
+        lit * 5 > total,
+        "the containers are lit: {lit} of {total} bright pixels"
     );
 }
