@@ -96,6 +96,10 @@ enum Command {
         /// Print one JSON object per configuration instead of the table.
         #[arg(long)]
         json: bool,
+        /// Also measure the editor's window at this size (the smoke mode: window frame,
+        /// drag updates per second, the frames after adding a light); needs a display.
+        #[arg(long, value_parser = parse_size)]
+        window: Option<(u32, u32)>,
         /// Use the first adapter whose name contains this.
         #[arg(long)]
         adapter: Option<String>,
@@ -311,6 +315,7 @@ struct BenchArgs<'a> {
     frames: u32,
     configs: &'a [String],
     json: bool,
+    window: Option<(u32, u32)>,
     adapter: Option<&'a str>,
 }
 
@@ -321,8 +326,12 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
         frames,
         configs: wanted,
         json,
+        window,
         adapter,
     } = *args;
+    if window.is_some() && !has_display() {
+        bail!("--window needs a display (DISPLAY or WAYLAND_DISPLAY); on a server run under Xvfb");
+    }
     let (scene, dir) = load_preset(preset)?;
     let gpu = Gpu::new(adapter)?;
     let mut renderer = gpu.renderer();
@@ -335,15 +344,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
         }
     };
     say(format!("adapter: {}", describe(&gpu.info)));
-    let timing = if gpu
-        .device
-        .features()
-        .contains(lightlab::render::wgpu::Features::TIMESTAMP_QUERY)
-    {
-        "GPU timestamps"
-    } else {
-        "wall time to queue completion"
-    };
+    let timing = timing_kind(&gpu.device);
     say(format!(
         "timing: {timing}; {frames} frames per configuration after 5 warm-up frames"
     ));
@@ -408,7 +409,63 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
             r.pipeline_build_ms,
         );
     }
+    if let Some(size) = window {
+        print_window_figures(size, json)?;
+    }
     Ok(())
+}
+
+/// Measures the editor's window (see [`window_figures`]) and prints the figures.
+fn print_window_figures(size: (u32, u32), json: bool) -> Result<()> {
+    let figures = window_figures(size)?;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({ "configuration": "editor window (smoke)", "window": figures })
+        );
+    } else {
+        println!("editor window {}x{} (smoke): {figures}", size.0, size.1);
+    }
+    Ok(())
+}
+
+/// How `bench` times frames on `device`.
+fn timing_kind(device: &lightlab::render::wgpu::Device) -> &'static str {
+    if device
+        .features()
+        .contains(lightlab::render::wgpu::Features::TIMESTAMP_QUERY)
+    {
+        "GPU timestamps"
+    } else {
+        "wall time to queue completion"
+    }
+}
+
+fn has_display() -> bool {
+    std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
+}
+
+/// Runs the editor's smoke mode in a window of `size` and returns its `smoke-json` figures.
+fn window_figures((w, h): (u32, u32)) -> Result<serde_json::Value> {
+    let capture = std::env::temp_dir().join(format!("lightlab-bench-{}.png", std::process::id()));
+    let output = std::process::Command::new(std::env::current_exe()?)
+        .env("LIGHTLAB_SMOKE_CAPTURE", &capture)
+        .env("LIGHTLAB_SMOKE_WINDOW", format!("{w}x{h}"))
+        .stdin(std::process::Stdio::null())
+        .output()?;
+    let _ = std::fs::remove_file(&capture);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let line = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("smoke-json: "))
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "the editor's smoke run gave no figures ({}): {}",
+                output.status,
+                String::from_utf8_lossy(&output.stderr).trim()
+            )
+        })?;
+    Ok(serde_json::from_str(line)?)
 }
 
 fn report(
@@ -493,6 +550,7 @@ fn main() -> ExitCode {
             frames,
             configs,
             json,
+            window,
             adapter,
         }) => bench(&BenchArgs {
             preset: &preset,
@@ -500,6 +558,7 @@ fn main() -> ExitCode {
             frames,
             configs: &configs,
             json,
+            window,
             adapter: adapter.as_deref(),
         }),
     };

@@ -200,4 +200,19 @@ fn bad_arguments_are_refused_with_what_would_be_right() {
     assert!(!o.status.success());
     assert!(!String::from_utf8_lossy(&o.stdout).contains("NaN"));
     assert!(err.contains("--frames"), "{err}");
+    // The window figures without a display: said before any timing starts.
+    let o = Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args(["bench", "--window", "800x600"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("needs a display"), "{err}");
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
 }

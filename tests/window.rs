@@ -64,8 +64,11 @@ fn the_editor_window_shows_the_lit_containers() {
         std::thread::sleep(Duration::from_millis(100));
     };
     let output = editor.wait_with_output().expect("output");
+    // `bench --window` runs the same smoke mode and reports its figures.
+    let bench = bench_with_window(&display);
     let _ = xvfb.kill();
     let _ = xvfb.wait();
+    check_window_figures(&bench);
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     eprintln!("{stdout}");
@@ -81,6 +84,7 @@ fn the_editor_window_shows_the_lit_containers() {
     for key in [
         "first_frame_ms",
         "window_frame_ms",
+        "window_frame_ms_without_scene",
         "scene_ms",
         "drag_updates_per_s",
         "longest_frame_ms_after_add_light",
@@ -89,12 +93,49 @@ fn the_editor_window_shows_the_lit_containers() {
         assert!(v > 0.0 && v.is_finite(), "{key} = {v} in {json}");
     }
 
-    let img = image::open(&capture)
+    assert_lit_wood(&capture);
+}
+
+fn bench_with_window(display: &str) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args([
+            "bench", "--config", "edit one", "--size", "64x48", "--frames", "1",
+        ])
+        .args(["--window", "900x600", "--json"])
+        .env("DISPLAY", format!(":{display}"))
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("bench runs")
+}
+
+fn check_window_figures(bench: &std::process::Output) {
+    let bench_out = String::from_utf8_lossy(&bench.stdout);
+    assert!(
+        bench.status.success(),
+        "{bench_out}{}",
+        String::from_utf8_lossy(&bench.stderr)
+    );
+    let window_line = bench_out
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .find(|v| v["configuration"] == "editor window (smoke)")
+        .unwrap_or_else(|| panic!("no window figures in {bench_out}"));
+    assert!(
+        window_line["window"]["drag_updates_per_s"]
+            .as_f64()
+            .unwrap_or(0.0)
+            > 0.0
+    );
+}
+
+/// The viewport sits in the middle of the capture: most of it is lit wood.
+fn assert_lit_wood(capture: &std::path::Path) {
+    let img = image::open(capture)
         .expect("the capture was written")
         .into_rgba8();
     let (w, h) = img.dimensions();
     assert!(w >= 1000 && h >= 600, "window {w}×{h}");
-    // The viewport sits in the middle: count lit wood pixels there (orange-brown: r > g > b).
+    // Orange-brown: r > g > b.
     let mut wood = 0;
     let mut total = 0;
     for y in h / 4..3 * h / 4 {

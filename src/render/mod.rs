@@ -700,6 +700,10 @@ impl Renderer {
         let mut missing = false;
         let align = u64::from(self.device.limits().min_uniform_buffer_offset_alignment);
         for (g, group) in grouped.groups.iter().enumerate() {
+            if key.additive && group.lights.points.is_empty() && group.lights.spots.is_empty() {
+                // Added onto the other lights' frame, no light adds nothing.
+                continue;
+            }
             let shader = if key.shader.mode == ShaderMode::Specialized {
                 ShaderKey {
                     point_lights: group.lights.points.len() as u32,
