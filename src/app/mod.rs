@@ -16,6 +16,7 @@ mod files;
 pub mod history;
 pub mod messages;
 pub mod panels;
+pub mod picking;
 pub mod quality;
 pub mod recovery;
 mod screenshot;
@@ -555,9 +556,9 @@ impl eframe::App for LightlabApp {
         self.autosave(false);
         self.device_loss();
 
-        egui::CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
-
         let mut later = Vec::new();
+        egui::CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui, &mut later));
+
         self.windows(&ctx, &mut later);
         if !later.is_empty() {
             // Their effect shows on the next frame.

@@ -30,13 +30,15 @@ pub const QUIT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key
 pub const SCREENSHOT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F12);
 /// Reload the shaders.
 pub const RELOAD_SHADERS: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::R);
+/// Turn the view toward the selected light.
+pub const FRAME_SELECTED: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F);
 
 /// A shortcut, the action it makes, and what it does in words.
 pub type Binding = (KeyboardShortcut, fn() -> Action, &'static str);
 
 /// Every shortcut with what it does, in the order they are matched: a shortcut with Shift
 /// comes before the same one without, since egui's matching ignores an extra Shift.
-pub const ALL: [Binding; 10] = [
+pub const ALL: [Binding; 11] = [
     (REDO, || Action::Redo, "redo"),
     (REDO_ALT, || Action::Redo, "redo"),
     (
@@ -67,6 +69,11 @@ pub const ALL: [Binding; 10] = [
         || Action::ReloadShaders,
         "reload the shaders (a broken one keeps the last good one)",
     ),
+    (
+        FRAME_SELECTED,
+        || Action::FrameSelected,
+        "turn the view toward the selected light",
+    ),
 ];
 
 /// The actions of this frame's shortcuts. While a text field has focus, undo and redo are
@@ -74,7 +81,7 @@ pub const ALL: [Binding; 10] = [
 pub fn pressed(ctx: &egui::Context, actions: &mut Vec<Action>) {
     let typing = ctx.text_edit_focused();
     for (shortcut, action, _) in ALL {
-        let text_owns_it = typing && [UNDO, REDO, REDO_ALT].contains(&shortcut);
+        let text_owns_it = typing && [UNDO, REDO, REDO_ALT, FRAME_SELECTED].contains(&shortcut);
         if !text_owns_it && ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
             actions.push(action());
         }

@@ -181,7 +181,7 @@ impl LightlabApp {
     }
 
     /// The viewport: navigation, the frame, its overlay.
-    pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui) {
+    pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         let (_, animating) = self.nav.control.update(&mut self.nav.view, &response);
@@ -189,6 +189,7 @@ impl LightlabApp {
             ui.ctx().request_repaint();
         }
         let scene = self.render_scene();
+        pick(&scene, rect, &response, actions);
         let Some(v) = &mut self.viewport else {
             ui.painter().text(
                 rect.center(),
@@ -405,6 +406,36 @@ fn overlay_text(
         egui::Color32::from_black_alpha(170),
     );
     painter.galley(rect.min, galley, egui::Color32::from_gray(235));
+}
+
+/// A click on a light's cube selects it; hovering one shows its name.
+fn pick(
+    scene: &crate::scene::Scene,
+    rect: egui::Rect,
+    response: &egui::Response,
+    actions: &mut Vec<Action>,
+) {
+    let view = super::picking::View {
+        camera: &scene.camera,
+        rect,
+    };
+    if response.clicked()
+        && let Some(pos) = response.interact_pointer_pos()
+        && let Some(light) = view.light_at(scene, pos)
+    {
+        actions.push(Action::Select(light));
+    }
+    if let Some(pos) = response.hover_pos()
+        && !response.dragged()
+        && let Some(light) = view.light_at(scene, pos)
+    {
+        let name = match light {
+            panels::lights::Selection::Point(i) => &scene.point_lights[i].name,
+            panels::lights::Selection::Spot(i) => &scene.spot_lights[i].name,
+            panels::lights::Selection::Sun => return,
+        };
+        response.clone().on_hover_text_at_pointer(name.as_str());
+    }
 }
 
 /// The overlay's figures: updates per second, the scene's cost (GPU time where the device

@@ -179,6 +179,23 @@ fn intersect_box(o: DVec3, d: DVec3, near: f64, culled: bool) -> Option<(f64, us
     }
 }
 
+/// The nearest container a world-space ray from `origin` along `dir` meets: its distance
+/// (in units of `dir`) and index (picking and placing lights in the editor).
+#[must_use]
+pub fn first_container_hit(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<(f64, usize)> {
+    scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter_map(|(i, o)| {
+            let model_from_world = o.world_from_model_f64().inverse();
+            let mo = model_from_world.transform_point3(origin);
+            let md = model_from_world.transform_vector3(dir);
+            intersect_box(mo, md, 0.0, true).map(|(t, _)| (t, i))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+}
+
 /// The ray generator of a camera for a frame size.
 struct Rays {
     eye: DVec3,

@@ -8,6 +8,7 @@ use lightlab::attenuation::coefficients_for_range;
 use lightlab::scene::MapSlot;
 
 mod edits;
+mod lights_in_view;
 mod viewport;
 
 fn scratch(name: &str) -> std::path::PathBuf {

@@ -48,6 +48,10 @@ pub enum Action {
     SoloLight,
     /// Enable every light.
     AllLightsOn,
+    /// Put the selected light at the eye, facing along the view (the sun: shining along it).
+    MoveLightToView,
+    /// Turn the view toward the selected light (navigation, not an edit).
+    FrameSelected,
     /// Attach a spotlight to the camera, or detach it where the camera puts it now.
     AttachToCamera {
         /// Which spotlight.
@@ -136,6 +140,30 @@ pub enum Replace {
 }
 
 impl LightlabApp {
+    /// Turns the view toward the selected light (for the sun, against its direction: toward
+    /// where it shines from); orbiting then turns around the light.
+    fn frame_selected(&mut self) {
+        let scene = self.doc.scene();
+        let eye = self.nav.view.basis_f64().eye;
+        let target = match self.doc.selection() {
+            Selection::Point(i) => scene.point_lights.get(i).map(|l| l.position),
+            Selection::Spot(i) => scene.spot_lights.get(i).map(|l| l.position),
+            Selection::Sun => scene.directional_light.as_ref().map(|s| {
+                let d = glam::Vec3::from(s.direction).normalize_or_zero();
+                (glam::Vec3::from(self.nav.view.position) - d).to_array()
+            }),
+        };
+        let Some(target) = target.map(|t| glam::DVec3::from(t.map(f64::from))) else {
+            return;
+        };
+        if let Some((yaw, pitch)) = super::picking::look_at(eye, target) {
+            self.nav.view.yaw_deg = yaw;
+            self.nav.view.pitch_deg =
+                pitch.clamp(crate::scene::PITCH_DEG.ui.0, crate::scene::PITCH_DEG.ui.1);
+            self.nav.control.target = target.as_vec3().to_array();
+        }
+    }
+
     /// Carries out one action: the only place the document changes.
     pub fn apply(&mut self, action: Action) {
         match action {
@@ -148,12 +176,14 @@ impl LightlabApp {
             | Action::DuplicateLight
             | Action::RemoveLight
             | Action::SoloLight
-            | Action::AllLightsOn => {
+            | Action::AllLightsOn
+            | Action::MoveLightToView => {
                 let mut scene = self.doc.scene().clone();
                 let mut selection = self.doc.selection();
-                lights::change_list(&action, &mut scene, &mut selection);
+                lights::change_list(&action, &mut scene, &mut selection, &self.nav.view);
                 self.doc.step(scene, selection);
             }
+            Action::FrameSelected => self.frame_selected(),
             Action::AttachToCamera { spot, attached } => self.attach_to_camera(spot, attached),
             Action::SetMapFile(slot, path) => self.set_map_file(slot, &path),
             Action::PickMap(slot) => {

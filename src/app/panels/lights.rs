@@ -184,6 +184,25 @@ fn buttons_ui(ui: &mut Ui, scene: &Scene, actions: &mut Vec<Action>) {
             actions.push(Action::AllLightsOn);
         }
     });
+    ui.horizontal(|ui| {
+        if ui
+            .button("Move to view")
+            .on_hover_text("Put the selected light at the eye, facing along the view")
+            .clicked()
+        {
+            actions.push(Action::MoveLightToView);
+        }
+        let frame = ui
+            .ctx()
+            .format_shortcut(&crate::app::shortcuts::FRAME_SELECTED);
+        if ui
+            .button("Frame selected")
+            .on_hover_text(format!("Turn the view toward the selected light ({frame})"))
+            .clicked()
+        {
+            actions.push(Action::FrameSelected);
+        }
+    });
 }
 
 /// One row: an enable checkbox and a selectable name.
@@ -208,26 +227,80 @@ fn row_ui(
     });
 }
 
+/// Where a new light goes in `view`: a point light ahead of the eye, halfway to the surface
+/// under the view's centre (at most [`NEW_LIGHT_DISTANCE`] ahead); a spotlight above the eye,
+/// aimed at that surface (or along the view where there is none).
+#[must_use]
+pub fn placement(scene: &Scene, view: &crate::scene::Camera) -> ([f32; 3], [f32; 3], [f32; 3]) {
+    let b = view.basis_f64();
+    let hit = crate::reference::frame::first_container_hit(scene, b.eye, b.front)
+        .map(|(t, _)| t)
+        .filter(|t| t.is_finite());
+    let ahead = hit.map_or(NEW_LIGHT_DISTANCE, |t| (t / 2.0).min(NEW_LIGHT_DISTANCE));
+    let point = b.eye + b.front * ahead;
+    let spot = b.eye + b.up * 0.5;
+    let aim = hit.map_or(b.front, |t| {
+        (b.eye + b.front * t - spot)
+            .try_normalize()
+            .unwrap_or(b.front)
+    });
+    let f = |v: glam::DVec3| v.as_vec3().to_array();
+    (f(point), f(spot), f(aim))
+}
+
+/// How far ahead of the eye a new point light goes when nothing nearer is in view.
+pub const NEW_LIGHT_DISTANCE: f64 = 2.0;
+
 /// Carries out a list action (add, duplicate, remove, solo, all on) on `scene`, moving the
 /// selection the way the user expects (to the new light, to a neighbour of the removed one).
-pub fn change_list(action: &Action, scene: &mut Scene, selection: &mut Selection) {
+/// New lights are placed where `view` looks ([`placement`]).
+pub fn change_list(
+    action: &Action,
+    scene: &mut Scene,
+    selection: &mut Selection,
+    view: &crate::scene::Camera,
+) {
     match action {
         Action::AddPointLight if scene.point_lights.len() < MAX_POINT_LIGHTS => {
+            let (position, ..) = placement(scene, view);
             scene.point_lights.push(PointLight {
                 name: unique_name(scene, "Point light"),
-                position: [0.0, 1.0, 1.0],
+                position,
                 ..PointLight::default()
             });
             *selection = Selection::Point(scene.point_lights.len() - 1);
         }
         Action::AddSpotLight if scene.spot_lights.len() < MAX_SPOT_LIGHTS => {
+            let (_, position, direction) = placement(scene, view);
             scene.spot_lights.push(SpotLight {
                 name: unique_name(scene, "Spotlight"),
-                position: [0.0, 2.0, 2.0],
-                direction: [0.0, -0.6, -1.0],
+                position,
+                direction,
                 ..SpotLight::default()
             });
             *selection = Selection::Spot(scene.spot_lights.len() - 1);
+        }
+        Action::MoveLightToView => {
+            let b = view.basis_f64();
+            let (eye, front) = (b.eye.as_vec3().to_array(), b.front.as_vec3().to_array());
+            match *selection {
+                Selection::Point(i) => {
+                    if let Some(l) = scene.point_lights.get_mut(i) {
+                        l.position = eye;
+                    }
+                }
+                Selection::Spot(i) => {
+                    if let Some(l) = scene.spot_lights.get_mut(i) {
+                        l.position = eye;
+                        l.direction = front;
+                    }
+                }
+                Selection::Sun => {
+                    if let Some(sun) = &mut scene.directional_light {
+                        sun.direction = front;
+                    }
+                }
+            }
         }
         Action::AddSun => {
             scene
