@@ -147,6 +147,36 @@ fn monotone_cubic(x: f64, value: impl Fn(&OgreRow) -> f64, end_slope: f64) -> f6
     h00 * ys[i] + h10 * h * slopes[i] + h01 * ys[i + 1] + h11 * h * slopes[i + 1]
 }
 
+/// Coefficients (Kc = 1, Kl, Kq) whose rated range at [`DEFAULT_THRESHOLD`] is `range`: the
+/// curve of [`coefficients_for_range`], moved along itself so that "range" means one thing
+/// everywhere (the editor's slider sets what its rated-range line reads). The table's rows
+/// are named by Ogre3D's distance, which their terms reach only roughly (the 50 row reaches
+/// 48.5 units), so a row is on this curve at its rated range, not at its name.
+#[must_use]
+pub fn coefficients_reaching(range: f64) -> (f64, f64, f64) {
+    if !(range.is_finite() && range > 0.0) {
+        return coefficients_for_range(range);
+    }
+    let reach = |r: f64| {
+        let (c, l, q) = coefficients_for_range(r);
+        rated_range(c, l, q, DEFAULT_THRESHOLD)
+    };
+    // `reach` grows with r and stays within a few percent of it: bisect ln r.
+    let (mut lo, mut hi) = ((range / 4.0).ln(), (range * 4.0).ln());
+    for _ in 0..200 {
+        let mid = f64::midpoint(lo, hi);
+        if reach(mid.exp()) < range {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-15 {
+            break;
+        }
+    }
+    coefficients_for_range(f64::midpoint(lo, hi).exp())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -259,5 +289,22 @@ mod tests {
                 r.distance
             );
         }
+    }
+
+    #[test]
+    fn coefficients_reaching_a_range_are_rated_at_that_range() {
+        for range in [0.5, 3.0, 7.0, 13.0, 48.46, 80.0, 1000.0, 3250.0, 5000.0] {
+            let (c, l, q) = coefficients_reaching(range);
+            let rated = rated_range(c, l, q, DEFAULT_THRESHOLD);
+            assert!(
+                (rated - range).abs() <= 1e-9 * range,
+                "{range}: rated {rated}"
+            );
+        }
+        // The 50 row's terms sit on the curve at their own rated range.
+        let row = OGRE_TABLE[4];
+        let rated = rated_range(row.constant, row.linear, row.quadratic, DEFAULT_THRESHOLD);
+        let (_, l, q) = coefficients_reaching(rated);
+        assert!((l - row.linear).abs() < 1e-9 && (q - row.quadratic).abs() < 1e-9);
     }
 }

@@ -4,7 +4,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lightlab::app::{AppOptions, LightlabApp};
-use lightlab::attenuation::coefficients_for_range;
+use lightlab::attenuation::{DEFAULT_THRESHOLD, coefficients_reaching, rated_range};
 use lightlab::scene::MapSlot;
 
 mod edits;
@@ -123,13 +123,22 @@ fn ogre_dropdown_sets_the_triplet() {
     // Move away from the 50-unit row first, with the range slider.
     slide(&mut harness, "Range", 200.0);
     let a = harness.state().scene().point_lights[1].attenuation;
-    let (_, l, q) = coefficients_for_range(200.0);
+    // The range is the rated range: the terms reach F_att = 1/80.5 at 200 units.
+    let (_, l, q) = coefficients_reaching(200.0);
     assert_eq!((a.linear, a.quadratic), (l as f32, q as f32));
+    let rated = rated_range(
+        1.0,
+        f64::from(a.linear),
+        f64::from(a.quadratic),
+        DEFAULT_THRESHOLD,
+    );
+    assert!((rated - 200.0).abs() < 0.01, "{rated}");
     harness
         .get_by_role_and_label(Role::ComboBox, "Ogre3D range")
         .click();
     harness.run();
-    harness.get_by_label("50").click();
+    // The row is named by Ogre3D's distance and says how far its terms reach.
+    harness.get_by_label("50 (reaches 48.5)").click();
     harness.run();
     let a = harness.state().scene().point_lights[1].attenuation;
     assert_eq!((a.constant, a.linear, a.quadratic), (1.0, 0.09, 0.032));
@@ -347,7 +356,14 @@ fn save_and_reopen_round_trips() {
     assert!(!harness.state().is_dirty());
     let saved = lightlab::scene::preset::load(&path).expect("loads");
     assert_eq!(&saved, harness.state().scene());
-    assert_eq!(saved.point_lights[3].attenuation.linear, 0.35);
+    let a = saved.point_lights[3].attenuation;
+    let rated = rated_range(
+        1.0,
+        f64::from(a.linear),
+        f64::from(a.quadratic),
+        DEFAULT_THRESHOLD,
+    );
+    assert!((rated - 13.0).abs() < 0.01, "{rated}");
 }
 
 #[test]

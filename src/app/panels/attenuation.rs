@@ -9,7 +9,7 @@ use egui::{ComboBox, Slider, Ui};
 
 use super::{SLIDER_ROOM, drag_row, grid, note, one_decimal, row};
 use crate::attenuation::{
-    DEFAULT_THRESHOLD, OGRE_TABLE, coefficients_for_range, f_att, rated_range,
+    DEFAULT_THRESHOLD, OGRE_TABLE, coefficients_reaching, f_att, rated_range,
 };
 use crate::scene::{ATTENUATION_TERM, Attenuation};
 
@@ -37,14 +37,20 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
     });
     grid(ui, "attenuation", |ui| {
         let label = ui.label("Ogre3D range");
-        let selected_text =
-            row_now.map_or_else(|| "custom".to_owned(), |r| format!("{}", r.distance));
+        let reach = |r: &crate::attenuation::OgreRow| {
+            rated_range(r.constant, r.linear, r.quadratic, DEFAULT_THRESHOLD)
+        };
+        let selected_text = row_now.map_or_else(
+            || "custom".to_owned(),
+            |r| format!("{} (reaches {:.1})", r.distance, reach(r)),
+        );
         let combo = ComboBox::from_id_salt("Ogre3D range")
             .selected_text(selected_text)
             .show_ui(ui, |ui| {
                 for r in &OGRE_TABLE {
                     let is = row_now.is_some_and(|x| x.distance == r.distance);
-                    if ui.selectable_label(is, format!("{}", r.distance)).clicked() {
+                    let text = format!("{} (reaches {:.1})", r.distance, reach(r));
+                    if ui.selectable_label(is, text).clicked() {
                         *a = Attenuation::new(
                             r.constant as f32,
                             r.linear as f32,
@@ -54,15 +60,17 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
                 }
             });
         combo.response.labelled_by(label.id).on_hover_text(
-            "The Ogre3D table's tried triplets, by the distance a light should reach",
+            "The Ogre3D table's tried triplets, named by Ogre3D's distance; each reaches \
+             (F_att falls to 1/80.5) about that far",
         );
         ui.end_row();
 
-        // The range slider keeps the value the user chose while the triplet is the one it made.
+        // The range is the rated range; the slider keeps the value the user chose while the
+        // triplet is the one it made (the f32 terms reach a hair away from it).
         let id = ui.scope_id().with("range_slider");
         let remembered: Option<f64> = ui.data(|d| d.get_temp(id));
         let from_memory = remembered.filter(|&r| {
-            let (_, l, q) = coefficients_for_range(r);
+            let (_, l, q) = coefficients_reaching(r);
             (l as f32, q as f32) == (a.linear, a.quadratic) && a.constant == 1.0
         });
         let mut range = from_memory.unwrap_or(if rated.is_finite() {
@@ -83,7 +91,7 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
             )
         });
         if r.changed() {
-            let (c, l, q) = coefficients_for_range(range);
+            let (c, l, q) = coefficients_reaching(range);
             *a = Attenuation::new(c as f32, l as f32, q as f32);
             ui.data_mut(|d| d.insert_temp(id, range));
         }
@@ -103,11 +111,18 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
             &ATTENUATION_TERM,
         );
     });
+    rated_note(ui, rated);
+    plot_ui(ui, a, rated);
+}
+
+/// What the rated range is, in one sentence.
+fn rated_note(ui: &mut Ui, rated: f64) {
     if rated.is_finite() {
         note(
             ui,
             &format!(
-                "Rated range {rated:.1} units (where F_att falls to 1/{:.1})",
+                "Rated range {rated:.1} units: where F_att falls to 1/{:.1}, the yardstick of \
+                 Ogre3D's table (its rows are named by a distance their terms reach roughly)",
                 1.0 / DEFAULT_THRESHOLD
             ),
         );
@@ -117,7 +132,6 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
             "Never falls below 1/80: Kl = Kq = 0 lights everything equally.",
         );
     }
-    plot_ui(ui, a, rated);
 }
 
 fn plot_ui(ui: &mut Ui, a: &Attenuation, rated: f64) {
@@ -147,10 +161,18 @@ fn plot_ui(ui: &mut Ui, a: &Attenuation, rated: f64) {
         .y_axis_label("F_att")
         .include_y(0.0)
         .include_y(1.0)
+        .legend(egui_plot::Legend::default())
         .show(ui, |plot| {
             plot.line(egui_plot::Line::new("F_att", points).allow_band(false));
+            plot.hline(egui_plot::HLine::new(
+                format!("threshold 1/{:.1}", 1.0 / DEFAULT_THRESHOLD),
+                DEFAULT_THRESHOLD,
+            ));
             if rated.is_finite() {
-                plot.vline(egui_plot::VLine::new("rated range", rated));
+                plot.vline(egui_plot::VLine::new(
+                    format!("rated range {rated:.1} units"),
+                    rated,
+                ));
             }
         });
 }
