@@ -13,6 +13,7 @@ pub mod action;
 pub mod camera_control;
 mod composite;
 mod files;
+pub mod helpers;
 pub mod history;
 pub mod messages;
 pub mod panels;
@@ -100,6 +101,8 @@ pub enum Window {
 struct Navigation {
     view: Camera,
     control: CameraControl,
+    /// Draw the selected light's helpers over the viewport (View menu; default on).
+    show_helpers: bool,
 }
 
 /// What only the UI needs: open windows, dialogs, prompts, thumbnails.
@@ -295,6 +298,7 @@ impl LightlabApp {
             nav: Navigation {
                 view: session.view,
                 control: session.camera,
+                show_helpers: true,
             },
             recent: session.recent,
             screenshot: session.screenshot,

@@ -113,25 +113,7 @@ impl LightlabApp {
                     }
                 }
             });
-            ui.menu_button("View", |ui| {
-                let dir = Self::shader_dir();
-                let reload = shortcuts::button(ui, "Reload shaders", &shortcuts::RELOAD_SHADERS);
-                if ui
-                    .add_enabled(dir.is_some(), reload)
-                    .on_disabled_hover_text(
-                        "Set LIGHTLAB_SHADER_DIR to a folder with lighting.wgsl",
-                    )
-                    .clicked()
-                {
-                    actions.push(Action::ReloadShaders);
-                }
-                if ui.button("Quality…").clicked() {
-                    actions.push(Action::Show(Window::Quality));
-                }
-                if ui.button("Messages…").clicked() {
-                    actions.push(Action::Show(Window::Messages));
-                }
-            });
+            ui.menu_button("View", |ui| self.view_menu(ui, actions));
             ui.separator();
             if ui
                 .button("Screenshot…")
@@ -181,6 +163,36 @@ impl LightlabApp {
     }
 
     /// The viewport: navigation, the frame, its overlay.
+    /// The View menu: shader reload, helpers, windows.
+    fn view_menu(&self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let dir = Self::shader_dir();
+        let reload = shortcuts::button(ui, "Reload shaders", &shortcuts::RELOAD_SHADERS);
+        if ui
+            .add_enabled(dir.is_some(), reload)
+            .on_disabled_hover_text("Set LIGHTLAB_SHADER_DIR to a folder with lighting.wgsl")
+            .clicked()
+        {
+            actions.push(Action::ReloadShaders);
+        }
+        let mut helpers = self.nav.show_helpers;
+        if ui
+            .checkbox(&mut helpers, "Light helpers")
+            .on_hover_text(
+                "The selected light's reach: a point light's rated-range sphere, a \
+                 spotlight's cones, the sun's direction (never in screenshots)",
+            )
+            .changed()
+        {
+            actions.push(Action::ShowHelpers(helpers));
+        }
+        if ui.button("Quality…").clicked() {
+            actions.push(Action::Show(Window::Quality));
+        }
+        if ui.button("Messages…").clicked() {
+            actions.push(Action::Show(Window::Messages));
+        }
+    }
+
     pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
@@ -212,6 +224,13 @@ impl LightlabApp {
         }
         for problem in v.renderer.take_texture_problems() {
             self.messages.warn(problem);
+        }
+        if self.nav.show_helpers {
+            let view = super::picking::View {
+                camera: &scene.camera,
+                rect,
+            };
+            super::helpers::paint(ui.painter(), &view, &scene, self.doc.selection());
         }
         let info = overlay_info(v, v.renderer.supported_samples(scene.render.msaa));
         overlay_text(

@@ -159,3 +159,106 @@ fn move_to_view_and_frame_selected() {
     harness.run();
     assert_eq!(harness.state().scene().point_lights[0].position, before);
 }
+
+/// Where world point `p` lands in the window (points), by the pinhole model of the camera.
+fn pinhole(camera: &lightlab::scene::Camera, rect: egui::Rect, p: DVec3) -> egui::Pos2 {
+    let eye = v3(camera.position);
+    let yaw = f64::from(camera.yaw_deg).to_radians();
+    let pitch = f64::from(camera.pitch_deg).to_radians();
+    let front = DVec3::new(
+        yaw.cos() * pitch.cos(),
+        pitch.sin(),
+        yaw.sin() * pitch.cos(),
+    );
+    let right = front.cross(DVec3::Y).normalize();
+    let up = right.cross(front);
+    let rel = p - eye;
+    let z = rel.dot(front);
+    let f = 1.0 / (f64::from(camera.fov_deg).to_radians() / 2.0).tan();
+    let aspect = f64::from(rect.width()) / f64::from(rect.height());
+    let (x, y) = (rel.dot(right) / z * f / aspect, rel.dot(up) / z * f);
+    egui::pos2(
+        rect.center().x + (x as f32) * rect.width() / 2.0,
+        rect.center().y - (y as f32) * rect.height() / 2.0,
+    )
+}
+
+#[test]
+fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots() {
+    let Some(mut harness) = editor() else { return };
+    // Point light 0 reaching half a unit, 1.8 units ahead of the eye (0, 0, 3).
+    let mut edited = harness.state().scene().clone();
+    let (c, l, q) = lightlab::attenuation::coefficients_reaching(0.5);
+    edited.point_lights[0].position = [0.0, 0.0, 1.2];
+    edited.point_lights[0].attenuation =
+        lightlab::scene::Attenuation::new(c as f32, l as f32, q as f32);
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::Edit(Box::new(edited)));
+    select(&mut harness, "Point light 0");
+    let window = harness.render().expect("the window renders");
+    let image = frame(&harness);
+    let rect = viewport_rect(&harness);
+    let ppp = harness.ctx.pixels_per_point();
+    let camera = harness.state().render_scene().camera;
+    // The outline of the sphere of radius 0.5 around (0, 0, 1.2) seen from the eye.
+    let (centre, radius) = (DVec3::new(0.0, 0.0, 1.2), 0.5);
+    let eye = v3(camera.position);
+    let to_eye = eye - centre;
+    let d = to_eye.length();
+    let ring_centre = centre + to_eye.normalize() * (radius * radius / d);
+    let ring_radius = radius * (1.0 - (radius / d).powi(2)).sqrt();
+    let helper = |p: &image::Rgba<u8>| p.0[0] > 180 && p.0[1] > 120 && p.0[1] < 230 && p.0[2] < 110;
+    let near = |img: &image::RgbaImage, at: egui::Pos2, origin: egui::Pos2| {
+        let c = ((at - origin.to_vec2()) * ppp).to_vec2();
+        (-2..=2).any(|dy| {
+            (-2..=2).any(|dx| {
+                let (x, y) = (c.x.round() as i32 + dx, c.y.round() as i32 + dy);
+                x >= 0
+                    && y >= 0
+                    && (x as u32) < img.width()
+                    && (y as u32) < img.height()
+                    && helper(img.get_pixel(x as u32, y as u32))
+            })
+        })
+    };
+    let (mut in_window, mut in_frame, mut samples) = (0, 0, 0);
+    for k in 0..24 {
+        let t = std::f64::consts::TAU * f64::from(k) / 24.0;
+        let p = ring_centre + (DVec3::X * t.cos() + DVec3::Y * t.sin()) * ring_radius;
+        let at = pinhole(&camera, rect, p);
+        if !rect.shrink(4.0).contains(at) {
+            continue;
+        }
+        samples += 1;
+        in_window += usize::from(near(&window, at, egui::Pos2::ZERO));
+        in_frame += usize::from(near(&image, at, rect.min));
+    }
+    assert!(samples >= 16, "{samples} outline samples in view");
+    assert_eq!(
+        in_window, samples,
+        "the outline lies where the f64 projection says"
+    );
+    assert_eq!(
+        in_frame, 0,
+        "the frame (what screenshots save) has no helpers"
+    );
+    // Off in the View menu: the outline is gone.
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::ShowHelpers(false));
+    harness.run();
+    let window = harness.render().expect("the window renders");
+    let left = (0..24)
+        .map(|k| {
+            let t = std::f64::consts::TAU * f64::from(k) / 24.0;
+            pinhole(
+                &camera,
+                rect,
+                ring_centre + (DVec3::X * t.cos() + DVec3::Y * t.sin()) * ring_radius,
+            )
+        })
+        .filter(|&at| rect.shrink(4.0).contains(at) && near(&window, at, egui::Pos2::ZERO))
+        .count();
+    assert_eq!(left, 0);
+}

@@ -791,6 +791,10 @@ fn a_session_that_cannot_be_written_is_reported() {
 #[test]
 fn the_window_shows_the_viewport_frame_byte_for_byte() {
     let Some(mut harness) = editor() else { return };
+    // The selected light's helpers are painted over the frame on purpose: off for this one.
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::ShowHelpers(false));
     harness.run();
     let window = harness.render().expect("the window renders");
     let frame = frame(&harness);

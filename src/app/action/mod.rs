@@ -52,6 +52,8 @@ pub enum Action {
     MoveLightToView,
     /// Turn the view toward the selected light (navigation, not an edit).
     FrameSelected,
+    /// Draw the selected light's helpers (range sphere, cones, sun arrow) or not.
+    ShowHelpers(bool),
     /// Attach a spotlight to the camera, or detach it where the camera puts it now.
     AttachToCamera {
         /// Which spotlight.
@@ -184,6 +186,7 @@ impl LightlabApp {
                 self.doc.step(scene, selection);
             }
             Action::FrameSelected => self.frame_selected(),
+            Action::ShowHelpers(on) => self.nav.show_helpers = on,
             Action::AttachToCamera { spot, attached } => self.attach_to_camera(spot, attached),
             Action::SetMapFile(slot, path) => self.set_map_file(slot, &path),
             Action::PickMap(slot) => {
