@@ -13,6 +13,7 @@ pub mod action;
 pub mod camera_control;
 mod composite;
 mod files;
+pub mod gizmo;
 pub mod helpers;
 pub mod history;
 pub mod messages;
@@ -142,6 +143,8 @@ pub struct LightlabApp {
     close_now: bool,
     /// The last screenshot written (for tests and the status bar).
     pub last_screenshot: Option<PathBuf>,
+    /// The gizmo drag in progress.
+    gizmo: Option<gizmo::Drag>,
     smoke: Option<smoke::Smoke>,
     /// The Quality window (the quick accuracy/cost report).
     pub quality: quality::Quality,
@@ -311,6 +314,7 @@ impl LightlabApp {
             allow_close: false,
             close_now: false,
             last_screenshot: None,
+            gizmo: None,
             smoke: smoke::Smoke::from_env(),
             quality: quality::Quality::default(),
             data: None,

@@ -7,6 +7,7 @@
 use super::action::{Action, Decision, Origin};
 use super::messages::Level;
 use super::panels;
+use super::panels::lights::Selection;
 use super::shortcuts;
 use super::viewport::Viewport;
 use super::{LightlabApp, Window, camera_control};
@@ -163,6 +164,58 @@ impl LightlabApp {
     }
 
     /// The viewport: navigation, the frame, its overlay.
+    /// Starts, continues or ends a drag of the selected light's gizmo; true while one is on.
+    fn gizmo_input(
+        &mut self,
+        rect: egui::Rect,
+        response: &egui::Response,
+        actions: &mut Vec<Action>,
+    ) -> bool {
+        let scene = self.render_scene();
+        let view = super::picking::View {
+            camera: &scene.camera,
+            rect,
+        };
+        let selection = self.doc.selection();
+        let (origin, ctrl) = response
+            .ctx
+            .input(|i| (i.pointer.press_origin(), i.modifiers.command));
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let (Some(p), Some(origin)) = (super::gizmo::movable(&scene, selection), origin)
+            && let Some(axis) = super::gizmo::grab(&view, p, origin)
+            && let Some(t0) = super::gizmo::axis_parameter(&view, p, axis, origin)
+        {
+            self.gizmo = Some(super::gizmo::Drag {
+                light: selection,
+                axis,
+                start: p,
+                t0,
+            });
+        }
+        let Some(drag) = self.gizmo else {
+            return false;
+        };
+        if !response.dragged_by(egui::PointerButton::Primary) || drag.light != selection {
+            self.gizmo = None;
+            return false;
+        }
+        if let Some(pos) = response.interact_pointer_pos()
+            && let Some(p) = super::gizmo::dragged_to(&view, &drag, pos, ctrl)
+        {
+            let mut edited = self.doc.scene().clone();
+            let p = p.as_vec3().to_array();
+            match drag.light {
+                Selection::Point(i) => edited.point_lights[i].position = p,
+                Selection::Spot(i) => edited.spot_lights[i].position = p,
+                Selection::Sun => {}
+            }
+            if &edited != self.doc.scene() {
+                actions.push(Action::Edit(Box::new(edited)));
+            }
+        }
+        true
+    }
+
     /// The View menu: shader reload, helpers, windows.
     fn view_menu(&self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let dir = Self::shader_dir();
@@ -196,7 +249,9 @@ impl LightlabApp {
     pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
-        let (_, animating) = self.nav.control.update(&mut self.nav.view, &response);
+        // A drag on a gizmo handle moves the light, not the camera.
+        let moving_light = self.gizmo_input(rect, &response, actions);
+        let animating = !moving_light && self.nav.control.update(&mut self.nav.view, &response).1;
         if animating {
             ui.ctx().request_repaint();
         }
@@ -225,12 +280,15 @@ impl LightlabApp {
         for problem in v.renderer.take_texture_problems() {
             self.messages.warn(problem);
         }
+        let view = super::picking::View {
+            camera: &scene.camera,
+            rect,
+        };
         if self.nav.show_helpers {
-            let view = super::picking::View {
-                camera: &scene.camera,
-                rect,
-            };
             super::helpers::paint(ui.painter(), &view, &scene, self.doc.selection());
+        }
+        if let Some(p) = super::gizmo::movable(&scene, self.doc.selection()) {
+            super::gizmo::paint(ui.painter(), &view, p, self.gizmo.map(|d| d.axis));
         }
         let info = overlay_info(v, v.renderer.supported_samples(scene.render.msaa));
         overlay_text(
@@ -449,9 +507,9 @@ fn pick(
         && let Some(light) = view.light_at(scene, pos)
     {
         let name = match light {
-            panels::lights::Selection::Point(i) => &scene.point_lights[i].name,
-            panels::lights::Selection::Spot(i) => &scene.spot_lights[i].name,
-            panels::lights::Selection::Sun => return,
+            Selection::Point(i) => &scene.point_lights[i].name,
+            Selection::Spot(i) => &scene.spot_lights[i].name,
+            Selection::Sun => return,
         };
         response.clone().on_hover_text_at_pointer(name.as_str());
     }

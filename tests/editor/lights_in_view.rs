@@ -262,3 +262,88 @@ fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots(
         .count();
     assert_eq!(left, 0);
 }
+
+/// Presses at `from`, moves by `by` in five steps (with `modifiers`), releases.
+fn drag(
+    harness: &mut Harness<'_, LightlabApp>,
+    from: egui::Pos2,
+    by: egui::Vec2,
+    modifiers: egui::Modifiers,
+) {
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers,
+    };
+    harness.hover_at(from);
+    harness.step();
+    harness.event(egui::Event::ModifiersChanged(modifiers));
+    harness.event(button(from, true));
+    harness.step();
+    for i in 1..=5 {
+        harness.event(egui::Event::PointerMoved(from + by * (i as f32 / 5.0)));
+        harness.step();
+    }
+    harness.event(button(from + by, false));
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run();
+}
+
+#[test]
+fn dragging_the_x_handle_moves_the_light_along_x_by_the_pointers_distance() {
+    let Some(mut harness) = editor() else { return };
+    let mut edited = harness.state().scene().clone();
+    edited.point_lights[0].position = [0.1, 0.1, 1.0];
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::Edit(Box::new(edited)));
+    select(&mut harness, "Point light 0");
+    let before = harness.state().scene().point_lights[0].position;
+    let rect = viewport_rect(&harness);
+    let scene = harness.state().render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let handles = lightlab::app::gizmo::handles(&view, v3(before)).expect("in front");
+    let (_, a, b) = handles[0];
+    let grip = a + (b - a) * 0.7;
+    let dx = 40.0;
+    drag(
+        &mut harness,
+        grip,
+        egui::vec2(dx, 0.0),
+        egui::Modifiers::NONE,
+    );
+    let after = harness.state().scene().point_lights[0].position;
+    // The camera looks down -z, so 40 points across the screen at depth 2 are
+    // 40 · (2 · 2 · tan 22.5°) / height world units along x.
+    let depth = 3.0 - 1.0;
+    let expected =
+        f64::from(dx) * 2.0 * depth * (22.5_f64).to_radians().tan() / f64::from(rect.height());
+    let moved = f64::from(after[0] - before[0]);
+    assert!(
+        (moved - expected).abs() <= 0.03 * expected,
+        "moved {moved}, the pointer {expected}"
+    );
+    assert_eq!((after[1], after[2]), (before[1], before[2]), "x only");
+    // One drag, one undo step, back exactly.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().point_lights[0].position, before);
+    // Ctrl snaps x to 0.25 units.
+    drag(
+        &mut harness,
+        grip,
+        egui::vec2(33.0, 0.0),
+        egui::Modifiers::COMMAND,
+    );
+    let snapped = harness.state().scene().point_lights[0].position;
+    let steps = f64::from(snapped[0]) / 0.25;
+    assert!((steps - steps.round()).abs() < 1e-4, "{snapped:?}");
+    assert!(snapped[0] > before[0]);
+    assert_eq!((snapped[1], snapped[2]), (before[1], before[2]));
+    // The camera did not move with either drag.
+    assert_eq!(harness.state().render_scene().camera, scene.camera);
+}
