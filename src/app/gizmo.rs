@@ -1,13 +1,16 @@
 //! The translate gizmo of the selected point light or spotlight: three axis handles (x red,
 //! y green, z blue) from the light's centre. Dragging one moves the light along that axis
 //! only, by the distance the pointer moved in the scene (the point of the axis nearest the
-//! pointer's ray); holding Ctrl snaps the coordinate to 0.25 units. Every frame of a drag is
+//! pointer's ray); holding Ctrl snaps the coordinate to 0.25 units. A spotlight also has an
+//! aim handle (white, along its direction): dragging it points the light at the pointer (on
+//! the plane through the handle facing the view); Ctrl snaps azimuth and elevation to 5°. Every frame of a drag is
 //! an `Action::Edit`, and the drag as a whole is one undo step (the editor's gesture rule).
 //! Written for lightlab: transform-gizmo 0.9 needs egui 0.34 and a newer Rust than the 1.95
 //! here.
 
 use glam::DVec3;
 
+use super::action::Action;
 use super::panels::lights::Selection;
 use super::picking::View;
 use crate::scene::Scene;
@@ -18,6 +21,10 @@ pub const HANDLE_POINTS: f32 = 70.0;
 pub const GRAB_POINTS: f32 = 6.0;
 /// Ctrl snaps a dragged coordinate to multiples of this (world units).
 pub const SNAP: f64 = 0.25;
+/// Ctrl snaps an aimed direction's azimuth and elevation to multiples of this (degrees).
+pub const SNAP_DEG: f64 = 5.0;
+/// Which handle is dragged: an axis (0, 1, 2: x, y, z) or a spotlight's aim.
+pub const AIM: usize = 3;
 
 const AXES: [DVec3; 3] = [DVec3::X, DVec3::Y, DVec3::Z];
 const COLOURS: [egui::Color32; 3] = [
@@ -31,11 +38,12 @@ const COLOURS: [egui::Color32; 3] = [
 pub struct Drag {
     /// The light being moved.
     pub light: Selection,
-    /// 0, 1, 2: x, y, z.
+    /// 0, 1, 2: x, y, z; [`AIM`]: the spotlight's aim handle.
     pub axis: usize,
     /// Its position when the drag began.
     pub start: DVec3,
-    /// The axis parameter under the pointer when the drag began.
+    /// The axis parameter under the pointer when the drag began (the aim handle: its tip's
+    /// depth then).
     pub t0: f64,
 }
 
@@ -55,22 +63,86 @@ pub fn movable(scene: &Scene, selection: Selection) -> Option<DVec3> {
     Some(DVec3::from(p.map(f64::from)))
 }
 
-/// The three handles on screen: (axis, from, to), or None where the light is behind the eye.
+/// The selected spotlight's direction (unit), if it has an aim handle.
 #[must_use]
-pub fn handles(view: &View<'_>, p: DVec3) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
-    let centre = view.project(p)?;
+pub fn aim_direction(scene: &Scene, selection: Selection) -> Option<DVec3> {
+    let Selection::Spot(i) = selection else {
+        return None;
+    };
+    let l = scene.spot_lights.get(i).filter(|l| !l.attach_to_camera)?;
+    DVec3::from(l.direction.map(f64::from)).try_normalize()
+}
+
+/// A handle's world length at `p` (so it is [`HANDLE_POINTS`] long on screen).
+fn handle_length(view: &View<'_>, p: DVec3) -> f64 {
     let b = view.camera.basis_f64();
     let depth = (p - b.eye).dot(b.front).max(1e-6);
     // World units per point at the light's depth.
     let per_point = 2.0 * depth * (f64::from(view.camera.fov_deg).to_radians() / 2.0).tan()
         / f64::from(view.rect.height().max(1.0));
-    let length = f64::from(HANDLE_POINTS) * per_point;
-    Some(
-        AXES.iter()
-            .enumerate()
-            .filter_map(|(k, a)| Some((k, centre, view.project(p + *a * length)?)))
-            .collect(),
-    )
+    f64::from(HANDLE_POINTS) * per_point
+}
+
+/// The handles on screen: (handle, from, to), the aim handle last where `aim` is given; None
+/// where the light is behind the eye.
+#[must_use]
+pub fn handles(
+    view: &View<'_>,
+    p: DVec3,
+    aim: Option<DVec3>,
+) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
+    let centre = view.project(p)?;
+    let length = handle_length(view, p);
+    let mut out: Vec<_> = AXES
+        .iter()
+        .enumerate()
+        .filter_map(|(k, a)| Some((k, centre, view.project(p + *a * length)?)))
+        .collect();
+    if let Some(d) = aim
+        && let Some(tip) = view.project(p + d * length * 1.5)
+    {
+        out.push((AIM, centre, tip));
+    }
+    Some(out)
+}
+
+/// The direction from `apex` to the pointer, on the plane facing the view at `depth` (the
+/// aim handle's tip's when the drag began; Ctrl: azimuth and elevation snapped to
+/// [`SNAP_DEG`]).
+#[must_use]
+pub fn aimed(
+    view: &View<'_>,
+    apex: DVec3,
+    depth: f64,
+    pos: egui::Pos2,
+    snap: bool,
+) -> Option<DVec3> {
+    let b = view.camera.basis_f64();
+    let ray = view.ray(pos);
+    let denom = ray.dot(b.front);
+    if denom.abs() < 1e-9 {
+        return None;
+    }
+    let s = depth / denom;
+    let d = (b.eye + ray * s - apex).try_normalize()?;
+    if !snap {
+        return Some(d);
+    }
+    let step = SNAP_DEG.to_radians();
+    let azimuth = (d.z.atan2(d.x) / step).round() * step;
+    let elevation = (d.y.clamp(-1.0, 1.0).asin() / step).round() * step;
+    Some(DVec3::new(
+        azimuth.cos() * elevation.cos(),
+        elevation.sin(),
+        azimuth.sin() * elevation.cos(),
+    ))
+}
+
+/// How far ahead of the eye the aim handle's tip is (along the view).
+#[must_use]
+pub fn aim_depth(view: &View<'_>, apex: DVec3, direction: DVec3) -> f64 {
+    let b = view.camera.basis_f64();
+    (apex + direction * handle_length(view, apex) * 1.5 - b.eye).dot(b.front)
 }
 
 fn segment_distance(p: egui::Pos2, a: egui::Pos2, b: egui::Pos2) -> f32 {
@@ -81,8 +153,8 @@ fn segment_distance(p: egui::Pos2, a: egui::Pos2, b: egui::Pos2) -> f32 {
 
 /// The handle under `pos`, if any (the nearest).
 #[must_use]
-pub fn grab(view: &View<'_>, p: DVec3, pos: egui::Pos2) -> Option<usize> {
-    handles(view, p)?
+pub fn grab(view: &View<'_>, p: DVec3, aim: Option<DVec3>, pos: egui::Pos2) -> Option<usize> {
+    handles(view, p, aim)?
         .into_iter()
         .map(|(k, a, b)| (segment_distance(pos, a, b), k))
         .filter(|(d, _)| *d <= GRAB_POINTS)
@@ -114,11 +186,114 @@ pub fn dragged_to(view: &View<'_>, drag: &Drag, pos: egui::Pos2, snap: bool) -> 
 }
 
 /// Paints the handles of the light at `p` (the dragged one brighter).
-pub fn paint(painter: &egui::Painter, view: &View<'_>, p: DVec3, active: Option<usize>) {
+pub fn paint(
+    painter: &egui::Painter,
+    view: &View<'_>,
+    p: DVec3,
+    aim: Option<DVec3>,
+    active: Option<usize>,
+) {
     let painter = painter.with_clip_rect(view.rect);
-    for (k, a, b) in handles(view, p).unwrap_or_default() {
+    for (k, a, b) in handles(view, p, aim).unwrap_or_default() {
         let width = if active == Some(k) { 4.0 } else { 2.5 };
-        painter.line_segment([a, b], egui::Stroke::new(width, COLOURS[k]));
-        painter.circle_filled(b, 4.0, COLOURS[k]);
+        let colour = COLOURS.get(k).copied().unwrap_or(egui::Color32::WHITE);
+        painter.line_segment([a, b], egui::Stroke::new(width, colour));
+        painter.circle_filled(b, if k == AIM { 6.0 } else { 4.0 }, colour);
+    }
+}
+
+impl super::LightlabApp {
+    /// Starts, continues or ends a drag of the selected light's gizmo, and carries out an
+    /// Alt+click aim; true while a drag is on (the camera then stays put).
+    pub(super) fn gizmo_input(
+        &mut self,
+        rect: egui::Rect,
+        response: &egui::Response,
+        actions: &mut Vec<Action>,
+    ) -> bool {
+        let scene = self.render_scene();
+        let view = View {
+            camera: &scene.camera,
+            rect,
+        };
+        let selection = self.doc.selection();
+        let (origin, ctrl, alt) = response.ctx.input(|i| {
+            (
+                i.pointer.press_origin(),
+                i.modifiers.command,
+                i.modifiers.alt,
+            )
+        });
+        let aim = aim_direction(&scene, selection);
+        if alt && response.clicked() {
+            // Alt+click on a container points the selected spotlight at that spot.
+            if let (Selection::Spot(i), Some(pos), Some(_)) =
+                (selection, response.interact_pointer_pos(), aim)
+                && let Some(target) = view.surface_under(&scene, pos)
+            {
+                let apex = DVec3::from(scene.spot_lights[i].position.map(f64::from));
+                if let Some(d) = (target - apex).try_normalize() {
+                    self.edit_light(actions, |s| {
+                        s.spot_lights[i].direction = d.as_vec3().to_array();
+                    });
+                }
+            }
+            return false;
+        }
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let (Some(p), Some(origin)) = (movable(&scene, selection), origin)
+            && let Some(axis) = grab(&view, p, aim, origin)
+            && let Some(t0) = if axis == AIM {
+                aim.map(|d| aim_depth(&view, p, d))
+            } else {
+                axis_parameter(&view, p, axis, origin)
+            }
+        {
+            self.gizmo = Some(Drag {
+                light: selection,
+                axis,
+                start: p,
+                t0,
+            });
+        }
+        let Some(drag) = self.gizmo else {
+            return false;
+        };
+        if !response.dragged_by(egui::PointerButton::Primary) || drag.light != selection {
+            self.gizmo = None;
+            return false;
+        }
+        let Some(pos) = response.interact_pointer_pos() else {
+            return true;
+        };
+        match drag.light {
+            Selection::Spot(i) if drag.axis == AIM => {
+                if let Some(d) = aimed(&view, drag.start, drag.t0, pos, ctrl) {
+                    self.edit_light(actions, |s| {
+                        s.spot_lights[i].direction = d.as_vec3().to_array();
+                    });
+                }
+            }
+            light => {
+                if let Some(p) = dragged_to(&view, &drag, pos, ctrl) {
+                    let p = p.as_vec3().to_array();
+                    self.edit_light(actions, |s| match light {
+                        Selection::Point(i) => s.point_lights[i].position = p,
+                        Selection::Spot(i) => s.spot_lights[i].position = p,
+                        Selection::Sun => {}
+                    });
+                }
+            }
+        }
+        true
+    }
+
+    /// Pushes the edit `change` makes to the document's scene, if it changes anything.
+    fn edit_light(&self, actions: &mut Vec<Action>, change: impl FnOnce(&mut Scene)) {
+        let mut edited = self.doc.scene().clone();
+        change(&mut edited);
+        if &edited != self.doc.scene() {
+            actions.push(Action::Edit(Box::new(edited)));
+        }
     }
 }

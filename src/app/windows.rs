@@ -164,58 +164,6 @@ impl LightlabApp {
     }
 
     /// The viewport: navigation, the frame, its overlay.
-    /// Starts, continues or ends a drag of the selected light's gizmo; true while one is on.
-    fn gizmo_input(
-        &mut self,
-        rect: egui::Rect,
-        response: &egui::Response,
-        actions: &mut Vec<Action>,
-    ) -> bool {
-        let scene = self.render_scene();
-        let view = super::picking::View {
-            camera: &scene.camera,
-            rect,
-        };
-        let selection = self.doc.selection();
-        let (origin, ctrl) = response
-            .ctx
-            .input(|i| (i.pointer.press_origin(), i.modifiers.command));
-        if response.drag_started_by(egui::PointerButton::Primary)
-            && let (Some(p), Some(origin)) = (super::gizmo::movable(&scene, selection), origin)
-            && let Some(axis) = super::gizmo::grab(&view, p, origin)
-            && let Some(t0) = super::gizmo::axis_parameter(&view, p, axis, origin)
-        {
-            self.gizmo = Some(super::gizmo::Drag {
-                light: selection,
-                axis,
-                start: p,
-                t0,
-            });
-        }
-        let Some(drag) = self.gizmo else {
-            return false;
-        };
-        if !response.dragged_by(egui::PointerButton::Primary) || drag.light != selection {
-            self.gizmo = None;
-            return false;
-        }
-        if let Some(pos) = response.interact_pointer_pos()
-            && let Some(p) = super::gizmo::dragged_to(&view, &drag, pos, ctrl)
-        {
-            let mut edited = self.doc.scene().clone();
-            let p = p.as_vec3().to_array();
-            match drag.light {
-                Selection::Point(i) => edited.point_lights[i].position = p,
-                Selection::Spot(i) => edited.spot_lights[i].position = p,
-                Selection::Sun => {}
-            }
-            if &edited != self.doc.scene() {
-                actions.push(Action::Edit(Box::new(edited)));
-            }
-        }
-        true
-    }
-
     /// The View menu: shader reload, helpers, windows.
     fn view_menu(&self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let dir = Self::shader_dir();
@@ -288,7 +236,8 @@ impl LightlabApp {
             super::helpers::paint(ui.painter(), &view, &scene, self.doc.selection());
         }
         if let Some(p) = super::gizmo::movable(&scene, self.doc.selection()) {
-            super::gizmo::paint(ui.painter(), &view, p, self.gizmo.map(|d| d.axis));
+            let aim = super::gizmo::aim_direction(&scene, self.doc.selection());
+            super::gizmo::paint(ui.painter(), &view, p, aim, self.gizmo.map(|d| d.axis));
         }
         let info = overlay_info(v, v.renderer.supported_samples(scene.render.msaa));
         overlay_text(

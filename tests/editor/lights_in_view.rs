@@ -306,7 +306,7 @@ fn dragging_the_x_handle_moves_the_light_along_x_by_the_pointers_distance() {
         camera: &scene.camera,
         rect,
     };
-    let handles = lightlab::app::gizmo::handles(&view, v3(before)).expect("in front");
+    let handles = lightlab::app::gizmo::handles(&view, v3(before), None).expect("in front");
     let (_, a, b) = handles[0];
     let grip = a + (b - a) * 0.7;
     let dx = 40.0;
@@ -346,4 +346,74 @@ fn dragging_the_x_handle_moves_the_light_along_x_by_the_pointers_distance() {
     assert_eq!((snapped[1], snapped[2]), (before[1], before[2]));
     // The camera did not move with either drag.
     assert_eq!(harness.state().render_scene().camera, scene.camera);
+}
+
+#[test]
+fn the_aim_handle_turns_a_spotlight_toward_the_pointer_and_alt_click_aims_it() {
+    let Some(mut harness) = editor() else { return };
+    harness.get_by_label("+ Spotlight").click();
+    harness.run();
+    let rect = viewport_rect(&harness);
+    let scene = harness.state().render_scene();
+    let i = scene.spot_lights.len() - 1;
+    let selection = harness.state().document().selection();
+    assert_eq!(selection, Selection::Spot(i));
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let apex = v3(scene.spot_lights[i].position);
+    let d0 = v3(scene.spot_lights[i].direction).normalize();
+    let handles = lightlab::app::gizmo::handles(&view, apex, Some(d0)).expect("in front");
+    let &(_, _, tip) = handles
+        .iter()
+        .find(|h| h.0 == lightlab::app::gizmo::AIM)
+        .expect("an aim handle");
+    let by = egui::vec2(60.0, -30.0);
+    drag(&mut harness, tip, by, egui::Modifiers::NONE);
+    let d1 = v3(harness.state().scene().spot_lights[i].direction).normalize();
+    assert!(d1.dot(d0) < 0.999, "the light turned");
+    // It points at the pointer: the line from the apex along the new direction crosses the
+    // screen where the pointer let go.
+    let depth = lightlab::app::gizmo::aim_depth(&view, apex, d0);
+    let b = scene.camera.basis_f64();
+    let k = (depth - (apex - b.eye).dot(b.front)) / d1.dot(b.front);
+    let seen = view.project(apex + d1 * k).expect("in front");
+    assert!(seen.distance(tip + by) < 1.0, "{seen:?} vs {:?}", tip + by);
+    // One drag is one undo step.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    let back = v3(harness.state().scene().spot_lights[i].direction).normalize();
+    assert!(back.dot(d0) > 1.0 - 1e-9);
+    // Ctrl snaps azimuth and elevation to 5 degrees.
+    drag(&mut harness, tip, by, egui::Modifiers::COMMAND);
+    let d2 = v3(harness.state().scene().spot_lights[i].direction).normalize();
+    let azimuth = d2.z.atan2(d2.x).to_degrees() / 5.0;
+    let elevation = d2.y.asin().to_degrees() / 5.0;
+    assert!((azimuth - azimuth.round()).abs() < 1e-3, "{azimuth}");
+    assert!((elevation - elevation.round()).abs() < 1e-3, "{elevation}");
+    // Alt+click on a container points the light at that spot.
+    let target_at = rect.center() + egui::vec2(90.0, 60.0);
+    let target = view
+        .surface_under(&scene, target_at)
+        .expect("a container there");
+    harness.hover_at(target_at);
+    harness.step();
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos: target_at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::ALT,
+        });
+        harness.event(egui::Event::ModifiersChanged(if pressed {
+            egui::Modifiers::ALT
+        } else {
+            egui::Modifiers::NONE
+        }));
+        harness.step();
+    }
+    harness.run();
+    let d3 = v3(harness.state().scene().spot_lights[i].direction).normalize();
+    assert!(d3.dot((target - apex).normalize()) > 0.9999, "{d3}");
 }

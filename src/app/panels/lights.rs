@@ -228,7 +228,8 @@ fn row_ui(
 }
 
 /// Where a new light goes in `view`: a point light ahead of the eye, halfway to the surface
-/// under the view's centre (at most [`NEW_LIGHT_DISTANCE`] ahead); a spotlight above the eye,
+/// under the view's centre (at most [`NEW_LIGHT_DISTANCE`] ahead); a spotlight just ahead of
+/// and above the eye,
 /// aimed at that surface (or along the view where there is none).
 #[must_use]
 pub fn placement(scene: &Scene, view: &crate::scene::Camera) -> ([f32; 3], [f32; 3], [f32; 3]) {
@@ -238,7 +239,8 @@ pub fn placement(scene: &Scene, view: &crate::scene::Camera) -> ([f32; 3], [f32;
         .filter(|t| t.is_finite());
     let ahead = hit.map_or(NEW_LIGHT_DISTANCE, |t| (t / 2.0).min(NEW_LIGHT_DISTANCE));
     let point = b.eye + b.front * ahead;
-    let spot = b.eye + b.up * 0.5;
+    // A little ahead and above the eye, so it and its handles are in view.
+    let spot = b.eye + b.front * (ahead * 0.6).min(1.5) + b.up * 0.15;
     let aim = hit.map_or(b.front, |t| {
         (b.eye + b.front * t - spot)
             .try_normalize()
