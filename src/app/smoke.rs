@@ -6,10 +6,12 @@
 //! `first_frame_ms`, `window_frame_ms`, `window_frame_ms_without_scene`, `scene_ms` (the
 //! median of the frames' GPU timestamps), `drag_updates_per_s`, `drag_scene_ms`,
 //! `longest_frame_ms_after_add_light` and `viewport`), captures the window's own framebuffer
-//! into the PNG and quits.
+//! into the PNG and quits, with the scene as it was before the drag (and, with
+//! `LIGHTLAB_SMOKE_SELECT_POINT=i`, point light i selected and framed: its editor, helpers
+//! and gizmo).
 //! The capture comes from eframe's screenshot command, so it shows exactly what a user sees.
 //! `LIGHTLAB_SMOKE_WINDOW=WxH` sets the window size for measurements, and
-//! `LIGHTLAB_SMOKE_SELECT_POINT=i` opens point light i's editor.
+//! `LIGHTLAB_SMOKE_SELECT_POINT=i` shows point light i (see above).
 
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -37,7 +39,12 @@ enum Phase {
     Drag,
     /// A point light added: the frames after it, which build its pipeline.
     AddLight,
-    /// Measured; capture the window and quit.
+    /// Measured: the scene as it was before the drag comes back (and the light to show is
+    /// selected), so the capture shows the preset.
+    Restore,
+    /// The selected light framed (with `LIGHTLAB_SMOKE_SELECT_POINT`), its gizmo in view.
+    Frame,
+    /// Capture the window and quit.
     Done,
 }
 
@@ -70,6 +77,10 @@ pub struct Smoke {
     drag_updates_per_s: f64,
     longest_after_add_ms: f64,
     requested: bool,
+    /// The scene before the drag, restored before the capture.
+    original: Option<crate::scene::Scene>,
+    /// The point light to select before the capture (`LIGHTLAB_SMOKE_SELECT_POINT`).
+    select: Option<usize>,
 }
 
 /// Frames of the drag and of the frames after adding a light.
@@ -103,6 +114,10 @@ impl Smoke {
             drag_updates_per_s: 0.0,
             longest_after_add_ms: 0.0,
             requested: false,
+            original: None,
+            select: std::env::var("LIGHTLAB_SMOKE_SELECT_POINT")
+                .ok()
+                .and_then(|i| i.parse().ok()),
         })
     }
 
@@ -163,6 +178,9 @@ impl Smoke {
                 SmokeStep::default()
             }
             Phase::Drag => {
+                if self.original.is_none() {
+                    self.original = Some(scene.clone());
+                }
                 if let Some(t) = last {
                     self.drag_scene_ms.push(t.as_secs_f64() * 1e3);
                 }
@@ -187,8 +205,30 @@ impl Smoke {
                         action: None,
                     };
                 }
+                self.next(Phase::Restore, now, rendered);
+                SmokeStep {
+                    render: true,
+                    action: self
+                        .original
+                        .take()
+                        .map(|s| crate::app::Action::Edit(Box::new(s))),
+                }
+            }
+            Phase::Restore => {
+                self.next(Phase::Frame, now, rendered);
+                SmokeStep {
+                    render: true,
+                    action: self.select.map(|i| {
+                        crate::app::Action::Select(crate::app::panels::lights::Selection::Point(i))
+                    }),
+                }
+            }
+            Phase::Frame => {
                 self.next(Phase::Done, now, rendered);
-                SmokeStep::default()
+                SmokeStep {
+                    render: true,
+                    action: self.select.map(|_| crate::app::Action::FrameSelected),
+                }
             }
             Phase::Done => {
                 self.finish(ctx, size);
