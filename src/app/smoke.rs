@@ -214,26 +214,31 @@ impl Smoke {
                         .map(|s| crate::app::Action::Edit(Box::new(s))),
                 }
             }
-            Phase::Restore => {
-                self.next(Phase::Frame, now, rendered);
-                SmokeStep {
-                    render: true,
-                    action: self.select.map(|i| {
-                        crate::app::Action::Select(crate::app::panels::lights::Selection::Point(i))
-                    }),
-                }
-            }
-            Phase::Frame => {
-                self.next(Phase::Done, now, rendered);
-                SmokeStep {
-                    render: true,
-                    action: self.select.map(|_| crate::app::Action::FrameSelected),
-                }
-            }
+            Phase::Restore | Phase::Frame => self.show_selected(now, rendered),
             Phase::Done => {
                 self.finish(ctx, size);
                 SmokeStep::default()
             }
+        }
+    }
+
+    /// Selects, then frames, the light `LIGHTLAB_SMOKE_SELECT_POINT` names.
+    fn show_selected(&mut self, now: Instant, rendered: u64) -> SmokeStep {
+        let (next, action) = if self.phase == Phase::Restore {
+            let select = self.select.map(|i| {
+                crate::app::Action::Select(crate::app::panels::lights::Selection::Point(i))
+            });
+            (Phase::Frame, select)
+        } else {
+            (
+                Phase::Done,
+                self.select.map(|_| crate::app::Action::FrameSelected),
+            )
+        };
+        self.next(next, now, rendered);
+        SmokeStep {
+            render: true,
+            action,
         }
     }
 
