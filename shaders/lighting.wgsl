@@ -358,8 +358,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
             color = sum.specular * specular_texel;
         }
         case 4u: {
-            // log10(Σ F_att) / 3 + 1: 0.001 maps to 0, 1 to 1.
-            color = false_color(log2(max(att_sum, MIN_FALSE_COLOR_INPUT)) * 0.30102999566 / 3.0 + 1.0);
+            // log10(Σ F_att) / 2 + 0.5: 0.1 maps to 0, 10 to 1 (the classic scene's lights
+            // sum to 0.5-3 over its containers).
+            color = false_color(log2(max(att_sum, MIN_FALSE_COLOR_INPUT)) * 0.30102999566 / 2.0 + 0.5);
         }
         case 5u: {
             color = vec3f(spot_max);

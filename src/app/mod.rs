@@ -16,6 +16,7 @@ mod files;
 pub mod gizmo;
 pub mod helpers;
 pub mod history;
+pub mod legend;
 pub mod messages;
 pub mod panels;
 pub mod picking;

@@ -235,6 +235,7 @@ impl LightlabApp {
         if self.nav.show_helpers {
             super::helpers::paint(ui.painter(), &view, &scene, self.doc.selection());
         }
+        super::legend::paint(ui.painter(), rect, &scene);
         if let Some(p) = super::gizmo::movable(&scene, self.doc.selection()) {
             let aim = super::gizmo::aim_direction(&scene, self.doc.selection());
             super::gizmo::paint(ui.painter(), &view, p, aim, self.gizmo.map(|d| d.axis));

@@ -414,7 +414,7 @@ pub fn shade(lights: &Lights, f: &Fragment, p: &SpecularParams, view: DebugView)
         DebugView::Diffuse => sum.diffuse * f.diffuse_texel,
         DebugView::Specular => sum.specular * f.specular_texel,
         DebugView::Attenuation => false_color(
-            att_sum.max(MIN_FALSE_COLOR_INPUT).log2() * std::f64::consts::LOG10_2 / 3.0 + 1.0,
+            att_sum.max(MIN_FALSE_COLOR_INPUT).log2() * std::f64::consts::LOG10_2 / 2.0 + 0.5,
         ),
         DebugView::SpotIntensity => DVec3::splat(spot_max),
         DebugView::Normals => n * 0.5 + 0.5,

@@ -165,7 +165,7 @@ pub enum DebugView {
     Diffuse,
     /// Only the specular terms.
     Specular,
-    /// Σ F_att over point and spot lights in false colour (log scale, 0.001 blue to 1 red).
+    /// Σ F_att over point and spot lights in false colour (log scale, 0.1 blue to 10 red).
     Attenuation,
     /// The largest soft-edge intensity of any spotlight, as grey.
     SpotIntensity,

@@ -417,3 +417,64 @@ fn the_aim_handle_turns_a_spotlight_toward_the_pointer_and_alt_click_aims_it() {
     let d3 = v3(harness.state().scene().spot_lights[i].direction).normalize();
     assert!(d3.dot((target - apex).normalize()) > 0.9999, "{d3}");
 }
+
+#[test]
+fn the_attenuation_views_legend_shows_the_frames_colours() {
+    let Some(mut harness) = editor() else { return };
+    // One light whose F_att is 0.3 at every distance: every lit container shows the
+    // legend's colour at its 0.3 tick.
+    let mut edited = harness.state().scene().clone();
+    edited.render.debug_view = lightlab::scene::DebugView::Attenuation;
+    for (k, l) in edited.point_lights.iter_mut().enumerate() {
+        l.enabled = k == 0;
+    }
+    for l in &mut edited.spot_lights {
+        l.enabled = false;
+    }
+    edited.point_lights[0].attenuation = lightlab::scene::Attenuation::new(1.0 / 0.3, 0.0, 0.0);
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::Edit(Box::new(edited)));
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::ShowHelpers(false));
+    harness.run();
+    let scene = harness.state().render_scene();
+    let rect = viewport_rect(&harness);
+    let window = harness.render().expect("the window renders");
+    let image = frame(&harness);
+    let expected = lightlab::app::legend::colour_at(&scene, lightlab::app::legend::position(0.3));
+    let (w, h) = image.dimensions();
+    let centre = image.get_pixel(w / 2, h / 2);
+    let close = |p: &image::Rgba<u8>, c: egui::Color32| {
+        p.0[..3]
+            .iter()
+            .zip([c.r(), c.g(), c.b()])
+            .all(|(a, b)| a.abs_diff(b) <= 1)
+    };
+    assert!(close(centre, expected), "{centre:?} vs {expected:?}");
+    // The bar shows that colour at the 0.3 tick, and blue and red at its ends.
+    let ppp = harness.ctx.pixels_per_point();
+    let bar = lightlab::app::legend::bar_rect(rect);
+    let at = |t: f64| {
+        let y = bar.bottom() - t as f32 * bar.height();
+        let p = egui::pos2(bar.center().x, y.clamp(bar.top() + 1.0, bar.bottom() - 1.0)) * ppp;
+        *window.get_pixel(p.x as u32, p.y as u32)
+    };
+    assert!(close(&at(lightlab::app::legend::position(0.3)), expected));
+    let top = at(1.0);
+    let bottom = at(0.0);
+    assert!(top.0[0] > 240 && top.0[2] < 15, "{top:?}");
+    assert!(bottom.0[2] > 240 && bottom.0[0] < 15, "{bottom:?}");
+    // Any other view: no legend.
+    let mut full = harness.state().scene().clone();
+    full.render.debug_view = lightlab::scene::DebugView::Full;
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::Edit(Box::new(full)));
+    harness.run();
+    let window = harness.render().expect("the window renders");
+    let p = egui::pos2(bar.center().x, bar.bottom() - 2.0) * ppp;
+    let q = window.get_pixel(p.x as u32, p.y as u32);
+    assert!(!(q.0[2] > 240 && q.0[0] < 15), "{q:?}");
+}

@@ -1,0 +1,90 @@
+//! The attenuation view's legend: a colour bar beside the viewport's right edge with the
+//! Σ F_att each colour stands for. The colours come from the reference's `false_color` and
+//! the shader's mapping (log10(Σ F_att) / 2 + 0.5: 0.1 and less is blue, 10 and more is red), encoded
+//! as the frame is (sRGB in gamma-correct output), so the bar shows the frame's own colours.
+
+use crate::reference::shading::false_color;
+use crate::scene::{DebugView, OutputEncoding, Scene};
+
+/// The values the bar labels, from the top.
+pub const TICKS: [f64; 5] = [10.0, 3.0, 1.0, 0.3, 0.1];
+
+/// The bar's rectangle in a viewport of `rect` (points).
+#[must_use]
+pub fn bar_rect(rect: egui::Rect) -> egui::Rect {
+    let height = (rect.height() * 0.5).clamp(80.0, 320.0);
+    egui::Rect::from_min_size(
+        egui::pos2(rect.right() - 70.0, rect.center().y - height / 2.0),
+        egui::vec2(14.0, height),
+    )
+}
+
+/// Where in the bar (0 bottom, 1 top) Σ F_att = `value` sits.
+#[must_use]
+pub fn position(value: f64) -> f64 {
+    (value.max(1e-30).log10() / 2.0 + 0.5).clamp(0.0, 1.0)
+}
+
+/// The 8-bit colour the frame shows at bar position `t`, for `scene`'s output encoding.
+#[must_use]
+pub fn colour_at(scene: &Scene, t: f64) -> egui::Color32 {
+    let c = false_color(t);
+    let encode = |v: f64| {
+        let v = if scene.render.output == OutputEncoding::GammaCorrect {
+            crate::texels::linear_to_srgb(v)
+        } else {
+            v
+        };
+        (v.clamp(0.0, 1.0) * 255.0).round() as u8
+    };
+    egui::Color32::from_rgb(encode(c.x), encode(c.y), encode(c.z))
+}
+
+/// Paints the legend when `scene` shows the attenuation view.
+pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
+    if scene.render.debug_view != DebugView::Attenuation {
+        return;
+    }
+    let bar = bar_rect(rect);
+    let rows = bar.height().round().max(1.0) as usize;
+    for k in 0..rows {
+        let t = 1.0 - (k as f64 + 0.5) / rows as f64;
+        let y = bar.top() + k as f32;
+        painter.rect_filled(
+            egui::Rect::from_min_max(egui::pos2(bar.left(), y), egui::pos2(bar.right(), y + 1.0)),
+            0.0,
+            colour_at(scene, t),
+        );
+    }
+    let text = egui::Color32::from_gray(230);
+    let font = egui::FontId::monospace(11.0);
+    for v in TICKS {
+        let y = bar.bottom() - position(v) as f32 * bar.height();
+        painter.line_segment(
+            [egui::pos2(bar.right(), y), egui::pos2(bar.right() + 4.0, y)],
+            egui::Stroke::new(1.0, text),
+        );
+        // The ends stand for everything beyond them.
+        let label = if v >= TICKS[0] {
+            format!("≥{v}")
+        } else if v <= TICKS[TICKS.len() - 1] {
+            format!("≤{v}")
+        } else {
+            format!("{v}")
+        };
+        painter.text(
+            egui::pos2(bar.right() + 6.0, y),
+            egui::Align2::LEFT_CENTER,
+            label,
+            font.clone(),
+            text,
+        );
+    }
+    painter.text(
+        egui::pos2(bar.center().x, bar.top() - 6.0),
+        egui::Align2::CENTER_BOTTOM,
+        "Σ F_att",
+        font,
+        text,
+    );
+}
