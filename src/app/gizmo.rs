@@ -3,7 +3,10 @@
 //! only, by the distance the pointer moved in the scene (the point of the axis nearest the
 //! pointer's ray); holding Ctrl snaps the coordinate to 0.25 units. A spotlight also has an
 //! aim handle (white, along its direction): dragging it points the light at the pointer (on
-//! the plane through the handle facing the view); Ctrl snaps azimuth and elevation to 5°. Every frame of a drag is
+//! the plane through the handle facing the view); Ctrl snaps azimuth and elevation to 5°.
+//! The ring at the centre moves the light freely in the plane facing the view (Ctrl: every
+//! coordinate snapped). The sun has only an aim handle, a few units ahead of the eye, low on
+//! the right of the view. Every frame of a drag is
 //! an `Action::Edit`, and the drag as a whole is one undo step (the editor's gesture rule).
 //! Written for lightlab: transform-gizmo 0.9 needs egui 0.34 and a newer Rust than the 1.95
 //! here.
@@ -23,8 +26,13 @@ pub const GRAB_POINTS: f32 = 6.0;
 pub const SNAP: f64 = 0.25;
 /// Ctrl snaps an aimed direction's azimuth and elevation to multiples of this (degrees).
 pub const SNAP_DEG: f64 = 5.0;
-/// Which handle is dragged: an axis (0, 1, 2: x, y, z) or a spotlight's aim.
+/// Which handle is dragged: an axis (0, 1, 2: x, y, z), a spotlight's or the sun's aim, or
+/// the centre (free move parallel to the view).
 pub const AIM: usize = 3;
+/// The centre handle: moves the light in the plane facing the view.
+pub const FREE: usize = 4;
+/// How far ahead of the eye the sun's direction handle sits (world units).
+pub const SUN_HANDLE_DISTANCE: f64 = 4.0;
 
 const AXES: [DVec3; 3] = [DVec3::X, DVec3::Y, DVec3::Z];
 const COLOURS: [egui::Color32; 3] = [
@@ -45,6 +53,53 @@ pub struct Drag {
     /// The axis parameter under the pointer when the drag began (the aim handle: its tip's
     /// depth then).
     pub t0: f64,
+    /// The point under the pointer when the drag began, on the plane through `start` facing
+    /// the view (the centre handle).
+    pub grip: DVec3,
+}
+
+/// What the gizmo of a selection works on: the point its handles start from, the direction
+/// its aim handle shows, and whether it has axis and centre handles (the sun has only aim).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target {
+    /// Where the handles start.
+    pub at: DVec3,
+    /// The direction of the aim handle, if any.
+    pub aim: Option<DVec3>,
+    /// Axis and centre handles (a light that can move).
+    pub moves: bool,
+}
+
+/// The gizmo of `selection` in `view`, if it has one: a point light (move), a detached
+/// spotlight (move and aim), the sun (aim, from a point ahead of the eye).
+#[must_use]
+pub fn target(view: &View<'_>, scene: &Scene, selection: Selection) -> Option<Target> {
+    if selection == Selection::Sun {
+        let d = DVec3::from(scene.directional_light.as_ref()?.direction.map(f64::from))
+            .try_normalize()?;
+        // Off the view's centre (low on the right), so drags there still orbit the view.
+        let b = view.camera.basis_f64();
+        let corner = view.rect.lerp_inside(egui::vec2(0.8, 0.78));
+        return Some(Target {
+            at: b.eye + view.ray(corner) * SUN_HANDLE_DISTANCE,
+            aim: Some(d),
+            moves: false,
+        });
+    }
+    Some(Target {
+        at: movable(scene, selection)?,
+        aim: aim_direction(scene, selection),
+        moves: true,
+    })
+}
+
+/// The point under `pos` on the plane through `p` facing the view.
+#[must_use]
+pub fn on_view_plane(view: &View<'_>, p: DVec3, pos: egui::Pos2) -> Option<DVec3> {
+    let b = view.camera.basis_f64();
+    let ray = view.ray(pos);
+    let denom = ray.dot(b.front);
+    (denom.abs() > 1e-9).then(|| b.eye + ray * ((p - b.eye).dot(b.front) / denom))
 }
 
 /// The position of the selected light, if it can be moved (a point light, or a spotlight not
@@ -91,13 +146,31 @@ pub fn handles(
     p: DVec3,
     aim: Option<DVec3>,
 ) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
+    handles_of(view, p, aim, true)
+}
+
+/// The handles of a gizmo `target` on screen (see [`handles`]).
+#[must_use]
+pub fn handles_for(view: &View<'_>, t: &Target) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
+    handles_of(view, t.at, t.aim, t.moves)
+}
+
+fn handles_of(
+    view: &View<'_>,
+    p: DVec3,
+    aim: Option<DVec3>,
+    moves: bool,
+) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
     let centre = view.project(p)?;
     let length = handle_length(view, p);
-    let mut out: Vec<_> = AXES
-        .iter()
-        .enumerate()
-        .filter_map(|(k, a)| Some((k, centre, view.project(p + *a * length)?)))
-        .collect();
+    let mut out: Vec<_> = if moves {
+        AXES.iter()
+            .enumerate()
+            .filter_map(|(k, a)| Some((k, centre, view.project(p + *a * length)?)))
+            .collect()
+    } else {
+        Vec::new()
+    };
     if let Some(d) = aim
         && let Some(tip) = view.project(p + d * length * 1.5)
     {
@@ -153,8 +226,12 @@ fn segment_distance(p: egui::Pos2, a: egui::Pos2, b: egui::Pos2) -> f32 {
 
 /// The handle under `pos`, if any (the nearest).
 #[must_use]
-pub fn grab(view: &View<'_>, p: DVec3, aim: Option<DVec3>, pos: egui::Pos2) -> Option<usize> {
-    handles(view, p, aim)?
+pub fn grab(view: &View<'_>, t: &Target, pos: egui::Pos2) -> Option<usize> {
+    let centre = view.project(t.at)?;
+    if t.moves && centre.distance(pos) <= GRAB_POINTS {
+        return Some(FREE);
+    }
+    handles_of(view, t.at, t.aim, t.moves)?
         .into_iter()
         .map(|(k, a, b)| (segment_distance(pos, a, b), k))
         .filter(|(d, _)| *d <= GRAB_POINTS)
@@ -186,15 +263,19 @@ pub fn dragged_to(view: &View<'_>, drag: &Drag, pos: egui::Pos2, snap: bool) -> 
 }
 
 /// Paints the handles of the light at `p` (the dragged one brighter).
-pub fn paint(
-    painter: &egui::Painter,
-    view: &View<'_>,
-    p: DVec3,
-    aim: Option<DVec3>,
-    active: Option<usize>,
-) {
+pub fn paint(painter: &egui::Painter, view: &View<'_>, t: &Target, active: Option<usize>) {
     let painter = painter.with_clip_rect(view.rect);
-    for (k, a, b) in handles(view, p, aim).unwrap_or_default() {
+    if t.moves
+        && let Some(c) = view.project(t.at)
+    {
+        let width = if active == Some(FREE) { 3.0 } else { 1.5 };
+        painter.circle_stroke(
+            c,
+            GRAB_POINTS,
+            egui::Stroke::new(width, egui::Color32::WHITE),
+        );
+    }
+    for (k, a, b) in handles_of(view, t.at, t.aim, t.moves).unwrap_or_default() {
         let width = if active == Some(k) { 4.0 } else { 2.5 };
         let colour = COLOURS.get(k).copied().unwrap_or(egui::Color32::WHITE);
         painter.line_segment([a, b], egui::Stroke::new(width, colour));
@@ -211,6 +292,11 @@ impl super::LightlabApp {
         response: &egui::Response,
         actions: &mut Vec<Action>,
     ) -> bool {
+        if !self.nav.show_helpers {
+            // Hidden handles cannot be dragged.
+            self.gizmo = None;
+            return false;
+        }
         let scene = self.render_scene();
         let view = View {
             camera: &scene.camera,
@@ -224,15 +310,16 @@ impl super::LightlabApp {
                 i.modifiers.alt,
             )
         });
-        let aim = aim_direction(&scene, selection);
+        let target = target(&view, &scene, selection);
+        let aim = target.and_then(|t| t.aim);
         if alt && response.clicked() {
             // Alt+click on a container points the selected spotlight at that spot.
             if let (Selection::Spot(i), Some(pos), Some(_)) =
                 (selection, response.interact_pointer_pos(), aim)
-                && let Some(target) = view.surface_under(&scene, pos)
+                && let Some(surface) = view.surface_under(&scene, pos)
             {
                 let apex = DVec3::from(scene.spot_lights[i].position.map(f64::from));
-                if let Some(d) = (target - apex).try_normalize() {
+                if let Some(d) = (surface - apex).try_normalize() {
                     self.edit_light(actions, |s| {
                         s.spot_lights[i].direction = d.as_vec3().to_array();
                     });
@@ -241,19 +328,21 @@ impl super::LightlabApp {
             return false;
         }
         if response.drag_started_by(egui::PointerButton::Primary)
-            && let (Some(p), Some(origin)) = (movable(&scene, selection), origin)
-            && let Some(axis) = grab(&view, p, aim, origin)
-            && let Some(t0) = if axis == AIM {
-                aim.map(|d| aim_depth(&view, p, d))
-            } else {
-                axis_parameter(&view, p, axis, origin)
+            && let (Some(t), Some(origin)) = (target, origin)
+            && let Some(axis) = grab(&view, &t, origin)
+            && let Some(t0) = match axis {
+                AIM => aim.map(|d| aim_depth(&view, t.at, d)),
+                FREE => Some(0.0),
+                _ => axis_parameter(&view, t.at, axis, origin),
             }
+            && let Some(grip) = on_view_plane(&view, t.at, origin)
         {
             self.gizmo = Some(Drag {
                 light: selection,
                 axis,
-                start: p,
+                start: t.at,
                 t0,
+                grip,
             });
         }
         let Some(drag) = self.gizmo else {
@@ -266,24 +355,39 @@ impl super::LightlabApp {
         let Some(pos) = response.interact_pointer_pos() else {
             return true;
         };
-        match drag.light {
-            Selection::Spot(i) if drag.axis == AIM => {
-                if let Some(d) = aimed(&view, drag.start, drag.t0, pos, ctrl) {
-                    self.edit_light(actions, |s| {
-                        s.spot_lights[i].direction = d.as_vec3().to_array();
-                    });
-                }
+        if drag.axis == AIM {
+            if let Some(d) = aimed(&view, drag.start, drag.t0, pos, ctrl) {
+                let d = d.as_vec3().to_array();
+                self.edit_light(actions, |s| match drag.light {
+                    Selection::Spot(i) => s.spot_lights[i].direction = d,
+                    Selection::Sun => {
+                        if let Some(sun) = &mut s.directional_light {
+                            sun.direction = d;
+                        }
+                    }
+                    Selection::Point(_) => {}
+                });
             }
-            light => {
-                if let Some(p) = dragged_to(&view, &drag, pos, ctrl) {
-                    let p = p.as_vec3().to_array();
-                    self.edit_light(actions, |s| match light {
-                        Selection::Point(i) => s.point_lights[i].position = p,
-                        Selection::Spot(i) => s.spot_lights[i].position = p,
-                        Selection::Sun => {}
-                    });
+            return true;
+        }
+        let moved = if drag.axis == FREE {
+            on_view_plane(&view, drag.start, pos).map(|p| {
+                let mut p = drag.start + (p - drag.grip);
+                if ctrl {
+                    p = (p / SNAP).round() * SNAP;
                 }
-            }
+                p
+            })
+        } else {
+            dragged_to(&view, &drag, pos, ctrl)
+        };
+        if let Some(p) = moved.filter(|p| p.is_finite()) {
+            let p = p.as_vec3().to_array();
+            self.edit_light(actions, |s| match drag.light {
+                Selection::Point(i) => s.point_lights[i].position = p,
+                Selection::Spot(i) => s.spot_lights[i].position = p,
+                Selection::Sun => {}
+            });
         }
         true
     }

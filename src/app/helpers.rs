@@ -1,6 +1,6 @@
 //! Helpers drawn over the viewport for the selected light: a point light's rated-range
 //! sphere (its silhouette and three great circles), a spotlight's inner and outer cones out
-//! to its rated range, the sun's direction as an arrow. They are painted by egui on top of
+//! to its rated range (the sun's direction is its gizmo's handle). They are painted by egui on top of
 //! the frame, so screenshots and exports never contain them; each stretch is tested against
 //! the containers with the reference's ray caster and drawn dimmed where one hides it.
 
@@ -104,24 +104,8 @@ pub fn lines(scene: &Scene, selection: Selection) -> Vec<Vec<DVec3>> {
             }
             out
         }
-        Selection::Sun => {
-            let Some(sun) = &scene.directional_light else {
-                return Vec::new();
-            };
-            let Some(d) = v3(sun.direction).try_normalize() else {
-                return Vec::new();
-            };
-            // An arrow a few units ahead of the eye, pointing the way the light travels.
-            let b = scene.camera.basis_f64();
-            let tail = b.eye + b.front * 4.0 - d;
-            let head = tail + d * 2.0;
-            let (u, _) = plane_basis(d);
-            vec![
-                vec![tail, head],
-                vec![head, head - d * 0.4 + u * 0.2],
-                vec![head, head - d * 0.4 - u * 0.2],
-            ]
-        }
+        // The sun's direction is its gizmo's aim handle (`gizmo`).
+        Selection::Sun => Vec::new(),
     }
 }
 

@@ -179,8 +179,8 @@ impl LightlabApp {
         if ui
             .checkbox(&mut helpers, "Light helpers")
             .on_hover_text(
-                "The selected light's reach: a point light's rated-range sphere, a \
-                 spotlight's cones, the sun's direction (never in screenshots)",
+                "The selected light's reach (a point light's rated-range sphere, a \
+                 spotlight's cones) and its gizmo; never in screenshots",
             )
             .changed()
         {
@@ -236,9 +236,10 @@ impl LightlabApp {
             super::helpers::paint(ui.painter(), &view, &scene, self.doc.selection());
         }
         super::legend::paint(ui.painter(), rect, &scene);
-        if let Some(p) = super::gizmo::movable(&scene, self.doc.selection()) {
-            let aim = super::gizmo::aim_direction(&scene, self.doc.selection());
-            super::gizmo::paint(ui.painter(), &view, p, aim, self.gizmo.map(|d| d.axis));
+        if self.nav.show_helpers
+            && let Some(t) = super::gizmo::target(&view, &scene, self.doc.selection())
+        {
+            super::gizmo::paint(ui.painter(), &view, &t, self.gizmo.map(|d| d.axis));
         }
         let info = overlay_info(v, v.renderer.supported_samples(scene.render.msaa));
         overlay_text(

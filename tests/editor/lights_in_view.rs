@@ -478,3 +478,76 @@ fn the_attenuation_views_legend_shows_the_frames_colours() {
     let q = window.get_pixel(p.x as u32, p.y as u32);
     assert!(!(q.0[2] > 240 && q.0[0] < 15), "{q:?}");
 }
+
+#[test]
+fn the_centre_ring_moves_a_light_in_the_view_plane_and_the_sun_handle_turns_the_sun() {
+    let Some(mut harness) = editor() else { return };
+    let mut edited = harness.state().scene().clone();
+    edited.point_lights[0].position = [0.1, 0.1, 1.0];
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::Edit(Box::new(edited)));
+    select(&mut harness, "Point light 0");
+    let before = harness.state().scene().point_lights[0].position;
+    let rect = viewport_rect(&harness);
+    let scene = harness.state().render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let centre = view.project(v3(before)).expect("in front");
+    drag(
+        &mut harness,
+        centre,
+        egui::vec2(30.0, -20.0),
+        egui::Modifiers::NONE,
+    );
+    let after = harness.state().scene().point_lights[0].position;
+    // The view looks down -z from depth 2: z stays, x and y follow the pointer.
+    let per_point = 2.0 * 2.0 * (22.5_f64).to_radians().tan() / f64::from(rect.height());
+    assert!((after[2] - before[2]).abs() < 1e-5, "{after:?}");
+    let (dx, dy) = (
+        f64::from(after[0] - before[0]),
+        f64::from(after[1] - before[1]),
+    );
+    assert!(
+        (dx - 30.0 * per_point).abs() < 0.03 * 30.0 * per_point,
+        "{dx}"
+    );
+    assert!(
+        (dy - 20.0 * per_point).abs() < 0.03 * 20.0 * per_point,
+        "{dy}"
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().point_lights[0].position, before);
+
+    // The sun: its aim handle points it at the pointer.
+    select(&mut harness, "Sun");
+    let scene = harness.state().render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let t = lightlab::app::gizmo::target(&view, &scene, Selection::Sun).expect("a sun");
+    assert!(!t.moves);
+    let handles = lightlab::app::gizmo::handles_for(&view, &t).expect("in front");
+    assert_eq!(handles.len(), 1, "only the aim handle");
+    let (_, _, tip) = handles[0];
+    let d0 = t.aim.expect("a direction");
+    let by = egui::vec2(-50.0, 40.0);
+    drag(&mut harness, tip, by, egui::Modifiers::NONE);
+    let sun = harness
+        .state()
+        .scene()
+        .directional_light
+        .clone()
+        .expect("a sun");
+    let d1 = v3(sun.direction).normalize();
+    assert!(d1.dot(d0) < 0.999, "the sun turned");
+    let depth = lightlab::app::gizmo::aim_depth(&view, t.at, d0);
+    let b = scene.camera.basis_f64();
+    let k = (depth - (t.at - b.eye).dot(b.front)) / d1.dot(b.front);
+    let seen = view.project(t.at + d1 * k).expect("in front");
+    assert!(seen.distance(tip + by) < 1.0, "{seen:?} vs {:?}", tip + by);
+}
