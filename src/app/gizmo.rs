@@ -4,8 +4,8 @@
 //! pointer's ray); holding Ctrl snaps the coordinate to 0.25 units. A spotlight also has an
 //! aim handle (white, along its direction): dragging it points the light at the pointer (on
 //! the plane through the handle facing the view); Ctrl snaps azimuth and elevation to 5°.
-//! The ring at the centre moves the light freely in the plane facing the view (Ctrl: every
-//! coordinate snapped). The sun has only an aim handle, a few units ahead of the eye, low on
+//! The ring at the centre moves the light freely in the plane facing the view, and the three
+//! small squares move it in the yz, zx and xy planes (Ctrl: the moved coordinates snapped). The sun has only an aim handle, a few units ahead of the eye, low on
 //! the right of the view. Every frame of a drag is
 //! an `Action::Edit`, and the drag as a whole is one undo step (the editor's gesture rule).
 //! Written for lightlab: transform-gizmo 0.9 needs egui 0.34 and a newer Rust than the 1.95
@@ -31,6 +31,8 @@ pub const SNAP_DEG: f64 = 5.0;
 pub const AIM: usize = 3;
 /// The centre handle: moves the light in the plane facing the view.
 pub const FREE: usize = 4;
+/// The plane handles: `PLANES + k` moves the light in the plane normal to axis k.
+pub const PLANES: usize = 5;
 /// How far ahead of the eye the sun's direction handle sits (world units).
 pub const SUN_HANDLE_DISTANCE: f64 = 4.0;
 
@@ -224,12 +226,42 @@ fn segment_distance(p: egui::Pos2, a: egui::Pos2, b: egui::Pos2) -> f32 {
     p.distance(a + ab * t)
 }
 
-/// The handle under `pos`, if any (the nearest).
+/// The two axes of the plane normal to axis `k`.
+const fn in_plane(k: usize) -> (usize, usize) {
+    ((k + 1) % 3, (k + 2) % 3)
+}
+
+/// The centre of the square handle of the plane normal to axis `k` (world space).
+#[must_use]
+pub fn plane_handle(view: &View<'_>, p: DVec3, k: usize) -> DVec3 {
+    let (a, b) = in_plane(k);
+    p + (AXES[a] + AXES[b]) * (0.35 * handle_length(view, p))
+}
+
+/// The point under `pos` on the plane through `p` normal to axis `k`.
+#[must_use]
+pub fn on_axis_plane(view: &View<'_>, p: DVec3, k: usize, pos: egui::Pos2) -> Option<DVec3> {
+    let eye = view.camera.basis_f64().eye;
+    let ray = view.ray(pos);
+    let n = AXES[k];
+    let denom = ray.dot(n);
+    (denom.abs() > 1e-6).then(|| eye + ray * ((p - eye).dot(n) / denom))
+}
+
+/// The handle under `pos`, if any: the centre ring, a plane square, else the nearest line.
 #[must_use]
 pub fn grab(view: &View<'_>, t: &Target, pos: egui::Pos2) -> Option<usize> {
     let centre = view.project(t.at)?;
     if t.moves && centre.distance(pos) <= GRAB_POINTS {
         return Some(FREE);
+    }
+    if t.moves
+        && let Some(k) = (0..3).find(|&k| {
+            view.project(plane_handle(view, t.at, k))
+                .is_some_and(|c| c.distance(pos) <= GRAB_POINTS)
+        })
+    {
+        return Some(PLANES + k);
     }
     handles_of(view, t.at, t.aim, t.moves)?
         .into_iter()
@@ -262,6 +294,34 @@ pub fn dragged_to(view: &View<'_>, drag: &Drag, pos: egui::Pos2, snap: bool) -> 
     p.is_finite().then_some(p)
 }
 
+/// Where a move drag (an axis, a plane square or the centre ring) puts the light for the
+/// pointer at `pos` (Ctrl: the moved coordinates snapped).
+fn moved_to(view: &View<'_>, drag: &Drag, pos: egui::Pos2, ctrl: bool) -> Option<DVec3> {
+    if drag.axis >= PLANES {
+        let k = drag.axis - PLANES;
+        on_axis_plane(view, drag.start, k, pos).map(|p| {
+            let mut p = drag.start + (p - drag.grip);
+            p[k] = drag.start[k];
+            if ctrl {
+                let (a, b) = in_plane(k);
+                p[a] = (p[a] / SNAP).round() * SNAP;
+                p[b] = (p[b] / SNAP).round() * SNAP;
+            }
+            p
+        })
+    } else if drag.axis == FREE {
+        on_view_plane(view, drag.start, pos).map(|p| {
+            let mut p = drag.start + (p - drag.grip);
+            if ctrl {
+                p = (p / SNAP).round() * SNAP;
+            }
+            p
+        })
+    } else {
+        dragged_to(view, drag, pos, ctrl)
+    }
+}
+
 /// Paints the handles of the light at `p` (the dragged one brighter).
 pub fn paint(painter: &egui::Painter, view: &View<'_>, t: &Target, active: Option<usize>) {
     let painter = painter.with_clip_rect(view.rect);
@@ -274,6 +334,16 @@ pub fn paint(painter: &egui::Painter, view: &View<'_>, t: &Target, active: Optio
             GRAB_POINTS,
             egui::Stroke::new(width, egui::Color32::WHITE),
         );
+    }
+    for k in (0..3).filter(|_| t.moves) {
+        if let Some(c) = view.project(plane_handle(view, t.at, k)) {
+            let alpha = if active == Some(PLANES + k) { 1.0 } else { 0.6 };
+            painter.rect_filled(
+                egui::Rect::from_center_size(c, egui::vec2(9.0, 9.0)),
+                1.0,
+                COLOURS[k].gamma_multiply(alpha),
+            );
+        }
     }
     for (k, a, b) in handles_of(view, t.at, t.aim, t.moves).unwrap_or_default() {
         let width = if active == Some(k) { 4.0 } else { 2.5 };
@@ -332,10 +402,14 @@ impl super::LightlabApp {
             && let Some(axis) = grab(&view, &t, origin)
             && let Some(t0) = match axis {
                 AIM => aim.map(|d| aim_depth(&view, t.at, d)),
-                FREE => Some(0.0),
-                _ => axis_parameter(&view, t.at, axis, origin),
+                0..3 => axis_parameter(&view, t.at, axis, origin),
+                _ => Some(0.0),
             }
-            && let Some(grip) = on_view_plane(&view, t.at, origin)
+            && let Some(grip) = if axis >= PLANES {
+                on_axis_plane(&view, t.at, axis - PLANES, origin)
+            } else {
+                on_view_plane(&view, t.at, origin)
+            }
         {
             self.gizmo = Some(Drag {
                 light: selection,
@@ -370,17 +444,7 @@ impl super::LightlabApp {
             }
             return true;
         }
-        let moved = if drag.axis == FREE {
-            on_view_plane(&view, drag.start, pos).map(|p| {
-                let mut p = drag.start + (p - drag.grip);
-                if ctrl {
-                    p = (p / SNAP).round() * SNAP;
-                }
-                p
-            })
-        } else {
-            dragged_to(&view, &drag, pos, ctrl)
-        };
+        let moved = moved_to(&view, &drag, pos, ctrl);
         if let Some(p) = moved.filter(|p| p.is_finite()) {
             let p = p.as_vec3().to_array();
             self.edit_light(actions, |s| match drag.light {

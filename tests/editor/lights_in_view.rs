@@ -480,7 +480,7 @@ fn the_attenuation_views_legend_shows_the_frames_colours() {
 }
 
 #[test]
-fn the_centre_ring_moves_a_light_in_the_view_plane_and_the_sun_handle_turns_the_sun() {
+fn the_centre_ring_and_plane_squares_move_a_light_and_the_sun_handle_turns_the_sun() {
     let Some(mut harness) = editor() else { return };
     let mut edited = harness.state().scene().clone();
     edited.point_lights[0].position = [0.1, 0.1, 1.0];
@@ -516,6 +516,34 @@ fn the_centre_ring_moves_a_light_in_the_view_plane_and_the_sun_handle_turns_the_
     );
     assert!(
         (dy - 20.0 * per_point).abs() < 0.03 * 20.0 * per_point,
+        "{dy}"
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().point_lights[0].position, before);
+
+    // The xy square moves it in the plane z = 1: here the same as the view plane.
+    let square = view
+        .project(lightlab::app::gizmo::plane_handle(&view, v3(before), 2))
+        .expect("in front");
+    drag(
+        &mut harness,
+        square,
+        egui::vec2(-20.0, 15.0),
+        egui::Modifiers::NONE,
+    );
+    let after = harness.state().scene().point_lights[0].position;
+    assert_eq!(after[2], before[2], "z stays");
+    let (dx, dy) = (
+        f64::from(after[0] - before[0]),
+        f64::from(after[1] - before[1]),
+    );
+    assert!(
+        (dx + 20.0 * per_point).abs() < 0.03 * 20.0 * per_point,
+        "{dx}"
+    );
+    assert!(
+        (dy + 15.0 * per_point).abs() < 0.03 * 15.0 * per_point,
         "{dy}"
     );
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
