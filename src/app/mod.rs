@@ -105,6 +105,8 @@ struct Navigation {
     control: CameraControl,
     /// Draw the selected light's helpers over the viewport (View menu; default on).
     show_helpers: bool,
+    /// Draw every light's helpers, not only the selected one's (View menu; default off).
+    all_helpers: bool,
 }
 
 /// What only the UI needs: open windows, dialogs, prompts, thumbnails.
@@ -303,6 +305,7 @@ impl LightlabApp {
                 view: session.view,
                 control: session.camera,
                 show_helpers: true,
+                all_helpers: false,
             },
             recent: session.recent,
             screenshot: session.screenshot,

@@ -186,6 +186,19 @@ impl LightlabApp {
         {
             actions.push(Action::ShowHelpers(helpers));
         }
+        let mut all = self.nav.all_helpers;
+        if ui
+            .add_enabled(
+                self.nav.show_helpers,
+                egui::Checkbox::new(&mut all, "…of every light"),
+            )
+            .on_hover_text(
+                "Every point light's sphere and spotlight's cones, not only the selected one's",
+            )
+            .changed()
+        {
+            actions.push(Action::ShowAllHelpers(all));
+        }
         if ui.button("Quality…").clicked() {
             actions.push(Action::Show(Window::Quality));
         }
@@ -233,7 +246,19 @@ impl LightlabApp {
             rect,
         };
         if self.nav.show_helpers {
-            super::helpers::paint(ui.painter(), &view, &scene, self.doc.selection());
+            let selected = self.doc.selection();
+            let others = (0..scene.point_lights.len())
+                .map(Selection::Point)
+                .chain((0..scene.spot_lights.len()).map(Selection::Spot))
+                .filter(|s| self.nav.all_helpers && *s != selected)
+                .filter(|s| match *s {
+                    Selection::Point(i) => scene.point_lights[i].enabled,
+                    Selection::Spot(i) => scene.spot_lights[i].enabled,
+                    Selection::Sun => false,
+                });
+            for light in others.chain([selected]) {
+                super::helpers::paint(ui.painter(), &view, &scene, light);
+            }
         }
         super::legend::paint(ui.painter(), rect, &scene);
         if self.nav.show_helpers

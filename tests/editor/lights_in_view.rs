@@ -261,6 +261,32 @@ fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots(
         .filter(|&at| rect.shrink(4.0).contains(at) && near(&window, at, egui::Pos2::ZERO))
         .count();
     assert_eq!(left, 0);
+
+    // With another light selected its sphere is gone, until "…of every light" is on.
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::ShowHelpers(true));
+    select(&mut harness, "Point light 1");
+    let count = |harness: &mut Harness<'_, LightlabApp>| {
+        let window = harness.render().expect("the window renders");
+        (0..24)
+            .map(|k| {
+                let t = std::f64::consts::TAU * f64::from(k) / 24.0;
+                pinhole(
+                    &camera,
+                    rect,
+                    ring_centre + (DVec3::X * t.cos() + DVec3::Y * t.sin()) * ring_radius,
+                )
+            })
+            .filter(|&at| rect.shrink(4.0).contains(at) && near(&window, at, egui::Pos2::ZERO))
+            .count()
+    };
+    assert_eq!(count(&mut harness), 0, "only the selected light's helpers");
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::ShowAllHelpers(true));
+    harness.run();
+    assert_eq!(count(&mut harness), samples, "every light's helpers");
 }
 
 /// Presses at `from`, moves by `by` in five steps (with `modifiers`), releases.

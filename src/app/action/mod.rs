@@ -52,8 +52,10 @@ pub enum Action {
     MoveLightToView,
     /// Turn the view toward the selected light (navigation, not an edit).
     FrameSelected,
-    /// Draw the selected light's helpers (range sphere, cones, sun arrow) or not.
+    /// Draw the selected light's helpers (range sphere, cones) and gizmo, or not.
     ShowHelpers(bool),
+    /// Draw every light's helpers, or only the selected one's.
+    ShowAllHelpers(bool),
     /// Attach a spotlight to the camera, or detach it where the camera puts it now.
     AttachToCamera {
         /// Which spotlight.
@@ -187,6 +189,7 @@ impl LightlabApp {
             }
             Action::FrameSelected => self.frame_selected(),
             Action::ShowHelpers(on) => self.nav.show_helpers = on,
+            Action::ShowAllHelpers(on) => self.nav.all_helpers = on,
             Action::AttachToCamera { spot, attached } => self.attach_to_camera(spot, attached),
             Action::SetMapFile(slot, path) => self.set_map_file(slot, &path),
             Action::PickMap(slot) => {
