@@ -140,32 +140,14 @@ fn handle_length(view: &View<'_>, p: DVec3) -> f64 {
     f64::from(HANDLE_POINTS) * per_point
 }
 
-/// The handles on screen: (handle, from, to), the aim handle last where `aim` is given; None
-/// where the light is behind the eye.
-#[must_use]
-pub fn handles(
-    view: &View<'_>,
-    p: DVec3,
-    aim: Option<DVec3>,
-) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
-    handles_of(view, p, aim, true)
-}
-
-/// The handles of a gizmo `target` on screen (see [`handles`]).
+/// The line handles of a gizmo `t` on screen: (handle, from, to), the axes (where it moves)
+/// then the aim handle (where it aims); None where its point is behind the eye.
 #[must_use]
 pub fn handles_for(view: &View<'_>, t: &Target) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
-    handles_of(view, t.at, t.aim, t.moves)
-}
-
-fn handles_of(
-    view: &View<'_>,
-    p: DVec3,
-    aim: Option<DVec3>,
-    moves: bool,
-) -> Option<Vec<(usize, egui::Pos2, egui::Pos2)>> {
+    let (p, aim) = (t.at, t.aim);
     let centre = view.project(p)?;
     let length = handle_length(view, p);
-    let mut out: Vec<_> = if moves {
+    let mut out: Vec<_> = if t.moves {
         AXES.iter()
             .enumerate()
             .filter_map(|(k, a)| Some((k, centre, view.project(p + *a * length)?)))
@@ -263,7 +245,7 @@ pub fn grab(view: &View<'_>, t: &Target, pos: egui::Pos2) -> Option<usize> {
     {
         return Some(PLANES + k);
     }
-    handles_of(view, t.at, t.aim, t.moves)?
+    handles_for(view, t)?
         .into_iter()
         .map(|(k, a, b)| (segment_distance(pos, a, b), k))
         .filter(|(d, _)| *d <= GRAB_POINTS)
@@ -345,7 +327,7 @@ pub fn paint(painter: &egui::Painter, view: &View<'_>, t: &Target, active: Optio
             );
         }
     }
-    for (k, a, b) in handles_of(view, t.at, t.aim, t.moves).unwrap_or_default() {
+    for (k, a, b) in handles_for(view, t).unwrap_or_default() {
         let width = if active == Some(k) { 4.0 } else { 2.5 };
         let colour = COLOURS.get(k).copied().unwrap_or(egui::Color32::WHITE);
         painter.line_segment([a, b], egui::Stroke::new(width, colour));
@@ -365,6 +347,10 @@ impl super::LightlabApp {
         if !self.nav.show_helpers {
             // Hidden handles cannot be dragged.
             self.gizmo = None;
+            return false;
+        }
+        // Most frames neither start nor continue a drag nor click: nothing to work out.
+        if self.gizmo.is_none() && !response.drag_started() && !response.clicked() {
             return false;
         }
         let scene = self.render_scene();

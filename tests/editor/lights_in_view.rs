@@ -316,23 +316,35 @@ fn drag(
     harness.run();
 }
 
-#[test]
-fn dragging_the_x_handle_moves_the_light_along_x_by_the_pointers_distance() {
-    let Some(mut harness) = editor() else { return };
+/// Point light 0 put 2 units ahead of the eye (0, 0, 3) and selected: its position, the
+/// viewport's rectangle and the scene as drawn.
+fn lamp_ahead(
+    harness: &mut Harness<'_, LightlabApp>,
+) -> ([f32; 3], egui::Rect, lightlab::scene::Scene) {
     let mut edited = harness.state().scene().clone();
     edited.point_lights[0].position = [0.1, 0.1, 1.0];
     harness
         .state_mut()
         .apply(lightlab::app::Action::Edit(Box::new(edited)));
-    select(&mut harness, "Point light 0");
+    select(harness, "Point light 0");
     let before = harness.state().scene().point_lights[0].position;
-    let rect = viewport_rect(&harness);
-    let scene = harness.state().render_scene();
+    (
+        before,
+        viewport_rect(harness),
+        harness.state().render_scene(),
+    )
+}
+
+#[test]
+fn dragging_the_x_handle_moves_the_light_along_x_by_the_pointers_distance() {
+    let Some(mut harness) = editor() else { return };
+    let (before, rect, scene) = lamp_ahead(&mut harness);
     let view = View {
         camera: &scene.camera,
         rect,
     };
-    let handles = lightlab::app::gizmo::handles(&view, v3(before), None).expect("in front");
+    let target = lightlab::app::gizmo::target(&view, &scene, Selection::Point(0)).expect("a gizmo");
+    let handles = lightlab::app::gizmo::handles_for(&view, &target).expect("in front");
     let (_, a, b) = handles[0];
     let grip = a + (b - a) * 0.7;
     let dx = 40.0;
@@ -390,7 +402,8 @@ fn the_aim_handle_turns_a_spotlight_toward_the_pointer_and_alt_click_aims_it() {
     };
     let apex = v3(scene.spot_lights[i].position);
     let d0 = v3(scene.spot_lights[i].direction).normalize();
-    let handles = lightlab::app::gizmo::handles(&view, apex, Some(d0)).expect("in front");
+    let target = lightlab::app::gizmo::target(&view, &scene, selection).expect("a gizmo");
+    let handles = lightlab::app::gizmo::handles_for(&view, &target).expect("in front");
     let &(_, _, tip) = handles
         .iter()
         .find(|h| h.0 == lightlab::app::gizmo::AIM)
@@ -508,15 +521,7 @@ fn the_attenuation_views_legend_shows_the_frames_colours() {
 #[test]
 fn the_centre_ring_and_plane_squares_move_a_light_and_the_sun_handle_turns_the_sun() {
     let Some(mut harness) = editor() else { return };
-    let mut edited = harness.state().scene().clone();
-    edited.point_lights[0].position = [0.1, 0.1, 1.0];
-    harness
-        .state_mut()
-        .apply(lightlab::app::Action::Edit(Box::new(edited)));
-    select(&mut harness, "Point light 0");
-    let before = harness.state().scene().point_lights[0].position;
-    let rect = viewport_rect(&harness);
-    let scene = harness.state().render_scene();
+    let (before, rect, scene) = lamp_ahead(&mut harness);
     let view = View {
         camera: &scene.camera,
         rect,
