@@ -17,6 +17,7 @@
 //! - [`app`]: the eframe editor;
 //! - [`check`], [`fuzz`], [`atomic_write`]: `lightlab check`, the fuzzer, safe saves.
 
+pub mod ab;
 pub mod app;
 pub mod atomic_write;
 pub mod attenuation;

@@ -78,6 +78,34 @@ enum Command {
         #[arg(long)]
         adapter: Option<String>,
     },
+    /// Compare two presets (or a preset and its f64 reference) frame to frame: print RMSE,
+    /// p99 and max in 8-bit steps and the parameters that differ; exit 0 when the RMSE is
+    /// within --max-rmse, 1 when not, 2 on an error.
+    Diff {
+        /// Preset A: a file or the name of a built-in preset.
+        a: String,
+        /// Preset B (leave out with --reference).
+        #[arg(required_unless_present = "reference", conflicts_with = "reference")]
+        b: Option<String>,
+        /// Compare A's GPU frame with A's f64 reference frame (lightlab's error).
+        #[arg(long)]
+        reference: bool,
+        /// Write the difference picture here (false colour; black where equal).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Frame size as WIDTHxHEIGHT.
+        #[arg(long, default_value = "800x600", value_parser = parse_size)]
+        size: (u32, u32),
+        /// The largest RMSE (8-bit steps) that counts as the same; exit 1 above it.
+        #[arg(long)]
+        max_rmse: Option<f64>,
+        /// Reference rays per pixel along each axis (with --reference).
+        #[arg(long, default_value_t = 4)]
+        samples: u32,
+        /// Use the first adapter whose name contains this.
+        #[arg(long)]
+        adapter: Option<String>,
+    },
     /// Time frames on the GPU: sizes, shader specialisation, light counts and MSAA.
     Bench {
         /// A preset file or the name of a built-in preset.
@@ -308,6 +336,113 @@ fn render(
     Ok(())
 }
 
+/// What `lightlab diff` was asked for.
+struct DiffArgs<'a> {
+    a: &'a str,
+    /// None: A's f64 reference.
+    b: Option<&'a str>,
+    output: Option<&'a Path>,
+    size: (u32, u32),
+    max_rmse: Option<f64>,
+    samples: u32,
+    adapter: Option<&'a str>,
+}
+
+/// One side of a diff, rendered on the GPU: its frame, its cost, and a line about it.
+fn diff_side(
+    gpu: &Gpu,
+    arg: &str,
+    size: (u32, u32),
+) -> Result<(
+    Scene,
+    Option<PathBuf>,
+    lightlab::render::headless::TimedFrame,
+)> {
+    let (scene, dir) = load_preset(arg)?;
+    let mut renderer = gpu.renderer();
+    renderer.set_asset_dir(dir.clone());
+    let samples = renderer.supported_samples(scene.render.msaa);
+    let frame = lightlab::render::headless::timed_frame(&mut renderer, &scene, size, samples, 5)?;
+    for problem in renderer.take_texture_problems() {
+        eprintln!("warning: {problem}");
+    }
+    let kind = if frame.gpu { "GPU" } else { "wall" };
+    println!(
+        "{arg}: MSAA {samples}, scene {:.2} ms ({kind}, median of 5)",
+        frame.median.as_secs_f64() * 1e3
+    );
+    Ok((scene, dir, frame))
+}
+
+/// `lightlab diff`: true when the frames are within --max-rmse (or none was given).
+fn diff(args: &DiffArgs<'_>) -> Result<bool> {
+    let (width, height) = args.size;
+    if args.samples == 0 || args.samples > 64 {
+        bail!("--samples must be between 1 and 64, got {}", args.samples);
+    }
+    let gpu = Gpu::new(args.adapter)?;
+    println!("{width}×{height} on {}", describe(&gpu.info));
+    let (scene_a, dir_a, a) = diff_side(&gpu, args.a, args.size)?;
+    let (b_image, changes) = if let Some(b) = args.b {
+        let (scene_b, _, frame) = diff_side(&gpu, b, args.size)?;
+        (frame.image, lightlab::ab::differences(&scene_a, &scene_b))
+    } else {
+        let start = std::time::Instant::now();
+        let bar = progress_bar(u64::from(height), "reference");
+        let frame = lightlab::reference::render(
+            &scene_a,
+            dir_a.as_deref(),
+            lightlab::reference::FrameOptions {
+                width,
+                height,
+                samples: args.samples,
+            },
+            &|_| bar.inc(1),
+        )?;
+        bar.finish_and_clear();
+        println!(
+            "reference of {}: {0}×{0} rays per pixel in f64, {:.2} s (CPU)",
+            args.samples,
+            start.elapsed().as_secs_f64()
+        );
+        (frame.to_rgba8(), Vec::new())
+    };
+    let figures = lightlab::ab::compare(&a.image, &b_image)?;
+    println!("difference: {}", figures.summary());
+    if args.b.is_some() {
+        if changes.is_empty() {
+            println!("parameters that differ: none");
+        } else {
+            println!("parameters that differ ({}):", changes.len());
+            for c in &changes {
+                println!("  {c}");
+            }
+        }
+    }
+    if let Some(path) = args.output {
+        let picture = lightlab::ab::diff_image(&a.image, &b_image, figures.legend_top())?;
+        lightlab::atomic_write::save_png(path, &picture)
+            .with_context(|| format!("{}: cannot save the image", path.display()))?;
+        println!(
+            "{}: the difference in false colour: black equal, blue 1 step … red {} steps",
+            path.display(),
+            figures.legend_top()
+        );
+    }
+    Ok(match args.max_rmse {
+        Some(limit) => {
+            let within = figures.rmse <= limit;
+            println!(
+                "RMSE {:.3} {} --max-rmse {limit}",
+                figures.rmse,
+                if within { "is within" } else { "exceeds" }
+            );
+            within
+        }
+        None => true,
+    })
+}
+
 /// What `lightlab bench` was asked for.
 struct BenchArgs<'a> {
     preset: &'a str,
@@ -524,6 +659,34 @@ fn main() -> ExitCode {
             lightlab::app::run().map_err(|e| anyhow::anyhow!("the editor could not start: {e}"))
         }
         Some(Command::Check { presets }) => return check(&presets),
+        Some(Command::Diff {
+            a,
+            b,
+            reference,
+            output,
+            size,
+            max_rmse,
+            samples,
+            adapter,
+        }) => {
+            let args = DiffArgs {
+                a: &a,
+                b: if reference { None } else { b.as_deref() },
+                output: output.as_deref(),
+                size,
+                max_rmse,
+                samples,
+                adapter: adapter.as_deref(),
+            };
+            return match diff(&args) {
+                Ok(true) => ExitCode::SUCCESS,
+                Ok(false) => ExitCode::from(1),
+                Err(e) => {
+                    eprintln!("error: {}", error_text(&e));
+                    ExitCode::from(2)
+                }
+            };
+        }
         Some(Command::Reference {
             preset,
             output,

@@ -23,6 +23,7 @@ pub mod picking;
 pub mod quality;
 pub mod recovery;
 mod screenshot;
+pub mod shader_view;
 pub mod shortcuts;
 pub mod smoke;
 pub mod viewport;
@@ -96,6 +97,8 @@ pub enum Window {
     Messages,
     /// The quick accuracy/cost report.
     Quality,
+    /// The WGSL the scene runs.
+    Shader,
 }
 
 /// The view: where the user looks from, and how the mouse moves it.
@@ -151,6 +154,8 @@ pub struct LightlabApp {
     smoke: Option<smoke::Smoke>,
     /// The Quality window (the quick accuracy/cost report).
     pub quality: quality::Quality,
+    /// The Shader window (the WGSL the scene runs).
+    pub shader_view: shader_view::ShaderView,
     data: Option<recovery::DataDir>,
     autosaved_at: u64,
     recovery_written: bool,
@@ -321,6 +326,7 @@ impl LightlabApp {
             gizmo: None,
             smoke: smoke::Smoke::from_env(),
             quality: quality::Quality::default(),
+            shader_view: shader_view::ShaderView::default(),
             data: None,
             autosaved_at: 0,
             recovery_written: false,

@@ -135,6 +135,13 @@ impl LightlabApp {
             {
                 actions.push(Action::Show(Window::Quality));
             }
+            if ui
+                .button("Shader…")
+                .on_hover_text("The WGSL this scene runs, and what it leaves out")
+                .clicked()
+            {
+                actions.push(Action::Show(Window::Shader));
+            }
         });
     }
 
@@ -301,6 +308,16 @@ impl LightlabApp {
             actions.push(Action::RunQualityReport);
         }
         self.messages_window(ctx);
+        if self.shader_view.open
+            && let Some(v) = &self.viewport
+        {
+            let scene = self.render_scene();
+            let key = v.renderer.shader_key(&scene);
+            let samples = v.renderer.supported_samples(scene.render.msaa);
+            let target = format!("{:?} output, MSAA {samples}", scene.render.output);
+            self.shader_view
+                .ui(ctx, key, v.renderer.lighting_template(), &target);
+        }
         self.confirm_window(ctx, actions);
         self.recovery_window(ctx, actions);
     }

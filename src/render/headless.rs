@@ -260,3 +260,60 @@ pub fn render_image_in_tiles(
     }
     Ok(out)
 }
+
+/// A frame and what it cost: the median of `frames` timed renders (after one untimed, so
+/// pipelines and textures are built), GPU timestamps where the device has them.
+#[derive(Debug)]
+pub struct TimedFrame {
+    /// The last frame, read back.
+    pub image: RgbaImage,
+    /// The median scene time.
+    pub median: Duration,
+    /// Whether the times are GPU timestamps (else wall time from submission to done).
+    pub gpu: bool,
+}
+
+/// Renders `scene` at `width`×`height` with `samples` MSAA `frames + 1` times into one target,
+/// timing all but the first, and reads the last frame back.
+pub fn timed_frame(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    (width, height): (u32, u32),
+    samples: u32,
+    frames: u32,
+) -> Result<TimedFrame, RenderError> {
+    let target = RenderTarget::new(
+        renderer.device(),
+        width,
+        height,
+        samples,
+        TargetKind::Display,
+    );
+    renderer.render(scene, &target)?;
+    let mut timer = super::frame_timer::FrameTimer::new(renderer.device(), renderer.queue());
+    let mut times = Vec::new();
+    let mut gpu = timer.has_timestamps();
+    for _ in 0..frames.max(1) {
+        timer.begin();
+        renderer.render(scene, &target)?;
+        timer.end();
+        let reading = loop {
+            renderer
+                .device()
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| RenderError::ReadBack(format!("waiting for the GPU: {e}")))?;
+            if let Some(t) = timer.poll() {
+                break t;
+            }
+        };
+        gpu &= reading.gpu.is_some();
+        times.push(reading.scene());
+    }
+    times.sort();
+    let image = target.read_rgba8(renderer.device(), renderer.queue())?;
+    Ok(TimedFrame {
+        image,
+        median: times[times.len() / 2],
+        gpu,
+    })
+}

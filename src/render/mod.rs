@@ -48,6 +48,21 @@ pub enum RenderError {
     /// A shader failed to compose or compile; the last good pipeline is kept.
     #[error("shader error: {0}")]
     Shader(String),
+    /// The WGSL of a shader does not compile: where (in the shader file, not the composed
+    /// text) and why.
+    #[error("{file}:{line}:{column}: {message}{}", context.as_ref().map(|c| format!(" (in the {c})")).unwrap_or_default())]
+    ShaderSource {
+        /// The file in `shaders/`: "lighting.wgsl" or "globals.wgsl".
+        file: &'static str,
+        /// 1-based line in that file.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The compiler's message.
+        message: String,
+        /// Which composed shader failed ("specialised shader: sun, 4 point and 1 spot lights").
+        context: Option<String>,
+    },
     /// An image larger than the renderer's memory budget was asked for.
     #[error(
         "a {width}×{height} image needs {} MiB, more than the {} MiB allowed",
@@ -403,6 +418,25 @@ impl Renderer {
     /// Reads image files again on the next frame.
     pub fn reload_textures(&mut self) {
         self.textures.forget_files();
+        self.forget_frames();
+    }
+
+    /// Re-reads one image file now and uploads it in place of its texture. When the file
+    /// cannot be read (deleted, half written, not an image) the last good texture stays and
+    /// the error is returned. Returns Ok(false) when no map uses the file.
+    pub fn reload_texture_file(&mut self, path: &std::path::Path) -> Result<bool, String> {
+        let reloaded = self.textures.reload_file(&self.device, &self.queue, path)?;
+        if reloaded {
+            self.maps = None;
+            self.forget_frames();
+        }
+        Ok(reloaded)
+    }
+
+    /// Forgets what the next frame could reuse of earlier ones (the re-shading base), after
+    /// something outside the scene changed: a texture or the shader.
+    fn forget_frames(&mut self) {
+        self.reshade.forget();
     }
 
     /// Messages about maps that failed to load (shown as a magenta checker) since last asked.
@@ -454,7 +488,23 @@ impl Renderer {
         self.pipelines.try_template(&self.device, template, &keys)?;
         self.new_template_generation();
         self.maps = None;
+        self.forget_frames();
         Ok(())
+    }
+
+    /// The lighting shader key `scene`'s frames use (the scene is sanitized first).
+    #[must_use]
+    pub fn shader_key(&self, scene: &Scene) -> ShaderKey {
+        ShaderKey {
+            probe: self.probe,
+            ..ShaderKey::for_scene(&scene.sanitized(), self.mode)
+        }
+    }
+
+    /// The lighting template in use (the embedded one, or the last good hot reload).
+    #[must_use]
+    pub fn lighting_template(&self) -> &str {
+        &self.pipelines.template
     }
 
     /// The key a sanitized scene's frame into `target` uses.

@@ -11,7 +11,9 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::gpu_types::{ContainerInstance, CubeInstance, Vertex};
-use super::shader::{ShaderKey, light_cube_source, lighting_source_from, override_constants};
+use super::shader::{
+    Composed, ShaderKey, SourceFile, compose, light_cube_source, override_constants,
+};
 use super::target::DEPTH_FORMAT;
 use super::{RenderError, wgpu};
 
@@ -187,8 +189,21 @@ impl Pipelines {
         let old_template = std::mem::replace(&mut self.template, template);
         let old_cache = std::mem::take(&mut self.lighting);
         let built = keys.iter().try_for_each(|key| {
-            self.lighting(device, key).map(|_| ()).map_err(|e| {
-                RenderError::Shader(format!("{e} (in the {})", describe_key(&key.shader)))
+            self.lighting(device, key).map(|_| ()).map_err(|e| match e {
+                RenderError::ShaderSource {
+                    file,
+                    line,
+                    column,
+                    message,
+                    ..
+                } => RenderError::ShaderSource {
+                    file,
+                    line,
+                    column,
+                    message,
+                    context: Some(describe_key(&key.shader)),
+                },
+                e => RenderError::Shader(format!("{e} (in the {})", describe_key(&key.shader))),
             })
         });
         match built {
@@ -302,6 +317,47 @@ impl Pipelines {
     }
 }
 
+/// Parses and validates a composed shader with naga, so an error names the line and column
+/// of the shader file it comes from (wgpu's own message would count lines of the composed
+/// text, which no file has).
+pub fn check_wgsl(composed: &Composed) -> Result<(), RenderError> {
+    use wgpu::naga;
+    let located = |loc: Option<naga::SourceLocation>, message: String| {
+        let (file, line, column) = loc
+            .and_then(|l| {
+                let (file, line) = composed.origin_of(l.line_number as usize)?;
+                Some((file, line, l.line_position as usize))
+            })
+            .unwrap_or((SourceFile::Lighting, 0, 0));
+        RenderError::ShaderSource {
+            file: file.name(),
+            line,
+            column,
+            message,
+            context: None,
+        }
+    };
+    let module = naga::front::wgsl::parse_str(&composed.source)
+        .map_err(|e| located(e.location(&composed.source), e.message().to_owned()))?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .map_err(|e| {
+        // The inner error and its causes: "Function [2] 'fs_main' is invalid: …".
+        let mut message = e.as_inner().to_string();
+        let mut cause = std::error::Error::source(e.as_inner());
+        while let Some(c) = cause {
+            message.push_str(": ");
+            message.push_str(&c.to_string());
+            cause = c.source();
+        }
+        located(e.location(&composed.source), message)
+    })?;
+    Ok(())
+}
+
 /// Composes and builds the lighting pipeline of `key` from `template` (on any thread).
 pub fn build_lighting(
     device: &wgpu::Device,
@@ -310,8 +366,10 @@ pub fn build_lighting(
     key: &PipelineKey,
 ) -> Result<LightingPipeline, RenderError> {
     let start = Instant::now();
-    let source = lighting_source_from(template, &key.shader)
-        .map_err(|e| RenderError::Shader(e.to_string()))?;
+    let composed =
+        compose(template, &key.shader).map_err(|e| RenderError::Shader(e.to_string()))?;
+    check_wgsl(&composed)?;
+    let source = composed.source;
     let (diffuse, specular, emission) = key.shader.textures();
     let maps_layout = (diffuse || specular || emission).then(|| {
         let mut entries = Vec::new();
@@ -431,4 +489,55 @@ fn lighting_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::shader::{LIGHTING_WGSL, MapKind, coverage_keys};
+
+    /// The template with `bad` put in after the line `after` (1-based), and the new line's number.
+    fn broken_after(marker: &str, bad: &str) -> (String, usize) {
+        let mut lines: Vec<&str> = LIGHTING_WGSL.lines().collect();
+        let at = lines
+            .iter()
+            .position(|l| l.contains(marker))
+            .expect("marker in the template");
+        lines.insert(at + 1, bad);
+        (lines.join("\n") + "\n", at + 2)
+    }
+
+    #[test]
+    fn a_compile_error_names_the_template_line_and_column() {
+        let (template, line) = broken_after("spot_max = max(spot_max", "        let = 3;");
+        let everything = coverage_keys()[2];
+        let composed = compose(&template, &everything).expect("composes");
+        let e = check_wgsl(&composed).expect_err("broken");
+        let RenderError::ShaderSource {
+            file,
+            line: l,
+            column,
+            ..
+        } = &e
+        else {
+            panic!("{e}");
+        };
+        assert_eq!((*file, *l), ("lighting.wgsl", line), "{e}");
+        assert!(*column >= 9, "{e}");
+    }
+
+    #[test]
+    fn a_block_the_key_leaves_out_is_not_compiled() {
+        let (template, _) = broken_after("spot_max = max(spot_max", "        let = 3;");
+        let no_spots = ShaderKey {
+            spot_lights: 0,
+            diffuse: MapKind::Texture,
+            ..coverage_keys()[2]
+        };
+        let composed = compose(&template, &no_spots).expect("composes");
+        assert!(check_wgsl(&composed).is_ok(), "the spot block is left out");
+        for key in coverage_keys() {
+            check_wgsl(&compose(LIGHTING_WGSL, &key).expect("composes")).expect("valid");
+        }
+    }
 }

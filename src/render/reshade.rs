@@ -60,6 +60,15 @@ pub struct Reshade {
     pub bases_drawn: u64,
 }
 
+impl Reshade {
+    /// Forgets the base and the last frame: the next frame is drawn in full (after a texture
+    /// or the shader changed, which no scene comparison can see).
+    pub(crate) fn forget(&mut self) {
+        self.cache = None;
+        self.last = None;
+    }
+}
+
 impl std::fmt::Debug for Reshade {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Reshade")

@@ -257,6 +257,22 @@ pub struct TemplateError {
     pub message: String,
 }
 
+/// A run of template lines that a key keeps in its shader, or leaves out of it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Segment {
+    /// Whether these lines are in the shader.
+    pub kept: bool,
+    /// The lines (values filled in when kept), each ending in a newline.
+    pub text: String,
+    /// The template line of the first of them (1-based).
+    pub first_line: usize,
+    /// How many lines.
+    pub lines: usize,
+    /// For left-out lines, the `//#if` condition that left them out ("SPOT_LIGHTS",
+    /// "!GENERAL").
+    pub condition: Option<String>,
+}
+
 /// Keeps the `//#if` blocks whose condition holds and fills in `{{NAME}}` values.
 ///
 /// `//#if NAME` holds when `flags` contains NAME, `//#if !NAME` when it does not; `//#else`
@@ -266,10 +282,23 @@ pub fn preprocess<S: std::hash::BuildHasher>(
     flags: &HashSet<&str, S>,
     values: &[(&str, String)],
 ) -> Result<String, TemplateError> {
-    let mut out = String::with_capacity(template.len());
-    // Each open block: (its condition held, the enclosing block was active).
-    let mut stack: Vec<(bool, bool)> = Vec::new();
-    let active = |stack: &[(bool, bool)]| stack.last().is_none_or(|&(cond, outer)| cond && outer);
+    Ok(segments(template, flags, values)?
+        .into_iter()
+        .filter(|s| s.kept)
+        .map(|s| s.text)
+        .collect())
+}
+
+/// The template in runs of kept and left-out lines (directive lines are in neither), in
+/// order: the kept runs together are [`preprocess`]'s text.
+pub fn segments<S: std::hash::BuildHasher>(
+    template: &str,
+    flags: &HashSet<&str, S>,
+    values: &[(&str, String)],
+) -> Result<Vec<Segment>, TemplateError> {
+    let mut out: Vec<Segment> = Vec::new();
+    // Each open block: (its condition held, its condition as written, flipped by else).
+    let mut stack: Vec<(bool, String)> = Vec::new();
     for (i, line) in template.lines().enumerate() {
         let err = |message: &str| TemplateError {
             line: i + 1,
@@ -282,16 +311,30 @@ pub fn preprocess<S: std::hash::BuildHasher>(
                 Some(name) => !flags.contains(name),
                 None => flags.contains(cond),
             };
-            let outer = active(&stack);
-            stack.push((holds, outer));
-        } else if trimmed == "//#else" {
+            stack.push((holds, cond.to_owned()));
+            continue;
+        }
+        if trimmed == "//#else" {
             let top = stack
                 .last_mut()
                 .ok_or_else(|| err("//#else without //#if"))?;
             top.0 = !top.0;
-        } else if trimmed == "//#endif" {
+            top.1 = match top.1.strip_prefix('!') {
+                Some(name) => name.to_owned(),
+                None => format!("!{}", top.1),
+            };
+            continue;
+        }
+        if trimmed == "//#endif" {
             stack.pop().ok_or_else(|| err("//#endif without //#if"))?;
-        } else if active(&stack) {
+            continue;
+        }
+        // The outermost block that does not hold is the reason a line is left out.
+        let condition = stack
+            .iter()
+            .find(|(holds, _)| !holds)
+            .map(|(_, c)| c.clone());
+        let text = if condition.is_none() {
             let mut line = line.to_owned();
             for (name, value) in values {
                 line = line.replace(&format!("{{{{{name}}}}}"), value);
@@ -302,8 +345,23 @@ pub fn preprocess<S: std::hash::BuildHasher>(
                     &line[start..]
                 )));
             }
-            out.push_str(&line);
-            out.push('\n');
+            line
+        } else {
+            line.to_owned()
+        };
+        match out.last_mut() {
+            Some(last) if last.condition == condition && last.first_line + last.lines == i + 1 => {
+                last.text.push_str(&text);
+                last.text.push('\n');
+                last.lines += 1;
+            }
+            _ => out.push(Segment {
+                kept: condition.is_none(),
+                text: text + "\n",
+                first_line: i + 1,
+                lines: 1,
+                condition,
+            }),
         }
     }
     if stack.is_empty() {
@@ -314,6 +372,37 @@ pub fn preprocess<S: std::hash::BuildHasher>(
             message: "//#if without //#endif".to_owned(),
         })
     }
+}
+
+/// Why a block is left out, in words: the condition it needs does not hold for the scene.
+#[must_use]
+pub fn reason(condition: &str) -> String {
+    let (negated, name) = match condition.strip_prefix('!') {
+        Some(n) => (true, n),
+        None => (false, condition),
+    };
+    // (flag, what it means when on, when off)
+    let words = match name {
+        "DIR_LIGHT" => ("the scene has a sun", "no sun"),
+        "POINT_LIGHTS" => ("the scene has point lights", "no point lights"),
+        "SPOT_LIGHTS" => ("the scene has spotlights", "no spotlights"),
+        "ATTENUATED" => (
+            "the scene has point lights or spotlights",
+            "no point lights or spotlights",
+        ),
+        "DIFFUSE_TEXTURE" => ("the diffuse map is a texture", "the diffuse map is flat"),
+        "SPECULAR_TEXTURE" => ("the specular map is a texture", "the specular map is flat"),
+        "EMISSION" => ("the scene has emission", "no emission"),
+        "EMISSION_TEXTURE" => ("the emission map is a texture", "no emission texture"),
+        "ANY_TEXTURE" => ("a map is a texture", "every map is flat"),
+        "GENERAL" => (
+            "this is the general shader",
+            "specialised: counts and switches are literals",
+        ),
+        "OVERRIDES" => ("override constants are used", "no override constants"),
+        other => return format!("{condition} does not hold ({other})"),
+    };
+    if negated { words.0 } else { words.1 }.to_owned()
 }
 
 /// A WGSL float literal for a guard constant.
@@ -385,6 +474,51 @@ pub fn coverage_keys() -> Vec<ShaderKey> {
 
 /// The WGSL of the lighting shader for `key`, from `template` (normally [`LIGHTING_WGSL`]).
 pub fn lighting_source_from(template: &str, key: &ShaderKey) -> Result<String, TemplateError> {
+    compose(template, key).map(|c| c.source)
+}
+
+/// Which file a line of a composed shader comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SourceFile {
+    /// `shaders/globals.wgsl`, prepended to every shader.
+    Globals,
+    /// The lighting template, `shaders/lighting.wgsl`.
+    Lighting,
+}
+
+impl SourceFile {
+    /// The file's name in `shaders/`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Globals => "globals.wgsl",
+            Self::Lighting => "lighting.wgsl",
+        }
+    }
+}
+
+/// A lighting shader composed for a key: its WGSL, the template's runs of kept and left-out
+/// lines, and where each line of the WGSL comes from (so a compiler's line is the file's).
+#[derive(Clone, Debug)]
+pub struct Composed {
+    /// The WGSL.
+    pub source: String,
+    /// The template's lines, kept and left out.
+    pub segments: Vec<Segment>,
+    /// For each line of `source` (0-based), its file and 1-based line there.
+    pub origin: Vec<(SourceFile, usize)>,
+}
+
+impl Composed {
+    /// Where line `line` (1-based) of the composed WGSL comes from.
+    #[must_use]
+    pub fn origin_of(&self, line: usize) -> Option<(SourceFile, usize)> {
+        self.origin.get(line.checked_sub(1)?).copied()
+    }
+}
+
+/// The lighting shader of `key` from `template`, with its segments and line origins.
+pub fn compose(template: &str, key: &ShaderKey) -> Result<Composed, TemplateError> {
     let (point_len, spot_len) = key.array_lengths();
     let flags = flags(key);
 
@@ -444,8 +578,21 @@ pub fn lighting_source_from(template: &str, key: &ShaderKey) -> Result<String, T
     for (name, x) in wgsl_constants() {
         values.push((name, wgsl_float(x)));
     }
-    let body = preprocess(template, &flags, &values)?;
-    Ok(format!("{GLOBALS_WGSL}\n{body}"))
+    let segments = segments(template, &flags, &values)?;
+    let mut source = format!("{GLOBALS_WGSL}\n");
+    // The globals and the blank line after them.
+    let mut origin: Vec<(SourceFile, usize)> = (1..=GLOBALS_WGSL.lines().count() + 1)
+        .map(|l| (SourceFile::Globals, l))
+        .collect();
+    for s in segments.iter().filter(|s| s.kept) {
+        source.push_str(&s.text);
+        origin.extend((s.first_line..s.first_line + s.lines).map(|l| (SourceFile::Lighting, l)));
+    }
+    Ok(Composed {
+        source,
+        segments,
+        origin,
+    })
 }
 
 /// The WGSL of the lighting shader for `key`, from the embedded template.

@@ -136,6 +136,20 @@ fn upload(
     }
 }
 
+/// Whether two paths name one file (also when one of them no longer exists).
+#[must_use]
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    if a == b {
+        return true;
+    }
+    let canon = |p: &Path| {
+        p.canonicalize()
+            .or_else(|_| std::path::absolute(p))
+            .unwrap_or_else(|_| p.to_owned())
+    };
+    canon(a) == canon(b)
+}
+
 /// Scales `image` down to fit `max` texels on a side, keeping its aspect ratio.
 fn fit(image: RgbaImage, max: u32) -> (RgbaImage, Option<(u32, u32)>) {
     let (w, h) = image.dimensions();
@@ -242,6 +256,37 @@ impl TextureCache {
     pub fn forget_files(&mut self) {
         self.entries
             .retain(|(s, _), _| !matches!(s, Source::File(_)));
+    }
+
+    /// Reads the image file at `path` again and replaces the textures of every map that uses
+    /// it. When it cannot be read, the textures stay as they are and the error is returned.
+    /// Ok(false): no map uses the file.
+    pub fn reload_file(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        path: &Path,
+    ) -> Result<bool, String> {
+        let keys: Vec<(Source, bool)> = self
+            .entries
+            .keys()
+            .filter(|(s, _)| matches!(s, Source::File(p) if same_file(p, path)))
+            .cloned()
+            .collect();
+        if keys.is_empty() {
+            return Ok(false);
+        }
+        let image = load_map(&Map::File(path.to_owned()), None)
+            .map_err(|e| e.to_string())?
+            .ok_or_else(|| format!("{}: not an image file", path.display()))?;
+        let max = device.limits().max_texture_dimension_2d;
+        let (image, _) = fit(image, max);
+        for (source, srgb) in keys {
+            let label = format!("lightlab map {source:?}");
+            let texture = Arc::new(upload(device, queue, image.clone(), srgb, &label));
+            self.entries.insert((source, srgb), texture);
+        }
+        Ok(true)
     }
 
     /// Takes the messages of textures that failed to load since the last call.

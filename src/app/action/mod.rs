@@ -264,6 +264,7 @@ impl LightlabApp {
                 Window::Screenshot => self.ui.windows.screenshot = true,
                 Window::Messages => self.ui.windows.messages = true,
                 Window::Quality => self.quality.open = true,
+                Window::Shader => self.shader_view.open = true,
             },
             Action::UseNativeDialogs(native) => self.ui.dialogs.use_native = native,
             Action::Chosen(chosen) => self.chosen(chosen),

@@ -1,0 +1,180 @@
+//! The Shader window: the WGSL the current scene runs, composed from the template.
+//!
+//! It shows the lighting shader for the scene as the renderer composes it now (from the
+//! template in use, so a hot-reloaded file shows at once): the kept code as it compiles, and
+//! each run of template lines the scene leaves out folded, greyed, with the reason ("no
+//! spotlights"). Above the code: the pipeline key in words and the shader's size against the
+//! general shader's. It follows every edit; composing is cached by (key, template), so an
+//! idle editor does no work here.
+
+use crate::render::shader::{self, Composed, EmissionKind, MapKind, ShaderKey, ShaderMode};
+
+/// The window's state and the last composition it showed.
+#[derive(Debug, Default)]
+pub struct ShaderView {
+    /// Whether the window is open.
+    pub open: bool,
+    cached: Option<Cached>,
+}
+
+#[derive(Debug)]
+struct Cached {
+    key: ShaderKey,
+    template: String,
+    shown: Result<Shown, String>,
+}
+
+#[derive(Debug)]
+struct Shown {
+    composed: Composed,
+    general_bytes: usize,
+    general_lines: usize,
+}
+
+/// What the pipeline key says, in words.
+#[must_use]
+pub fn describe(key: &ShaderKey) -> Vec<String> {
+    let map = |name: &str, m: MapKind| match m {
+        MapKind::Flat => format!("{name} flat"),
+        MapKind::Texture => format!("{name} texture"),
+    };
+    vec![
+        format!("{} shader", key.mode.label()),
+        if key.dir_light { "sun" } else { "no sun" }.to_owned(),
+        format!("{} point", key.point_lights),
+        format!("{} spot", key.spot_lights),
+        map("diffuse", key.diffuse),
+        map("specular", key.specular),
+        match key.emission {
+            EmissionKind::None => "no emission".to_owned(),
+            EmissionKind::Flat => "emission flat".to_owned(),
+            EmissionKind::Texture => "emission texture".to_owned(),
+        },
+        format!("{:?}", key.shading),
+        format!("{:?} specular", key.gate),
+        format!("{:?} view", key.debug_view),
+    ]
+}
+
+impl ShaderView {
+    /// The composition for `key` from `template`, cached.
+    fn shown(&mut self, key: ShaderKey, template: &str) -> &Result<Shown, String> {
+        let fresh = self
+            .cached
+            .as_ref()
+            .is_some_and(|c| c.key == key && c.template == template);
+        if !fresh {
+            let shown = shader::compose(template, &key)
+                .and_then(|composed| {
+                    let general = shader::lighting_source_from(template, &ShaderKey::general())?;
+                    Ok(Shown {
+                        composed,
+                        general_lines: general.lines().count(),
+                        general_bytes: general.len(),
+                    })
+                })
+                .map_err(|e| e.to_string());
+            self.cached = Some(Cached {
+                key,
+                template: template.to_owned(),
+                shown,
+            });
+        }
+        &self.cached.as_ref().expect("just filled").shown
+    }
+
+    /// The composed WGSL of `key` (for the tests and the status of the window).
+    pub fn source(&mut self, key: ShaderKey, template: &str) -> Option<String> {
+        self.shown(key, template)
+            .as_ref()
+            .ok()
+            .map(|s| s.composed.source.clone())
+    }
+
+    /// The window, when open: `key` is the scene's key, `target` its format and samples.
+    pub fn ui(&mut self, ctx: &egui::Context, key: ShaderKey, template: &str, target: &str) {
+        if !self.open {
+            return;
+        }
+        let mut open = true;
+        let words = describe(&key);
+        let shown = self.shown(key, template);
+        egui::Window::new("Shader")
+            .open(&mut open)
+            .default_pos(super::windows::below_menu(ctx))
+            .default_size([620.0, 560.0])
+            .show(ctx, |ui| {
+                ui.label(format!("Pipeline key: {}", words.join(" · ")));
+                ui.label(format!("Target: {target}"));
+                match shown {
+                    Err(e) => {
+                        ui.colored_label(egui::Color32::from_rgb(240, 90, 80), e);
+                    }
+                    Ok(s) => code_ui(ui, s, key.mode),
+                }
+            });
+        self.open = open;
+    }
+}
+
+fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
+    let lines = s.composed.source.lines().count();
+    let bytes = s.composed.source.len();
+    let left_out: usize = s
+        .composed
+        .segments
+        .iter()
+        .filter(|g| !g.kept)
+        .map(|g| g.lines)
+        .sum();
+    ui.label(format!(
+        "{lines} lines, {:.1} KiB; the general shader: {} lines, {:.1} KiB ({:.0}% of it). \
+         {left_out} template lines left out.",
+        bytes as f64 / 1024.0,
+        s.general_lines,
+        s.general_bytes as f64 / 1024.0,
+        100.0 * bytes as f64 / s.general_bytes.max(1) as f64,
+    ));
+    if mode != ShaderMode::Specialized {
+        ui.label("Counts and switches are read at run time in this mode, not literals.");
+    }
+    ui.separator();
+    egui::ScrollArea::both()
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            ui.label(
+                egui::RichText::new(format!(
+                    "// globals.wgsl ({} lines, prepended)",
+                    shader::GLOBALS_WGSL.lines().count()
+                ))
+                .monospace()
+                .weak(),
+            );
+            for (i, seg) in s.composed.segments.iter().enumerate() {
+                let text = seg.text.trim_end_matches('\n');
+                if seg.kept {
+                    ui.add(egui::Label::new(egui::RichText::new(text).monospace()).extend());
+                } else {
+                    let why = seg
+                        .condition
+                        .as_deref()
+                        .map_or_else(String::new, shader::reason);
+                    let title = format!(
+                        "⋯ {} lines left out (lighting.wgsl {}–{}): {why}",
+                        seg.lines,
+                        seg.first_line,
+                        seg.first_line + seg.lines - 1
+                    );
+                    egui::CollapsingHeader::new(egui::RichText::new(title).weak().italics())
+                        .id_salt(("left out", i, seg.first_line))
+                        .default_open(false)
+                        .show(ui, |ui| {
+                            ui.add(
+                                egui::Label::new(egui::RichText::new(text).monospace().weak())
+                                    .extend(),
+                            );
+                        });
+                }
+            }
+        });
+}
