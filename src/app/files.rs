@@ -21,6 +21,8 @@ pub enum Purpose {
     OpenMap(MapSlot),
     /// Where to write a screenshot.
     Screenshot,
+    /// A preset to compare with (A of the comparison).
+    CompareWith,
 }
 
 impl Purpose {
@@ -32,6 +34,7 @@ impl Purpose {
             Self::OpenMap(MapSlot::Specular) => "Open specular map",
             Self::OpenMap(MapSlot::Emission) => "Open emission map",
             Self::Screenshot => "Save screenshot as",
+            Self::CompareWith => "Compare with preset",
         }
     }
 
@@ -93,7 +96,7 @@ impl Dialogs {
             std::thread::spawn(move || {
                 let mut dialog = rfd::FileDialog::new().set_title(title);
                 dialog = match purpose {
-                    Purpose::OpenPreset | Purpose::SavePreset => {
+                    Purpose::OpenPreset | Purpose::SavePreset | Purpose::CompareWith => {
                         dialog.add_filter("lightlab preset", &["ron"])
                     }
                     Purpose::OpenMap(_) => dialog.add_filter("image", &["png", "jpg", "jpeg"]),

@@ -11,12 +11,15 @@
 
 pub mod action;
 pub mod camera_control;
+pub mod compare;
+mod compare_view;
 mod composite;
 mod files;
 pub mod gizmo;
 pub mod helpers;
 pub mod history;
 pub mod legend;
+pub mod live;
 pub mod messages;
 pub mod panels;
 pub mod picking;
@@ -27,6 +30,7 @@ pub mod shader_view;
 pub mod shortcuts;
 pub mod smoke;
 pub mod viewport;
+pub mod watch;
 mod windows;
 
 use std::path::{Path, PathBuf};
@@ -99,6 +103,8 @@ pub enum Window {
     Quality,
     /// The WGSL the scene runs.
     Shader,
+    /// The A/B comparison.
+    Compare,
 }
 
 /// The view: where the user looks from, and how the mouse moves it.
@@ -156,6 +162,10 @@ pub struct LightlabApp {
     pub quality: quality::Quality,
     /// The Shader window (the WGSL the scene runs).
     pub shader_view: shader_view::ShaderView,
+    /// Watched files and what their changes did.
+    pub live: live::Live,
+    /// The A/B comparison.
+    compare: compare::Comparison,
     data: Option<recovery::DataDir>,
     autosaved_at: u64,
     recovery_written: bool,
@@ -273,6 +283,8 @@ impl LightlabApp {
             messages.error("lightlab needs eframe's wgpu renderer; the viewport is off.");
         }
         let mut app = Self::with_session(session, viewport, messages);
+        let wake = cc.egui_ctx.clone();
+        app.live.watch = Some(watch::Watch::new(move || wake.request_repaint()));
         if let Some(native) = options.native_dialogs {
             app.ui.dialogs.use_native = native;
         }
@@ -327,6 +339,8 @@ impl LightlabApp {
             smoke: smoke::Smoke::from_env(),
             quality: quality::Quality::default(),
             shader_view: shader_view::ShaderView::default(),
+            live: live::Live::default(),
+            compare: compare::Comparison::new(),
             data: None,
             autosaved_at: 0,
             recovery_written: false,
@@ -470,25 +484,41 @@ impl LightlabApp {
 
     /// Reloads `lighting.wgsl` from `dir`. The new template must build every shader a scene
     /// can need (see `render::shader::coverage_keys`); a broken one keeps the last good one
-    /// and the error, naming the file and line, is shown.
-    pub fn reload_shaders_from(&mut self, dir: &Path) {
+    /// and the error, naming the file, line and column, is shown (and stays as a banner over
+    /// the viewport until a good shader replaces it). Returns whether the shader was replaced.
+    pub fn reload_shaders_from(&mut self, dir: &Path) -> bool {
         let path = dir.join("lighting.wgsl");
         let text = match std::fs::read_to_string(&path) {
             Ok(t) => t,
             Err(e) => {
                 self.messages
                     .error(format!("{}: cannot read the shader: {e}", path.display()));
-                return;
+                return false;
             }
         };
         let scene = self.render_scene();
-        let Some(v) = &mut self.viewport else { return };
+        let Some(v) = &mut self.viewport else {
+            return false;
+        };
         match v.reload_shader(text, &scene) {
-            Ok(()) => self.messages.info(format!("Reloaded {}", path.display())),
-            Err(e) => self.messages.error(format!(
-                "{}: {e}; the last good shader stays in use",
-                path.display()
-            )),
+            Ok(()) => {
+                self.live.shader_error = None;
+                self.messages.info(format!("Reloaded {}", path.display()));
+                true
+            }
+            Err(e) => {
+                // "…/shaders/lighting.wgsl:123:9: message": the error names its file.
+                let text = match &e {
+                    crate::render::RenderError::ShaderSource { .. } => {
+                        format!("{}{}{e}", dir.display(), std::path::MAIN_SEPARATOR)
+                    }
+                    e => format!("{}: {e}", path.display()),
+                };
+                self.messages
+                    .error(format!("{text}; the last good shader stays in use"));
+                self.live.shader_error = Some(text);
+                false
+            }
         }
     }
 
@@ -560,6 +590,7 @@ impl eframe::App for LightlabApp {
         self.close_request(&ctx, &mut actions);
         shortcuts::pressed(&ctx, &mut actions);
         dropped_files(&ctx, &mut actions);
+        self.watch_files(&ctx, &mut actions);
         if let Some(chosen) = self.ui.dialogs.ui(&ctx) {
             actions.push(Action::Chosen(chosen));
         }

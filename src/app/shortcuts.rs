@@ -32,13 +32,15 @@ pub const SCREENSHOT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, 
 pub const RELOAD_SHADERS: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::R);
 /// Turn the view toward the selected light.
 pub const FRAME_SELECTED: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F);
+/// Show A or B, in the comparison's toggle mode.
+pub const TOGGLE_AB: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::T);
 
 /// A shortcut, the action it makes, and what it does in words.
 pub type Binding = (KeyboardShortcut, fn() -> Action, &'static str);
 
 /// Every shortcut with what it does, in the order they are matched: a shortcut with Shift
 /// comes before the same one without, since egui's matching ignores an extra Shift.
-pub const ALL: [Binding; 11] = [
+pub const ALL: [Binding; 12] = [
     (REDO, || Action::Redo, "redo"),
     (REDO_ALT, || Action::Redo, "redo"),
     (
@@ -74,6 +76,11 @@ pub const ALL: [Binding; 11] = [
         || Action::FrameSelected,
         "turn the view toward the selected light",
     ),
+    (
+        TOGGLE_AB,
+        || Action::ToggleAB,
+        "show A or B of the comparison (switches to toggle mode)",
+    ),
 ];
 
 /// The actions of this frame's shortcuts. While a text field has focus, undo and redo are
@@ -81,7 +88,8 @@ pub const ALL: [Binding; 11] = [
 pub fn pressed(ctx: &egui::Context, actions: &mut Vec<Action>) {
     let typing = ctx.text_edit_focused();
     for (shortcut, action, _) in ALL {
-        let text_owns_it = typing && [UNDO, REDO, REDO_ALT, FRAME_SELECTED].contains(&shortcut);
+        let text_owns_it =
+            typing && [UNDO, REDO, REDO_ALT, FRAME_SELECTED, TOGGLE_AB].contains(&shortcut);
         if !text_owns_it && ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
             actions.push(action());
         }

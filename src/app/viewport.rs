@@ -38,6 +38,19 @@ struct Shown {
     bind: Option<Arc<wgpu::BindGroup>>,
 }
 
+/// A still frame the viewport can show: A of a comparison, or its difference picture.
+pub struct Still {
+    shown: Shown,
+}
+
+impl Still {
+    /// Its size in pixels.
+    #[must_use]
+    pub const fn size(&self) -> (u32, u32) {
+        (self.shown.target.width, self.shown.target.height)
+    }
+}
+
 /// The viewport's measured rates, for the overlay and the smoke run.
 #[derive(Debug, Default)]
 pub struct Rates {
@@ -123,6 +136,9 @@ pub struct Viewport {
     /// The most a frame may cost during a gesture before frames are reduced
     /// (default [`INTERACTIVE_BUDGET`]).
     pub interactive_budget: Duration,
+    /// Where the live frame shows (None: the whole viewport; an A/B comparison shows it in
+    /// part or not at all).
+    pub live_clip: Option<egui::Rect>,
     last_error: Option<String>,
     lost: Arc<Mutex<Option<String>>>,
     fallback: Option<Fallback>,
@@ -182,6 +198,7 @@ impl Viewport {
             last_record_time: None,
             rates: Rates::default(),
             interactive_budget: INTERACTIVE_BUDGET,
+            live_clip: None,
             last_error: None,
             lost,
             fallback: None,
@@ -396,12 +413,99 @@ impl Viewport {
         };
         self.shown_rect = Some(rect);
         if let Some(bind) = shown.as_ref().and_then(|s| s.bind.clone()) {
-            ui.painter().add(egui_wgpu::Callback::new_paint_callback(
-                rect,
-                ShowFrame(bind),
-            ));
+            let clip = self
+                .live_clip
+                .map_or(ui.clip_rect(), |c| c.intersect(ui.clip_rect()));
+            if clip.is_positive() {
+                ui.painter()
+                    .with_clip_rect(clip)
+                    .add(egui_wgpu::Callback::new_paint_callback(
+                        rect,
+                        ShowFrame(bind),
+                    ));
+            }
         }
         error
+    }
+
+    /// Uploads `image` as a still the viewport can show (None on the fallback device, whose
+    /// frames reach the window another way).
+    #[must_use]
+    pub fn still(&self, image: &image::RgbaImage) -> Option<Still> {
+        if self.fallback.is_some() {
+            return None;
+        }
+        let device = &self.render_state.device;
+        let target = RenderTarget::new(
+            device,
+            image.width(),
+            image.height(),
+            1,
+            TargetKind::Display,
+        );
+        self.render_state.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &target.color,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            image.as_raw(),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * image.width()),
+                rows_per_image: Some(image.height()),
+            },
+            wgpu::Extent3d {
+                width: image.width(),
+                height: image.height(),
+                depth_or_array_layers: 1,
+            },
+        );
+        let bind = Compositor::bind(&self.render_state, &target);
+        Some(Still {
+            shown: Shown { target, bind },
+        })
+    }
+
+    /// Shows `still` over `rect`, only inside `clip`.
+    pub fn show_still(
+        &self,
+        painter: &egui::Painter,
+        rect: egui::Rect,
+        clip: egui::Rect,
+        still: &Still,
+    ) {
+        let clip = clip.intersect(painter.clip_rect());
+        if let Some(bind) = still.shown.bind.clone()
+            && clip.is_positive()
+        {
+            painter
+                .with_clip_rect(clip)
+                .add(egui_wgpu::Callback::new_paint_callback(
+                    rect,
+                    ShowFrame(bind),
+                ));
+        }
+    }
+
+    /// Draws `scene` at `size` with its own pipelines (no general-shader stand-in, no
+    /// re-shading), waits for it and reads it back, with its GPU (or wall) time: A of a
+    /// comparison, which must be exactly what the renderer makes of its scene.
+    pub fn render_exact(
+        &mut self,
+        scene: &Scene,
+        size: (u32, u32),
+    ) -> Result<crate::render::headless::TimedFrame, RenderError> {
+        let samples = self.renderer.supported_samples(scene.render.msaa);
+        let (reshade, background) = (self.renderer.reshade_edits, self.renderer.background_builds);
+        self.renderer.reshade_edits = false;
+        self.renderer.background_builds = false;
+        let frame =
+            crate::render::headless::timed_frame(&mut self.renderer, scene, size, samples, 1);
+        self.renderer.reshade_edits = reshade;
+        self.renderer.background_builds = background;
+        frame
     }
 
     /// Renders on the fallback device and shows the frame through an egui texture.

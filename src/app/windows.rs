@@ -136,6 +136,15 @@ impl LightlabApp {
                 actions.push(Action::Show(Window::Quality));
             }
             if ui
+                .button("Compare…")
+                .on_hover_text(
+                    "A/B: a held frame, a preset or the f64 reference beside the live frame",
+                )
+                .clicked()
+            {
+                actions.push(Action::Show(Window::Compare));
+            }
+            if ui
                 .button("Shader…")
                 .on_hover_text("The WGSL this scene runs, and what it leaves out")
                 .clicked()
@@ -206,6 +215,16 @@ impl LightlabApp {
         {
             actions.push(Action::ShowAllHelpers(all));
         }
+        let mut watching = self.live.enabled;
+        if ui
+            .checkbox(&mut watching, "Watch files")
+            .on_hover_text(
+                "Follow saves of the preset, its images and the shader made in another editor",
+            )
+            .changed()
+        {
+            actions.push(Action::WatchFiles(watching));
+        }
         if ui.button("Quality…").clicked() {
             actions.push(Action::Show(Window::Quality));
         }
@@ -225,7 +244,7 @@ impl LightlabApp {
         }
         let scene = self.render_scene();
         pick(&scene, rect, &response, actions);
-        let Some(v) = &mut self.viewport else {
+        if self.viewport.is_none() {
             ui.painter().text(
                 rect.center(),
                 egui::Align2::CENTER_CENTER,
@@ -234,7 +253,9 @@ impl LightlabApp {
                 egui::Color32::LIGHT_RED,
             );
             return;
-        };
+        }
+        self.compare_clip(rect);
+        let Some(v) = &mut self.viewport else { return };
         let gesture = animating
             || response.dragged()
             || ui.input(|i| i.pointer.any_down())
@@ -248,6 +269,11 @@ impl LightlabApp {
         for problem in v.renderer.take_texture_problems() {
             self.messages.warn(problem);
         }
+        self.note_latency();
+        self.compare_update(ui.ctx(), gesture);
+        self.compare_paint(ui, rect, actions);
+        self.shader_banner(ui.painter(), rect);
+        let Some(v) = &self.viewport else { return };
         let view = super::picking::View {
             camera: &scene.camera,
             rect,
@@ -318,7 +344,9 @@ impl LightlabApp {
             self.shader_view
                 .ui(ctx, key, v.renderer.lighting_template(), &target);
         }
+        self.compare_window(ctx, actions);
         self.confirm_window(ctx, actions);
+        self.disk_prompt_ui(ctx, actions);
         self.recovery_window(ctx, actions);
     }
 
@@ -457,7 +485,7 @@ fn color(ui: &egui::Ui, level: Level) -> egui::Color32 {
 }
 
 /// Text over the viewport on a dark backing, readable on any background.
-fn overlay_text(
+pub(super) fn overlay_text(
     ui: &egui::Ui,
     pos: egui::Pos2,
     align: egui::Align2,

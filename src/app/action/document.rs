@@ -206,6 +206,14 @@ impl Document {
         self.origin = Origin::File(path);
     }
 
+    /// The file was read again after it changed on disk: one undo step to `scene`, which is
+    /// now the saved state (undo brings back what was in memory, as unsaved edits).
+    pub(super) fn reloaded(&mut self, scene: Scene) {
+        let selection = self.now.selection.within(&scene);
+        self.step(scene.clone(), selection);
+        self.saved = scene;
+    }
+
     /// Drops the unsaved changes: back to the scene as last saved.
     pub(super) fn revert(&mut self) {
         self.settle();

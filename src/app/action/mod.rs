@@ -115,6 +115,22 @@ pub enum Action {
     Chosen(Chosen),
     /// A file was dropped on the window (with Shift held: an image is the specular map).
     Dropped(PathBuf, bool),
+    /// A watched file (the preset, an image it uses, the shader) changed on disk.
+    FileChanged(super::watch::Changed),
+    /// The answer to "the preset changed on disk, and you have unsaved edits".
+    DiskChoice(super::live::DiskChoice),
+    /// Follow saved files, or not (Ctrl+R reloads the shader either way).
+    WatchFiles(bool),
+    /// Take A of the comparison from here.
+    HoldAsA(super::compare::Source),
+    /// Stop comparing.
+    ClearA,
+    /// Show A and B side by side, one at a time, or their difference.
+    CompareMode(super::compare::Mode),
+    /// Show the other of A and B (toggle mode).
+    ToggleAB,
+    /// Move the split line (a fraction of the viewport's width).
+    SetSplit(f32),
 }
 
 /// The answer to "discard the unsaved changes?".
@@ -226,16 +242,7 @@ impl LightlabApp {
                 Some(p) => self.save_to(&p),
                 None => self.apply(Action::SaveAs),
             },
-            Action::SaveAs => {
-                let suggested = self.doc.path().map_or_else(
-                    || {
-                        let dir = std::env::current_dir().unwrap_or_default();
-                        dir.join(format!("{}.ron", suggested_stem(self.doc.origin())))
-                    },
-                    Path::to_owned,
-                );
-                self.ui.dialogs.ask(Purpose::SavePreset, Some(suggested));
-            }
+            Action::SaveAs => self.ask_save_as(),
             Action::SaveTo(p) => self.save_to(&p),
             Action::Confirm(decision) => self.confirm(decision),
             Action::Recover(accept) => self.recover(accept),
@@ -253,22 +260,27 @@ impl LightlabApp {
                 self.ui.dialogs.ask(Purpose::Screenshot, Some(suggested));
             }
             Action::ReloadShaders => match Self::shader_dir() {
-                Some(dir) => self.reload_shaders_from(&dir),
+                Some(dir) => {
+                    self.reload_shaders_from(&dir);
+                }
                 None => self.messages.error(
                     "no shader folder to reload from: set LIGHTLAB_SHADER_DIR to a folder with \
                      lighting.wgsl",
                 ),
             },
             Action::RunQualityReport => self.start_quality_report(),
-            Action::Show(window) => match window {
-                Window::Screenshot => self.ui.windows.screenshot = true,
-                Window::Messages => self.ui.windows.messages = true,
-                Window::Quality => self.quality.open = true,
-                Window::Shader => self.shader_view.open = true,
-            },
+            Action::Show(window) => self.show(window),
             Action::UseNativeDialogs(native) => self.ui.dialogs.use_native = native,
             Action::Chosen(chosen) => self.chosen(chosen),
             Action::Dropped(path, shift) => self.dropped(path, shift),
+            Action::FileChanged(_)
+            | Action::DiskChoice(_)
+            | Action::WatchFiles(_)
+            | Action::HoldAsA(_)
+            | Action::ClearA
+            | Action::CompareMode(_)
+            | Action::ToggleAB
+            | Action::SetSplit(_) => self.apply_look_dev(action),
         }
     }
 
@@ -412,6 +424,67 @@ impl LightlabApp {
         self.apply(Action::OpenPath(path.to_owned()));
     }
 
+    /// The document becomes the file's scene, in one undo step; the view follows the file's
+    /// camera only when the file changed it.
+    pub(super) fn reload_from_disk(&mut self, path: &Path, scene: Scene) {
+        if scene.camera != self.doc.saved().camera {
+            self.nav.view = scene.camera.clone();
+            self.nav.control.follow(&self.nav.view);
+        }
+        self.doc.reloaded(scene);
+        self.asset_dir_changed();
+        self.messages
+            .info(format!("Reloaded {} (changed on disk)", path.display()));
+    }
+
+    fn ask_save_as(&mut self) {
+        let suggested = self.doc.path().map_or_else(
+            || {
+                let dir = std::env::current_dir().unwrap_or_default();
+                dir.join(format!("{}.ron", suggested_stem(self.doc.origin())))
+            },
+            Path::to_owned,
+        );
+        self.ui.dialogs.ask(Purpose::SavePreset, Some(suggested));
+    }
+
+    fn show(&mut self, window: Window) {
+        match window {
+            Window::Screenshot => self.ui.windows.screenshot = true,
+            Window::Messages => self.ui.windows.messages = true,
+            Window::Quality => self.quality.open = true,
+            Window::Shader => self.shader_view.open = true,
+            Window::Compare => self.compare.open = true,
+        }
+    }
+
+    /// The actions of the look-dev loop: watched files and the A/B comparison.
+    fn apply_look_dev(&mut self, action: Action) {
+        match action {
+            Action::FileChanged(change) => self.file_changed(&change),
+            Action::DiskChoice(choice) => self.disk_choice(choice),
+            Action::WatchFiles(on) => {
+                self.live.enabled = on;
+                if !on && let Some(w) = &mut self.live.watch {
+                    w.set_files(&[]);
+                }
+            }
+            Action::HoldAsA(source) => self.hold_as_a(source),
+            Action::ClearA => self.compare.clear(),
+            Action::CompareMode(mode) => {
+                self.compare.mode = mode;
+                // The difference picture is made with the figures.
+                self.compare.measured_frame = None;
+            }
+            Action::ToggleAB if self.compare.active() => {
+                self.compare.mode = super::compare::Mode::Toggle;
+                self.compare.showing_a = !self.compare.showing_a;
+            }
+            Action::SetSplit(x) => self.compare.split = x.clamp(0.0, 1.0),
+            _ => {}
+        }
+    }
+
     /// Sets a map to an image file, if it loads; otherwise says why and keeps the old map.
     pub fn set_map_file(&mut self, slot: MapSlot, path: &Path) {
         let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
@@ -462,6 +535,9 @@ impl LightlabApp {
             Purpose::OpenPreset => self.replace_now(Replace::OpenPath(chosen.path)),
             Purpose::SavePreset => self.save_to(&chosen.path),
             Purpose::OpenMap(slot) => self.set_map_file(slot, &chosen.path),
+            Purpose::CompareWith => {
+                self.hold_as_a(super::compare::Source::File(chosen.path));
+            }
             Purpose::Screenshot => {
                 if let Some(dir) = chosen.path.parent().filter(|d| !d.as_os_str().is_empty()) {
                     self.screenshot.folder = Some(dir.to_owned());

@@ -1,0 +1,308 @@
+//! A/B comparison in the viewport: a held frame (or a preset, or the f64 reference) beside
+//! the live one.
+//!
+//! "Hold as A" keeps the frame on screen and the scene it shows. A is then drawn again from
+//! its scene whenever the view or the viewport's size changes (so orbiting keeps A and B
+//! aligned); a reference A is computed on a helper thread and marked stale when the view
+//! moves. The viewport shows A and the live frame B side by side with a draggable split
+//! line, or one of them (T toggles), or their difference in false colour with its legend
+//! ([`crate::ab`], the same figures `lightlab diff` prints). The figures are measured when a
+//! new full-size B frame is drawn and no gesture is going on (B is read back then).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
+use std::time::Instant;
+
+use image::RgbaImage;
+
+use super::viewport::Still;
+use crate::ab::{Difference, FrameDiff};
+use crate::scene::{Camera, Scene};
+
+/// How the viewport shows A and B.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Mode {
+    /// A left of the split line, B right of it.
+    #[default]
+    Split,
+    /// One of them at a time (T switches).
+    Toggle,
+    /// Their difference in false colour.
+    Difference,
+}
+
+/// Where A comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    /// The frame on screen now, and its scene.
+    Held,
+    /// A preset file (its scene, seen through the current view).
+    File(PathBuf),
+    /// A built-in preset by name.
+    Builtin(&'static str),
+    /// The f64 reference frame of the live scene: the difference is lightlab's error.
+    Reference,
+    /// Ask for a preset file.
+    PickFile,
+}
+
+/// What A is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A frame the renderer draws from A's scene.
+    Frame,
+    /// The f64 reference of a scene.
+    Reference,
+}
+
+/// A: its scene, its frame and what the frame cost.
+pub struct HeldA {
+    /// "held frame", "desert (built-in)", "f64 reference".
+    pub label: String,
+    /// The scene A shows (its camera is the view it was drawn with).
+    pub scene: Scene,
+    /// Its preset's folder, for relative image paths.
+    pub dir: Option<PathBuf>,
+    /// A frame or a reference.
+    pub kind: Kind,
+    /// The frame, as shown.
+    pub image: RgbaImage,
+    /// The frame on the GPU, for the viewport.
+    pub still: Still,
+    /// What the frame cost: "12.3 ms GPU" or "8.1 s CPU (f64, 2×2 rays)".
+    pub cost: String,
+    /// The reference was computed for another view or size.
+    pub stale: bool,
+}
+
+/// A reference frame being computed.
+struct Job {
+    rows: Arc<AtomicUsize>,
+    height: u32,
+    scene: Scene,
+    started: Instant,
+    answer: Receiver<Result<RgbaImage, String>>,
+}
+
+/// The figures of the last comparison.
+pub struct Figures {
+    /// How far A and B are apart.
+    pub diff: FrameDiff,
+    /// The parameters that differ between A's scene and B's.
+    pub params: Vec<Difference>,
+    /// The difference picture (in difference mode).
+    pub picture: Option<Still>,
+    /// B's cost when measured.
+    pub b_cost: String,
+}
+
+/// The comparison's state.
+#[derive(Default)]
+pub struct Comparison {
+    /// The Compare window is open.
+    pub open: bool,
+    /// A, once held.
+    pub a: Option<HeldA>,
+    /// How A and B are shown.
+    pub mode: Mode,
+    /// Where the split line is, as a fraction of the viewport's width.
+    pub split: f32,
+    /// In toggle mode: A is shown (else B).
+    pub showing_a: bool,
+    /// The last figures.
+    pub figures: Option<Figures>,
+    /// The B frame count the figures are of.
+    pub measured_frame: Option<u64>,
+    job: Option<Job>,
+}
+
+impl std::fmt::Debug for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Comparison")
+            .field("a", &self.a.as_ref().map(|a| &a.label))
+            .field("mode", &self.mode)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Rays per pixel along each axis of the viewport's reference frame.
+pub const REFERENCE_SAMPLES: u32 = 2;
+
+impl Comparison {
+    /// A new comparison state, the split in the middle.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            split: 0.5,
+            ..Self::default()
+        }
+    }
+
+    /// Whether A is being shown in any way.
+    #[must_use]
+    pub const fn active(&self) -> bool {
+        self.a.is_some()
+    }
+
+    /// The reference's progress (0 to 1), while one is computed.
+    #[must_use]
+    pub fn progress(&self) -> Option<f32> {
+        self.job
+            .as_ref()
+            .map(|j| j.rows.load(Ordering::Relaxed) as f32 / j.height.max(1) as f32)
+    }
+
+    /// Starts the f64 reference of `scene` (with the view's camera) at `size` on a helper
+    /// thread.
+    pub fn start_reference(&mut self, scene: Scene, dir: Option<PathBuf>, size: (u32, u32)) {
+        let rows = Arc::new(AtomicUsize::new(0));
+        let (tx, answer) = channel();
+        let counter = Arc::clone(&rows);
+        let job_scene = scene.clone();
+        std::thread::spawn(move || {
+            let frame = crate::reference::render(
+                &job_scene,
+                dir.as_deref(),
+                crate::reference::FrameOptions {
+                    width: size.0,
+                    height: size.1,
+                    samples: REFERENCE_SAMPLES,
+                },
+                &|_| {
+                    counter.fetch_add(1, Ordering::Relaxed);
+                },
+            );
+            let _ = tx.send(frame.map(|f| f.to_rgba8()).map_err(|e| e.to_string()));
+        });
+        self.job = Some(Job {
+            rows,
+            height: size.1,
+            scene,
+            started: Instant::now(),
+            answer,
+        });
+    }
+
+    /// The finished reference, if it finished: (its scene, image or error, seconds).
+    pub fn poll_reference(&mut self) -> Option<(Scene, Result<RgbaImage, String>, f64)> {
+        let job = self.job.as_ref()?;
+        let result = match job.answer.try_recv() {
+            Ok(r) => r,
+            Err(TryRecvError::Empty) => return None,
+            Err(TryRecvError::Disconnected) => Err("the reference thread stopped".to_owned()),
+        };
+        let job = self.job.take()?;
+        Some((job.scene, result, job.started.elapsed().as_secs_f64()))
+    }
+
+    /// Forgets A and its figures.
+    pub fn clear(&mut self) {
+        self.a = None;
+        self.figures = None;
+        self.measured_frame = None;
+        self.job = None;
+    }
+
+    /// Whether A's frame was drawn for another view or size than `view` at `size`.
+    #[must_use]
+    pub fn outdated(&self, view: &Camera, size: (u32, u32)) -> bool {
+        self.a
+            .as_ref()
+            .is_some_and(|a| &a.scene.camera != view || a.image.dimensions() != size)
+    }
+}
+
+/// The false-colour legend of the difference view: a bar from 1 step (bottom) to `top`
+/// (top) beside the viewport's right edge, and a black swatch for "equal".
+pub mod legend {
+    use crate::ab::false_colour;
+
+    /// The bar's rectangle in a viewport of `rect` (points).
+    #[must_use]
+    pub fn bar_rect(rect: egui::Rect) -> egui::Rect {
+        super::super::legend::bar_rect(rect)
+    }
+
+    /// The difference in steps the bar shows at height `t` (0 bottom, 1 top).
+    #[must_use]
+    pub fn steps_at(t: f64, top: u8) -> u8 {
+        let top = f64::from(top.max(1));
+        (1.0 + t.clamp(0.0, 1.0) * (top - 1.0)).round() as u8
+    }
+
+    /// The ticks the bar labels: 1, the middle and the top.
+    #[must_use]
+    pub fn ticks(top: u8) -> Vec<u8> {
+        let mut t = vec![top.max(1), top.max(1).div_ceil(2), 1];
+        t.dedup();
+        t
+    }
+
+    /// Paints the legend.
+    pub fn paint(painter: &egui::Painter, rect: egui::Rect, top: u8) {
+        let bar = bar_rect(rect);
+        let rows = bar.height().round().max(1.0) as usize;
+        for k in 0..rows {
+            let t = 1.0 - (k as f64 + 0.5) / rows as f64;
+            let [r, g, b] = false_colour(steps_at(t, top), top);
+            let y = bar.top() + k as f32;
+            painter.rect_filled(
+                egui::Rect::from_min_max(
+                    egui::pos2(bar.left(), y),
+                    egui::pos2(bar.right(), y + 1.0),
+                ),
+                0.0,
+                egui::Color32::from_rgb(r, g, b),
+            );
+        }
+        let text = egui::Color32::from_gray(230);
+        let font = egui::FontId::monospace(11.0);
+        let range = f64::from(top.max(1)) - 1.0;
+        for tick in ticks(top) {
+            let t = if range > 0.0 {
+                (f64::from(tick) - 1.0) / range
+            } else {
+                1.0
+            };
+            let y = bar.bottom() - t as f32 * bar.height();
+            painter.line_segment(
+                [egui::pos2(bar.right(), y), egui::pos2(bar.right() + 4.0, y)],
+                egui::Stroke::new(1.0, text),
+            );
+            painter.text(
+                egui::pos2(bar.right() + 6.0, y),
+                egui::Align2::LEFT_CENTER,
+                tick.to_string(),
+                font.clone(),
+                text,
+            );
+        }
+        let swatch = egui::Rect::from_min_size(
+            egui::pos2(bar.left(), bar.bottom() + 6.0),
+            egui::vec2(bar.width(), 10.0),
+        );
+        painter.rect_filled(swatch, 0.0, egui::Color32::BLACK);
+        painter.rect_stroke(
+            swatch,
+            0.0,
+            egui::Stroke::new(1.0, text),
+            egui::StrokeKind::Outside,
+        );
+        painter.text(
+            egui::pos2(bar.right() + 6.0, swatch.center().y),
+            egui::Align2::LEFT_CENTER,
+            "0",
+            font.clone(),
+            text,
+        );
+        painter.text(
+            egui::pos2(bar.center().x, bar.top() - 6.0),
+            egui::Align2::CENTER_BOTTOM,
+            "steps",
+            font,
+            text,
+        );
+    }
+}

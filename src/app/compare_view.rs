@@ -1,0 +1,519 @@
+//! The comparison in the editor: holding A, showing A beside B, the Compare window.
+//!
+//! State lives in [`super::compare::Comparison`]; this is where actions change it and where
+//! the viewport and the window draw it. See that module for what A and B are.
+
+use super::compare::{self, Comparison, HeldA, Kind, Mode, Source};
+use super::files::Purpose;
+use super::{Action, LightlabApp};
+use crate::scene::{Scene, preset};
+
+fn ms(d: std::time::Duration, gpu: bool) -> String {
+    format!(
+        "{:.1} ms {}",
+        d.as_secs_f64() * 1e3,
+        if gpu { "GPU" } else { "wall" }
+    )
+}
+
+impl LightlabApp {
+    /// The comparison (for the tests).
+    #[must_use]
+    pub const fn comparison(&self) -> &Comparison {
+        &self.compare
+    }
+
+    /// Takes A from `source`.
+    pub(super) fn hold_as_a(&mut self, source: Source) {
+        match source {
+            Source::Held => self.hold_frame(),
+            Source::File(path) => match preset::load(&path) {
+                Ok(scene) => {
+                    let label = path.file_name().map_or_else(
+                        || path.display().to_string(),
+                        |n| n.to_string_lossy().into_owned(),
+                    );
+                    let dir = path.parent().map(std::path::Path::to_owned);
+                    self.set_a(label, scene, dir);
+                }
+                Err(e) => self.messages.error(format!("{e}; A was not changed")),
+            },
+            Source::Builtin(name) => match preset::builtin(name).map(|b| (b.label, b.scene())) {
+                Some((label, Ok(scene))) => self.set_a(format!("{label} (built-in)"), scene, None),
+                Some((_, Err(e))) => self.messages.error(e.to_string()),
+                None => self
+                    .messages
+                    .error(format!("there is no built-in preset named {name}")),
+            },
+            Source::Reference => {
+                let Some(size) = self
+                    .viewport
+                    .as_ref()
+                    .and_then(super::viewport::Viewport::size)
+                else {
+                    return;
+                };
+                let scene = self.render_scene();
+                self.compare
+                    .start_reference(scene, self.doc.asset_dir(), size);
+                self.compare.open = true;
+            }
+            Source::PickFile => {
+                let start = self
+                    .doc
+                    .path()
+                    .and_then(std::path::Path::parent)
+                    .map(std::path::Path::to_owned);
+                self.ui.dialogs.ask(Purpose::CompareWith, start);
+            }
+        }
+    }
+
+    /// Shows `scene` as A (the disk version of the preset, for one).
+    pub fn compare_with_scene(&mut self, label: String, scene: Scene) {
+        let dir = self.doc.asset_dir();
+        self.set_a(label, scene, dir);
+    }
+
+    /// The frame on screen becomes A, with the scene it shows.
+    fn hold_frame(&mut self) {
+        let scene = self.render_scene();
+        let dir = self.doc.asset_dir();
+        let Some(v) = &self.viewport else { return };
+        let image = match v.read_pixels() {
+            Ok(i) => i,
+            Err(e) => {
+                self.messages
+                    .error(format!("the frame could not be held: {e}"));
+                return;
+            }
+        };
+        if v.showing_reduced() || v.size() != Some(image.dimensions()) {
+            // A reduced gesture frame: draw A afresh at full size.
+            self.set_a("held frame".into(), scene, dir);
+            return;
+        }
+        let Some(still) = v.still(&image) else {
+            self.messages
+                .error("the comparison is not available after a device loss");
+            return;
+        };
+        let cost = v
+            .last_frame_time
+            .map_or_else(|| "not measured".to_owned(), |t| ms(t, v.has_timestamps()));
+        self.compare.clear();
+        self.compare.a = Some(HeldA {
+            label: "held frame".into(),
+            scene,
+            dir,
+            kind: Kind::Frame,
+            image,
+            still,
+            cost,
+            stale: false,
+        });
+        self.compare.open = true;
+        self.messages.info("Holding the frame as A");
+    }
+
+    /// A becomes `scene`, seen through the current view, drawn now.
+    fn set_a(&mut self, label: String, scene: Scene, dir: Option<std::path::PathBuf>) {
+        let scene = Scene {
+            camera: self.nav.view.clone(),
+            ..scene
+        };
+        self.compare.clear();
+        if let Some(a) = self.draw_a(label, scene, dir) {
+            self.messages
+                .info(format!("Comparing with {} as A", a.label));
+            self.compare.a = Some(a);
+            self.compare.open = true;
+        }
+    }
+
+    /// Draws A's frame at the viewport's size; None (with a message) when it cannot.
+    fn draw_a(
+        &mut self,
+        label: String,
+        scene: Scene,
+        dir: Option<std::path::PathBuf>,
+    ) -> Option<HeldA> {
+        let v = self.viewport.as_mut()?;
+        let size = v.size()?;
+        // A's images resolve against A's folder; the live scene's folder comes back after.
+        v.renderer.set_asset_dir(dir.clone());
+        let frame = v.render_exact(&scene, size);
+        v.renderer.set_asset_dir(self.doc.asset_dir());
+        let frame = match frame {
+            Ok(f) => f,
+            Err(e) => {
+                self.messages.error(format!("A could not be drawn: {e}"));
+                return None;
+            }
+        };
+        let Some(still) = v.still(&frame.image) else {
+            self.messages
+                .error("the comparison is not available after a device loss");
+            return None;
+        };
+        Some(HeldA {
+            label,
+            scene,
+            dir,
+            kind: Kind::Frame,
+            cost: ms(frame.median, frame.gpu),
+            image: frame.image,
+            still,
+            stale: false,
+        })
+    }
+
+    /// Before the viewport paints: where the live frame shows.
+    pub(super) fn compare_clip(&mut self, rect: egui::Rect) {
+        let Some(v) = &mut self.viewport else { return };
+        let c = &self.compare;
+        v.live_clip = if c.a.is_none() {
+            None
+        } else {
+            match c.mode {
+                Mode::Split => {
+                    let x = rect.left() + c.split * rect.width();
+                    Some(egui::Rect::from_min_max(
+                        egui::pos2(x, rect.top()),
+                        rect.max,
+                    ))
+                }
+                Mode::Toggle => c.showing_a.then_some(egui::Rect::NOTHING),
+                Mode::Difference => c
+                    .figures
+                    .as_ref()
+                    .and_then(|f| f.picture.as_ref())
+                    .map(|_| egui::Rect::NOTHING),
+            }
+        };
+    }
+
+    /// After the viewport painted: the reference's progress, A redrawn for a new view or
+    /// size, and the figures of a new B frame.
+    pub(super) fn compare_update(&mut self, ctx: &egui::Context, gesture: bool) {
+        if self.compare.progress().is_some() {
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
+        if let Some((scene, result, seconds)) = self.compare.poll_reference() {
+            self.reference_done(scene, result, seconds);
+        }
+        let Some(size) = self
+            .viewport
+            .as_ref()
+            .and_then(super::viewport::Viewport::size)
+        else {
+            return;
+        };
+        if gesture
+            || self
+                .viewport
+                .as_ref()
+                .is_some_and(super::viewport::Viewport::showing_reduced)
+        {
+            return;
+        }
+        if self.compare.outdated(&self.nav.view, size)
+            && let Some(a) = self.compare.a.take()
+        {
+            match a.kind {
+                Kind::Frame => {
+                    let scene = Scene {
+                        camera: self.nav.view.clone(),
+                        ..a.scene
+                    };
+                    self.compare.a = self.draw_a(a.label, scene, a.dir);
+                    self.compare.measured_frame = None;
+                }
+                Kind::Reference => {
+                    self.compare.a = Some(HeldA { stale: true, ..a });
+                }
+            }
+        }
+        self.measure();
+    }
+
+    fn reference_done(
+        &mut self,
+        scene: Scene,
+        result: Result<image::RgbaImage, String>,
+        seconds: f64,
+    ) {
+        let image = match result {
+            Ok(i) => i,
+            Err(e) => {
+                self.messages
+                    .error(format!("the reference could not be computed: {e}"));
+                return;
+            }
+        };
+        let Some(still) = self.viewport.as_ref().and_then(|v| v.still(&image)) else {
+            return;
+        };
+        let n = compare::REFERENCE_SAMPLES;
+        self.compare.clear();
+        self.compare.a = Some(HeldA {
+            label: format!("f64 reference ({n}×{n} rays per pixel)"),
+            dir: self.doc.asset_dir(),
+            scene,
+            kind: Kind::Reference,
+            image,
+            still,
+            cost: format!("{seconds:.1} s CPU"),
+            stale: false,
+        });
+        self.messages
+            .info("The f64 reference is A: the difference is lightlab's error");
+    }
+
+    /// Measures A against a new full-size B frame.
+    fn measure(&mut self) {
+        let Some(v) = &self.viewport else { return };
+        let Some(a) = &self.compare.a else { return };
+        if self.compare.measured_frame == Some(v.frames_rendered) {
+            return;
+        }
+        let Ok(b) = v.read_pixels() else { return };
+        let Ok(diff) = crate::ab::compare(&a.image, &b) else {
+            return;
+        };
+        let picture = if self.compare.mode == Mode::Difference {
+            crate::ab::diff_image(&a.image, &b, diff.legend_top())
+                .ok()
+                .and_then(|p| v.still(&p))
+        } else {
+            None
+        };
+        let params = crate::ab::differences(&a.scene, &self.render_scene());
+        let b_cost = v
+            .last_frame_time
+            .map_or_else(|| "not measured".to_owned(), |t| ms(t, v.has_timestamps()));
+        self.compare.figures = Some(compare::Figures {
+            diff,
+            params,
+            picture,
+            b_cost,
+        });
+        self.compare.measured_frame = Some(v.frames_rendered);
+    }
+
+    /// Over the viewport: A, the split line and labels, or the difference and its legend.
+    pub(super) fn compare_paint(&self, ui: &egui::Ui, rect: egui::Rect, actions: &mut Vec<Action>) {
+        let (Some(a), Some(v)) = (&self.compare.a, &self.viewport) else {
+            return;
+        };
+        let painter = ui.painter();
+        let label = |pos: egui::Pos2, align: egui::Align2, text: &str| {
+            super::windows::overlay_text(ui, pos, align, text, egui::FontId::proportional(13.0));
+        };
+        let stale = if a.stale { " (of an earlier view)" } else { "" };
+        let top = rect.top() + 52.0;
+        match self.compare.mode {
+            Mode::Split => {
+                let x = rect.left() + self.compare.split * rect.width();
+                let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.bottom()));
+                v.show_still(painter, rect, left, &a.still);
+                let handle = egui::Rect::from_center_size(
+                    egui::pos2(x, rect.center().y),
+                    egui::vec2(12.0, rect.height()),
+                );
+                let response = ui
+                    .interact(handle, ui.scope_id().with("ab split"), egui::Sense::drag())
+                    .on_hover_cursor(egui::CursorIcon::ResizeHorizontal);
+                if response.dragged()
+                    && let Some(p) = response.interact_pointer_pos()
+                {
+                    actions.push(Action::SetSplit(
+                        ((p.x - rect.left()) / rect.width()).clamp(0.0, 1.0),
+                    ));
+                }
+                let stroke = if response.hovered() || response.dragged() {
+                    3.0
+                } else {
+                    2.0
+                };
+                painter.line_segment(
+                    [egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())],
+                    egui::Stroke::new(stroke, egui::Color32::from_gray(240)),
+                );
+                label(
+                    egui::pos2(x - 8.0, top),
+                    egui::Align2::RIGHT_TOP,
+                    &format!("A · {}{stale}", a.label),
+                );
+                label(egui::pos2(x + 8.0, top), egui::Align2::LEFT_TOP, "B · live");
+            }
+            Mode::Toggle => {
+                if self.compare.showing_a {
+                    v.show_still(painter, rect, rect, &a.still);
+                    label(
+                        egui::pos2(rect.left() + 8.0, top),
+                        egui::Align2::LEFT_TOP,
+                        &format!("A · {}{stale}  (T: show B)", a.label),
+                    );
+                } else {
+                    label(
+                        egui::pos2(rect.left() + 8.0, top),
+                        egui::Align2::LEFT_TOP,
+                        "B · live  (T: show A)",
+                    );
+                }
+            }
+            Mode::Difference => {
+                if let Some(f) = &self.compare.figures
+                    && let Some(p) = &f.picture
+                {
+                    v.show_still(painter, rect, rect, p);
+                    compare::legend::paint(painter, rect, f.diff.legend_top());
+                    label(
+                        egui::pos2(rect.left() + 8.0, top),
+                        egui::Align2::LEFT_TOP,
+                        &format!("|A − B| · {}", f.diff.summary()),
+                    );
+                }
+            }
+        }
+    }
+}
+
+impl LightlabApp {
+    /// The Compare window: where A comes from, how A and B show, and their figures.
+    pub(super) fn compare_window(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        if !self.compare.open {
+            return;
+        }
+        let mut open = true;
+        let c = &self.compare;
+        egui::Window::new("Compare")
+            .open(&mut open)
+            .default_pos(ctx.content_rect().right_top() + egui::vec2(-360.0, 60.0))
+            .default_width(340.0)
+            .show(ctx, |ui| {
+                ui.horizontal_wrapped(|ui| {
+                    if ui
+                        .button("Hold as A")
+                        .on_hover_text("Keep the frame on screen, and its scene, as A")
+                        .clicked()
+                    {
+                        actions.push(Action::HoldAsA(Source::Held));
+                    }
+                    ui.menu_button("A from preset", |ui| {
+                        if ui.button("Preset file…").clicked() {
+                            actions.push(Action::HoldAsA(Source::PickFile));
+                        }
+                        for p in &preset::BUILTIN_PRESETS {
+                            if ui.button(p.label).clicked() {
+                                actions.push(Action::HoldAsA(Source::Builtin(p.name)));
+                            }
+                        }
+                    });
+                    let running = c.progress().is_some();
+                    if ui
+                        .add_enabled(!running, egui::Button::new("A = f64 reference"))
+                        .on_hover_text(
+                            "The exact frame of the live scene, computed on the CPU: the \
+                             difference is lightlab's error",
+                        )
+                        .clicked()
+                    {
+                        actions.push(Action::HoldAsA(Source::Reference));
+                    }
+                    if c.a.is_some() && ui.button("Clear A").clicked() {
+                        actions.push(Action::ClearA);
+                    }
+                });
+                if let Some(p) = c.progress() {
+                    ui.add(egui::ProgressBar::new(p).text("computing the f64 reference"));
+                }
+                let Some(a) = &c.a else {
+                    super::panels::note(
+                        ui,
+                        "Hold a frame, pick a preset, or compute the reference to compare with.",
+                    );
+                    return;
+                };
+                ui.horizontal(|ui| {
+                    for (mode, text) in [
+                        (Mode::Split, "Split"),
+                        (Mode::Toggle, "Toggle (T)"),
+                        (Mode::Difference, "Difference"),
+                    ] {
+                        if ui.selectable_label(c.mode == mode, text).clicked() {
+                            actions.push(Action::CompareMode(mode));
+                        }
+                    }
+                });
+                if a.stale {
+                    ui.horizontal(|ui| {
+                        ui.label("The reference is of an earlier view.");
+                        if ui.button("Recompute").clicked() {
+                            actions.push(Action::HoldAsA(Source::Reference));
+                        }
+                    });
+                }
+                figures_ui(ui, c, a);
+            });
+        self.compare.open = open;
+    }
+}
+
+fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA) {
+    let Some(f) = &c.figures else {
+        ui.label("Measuring…");
+        return;
+    };
+    egui::Grid::new("ab figures")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("A");
+            ui.label(format!("{} · {}", a.label, a.cost));
+            ui.end_row();
+            ui.label("B");
+            ui.label(format!("live · {}", f.b_cost));
+            ui.end_row();
+            ui.label("RMSE");
+            ui.label(format!("{:.3} steps", f.diff.rmse));
+            ui.end_row();
+            ui.label("p99");
+            ui.label(format!("{} steps", f.diff.p99));
+            ui.end_row();
+            ui.label("max");
+            ui.label(format!("{} steps", f.diff.max));
+            ui.end_row();
+            ui.label("differ");
+            ui.label(format!(
+                "{} of {} pixels",
+                f.diff.differing,
+                u64::from(f.diff.width) * u64::from(f.diff.height)
+            ));
+            ui.end_row();
+        });
+    super::panels::note(
+        ui,
+        "Steps of 1/255 per channel; a pixel's difference is its largest channel's.",
+    );
+    ui.separator();
+    if a.kind == Kind::Reference {
+        super::panels::note(
+            ui,
+            "A is the f64 reference of this scene: the difference is lightlab's error.",
+        );
+    }
+    if f.params.is_empty() {
+        ui.label("No parameter differs.");
+    } else {
+        ui.label(format!("Parameters that differ ({}):", f.params.len()));
+        egui::ScrollArea::vertical()
+            .max_height(200.0)
+            .show(ui, |ui| {
+                for d in &f.params {
+                    ui.add(egui::Label::new(d.to_string()).wrap());
+                }
+            });
+    }
+}
