@@ -401,9 +401,10 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
         )?;
         bar.finish_and_clear();
         println!(
-            "reference of {}: {0}×{0} rays per pixel in f64, {:.2} s (CPU)",
-            args.samples,
-            start.elapsed().as_secs_f64()
+            "reference of {}: {n}×{n} rays per pixel in f64, {:.2} s (CPU)",
+            args.a,
+            start.elapsed().as_secs_f64(),
+            n = args.samples,
         );
         (frame.to_rgba8(), Vec::new())
     };

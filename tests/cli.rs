@@ -216,3 +216,86 @@ fn bad_arguments_are_refused_with_what_would_be_right() {
         String::from_utf8_lossy(&o.stdout)
     );
 }
+
+#[test]
+fn diff_exits_by_the_rmse_limit_and_writes_the_difference_picture() {
+    if !has_gpu() {
+        return;
+    }
+    let same = lightlab(&[
+        "diff",
+        "learnopengl",
+        "learnopengl",
+        "--size",
+        "128x96",
+        "--max-rmse",
+        "0",
+    ]);
+    let text = String::from_utf8_lossy(&same.stdout);
+    assert!(same.status.success(), "{text}");
+    assert!(
+        text.contains("difference: RMSE 0.000 · p99 0 · max 0 steps"),
+        "{text}"
+    );
+    assert!(text.contains("parameters that differ: none"), "{text}");
+    let picture = out("desert-horror.png");
+    let _ = std::fs::remove_file(&picture);
+    let apart = lightlab(&[
+        "diff",
+        "desert",
+        "horror",
+        "--size",
+        "128x96",
+        "--max-rmse",
+        "1",
+        "-o",
+        picture.to_str().expect("utf8"),
+    ]);
+    let text = String::from_utf8_lossy(&apart.stdout);
+    assert_eq!(apart.status.code(), Some(1), "{text}");
+    assert!(text.contains("exceeds --max-rmse 1"), "{text}");
+    assert!(
+        text.contains("Point light 2 · attenuation.linear 0.09 → 0.22"),
+        "{text}"
+    );
+    let img = image::open(&picture).expect("the picture").to_rgba8();
+    assert_eq!(img.dimensions(), (128, 96));
+    let missing = lightlab(&["diff", "learnopengl", "no-such-preset"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("no-such-preset"));
+}
+
+#[test]
+fn diff_against_the_reference_measures_lightlabs_error() {
+    if !has_gpu() {
+        return;
+    }
+    let o = lightlab(&[
+        "diff",
+        "learnopengl",
+        "--reference",
+        "--size",
+        "256x192",
+        "--samples",
+        "2",
+        "--max-rmse",
+        "12",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        text.contains("reference of learnopengl: 2×2 rays per pixel in f64"),
+        "{text}"
+    );
+    let rmse: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("difference: RMSE "))
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|r| r.parse().ok())
+        .expect("an RMSE");
+    assert!(rmse > 0.0 && rmse < 12.0, "{rmse}");
+}

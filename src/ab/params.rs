@@ -16,10 +16,18 @@ use crate::scene::Scene;
 pub struct Difference {
     /// What it is: "Point light 2 · attenuation.linear", "Render · msaa".
     pub what: String,
-    /// Its value in A ("—" when A has none).
+    /// Its value in A ("none" when A has none).
     pub a: String,
-    /// Its value in B ("—" when B has none).
+    /// Its value in B ("none" when B has none).
     pub b: String,
+}
+
+impl Difference {
+    /// The line with an ASCII arrow, for fonts without "→" (the editor's).
+    #[must_use]
+    pub fn ascii(&self) -> String {
+        format!("{} {} -> {}", self.what, self.a, self.b)
+    }
 }
 
 impl std::fmt::Display for Difference {
@@ -76,7 +84,7 @@ fn list(item: &str, xs: &[Value], ys: &[Value], out: &mut Vec<Difference>) {
             (Some(x), Some(y)) => walk(&name, "", Some(x), Some(y), out),
             (None, Some(_)) => out.push(Difference {
                 what: name,
-                a: "—".into(),
+                a: "none".into(),
                 b: "added".into(),
             }),
             (Some(_), None) => out.push(Difference {
@@ -113,8 +121,8 @@ fn walk(owner: &str, path: &str, x: Option<&Value>, y: Option<&Value>, out: &mut
     };
     out.push(Difference {
         what,
-        a: x.map_or_else(|| "—".into(), show),
-        b: y.map_or_else(|| "—".into(), show),
+        a: x.map_or_else(|| "none".into(), show),
+        b: y.map_or_else(|| "none".into(), show),
     });
 }
 
@@ -185,7 +193,7 @@ mod tests {
             .iter()
             .map(ToString::to_string)
             .collect();
-        assert!(back.iter().any(|s| s.ends_with("— → added")), "{back:?}");
+        assert!(back.iter().any(|s| s.ends_with("none → added")), "{back:?}");
     }
 
     #[test]

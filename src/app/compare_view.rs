@@ -372,7 +372,7 @@ impl LightlabApp {
                     label(
                         egui::pos2(rect.left() + 8.0, top),
                         egui::Align2::LEFT_TOP,
-                        &format!("|A − B| · {}", f.diff.summary()),
+                        &format!("|A - B| · {}", f.diff.summary()),
                     );
                 }
             }
@@ -512,7 +512,7 @@ fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA) {
             .max_height(200.0)
             .show(ui, |ui| {
                 for d in &f.params {
-                    ui.add(egui::Label::new(d.to_string()).wrap());
+                    ui.add(egui::Label::new(d.ascii()).wrap());
                 }
             });
     }

@@ -160,7 +160,7 @@ fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
                         .as_deref()
                         .map_or_else(String::new, shader::reason);
                     let title = format!(
-                        "⋯ {} lines left out (lighting.wgsl {}–{}): {why}",
+                        "… {} lines left out (lighting.wgsl {}-{}): {why}",
                         seg.lines,
                         seg.first_line,
                         seg.first_line + seg.lines - 1

@@ -9,6 +9,7 @@ use lightlab::scene::MapSlot;
 
 mod edits;
 mod lights_in_view;
+mod look_dev;
 mod viewport;
 
 fn scratch(name: &str) -> std::path::PathBuf {

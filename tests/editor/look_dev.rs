@@ -1,0 +1,496 @@
+//! The look-dev loop: watched files, the A/B comparison, `lightlab diff`, the Shader window.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT as _, Queryable};
+use lightlab::app::compare::{Mode, Source};
+use lightlab::app::live::DiskChoice;
+use lightlab::app::watch::{Changed, Kind};
+use lightlab::app::{Action, LightlabApp};
+use lightlab::scene::{Map, Scene, preset};
+
+use super::{editor, frame, latest, scratch, select, slide};
+
+/// A preset in `dir` whose diffuse map is `diffuse.png` there (a flat colour image).
+fn preset_with_texture(dir: &Path, rgb: [u8; 3]) -> (PathBuf, PathBuf) {
+    let png = dir.join("diffuse.png");
+    write_png(&png, rgb);
+    let mut scene = preset::default_scene();
+    scene.material.diffuse_map = Map::File(PathBuf::from("diffuse.png"));
+    let path = dir.join("scene.ron");
+    preset::save(&scene, &path).expect("save");
+    (path, png)
+}
+
+fn write_png(path: &Path, rgb: [u8; 3]) {
+    let [r, g, b] = rgb;
+    image::RgbaImage::from_pixel(16, 16, image::Rgba([r, g, b, 255]))
+        .save(path)
+        .expect("png");
+}
+
+fn changed(path: &Path, kind: Kind) -> Action {
+    Action::FileChanged(Changed {
+        path: std::path::absolute(path).expect("absolute"),
+        kind,
+        since: Instant::now(),
+    })
+}
+
+fn open(harness: &mut Harness<'_, LightlabApp>, path: &Path) {
+    harness.state_mut().open_path(path);
+    harness.run();
+    assert_eq!(harness.state().path(), Some(path), "{}", latest(harness));
+}
+
+#[test]
+fn rewriting_a_referenced_png_changes_the_frame_through_the_watcher() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-png");
+    let (path, png) = preset_with_texture(&dir, [200, 40, 40]);
+    open(&mut harness, &path);
+    let before = frame(&harness);
+    assert!(
+        harness
+            .state()
+            .watched_files()
+            .iter()
+            .any(|(p, k)| *k == Kind::Texture && p.ends_with("diffuse.png")),
+        "{:?}",
+        harness.state().watched_files()
+    );
+    write_png(&png, [40, 40, 200]);
+    // The real watcher: its event wakes the editor, the file is read after its quiet time.
+    let start = Instant::now();
+    while frame(&harness) == before {
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "no new frame: {}",
+            latest(&harness)
+        );
+        std::thread::sleep(Duration::from_millis(30));
+        harness.run();
+    }
+    let after = frame(&harness);
+    let bluer = before
+        .pixels()
+        .zip(after.pixels())
+        .filter(|(a, b)| b.0[2] > a.0[2] && b.0[0] < a.0[0])
+        .count();
+    assert!(bluer > 1000, "{bluer} pixels turned bluer");
+    assert!(!harness.state().is_dirty(), "a texture is not an edit");
+    assert!(
+        harness.state().live.last_latency.is_some(),
+        "{}",
+        latest(&harness)
+    );
+}
+
+#[test]
+fn deleting_a_watched_texture_keeps_the_last_good_texture_and_says_so() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-delete");
+    let (path, png) = preset_with_texture(&dir, [30, 160, 60]);
+    open(&mut harness, &path);
+    let before = frame(&harness);
+    std::fs::remove_file(&png).expect("delete");
+    harness.state_mut().apply(changed(&png, Kind::Texture));
+    harness.run();
+    let message = latest(&harness);
+    assert!(
+        message.contains("diffuse.png was deleted or moved")
+            && message.contains("last good texture"),
+        "{message}"
+    );
+    // A frame drawn now still uses the texture (no magenta placeholder).
+    harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .request();
+    harness.run();
+    assert_eq!(frame(&harness), before);
+    // A half-written image (not a PNG yet) is refused the same way.
+    std::fs::write(&png, b"\x89PNG\r\n").expect("write");
+    harness.state_mut().apply(changed(&png, Kind::Texture));
+    harness.run();
+    assert!(
+        latest(&harness).contains("last good texture"),
+        "{}",
+        latest(&harness)
+    );
+    harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .request();
+    harness.run();
+    assert_eq!(frame(&harness), before);
+}
+
+/// The template with `bad` after the first line containing `marker`; the new line's number.
+fn broken_template(marker: &str, bad: &str) -> (String, usize) {
+    let mut lines: Vec<&str> = lightlab::render::shader::LIGHTING_WGSL.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.contains(marker))
+        .expect("marker");
+    lines.insert(at + 1, bad);
+    (lines.join("\n") + "\n", at + 2)
+}
+
+#[test]
+fn a_shader_broken_where_the_scene_does_not_look_is_refused_with_its_line() {
+    let Some(mut harness) = editor() else { return };
+    // No spotlight in the scene: the spot block is not in its shader.
+    let mut scene = harness.state().scene().clone();
+    scene.spot_lights.clear();
+    harness.state_mut().apply(Action::Edit(Box::new(scene)));
+    harness.run();
+    let before = frame(&harness);
+    let dir = scratch("watch-shader");
+    let path = dir.join("lighting.wgsl");
+    let (text, line) = broken_template("spot_max = max(spot_max", "        let = 3;");
+    std::fs::write(&path, text).expect("write");
+    harness.state_mut().apply(changed(&path, Kind::Shader));
+    harness.run();
+    let message = latest(&harness);
+    let at = format!("{}:{line}:", path.display());
+    assert!(
+        message.starts_with(&at) && message.contains("last good shader"),
+        "{message} (expected {at})"
+    );
+    let banner = harness.state().live.shader_error.clone().expect("a banner");
+    assert!(
+        banner.contains(&format!("lighting.wgsl:{line}:")),
+        "{banner}"
+    );
+    harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .request();
+    harness.run();
+    assert_eq!(frame(&harness), before, "the last good pipeline draws");
+    // A good save replaces it and takes the banner away.
+    std::fs::write(&path, lightlab::render::shader::LIGHTING_WGSL).expect("write");
+    harness.state_mut().apply(changed(&path, Kind::Shader));
+    harness.run();
+    assert!(
+        harness.state().live.shader_error.is_none(),
+        "{}",
+        latest(&harness)
+    );
+}
+
+#[test]
+fn a_half_written_preset_does_not_replace_the_scene_and_a_whole_one_does() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-preset");
+    let path = dir.join("scene.ron");
+    preset::save(&preset::default_scene(), &path).expect("save");
+    open(&mut harness, &path);
+    let before = harness.state().scene().clone();
+    let mut theirs = before.clone();
+    theirs.material.shininess = 64.0;
+    let text = preset::to_ron(&theirs);
+    std::fs::write(&path, &text[..text.len() / 2]).expect("write half");
+    harness.state_mut().apply(changed(&path, Kind::Preset));
+    harness.run();
+    assert_eq!(harness.state().scene(), &before);
+    assert!(
+        latest(&harness).contains("does not read as a preset"),
+        "{}",
+        latest(&harness)
+    );
+    std::fs::write(&path, &text).expect("write whole");
+    harness.state_mut().apply(changed(&path, Kind::Preset));
+    harness.run();
+    assert_eq!(harness.state().scene().material.shininess, 64.0);
+    assert!(!harness.state().is_dirty(), "the file is the saved state");
+    assert!(
+        harness
+            .state()
+            .messages()
+            .all()
+            .iter()
+            .any(|m| m.text.starts_with("Reloaded")),
+        "{}",
+        latest(&harness)
+    );
+    // A reload is one undo step.
+    harness.state_mut().apply(Action::Undo);
+    assert_eq!(harness.state().scene(), &before);
+}
+
+#[test]
+fn a_preset_changed_on_disk_with_unsaved_edits_asks_before_anything_changes() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-dirty");
+    let path = dir.join("scene.ron");
+    preset::save(&preset::default_scene(), &path).expect("save");
+    open(&mut harness, &path);
+    select(&mut harness, "Point light 0");
+    slide(&mut harness, "Diffuse intensity", 4.0);
+    let mine = harness.state().scene().clone();
+    assert!(harness.state().is_dirty());
+    let mut theirs = preset::default_scene();
+    theirs.material.shininess = 8.0;
+    preset::save(&theirs, &path).expect("save theirs");
+    harness.state_mut().apply(changed(&path, Kind::Preset));
+    harness.run();
+    assert_eq!(harness.state().scene(), &mine, "nothing changed yet");
+    harness.get_by_label("Changed on disk");
+    harness.get_by_label("Keep mine").click();
+    harness.run();
+    assert_eq!(harness.state().scene(), &mine);
+    assert!(harness.query_by_label("Changed on disk").is_none());
+    // Asked again on the next change; Compare shows the file as A beside the edits.
+    theirs.material.shininess = 9.0;
+    preset::save(&theirs, &path).expect("save theirs");
+    harness.state_mut().apply(changed(&path, Kind::Preset));
+    harness.run();
+    harness.get_by_label("Compare").click();
+    harness.run();
+    assert_eq!(harness.state().scene(), &mine);
+    let a = harness.state().comparison().a.as_ref().expect("A");
+    assert_eq!(a.scene.material.shininess, 9.0);
+    // Reload takes the file; undo brings the edits back.
+    harness.state_mut().apply(changed(&path, Kind::Preset));
+    harness.run();
+    harness
+        .state_mut()
+        .apply(Action::DiskChoice(DiskChoice::Reload));
+    harness.run();
+    assert_eq!(harness.state().scene().material.shininess, 9.0);
+    harness.state_mut().apply(Action::Undo);
+    assert_eq!(harness.state().scene(), &mine);
+}
+
+/// The viewport's rectangle in window pixels.
+fn viewport_pixels(harness: &Harness<'_, LightlabApp>) -> (u32, u32, u32, u32) {
+    let rect = harness
+        .state()
+        .viewport()
+        .and_then(|v| v.shown_rect)
+        .expect("shown");
+    let ppp = harness.ctx.pixels_per_point();
+    (
+        (rect.min.x * ppp).round() as u32,
+        (rect.min.y * ppp).round() as u32,
+        (rect.width() * ppp).round() as u32,
+        (rect.height() * ppp).round() as u32,
+    )
+}
+
+fn fresh(harness: &mut Harness<'_, LightlabApp>, scene: &Scene) -> image::RgbaImage {
+    let size = harness
+        .state()
+        .viewport()
+        .and_then(lightlab::app::viewport::Viewport::size)
+        .expect("size");
+    harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .render_exact(scene, size)
+        .expect("renders")
+        .image
+}
+
+#[test]
+fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
+    let Some(mut harness) = editor() else { return };
+    harness.state_mut().apply(Action::ShowHelpers(false));
+    harness.run();
+    harness.get_by_label("Compare…").click();
+    harness.run();
+    let held = frame(&harness);
+    harness.get_by_label("Hold as A").click();
+    harness.run();
+    let mut edited = harness.state().scene().clone();
+    edited.material.shininess = 4.0;
+    edited.background = [0.3, 0.1, 0.1];
+    harness.state_mut().apply(Action::Edit(Box::new(edited)));
+    harness.run();
+    let live_scene = harness.state().render_scene();
+    let expected_b = fresh(&mut harness, &live_scene);
+    assert_ne!(held, expected_b);
+    let window = harness.render().expect("window");
+    let (x0, y0, w, h) = viewport_pixels(&harness);
+    let split = (harness.state().comparison().split * w as f32).round() as u32;
+    // The Compare window floats over the viewport's right edge: only what it leaves visible.
+    let ppp = harness.ctx.pixels_per_point();
+    let window_left = ((harness.get_by_label("Hold as A").rect().left() - 16.0) * ppp) as u32;
+    let w = w.min(window_left.saturating_sub(x0));
+    let (mut left, mut right, mut total) = (0_u64, 0_u64, 0_u64);
+    // Away from the overlay text (top and bottom) and the split line.
+    for y in h / 6..h * 5 / 6 {
+        for x in (0..w).filter(|x| x.abs_diff(split) > 4) {
+            let win = &window.get_pixel(x0 + x, y0 + y).0[..3];
+            total += 1;
+            if x < split {
+                left += u64::from(win == &held.get_pixel(x, y).0[..3]);
+            } else {
+                right += u64::from(win == &expected_b.get_pixel(x, y).0[..3]);
+            }
+        }
+    }
+    let halves = left + right;
+    assert_eq!(
+        halves, total,
+        "{left} left and {right} right of {total} pixels equal"
+    );
+    assert!(left > total / 3 && right > total / 3, "{left} {right}");
+    // The parameter list names the edited fields.
+    harness.get_by_label_contains("Material · shininess 32 -> 4");
+    harness.get_by_label_contains("Background (0.1, 0.1, 0.1) -> (0.3, 0.1, 0.1)");
+}
+
+#[test]
+fn the_difference_views_legend_matches_its_numbers() {
+    let Some(mut harness) = editor() else { return };
+    harness.state_mut().apply(Action::ShowHelpers(false));
+    harness.state_mut().apply(Action::HoldAsA(Source::Held));
+    harness.run();
+    let held = frame(&harness);
+    select(&mut harness, "Point light 0");
+    slide(&mut harness, "Diffuse intensity", 3.0);
+    harness
+        .state_mut()
+        .apply(Action::CompareMode(Mode::Difference));
+    harness.run();
+    let live = frame(&harness);
+    let figures = &harness
+        .state()
+        .comparison()
+        .figures
+        .as_ref()
+        .expect("figures")
+        .diff;
+    let expected = lightlab::ab::compare(&held, &live).expect("same size");
+    assert_eq!(figures, &expected);
+    assert!(expected.max > 10, "{expected:?}");
+    for figure in [expected.max, expected.p99] {
+        let text = format!("{figure} steps");
+        assert!(
+            harness.query_all_by_label(&text).next().is_some(),
+            "{text} in the panel"
+        );
+    }
+    let top = expected.legend_top();
+    let window = harness.render().expect("window");
+    let ppp = harness.ctx.pixels_per_point();
+    let rect = harness
+        .state()
+        .viewport()
+        .and_then(|v| v.shown_rect)
+        .expect("shown");
+    // The bar's top row is the top of the scale, its bottom row one step.
+    let bar = lightlab::app::compare::legend::bar_rect(rect);
+    let at = |p: egui::Pos2| {
+        let p = window.get_pixel((p.x * ppp) as u32, (p.y * ppp) as u32);
+        [p.0[0], p.0[1], p.0[2]]
+    };
+    assert_eq!(
+        at(bar.center_top() + egui::vec2(0.0, 0.5)),
+        lightlab::ab::false_colour(top, top)
+    );
+    assert_eq!(
+        at(bar.center_bottom() - egui::vec2(0.0, 0.5)),
+        lightlab::ab::false_colour(1, top)
+    );
+    // The picture's pixels are their differences on that scale.
+    let picture = lightlab::ab::diff_image(&held, &live, top).expect("picture");
+    let (x0, y0, w, h) = viewport_pixels(&harness);
+    let (mut same, mut n) = (0, 0);
+    for y in (h / 4..h * 3 / 4).step_by(7) {
+        for x in (w / 8..w * 3 / 4).step_by(7) {
+            n += 1;
+            same += usize::from(
+                window.get_pixel(x0 + x, y0 + y).0[..3] == picture.get_pixel(x, y).0[..3],
+            );
+        }
+    }
+    assert_eq!(same, n, "{same} of {n} sampled pixels are the picture's");
+}
+
+#[test]
+fn lightlab_diff_prints_the_figures_of_the_comparison_panel() {
+    let Some(mut harness) = editor() else { return };
+    harness.state_mut().apply(Action::ShowHelpers(false));
+    harness.state_mut().apply(Action::OpenBuiltin("horror"));
+    harness.run();
+    harness
+        .state_mut()
+        .apply(Action::HoldAsA(Source::Builtin("desert")));
+    harness.run();
+    let (w, h) = harness
+        .state()
+        .viewport()
+        .and_then(lightlab::app::viewport::Viewport::size)
+        .expect("size");
+    let panel = harness
+        .state()
+        .comparison()
+        .figures
+        .as_ref()
+        .expect("figures");
+    let (rmse, p99, max, params) = (
+        panel.diff.rmse,
+        panel.diff.p99,
+        panel.diff.max,
+        panel.params.len(),
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args(["diff", "desert", "horror", "--size", &format!("{w}x{h}")])
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line = format!("difference: RMSE {rmse:.3} · p99 {p99} · max {max} steps");
+    assert!(text.contains(&line), "{text}\nexpected: {line}");
+    assert!(
+        text.contains(&format!("parameters that differ ({params}):")),
+        "{text}"
+    );
+}
+
+#[test]
+fn the_shader_window_shows_no_light_code_the_scene_does_not_use() {
+    let Some(mut harness) = editor() else { return };
+    let mut sun_only = harness.state().scene().clone();
+    sun_only.point_lights.clear();
+    sun_only.spot_lights[0].enabled = false;
+    harness
+        .state_mut()
+        .apply(Action::Edit(Box::new(sun_only.clone())));
+    harness.get_by_label("Shader…").click();
+    harness.run();
+    harness.get_by_label_contains("fn dir_light(");
+    assert!(harness.query_by_label_contains("fn point_light(").is_none());
+    assert!(harness.query_by_label_contains("fn spot_light(").is_none());
+    assert!(
+        harness
+            .query_all_by_label_contains("lines left out (lighting.wgsl")
+            .any(|n| n
+                .accesskit_node()
+                .label()
+                .is_some_and(|l| l.ends_with(": no spotlights"))),
+        "the spotlight blocks are folded, with their reason"
+    );
+    harness.get_by_label_contains("Pipeline key: specialised shader · sun · 0 point · 0 spot");
+    // The flashlight on: its code is in.
+    sun_only.spot_lights[0].enabled = true;
+    harness.state_mut().apply(Action::Edit(Box::new(sun_only)));
+    harness.run();
+    harness.get_by_label_contains("fn spot_light(");
+    harness.get_by_label_contains("· 1 spot");
+    assert!(harness.query_by_label_contains("fn point_light(").is_none());
+}
