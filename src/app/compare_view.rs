@@ -390,7 +390,9 @@ impl LightlabApp {
         let c = &self.compare;
         egui::Window::new("Compare")
             .open(&mut open)
-            .default_pos(ctx.content_rect().right_top() + egui::vec2(-360.0, 60.0))
+            // Over the bottom of the lights panel: the viewport stays in view.
+            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(8.0, -40.0))
+            .pivot(egui::Align2::LEFT_BOTTOM)
             .default_width(340.0)
             .show(ctx, |ui| {
                 ui.horizontal_wrapped(|ui| {
@@ -457,6 +459,11 @@ impl LightlabApp {
                 }
                 figures_ui(ui, c, a);
             });
+        if !open {
+            // Closing the window ends the comparison: nothing over the viewport is left
+            // without the window that explains it.
+            actions.push(Action::ClearA);
+        }
         self.compare.open = open;
     }
 }

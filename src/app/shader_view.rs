@@ -159,12 +159,15 @@ fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
                         .condition
                         .as_deref()
                         .map_or_else(String::new, shader::reason);
-                    let title = format!(
-                        "… {} lines left out (lighting.wgsl {}-{}): {why}",
-                        seg.lines,
-                        seg.first_line,
-                        seg.first_line + seg.lines - 1
-                    );
+                    let last = seg.first_line + seg.lines - 1;
+                    let title = if seg.lines == 1 {
+                        format!("… 1 line left out (lighting.wgsl {last}): {why}")
+                    } else {
+                        format!(
+                            "… {} lines left out (lighting.wgsl {}-{last}): {why}",
+                            seg.lines, seg.first_line
+                        )
+                    };
                     egui::CollapsingHeader::new(egui::RichText::new(title).weak().italics())
                         .id_salt(("left out", i, seg.first_line))
                         .default_open(false)

@@ -469,9 +469,9 @@ impl Renderer {
     }
 
     /// Replaces the lighting template (hot reload). The new template must build `scene`'s
-    /// shader and every key of [`shader::coverage_keys`] (so a block the scene does not use
-    /// is checked too); if one fails, the old template and its pipelines stay and the error
-    /// is returned.
+    /// pipeline, and `scene`'s shader and every key of [`shader::coverage_keys`] must compose
+    /// and validate (so a block the scene does not use is checked too); if one fails, the old
+    /// template and its pipelines stay and the error is returned.
     pub fn set_lighting_template(
         &mut self,
         template: String,

@@ -178,33 +178,45 @@ impl Pipelines {
         self.lighting.len()
     }
 
-    /// Switches to a new lighting template if it builds every one of `keys`; otherwise keeps
-    /// the old template and every cached pipeline, and returns the first error.
+    /// Switches to a new lighting template if every one of `keys` composes and validates
+    /// (naga, as wgpu would) and the first one (the scene's) builds; otherwise keeps the old
+    /// template and every cached pipeline, and returns the first error. The other keys'
+    /// pipelines are built when a frame needs them: checking them costs a few milliseconds,
+    /// building them all would hold the new frame back by most of a second on a software
+    /// adapter.
     pub fn try_template(
         &mut self,
         device: &wgpu::Device,
         template: String,
         keys: &[PipelineKey],
     ) -> Result<(), RenderError> {
+        let in_context = |key: &PipelineKey, e: RenderError| match e {
+            RenderError::ShaderSource {
+                file,
+                line,
+                column,
+                message,
+                ..
+            } => RenderError::ShaderSource {
+                file,
+                line,
+                column,
+                message,
+                context: Some(describe_key(&key.shader)),
+            },
+            e => RenderError::Shader(format!("{e} (in the {})", describe_key(&key.shader))),
+        };
+        for key in keys {
+            let composed = compose(&template, &key.shader)
+                .map_err(|e| in_context(key, RenderError::Shader(e.to_string())))?;
+            check_wgsl(&composed).map_err(|e| in_context(key, e))?;
+        }
         let old_template = std::mem::replace(&mut self.template, template);
         let old_cache = std::mem::take(&mut self.lighting);
-        let built = keys.iter().try_for_each(|key| {
-            self.lighting(device, key).map(|_| ()).map_err(|e| match e {
-                RenderError::ShaderSource {
-                    file,
-                    line,
-                    column,
-                    message,
-                    ..
-                } => RenderError::ShaderSource {
-                    file,
-                    line,
-                    column,
-                    message,
-                    context: Some(describe_key(&key.shader)),
-                },
-                e => RenderError::Shader(format!("{e} (in the {})", describe_key(&key.shader))),
-            })
+        let built = keys.first().map_or(Ok(()), |key| {
+            self.lighting(device, key)
+                .map(|_| ())
+                .map_err(|e| in_context(key, e))
         });
         match built {
             Ok(()) => Ok(()),

@@ -321,10 +321,14 @@ fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
     let window = harness.render().expect("window");
     let (x0, y0, w, h) = viewport_pixels(&harness);
     let split = (harness.state().comparison().split * w as f32).round() as u32;
-    // The Compare window floats over the viewport's right edge: only what it leaves visible.
+    // Where the Compare window floats over the viewport, only what it leaves visible.
     let ppp = harness.ctx.pixels_per_point();
     let window_left = ((harness.get_by_label("Hold as A").rect().left() - 16.0) * ppp) as u32;
-    let w = w.min(window_left.saturating_sub(x0));
+    let w = if window_left > x0 + w / 2 {
+        w.min(window_left - x0)
+    } else {
+        w
+    };
     let (mut left, mut right, mut total) = (0_u64, 0_u64, 0_u64);
     // Away from the overlay text (top and bottom) and the split line.
     for y in h / 6..h * 5 / 6 {
