@@ -321,18 +321,21 @@ fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
     let window = harness.render().expect("window");
     let (x0, y0, w, h) = viewport_pixels(&harness);
     let split = (harness.state().comparison().split * w as f32).round() as u32;
-    // Where the Compare window floats over the viewport, only what it leaves visible.
+    // Only what the Compare window (and its shadow) leaves visible: it floats at the bottom
+    // left, over the lights panel and perhaps the viewport's corner.
     let ppp = harness.ctx.pixels_per_point();
-    let window_left = ((harness.get_by_label("Hold as A").rect().left() - 16.0) * ppp) as u32;
-    let w = if window_left > x0 + w / 2 {
-        w.min(window_left - x0)
-    } else {
-        w
+    let hold = harness.get_by_label("Hold as A").rect();
+    let covered = egui::Rect::from_min_max(
+        hold.left_top() - egui::vec2(32.0, 56.0),
+        egui::pos2(hold.left() + 440.0, f32::INFINITY),
+    );
+    let visible = |x: u32, y: u32| {
+        !covered.contains(egui::pos2((x0 + x) as f32 / ppp, (y0 + y) as f32 / ppp))
     };
     let (mut left, mut right, mut total) = (0_u64, 0_u64, 0_u64);
     // Away from the overlay text (top and bottom) and the split line.
     for y in h / 6..h * 5 / 6 {
-        for x in (0..w).filter(|x| x.abs_diff(split) > 4) {
+        for x in (0..w).filter(|x| x.abs_diff(split) > 4 && visible(*x, y)) {
             let win = &window.get_pixel(x0 + x, y0 + y).0[..3];
             total += 1;
             if x < split {
