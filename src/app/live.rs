@@ -70,7 +70,7 @@ impl Default for Live {
 }
 
 impl LightlabApp {
-    /// The files the scene uses now: its preset, its image files, the shader template.
+    /// The files the scene uses now: its preset, its image files, the shader files.
     #[must_use]
     pub fn watched_files(&self) -> Vec<(PathBuf, Kind)> {
         let mut files = Vec::new();
@@ -84,7 +84,9 @@ impl LightlabApp {
             }
         }
         if let Some(dir) = Self::shader_dir() {
-            files.push((dir.join("lighting.wgsl"), Kind::Shader));
+            for file in crate::render::shader::SourceFile::ALL {
+                files.push((dir.join(file.name()), Kind::Shader));
+            }
         }
         files
     }

@@ -482,28 +482,44 @@ impl LightlabApp {
             .filter(|d| d.join("lighting.wgsl").is_file())
     }
 
-    /// Reloads `lighting.wgsl` from `dir`. The new template must build every shader a scene
-    /// can need (see `render::shader::coverage_keys`); a broken one keeps the last good one
-    /// and the error, naming the file, line and column, is shown (and stays as a banner over
-    /// the viewport until a good shader replaces it). Returns whether the shader was replaced.
+    /// Reloads the shader files from `dir`: `lighting.wgsl`, and `globals.wgsl` and
+    /// `light_cube.wgsl` where they are there (else the ones in use stay). Every shader a
+    /// scene can need must compile (see `render::shader::coverage_keys`); a broken file keeps
+    /// the last good shaders, and the error, naming the file, line and column, is shown (and
+    /// stays as a banner over the viewport until good shaders replace it). Returns whether
+    /// the shaders were replaced.
     pub fn reload_shaders_from(&mut self, dir: &Path) -> bool {
-        let path = dir.join("lighting.wgsl");
-        let text = match std::fs::read_to_string(&path) {
-            Ok(t) => t,
-            Err(e) => {
-                self.messages
-                    .error(format!("{}: cannot read the shader: {e}", path.display()));
-                return false;
-            }
-        };
+        use crate::render::shader::SourceFile;
         let scene = self.render_scene();
         let Some(v) = &mut self.viewport else {
             return false;
         };
-        match v.reload_shader(text, &scene) {
+        let mut sources = v.renderer.shader_sources().clone();
+        let mut read = Vec::new();
+        for file in SourceFile::ALL {
+            let path = dir.join(file.name());
+            match std::fs::read_to_string(&path) {
+                Ok(text) => {
+                    *sources.get_mut(file) = text;
+                    read.push(file.name());
+                }
+                Err(e) if file == SourceFile::Lighting => {
+                    self.messages
+                        .error(format!("{}: cannot read the shader: {e}", path.display()));
+                    return false;
+                }
+                // The others are optional: the one in use stays.
+                Err(_) => {}
+            }
+        }
+        match v.reload_shaders(sources, &scene) {
             Ok(()) => {
                 self.live.shader_error = None;
-                self.messages.info(format!("Reloaded {}", path.display()));
+                self.messages.info(format!(
+                    "Reloaded {} from {}",
+                    read.join(", "),
+                    dir.display()
+                ));
                 true
             }
             Err(e) => {
@@ -512,7 +528,7 @@ impl LightlabApp {
                     crate::render::RenderError::ShaderSource { .. } => {
                         format!("{}{}{e}", dir.display(), std::path::MAIN_SEPARATOR)
                     }
-                    e => format!("{}: {e}", path.display()),
+                    e => format!("{}: {e}", dir.join("lighting.wgsl").display()),
                 };
                 self.messages
                     .error(format!("{text}; the last good shader stays in use"));

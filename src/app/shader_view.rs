@@ -7,7 +7,9 @@
 //! general shader's. It follows every edit; composing is cached by (key, template), so an
 //! idle editor does no work here.
 
-use crate::render::shader::{self, Composed, EmissionKind, MapKind, ShaderKey, ShaderMode};
+use crate::render::shader::{
+    self, Composed, EmissionKind, MapKind, ShaderKey, ShaderMode, ShaderSources,
+};
 
 /// The window's state and the last composition it showed.
 #[derive(Debug, Default)]
@@ -20,13 +22,14 @@ pub struct ShaderView {
 #[derive(Debug)]
 struct Cached {
     key: ShaderKey,
-    template: String,
+    sources: ShaderSources,
     shown: Result<Shown, String>,
 }
 
 #[derive(Debug)]
 struct Shown {
     composed: Composed,
+    globals_lines: usize,
     general_bytes: usize,
     general_lines: usize,
 }
@@ -57,18 +60,20 @@ pub fn describe(key: &ShaderKey) -> Vec<String> {
 }
 
 impl ShaderView {
-    /// The composition for `key` from `template`, cached.
-    fn shown(&mut self, key: ShaderKey, template: &str) -> &Result<Shown, String> {
+    /// The composition for `key` from `sources`, cached.
+    fn shown(&mut self, key: ShaderKey, sources: &ShaderSources) -> &Result<Shown, String> {
         let fresh = self
             .cached
             .as_ref()
-            .is_some_and(|c| c.key == key && c.template == template);
+            .is_some_and(|c| c.key == key && &c.sources == sources);
         if !fresh {
-            let shown = shader::compose(template, &key)
+            let shown = sources
+                .compose(&key)
                 .and_then(|composed| {
-                    let general = shader::lighting_source_from(template, &ShaderKey::general())?;
+                    let general = sources.compose(&ShaderKey::general())?.source;
                     Ok(Shown {
                         composed,
+                        globals_lines: sources.globals.lines().count(),
                         general_lines: general.lines().count(),
                         general_bytes: general.len(),
                     })
@@ -76,7 +81,7 @@ impl ShaderView {
                 .map_err(|e| e.to_string());
             self.cached = Some(Cached {
                 key,
-                template: template.to_owned(),
+                sources: sources.clone(),
                 shown,
             });
         }
@@ -84,21 +89,27 @@ impl ShaderView {
     }
 
     /// The composed WGSL of `key` (for the tests and the status of the window).
-    pub fn source(&mut self, key: ShaderKey, template: &str) -> Option<String> {
-        self.shown(key, template)
+    pub fn source(&mut self, key: ShaderKey, sources: &ShaderSources) -> Option<String> {
+        self.shown(key, sources)
             .as_ref()
             .ok()
             .map(|s| s.composed.source.clone())
     }
 
     /// The window, when open: `key` is the scene's key, `target` its format and samples.
-    pub fn ui(&mut self, ctx: &egui::Context, key: ShaderKey, template: &str, target: &str) {
+    pub fn ui(
+        &mut self,
+        ctx: &egui::Context,
+        key: ShaderKey,
+        sources: &ShaderSources,
+        target: &str,
+    ) {
         if !self.open {
             return;
         }
         let mut open = true;
         let words = describe(&key);
-        let shown = self.shown(key, template);
+        let shown = self.shown(key, sources);
         egui::Window::new("Shader")
             .open(&mut open)
             .default_pos(super::windows::below_menu(ctx))
@@ -145,7 +156,7 @@ fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
             ui.label(
                 egui::RichText::new(format!(
                     "// globals.wgsl ({} lines, prepended)",
-                    shader::GLOBALS_WGSL.lines().count()
+                    s.globals_lines
                 ))
                 .monospace()
                 .weak(),

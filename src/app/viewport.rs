@@ -241,13 +241,17 @@ impl Viewport {
         self.fallback.is_some()
     }
 
-    /// Replaces the lighting shader template; on error the last good shader stays.
-    pub fn reload_shader(&mut self, template: String, scene: &Scene) -> Result<(), RenderError> {
+    /// Replaces the shader files; on error the last good shaders stay.
+    pub fn reload_shaders(
+        &mut self,
+        sources: crate::render::shader::ShaderSources,
+        scene: &Scene,
+    ) -> Result<(), RenderError> {
         let Some(shown) = &self.target else {
             return Err(RenderError::NoFrame);
         };
         self.renderer
-            .set_lighting_template(template, scene, &shown.target)?;
+            .set_shader_sources(sources, scene, &shown.target)?;
         self.needs_render = true;
         Ok(())
     }

@@ -342,7 +342,7 @@ impl LightlabApp {
             let samples = v.renderer.supported_samples(scene.render.msaa);
             let target = format!("{:?} output, MSAA {samples}", scene.render.output);
             self.shader_view
-                .ui(ctx, key, v.renderer.lighting_template(), &target);
+                .ui(ctx, key, v.renderer.shader_sources(), &target);
         }
         self.compare_window(ctx, actions);
         self.confirm_window(ctx, actions);

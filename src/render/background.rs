@@ -22,7 +22,7 @@ type Finished = Vec<(PipelineKey, u64, Option<Arc<LightingPipeline>>)>;
 struct Job {
     key: PipelineKey,
     generation: u64,
-    template: Arc<str>,
+    sources: Arc<super::shader::ShaderSources>,
 }
 
 /// The worker and what it has built.
@@ -67,7 +67,7 @@ impl Background {
                 .name("lightlab pipelines".into())
                 .spawn(move || {
                     for job in receive {
-                        let built = build_lighting(&device, &layout, &job.template, &job.key)
+                        let built = build_lighting(&device, &layout, &job.sources, &job.key)
                             .ok()
                             .map(Arc::new);
                         if let Ok(mut f) = finished.lock() {
@@ -162,7 +162,7 @@ impl Renderer {
         let job = Job {
             key: *key,
             generation: self.background.generation,
-            template: Arc::from(self.pipelines.template.as_str()),
+            sources: Arc::new(self.pipelines.sources.clone()),
         };
         self.background
             .queue(&self.device, &self.pipelines.frame_layout, job);

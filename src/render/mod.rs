@@ -468,13 +468,29 @@ impl Renderer {
         self.pipelines.cached()
     }
 
-    /// Replaces the lighting template (hot reload). The new template must build `scene`'s
-    /// pipeline, and `scene`'s shader and every key of [`shader::coverage_keys`] must compose
-    /// and validate (so a block the scene does not use is checked too); if one fails, the old
-    /// template and its pipelines stay and the error is returned.
+    /// Replaces the lighting template (hot reload); the other shader files stay. See
+    /// [`Self::set_shader_sources`].
     pub fn set_lighting_template(
         &mut self,
         template: String,
+        scene: &Scene,
+        target: &RenderTarget,
+    ) -> Result<(), RenderError> {
+        let sources = shader::ShaderSources {
+            lighting: template,
+            ..self.pipelines.sources.clone()
+        };
+        self.set_shader_sources(sources, scene, target)
+    }
+
+    /// Replaces the shader files (hot reload). The new files must build `scene`'s pipeline,
+    /// and `scene`'s shader, every key of [`shader::coverage_keys`] and the light cubes'
+    /// shader must compose and validate (so a block the scene does not use is checked too);
+    /// if one fails, the old files and their pipelines stay and the error, naming the file,
+    /// line and column, is returned.
+    pub fn set_shader_sources(
+        &mut self,
+        sources: shader::ShaderSources,
         scene: &Scene,
         target: &RenderTarget,
     ) -> Result<(), RenderError> {
@@ -485,7 +501,7 @@ impl Renderer {
                 .into_iter()
                 .map(|shader| PipelineKey { shader, ..current }),
         );
-        self.pipelines.try_template(&self.device, template, &keys)?;
+        self.pipelines.try_sources(&self.device, sources, &keys)?;
         self.new_template_generation();
         self.maps = None;
         self.forget_frames();
@@ -501,10 +517,10 @@ impl Renderer {
         }
     }
 
-    /// The lighting template in use (the embedded one, or the last good hot reload).
+    /// The shader files in use (the embedded ones, or the last good hot reload).
     #[must_use]
-    pub fn lighting_template(&self) -> &str {
-        &self.pipelines.template
+    pub fn shader_sources(&self) -> &shader::ShaderSources {
+        &self.pipelines.sources
     }
 
     /// The key a sanitized scene's frame into `target` uses.

@@ -11,9 +11,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::gpu_types::{ContainerInstance, CubeInstance, Vertex};
-use super::shader::{
-    Composed, ShaderKey, SourceFile, compose, light_cube_source, override_constants,
-};
+use super::shader::{Composed, ShaderKey, ShaderSources, SourceFile, override_constants};
 use super::target::DEPTH_FORMAT;
 use super::{RenderError, wgpu};
 
@@ -52,8 +50,8 @@ pub struct Pipelines {
     pub frame_layout: wgpu::BindGroupLayout,
     lighting: HashMap<PipelineKey, Arc<LightingPipeline>>,
     cubes: HashMap<(wgpu::TextureFormat, u32, bool), Arc<wgpu::RenderPipeline>>,
-    /// The template the lighting shader is composed from (replaceable for hot reload).
-    pub template: String,
+    /// The shader files pipelines are built from (replaceable for hot reload).
+    pub sources: ShaderSources,
 }
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
@@ -168,7 +166,7 @@ impl Pipelines {
             frame_layout,
             lighting: HashMap::new(),
             cubes: HashMap::new(),
-            template: super::shader::LIGHTING_WGSL.to_owned(),
+            sources: ShaderSources::default(),
         }
     }
 
@@ -178,19 +176,19 @@ impl Pipelines {
         self.lighting.len()
     }
 
-    /// Switches to a new lighting template if every one of `keys` composes and validates
-    /// (naga, as wgpu would) and the first one (the scene's) builds; otherwise keeps the old
-    /// template and every cached pipeline, and returns the first error. The other keys'
-    /// pipelines are built when a frame needs them: checking them costs a few milliseconds,
-    /// building them all would hold the new frame back by most of a second on a software
-    /// adapter.
-    pub fn try_template(
+    /// Switches to new shader files if the lighting shader of every one of `keys` and the
+    /// light cubes' shader compose and validate (naga, as wgpu would) and the first key's (the
+    /// scene's) pipeline builds; otherwise keeps the old files and every cached pipeline, and
+    /// returns the first error. The other keys' pipelines are built when a frame needs them:
+    /// checking them costs a few milliseconds, building them all would hold the new frame
+    /// back by most of a second on a software adapter.
+    pub fn try_sources(
         &mut self,
         device: &wgpu::Device,
-        template: String,
+        sources: ShaderSources,
         keys: &[PipelineKey],
     ) -> Result<(), RenderError> {
-        let in_context = |key: &PipelineKey, e: RenderError| match e {
+        let in_context = |what: String, e: RenderError| match e {
             RenderError::ShaderSource {
                 file,
                 line,
@@ -202,27 +200,35 @@ impl Pipelines {
                 line,
                 column,
                 message,
-                context: Some(describe_key(&key.shader)),
+                context: Some(what),
             },
-            e => RenderError::Shader(format!("{e} (in the {})", describe_key(&key.shader))),
+            e => RenderError::Shader(format!("{e} (in the {what})")),
         };
         for key in keys {
-            let composed = compose(&template, &key.shader)
-                .map_err(|e| in_context(key, RenderError::Shader(e.to_string())))?;
-            check_wgsl(&composed).map_err(|e| in_context(key, e))?;
+            let composed = sources.compose(&key.shader).map_err(|e| {
+                in_context(
+                    describe_key(&key.shader),
+                    RenderError::Shader(e.to_string()),
+                )
+            })?;
+            check_wgsl(&composed).map_err(|e| in_context(describe_key(&key.shader), e))?;
         }
-        let old_template = std::mem::replace(&mut self.template, template);
+        check_wgsl(&sources.light_cube())
+            .map_err(|e| in_context("light cubes' shader".to_owned(), e))?;
+        let old_sources = std::mem::replace(&mut self.sources, sources);
         let old_cache = std::mem::take(&mut self.lighting);
+        let old_cubes = std::mem::take(&mut self.cubes);
         let built = keys.first().map_or(Ok(()), |key| {
             self.lighting(device, key)
                 .map(|_| ())
-                .map_err(|e| in_context(key, e))
+                .map_err(|e| in_context(describe_key(&key.shader), e))
         });
         match built {
             Ok(()) => Ok(()),
             Err(e) => {
-                self.template = old_template;
+                self.sources = old_sources;
                 self.lighting = old_cache;
+                self.cubes = old_cubes;
                 Err(e)
             }
         }
@@ -240,7 +246,7 @@ impl Pipelines {
         let built = Arc::new(build_lighting(
             device,
             &self.frame_layout,
-            &self.template,
+            &self.sources,
             key,
         )?);
         self.lighting.insert(*key, Arc::clone(&built));
@@ -272,7 +278,7 @@ impl Pipelines {
         let pipeline = checked(device, "the light-cube shader", || {
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("lightlab light_cube.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(light_cube_source().into()),
+                source: wgpu::ShaderSource::Wgsl(self.sources.light_cube().source.into()),
             });
             let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("lightlab light-cube layout"),
@@ -370,16 +376,17 @@ pub fn check_wgsl(composed: &Composed) -> Result<(), RenderError> {
     Ok(())
 }
 
-/// Composes and builds the lighting pipeline of `key` from `template` (on any thread).
+/// Composes and builds the lighting pipeline of `key` from `sources` (on any thread).
 pub fn build_lighting(
     device: &wgpu::Device,
     frame_layout: &wgpu::BindGroupLayout,
-    template: &str,
+    sources: &ShaderSources,
     key: &PipelineKey,
 ) -> Result<LightingPipeline, RenderError> {
     let start = Instant::now();
-    let composed =
-        compose(template, &key.shader).map_err(|e| RenderError::Shader(e.to_string()))?;
+    let composed = sources
+        .compose(&key.shader)
+        .map_err(|e| RenderError::Shader(e.to_string()))?;
     check_wgsl(&composed)?;
     let source = composed.source;
     let (diffuse, specular, emission) = key.shader.textures();
@@ -506,7 +513,7 @@ fn lighting_pipeline(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::shader::{LIGHTING_WGSL, MapKind, coverage_keys};
+    use crate::render::shader::{LIGHTING_WGSL, MapKind, compose, coverage_keys};
 
     /// The template with `bad` put in after the line `after` (1-based), and the new line's number.
     fn broken_after(marker: &str, bad: &str) -> (String, usize) {

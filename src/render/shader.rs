@@ -484,17 +484,89 @@ pub enum SourceFile {
     Globals,
     /// The lighting template, `shaders/lighting.wgsl`.
     Lighting,
+    /// The light cubes' shader, `shaders/light_cube.wgsl`.
+    LightCube,
 }
 
 impl SourceFile {
+    /// Every file a renderer's scene pass compiles, in `shaders/`.
+    pub const ALL: [Self; 3] = [Self::Globals, Self::Lighting, Self::LightCube];
+
     /// The file's name in `shaders/`.
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             Self::Globals => "globals.wgsl",
             Self::Lighting => "lighting.wgsl",
+            Self::LightCube => "light_cube.wgsl",
         }
     }
+}
+
+/// The shader files a renderer compiles: the embedded ones, or the last good hot reload.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ShaderSources {
+    /// `globals.wgsl`, prepended to both shaders.
+    pub globals: String,
+    /// The lighting template.
+    pub lighting: String,
+    /// The light cubes' shader.
+    pub light_cube: String,
+}
+
+impl Default for ShaderSources {
+    fn default() -> Self {
+        Self {
+            globals: GLOBALS_WGSL.to_owned(),
+            lighting: LIGHTING_WGSL.to_owned(),
+            light_cube: LIGHT_CUBE_WGSL.to_owned(),
+        }
+    }
+}
+
+impl ShaderSources {
+    /// The text of `file`.
+    #[must_use]
+    pub fn get(&self, file: SourceFile) -> &str {
+        match file {
+            SourceFile::Globals => &self.globals,
+            SourceFile::Lighting => &self.lighting,
+            SourceFile::LightCube => &self.light_cube,
+        }
+    }
+
+    /// The text of `file`, to replace.
+    pub fn get_mut(&mut self, file: SourceFile) -> &mut String {
+        match file {
+            SourceFile::Globals => &mut self.globals,
+            SourceFile::Lighting => &mut self.lighting,
+            SourceFile::LightCube => &mut self.light_cube,
+        }
+    }
+
+    /// The lighting shader of `key`.
+    pub fn compose(&self, key: &ShaderKey) -> Result<Composed, TemplateError> {
+        compose_with(&self.globals, &self.lighting, key)
+    }
+
+    /// The light cubes' shader (no template: nothing is left out).
+    #[must_use]
+    pub fn light_cube(&self) -> Composed {
+        let mut origin = globals_origin(&self.globals);
+        origin.extend((1..=self.light_cube.lines().count()).map(|l| (SourceFile::LightCube, l)));
+        Composed {
+            source: format!("{}\n{}", self.globals, self.light_cube),
+            segments: Vec::new(),
+            origin,
+        }
+    }
+}
+
+/// The origins of the globals' lines and the blank line after them.
+fn globals_origin(globals: &str) -> Vec<(SourceFile, usize)> {
+    // `format!("{globals}\n…")`: a file ending in a newline gives one blank line more.
+    let lines = format!("{globals}\n").lines().count();
+    (1..=lines).map(|l| (SourceFile::Globals, l)).collect()
 }
 
 /// A lighting shader composed for a key: its WGSL, the template's runs of kept and left-out
@@ -517,8 +589,18 @@ impl Composed {
     }
 }
 
-/// The lighting shader of `key` from `template`, with its segments and line origins.
+/// The lighting shader of `key` from `template` and the embedded globals, with its segments
+/// and line origins.
 pub fn compose(template: &str, key: &ShaderKey) -> Result<Composed, TemplateError> {
+    compose_with(GLOBALS_WGSL, template, key)
+}
+
+/// The lighting shader of `key` from `globals` and `template`.
+pub fn compose_with(
+    globals: &str,
+    template: &str,
+    key: &ShaderKey,
+) -> Result<Composed, TemplateError> {
     let (point_len, spot_len) = key.array_lengths();
     let flags = flags(key);
 
@@ -579,11 +661,8 @@ pub fn compose(template: &str, key: &ShaderKey) -> Result<Composed, TemplateErro
         values.push((name, wgsl_float(x)));
     }
     let segments = segments(template, &flags, &values)?;
-    let mut source = format!("{GLOBALS_WGSL}\n");
-    // The globals and the blank line after them.
-    let mut origin: Vec<(SourceFile, usize)> = (1..=GLOBALS_WGSL.lines().count() + 1)
-        .map(|l| (SourceFile::Globals, l))
-        .collect();
+    let mut source = format!("{globals}\n");
+    let mut origin = globals_origin(globals);
     for s in segments.iter().filter(|s| s.kept) {
         source.push_str(&s.text);
         origin.extend((s.first_line..s.first_line + s.lines).map(|l| (SourceFile::Lighting, l)));

@@ -501,3 +501,73 @@ fn the_shader_window_shows_no_light_code_the_scene_does_not_use() {
     harness.get_by_label_contains("· 1 spot");
     assert!(harness.query_by_label_contains("fn point_light(").is_none());
 }
+
+#[test]
+fn the_other_shader_files_reload_too_and_their_errors_name_them() {
+    let Some(mut harness) = editor() else { return };
+    // A light cube in the middle of the view.
+    let mut scene = harness.state().scene().clone();
+    scene.point_lights[0].position = [0.0, 0.0, 1.5];
+    harness.state_mut().apply(Action::Edit(Box::new(scene)));
+    harness.state_mut().apply(Action::ShowHelpers(false));
+    harness.run();
+    let before = frame(&harness);
+    let dir = scratch("watch-shader-files");
+    std::fs::write(
+        dir.join("lighting.wgsl"),
+        lightlab::render::shader::LIGHTING_WGSL,
+    )
+    .expect("write");
+    // A typo in the globals every shader shares: named with its own file and line.
+    let globals = dir.join("globals.wgsl");
+    let broken = lightlab::render::shader::GLOBALS_WGSL.replace("    pad: u32,", "    pad: u32");
+    let line = 1 + broken
+        .lines()
+        .position(|l| l == "    pad: u32")
+        .expect("the line");
+    std::fs::write(&globals, &broken).expect("write");
+    harness.state_mut().apply(changed(&globals, Kind::Shader));
+    harness.run();
+    let message = latest(&harness);
+    let at = format!("{}:", globals.display());
+    assert!(message.starts_with(&at), "{message}");
+    assert!(message.contains("last good shader"), "{message}");
+    // naga reports the next token after the missing comma: this line or the next.
+    let named = message[at.len()..]
+        .split(':')
+        .next()
+        .and_then(|l| l.parse::<usize>().ok())
+        .expect("a line number");
+    assert!(
+        (line..=line + 2).contains(&named),
+        "{message} (the typo is on line {line})"
+    );
+    // The light cubes' shader is taken: magenta cubes.
+    std::fs::write(&globals, lightlab::render::shader::GLOBALS_WGSL).expect("write");
+    let cubes = dir.join("light_cube.wgsl");
+    std::fs::write(
+        &cubes,
+        lightlab::render::shader::LIGHT_CUBE_WGSL.replace(
+            "return vec4f(in.color, 1.0);",
+            "return vec4f(1.0, 0.0, 1.0, 1.0);",
+        ),
+    )
+    .expect("write");
+    harness.state_mut().apply(changed(&cubes, Kind::Shader));
+    harness.run();
+    assert!(
+        harness.state().live.shader_error.is_none(),
+        "{}",
+        latest(&harness)
+    );
+    let after = frame(&harness);
+    let magenta = |p: &image::Rgba<u8>| p.0[..3] == [255, 0, 255];
+    let (was, now) = (
+        before.pixels().filter(|p| magenta(p)).count(),
+        after.pixels().filter(|p| magenta(p)).count(),
+    );
+    assert!(
+        was == 0 && now > 50,
+        "magenta pixels: {was} before, {now} after"
+    );
+}
