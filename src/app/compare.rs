@@ -96,6 +96,8 @@ pub struct Figures {
     pub picture: Option<Still>,
     /// B's cost when measured.
     pub b_cost: String,
+    /// What measuring cost: reading B back, the figures, the picture and the list.
+    pub took: std::time::Duration,
 }
 
 /// The comparison's state.

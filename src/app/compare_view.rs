@@ -277,6 +277,7 @@ impl LightlabApp {
         if self.compare.measured_frame == Some(v.frames_rendered) {
             return;
         }
+        let start = std::time::Instant::now();
         let Ok(b) = v.read_pixels() else { return };
         let Ok(diff) = crate::ab::compare(&a.image, &b) else {
             return;
@@ -297,6 +298,7 @@ impl LightlabApp {
             params,
             picture,
             b_cost,
+            took: start.elapsed(),
         });
         self.compare.measured_frame = Some(v.frames_rendered);
     }
@@ -502,7 +504,16 @@ fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA) {
         });
     super::panels::note(
         ui,
-        "Steps of 1/255 per channel; a pixel's difference is its largest channel's.",
+        &format!(
+            "Steps of 1/255 per channel; a pixel's difference is its largest channel's. \
+             Measured in {:.0} ms (B read back, compared{}).",
+            f.took.as_secs_f64() * 1e3,
+            if f.picture.is_some() {
+                ", pictured"
+            } else {
+                ""
+            }
+        ),
     );
     ui.separator();
     if a.kind == Kind::Reference {
