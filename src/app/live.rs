@@ -145,6 +145,22 @@ impl LightlabApp {
         }
     }
 
+    /// At start: the preset may have changed on disk while the editor was closed (the
+    /// session restores the scene as last saved here). Treated as a change on disk, without
+    /// a latency to report.
+    pub(super) fn check_preset_on_disk(&mut self) {
+        if let Some(path) = self.doc.path().map(Path::to_owned)
+            && path.is_file()
+        {
+            self.preset_changed(&Changed {
+                path,
+                kind: Kind::Preset,
+                since: Instant::now(),
+            });
+            self.live.waiting = None;
+        }
+    }
+
     fn preset_changed(&mut self, change: &Changed) {
         let path = &change.path;
         if self

@@ -302,6 +302,7 @@ impl LightlabApp {
             }
         }
         app.data = data;
+        app.check_preset_on_disk();
         // A smoke run can show a point light's editor (for the README's screenshot).
         if let Ok(i) = std::env::var("LIGHTLAB_SMOKE_SELECT_POINT")
             && let Ok(i) = i.parse::<usize>()
@@ -688,6 +689,26 @@ mod tests {
             app.messages().latest().map(|m| m.text.as_str()),
             Some("Loaded the built-in preset Desert")
         );
+    }
+
+    #[test]
+    fn a_preset_changed_while_the_editor_was_closed_is_read_at_start() {
+        let dir = std::env::temp_dir().join(format!("lightlab-start-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let path = dir.join("scene.ron");
+        let mut on_disk = preset::default_scene();
+        on_disk.material.shininess = 77.0;
+        preset::save(&on_disk, &path).expect("save");
+        let session = Session {
+            path: Some(path.clone()),
+            ..Session::default()
+        };
+        let mut app = LightlabApp::with_session(session, None, Messages::default());
+        assert_eq!(app.scene().material.shininess, 32.0);
+        app.check_preset_on_disk();
+        assert_eq!(app.scene().material.shininess, 77.0);
+        assert!(!app.is_dirty());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
