@@ -111,6 +111,34 @@ impl LightlabApp {
         actions.extend(ready.into_iter().map(Action::FileChanged));
     }
 
+    /// Watching on or off. Turned on, what changed while it was off is read now: the
+    /// preset, the images, the shaders.
+    pub(super) fn watch_files_on(&mut self, on: bool) {
+        if on == self.live.enabled {
+            return;
+        }
+        self.live.enabled = on;
+        if !on {
+            if let Some(w) = &mut self.live.watch {
+                w.set_files(&[]);
+            }
+            self.messages
+                .info("Not watching files (Ctrl+R still reloads the shaders)");
+            return;
+        }
+        self.check_preset_on_disk();
+        if let Some(v) = &mut self.viewport {
+            v.renderer.reload_textures();
+            v.request();
+        }
+        self.ui.thumbs.forget();
+        if let Some(dir) = Self::shader_dir() {
+            self.reload_shaders_from(&dir);
+        }
+        self.messages
+            .info("Watching the preset, its images and the shaders");
+    }
+
     /// A watched file changed.
     pub(super) fn file_changed(&mut self, change: &Changed) {
         match change.kind {

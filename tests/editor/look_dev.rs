@@ -571,3 +571,33 @@ fn the_other_shader_files_reload_too_and_their_errors_name_them() {
         "magenta pixels: {was} before, {now} after"
     );
 }
+
+#[test]
+fn with_watching_off_a_save_changes_nothing_until_it_is_on_again() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-off");
+    let (path, png) = preset_with_texture(&dir, [200, 200, 40]);
+    open(&mut harness, &path);
+    harness.state_mut().apply(Action::WatchFiles(false));
+    harness.run();
+    let before = frame(&harness);
+    write_png(&png, [40, 200, 200]);
+    let mut theirs = harness.state().scene().clone();
+    theirs.material.shininess = 3.0;
+    preset::save(&theirs, &path).expect("save");
+    for _ in 0..10 {
+        std::thread::sleep(Duration::from_millis(40));
+        harness.run();
+    }
+    assert_eq!(frame(&harness), before, "not watching");
+    assert_eq!(harness.state().scene().material.shininess, 32.0);
+    harness.state_mut().apply(Action::WatchFiles(true));
+    harness.run();
+    assert_eq!(
+        harness.state().scene().material.shininess,
+        3.0,
+        "{}",
+        latest(&harness)
+    );
+    assert_ne!(frame(&harness), before);
+}

@@ -463,12 +463,7 @@ impl LightlabApp {
         match action {
             Action::FileChanged(change) => self.file_changed(&change),
             Action::DiskChoice(choice) => self.disk_choice(choice),
-            Action::WatchFiles(on) => {
-                self.live.enabled = on;
-                if !on && let Some(w) = &mut self.live.watch {
-                    w.set_files(&[]);
-                }
-            }
+            Action::WatchFiles(on) => self.watch_files_on(on),
             Action::HoldAsA(source) => self.hold_as_a(source),
             Action::ClearA => self.compare.clear(),
             Action::CompareMode(mode) => {
