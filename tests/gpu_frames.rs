@@ -622,3 +622,26 @@ fn a_pipeline_built_in_the_background_is_used_once_ready() {
         renderer.background.built
     );
 }
+
+#[test]
+fn the_background_is_the_references_byte_even_on_a_tie() {
+    let Some(mut shared) = gpu() else { return };
+    // 0.3 × 255 = 76.500003: a tie in f32, which the GPU's own clear rounds down.
+    for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
+        for bg in [[0.3, 0.52, 0.75], [0.1, 0.9, 0.002]] {
+            let mut scene = default_scene();
+            scene.objects.clear();
+            scene.point_lights.clear();
+            scene.background = bg;
+            scene.render.output = output;
+            let reference = reference_frame(&scene, 64, 64, 1).to_rgba8();
+            let actual = gpu_frame(&mut shared, &scene, 64, 64, 1);
+            assert_eq!(
+                actual.get_pixel(5, 5),
+                reference.get_pixel(5, 5),
+                "{bg:?} in {output:?}"
+            );
+            assert!(actual.pixels().all(|p| p == actual.get_pixel(0, 0)));
+        }
+    }
+}

@@ -246,6 +246,29 @@ pub(crate) struct Plan {
     cubes: usize,
 }
 
+/// The clear colour that writes `bg` as its correctly rounded byte (in the output encoding:
+/// sRGB when `srgb`). The GPU converts a clear value in f32 and rounds ties to even, so a
+/// background like 0.3 (76.500003 × 1/255) would land a step below the exact byte; the
+/// middle of the right byte converts to that byte on any adapter.
+#[must_use]
+pub fn clear_colour(bg: [f32; 3], srgb: bool) -> wgpu::Color {
+    let byte_middle = |c: f32| {
+        let c = f64::from(c).clamp(0.0, 1.0);
+        if srgb {
+            let byte = (crate::texels::linear_to_srgb(c) * 255.0).round();
+            crate::texels::srgb_to_linear(byte / 255.0)
+        } else {
+            (c * 255.0).round() / 255.0
+        }
+    };
+    wgpu::Color {
+        r: byte_middle(bg[0]),
+        g: byte_middle(bg[1]),
+        b: byte_middle(bg[2]),
+        a: 1.0,
+    }
+}
+
 /// Begins the scene's pass into `target`: colour cleared to `bg`, reversed depth cleared to
 /// the far plane (0).
 fn begin_scene_pass<'e>(
@@ -263,12 +286,7 @@ fn begin_scene_pass<'e>(
             depth_slice: None,
             resolve_target: resolve,
             ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color {
-                    r: f64::from(bg[0]),
-                    g: f64::from(bg[1]),
-                    b: f64::from(bg[2]),
-                    a: 1.0,
-                }),
+                load: wgpu::LoadOp::Clear(clear_colour(bg, srgb)),
                 store: if resolve.is_some() {
                     wgpu::StoreOp::Discard
                 } else {

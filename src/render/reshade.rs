@@ -285,12 +285,7 @@ impl Renderer {
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: f64::from(bg[0]),
-                        g: f64::from(bg[1]),
-                        b: f64::from(bg[2]),
-                        a: 1.0,
-                    }),
+                    load: wgpu::LoadOp::Clear(super::clear_colour(bg, format.is_srgb())),
                     store: wgpu::StoreOp::Store,
                 },
             })],
