@@ -383,6 +383,7 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
     let gpu = Gpu::new(args.adapter)?;
     println!("{width}×{height} on {}", describe(&gpu.info));
     let (scene_a, dir_a, a) = diff_side(&gpu, args.a, args.size)?;
+    let mut edges = None;
     let (b_image, changes) = if let Some(b) = args.b {
         let (scene_b, _, frame) = diff_side(&gpu, b, args.size)?;
         (frame.image, lightlab::ab::differences(&scene_a, &scene_b))
@@ -400,6 +401,7 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
             &|_| bar.inc(1),
         )?;
         bar.finish_and_clear();
+        edges = Some(frame.edge.clone());
         println!(
             "reference of {}: {n}×{n} rays per pixel in f64, {:.2} s (CPU)",
             args.a,
@@ -410,6 +412,16 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
     };
     let figures = lightlab::ab::compare(&a.image, &b_image)?;
     println!("difference: {}", figures.summary());
+    if let Some(edges) = &edges {
+        // Pixels where the reference's rays hit more than one surface: there MSAA and
+        // supersampling differ by design, not by a shading error.
+        let interior = lightlab::ab::compare_where(&a.image, &b_image, |i| !edges[i])?;
+        println!(
+            "without edge pixels ({:.1}% of the frame): {}",
+            100.0 * (1.0 - interior.pixels as f64 / figures.pixels.max(1) as f64),
+            interior.summary()
+        );
+    }
     if args.b.is_some() {
         if changes.is_empty() {
             println!("parameters that differ: none");

@@ -298,4 +298,5 @@ fn diff_against_the_reference_measures_lightlabs_error() {
         .and_then(|r| r.parse().ok())
         .expect("an RMSE");
     assert!(rmse > 0.0 && rmse < 12.0, "{rmse}");
+    assert!(text.contains("without edge pixels ("), "{text}");
 }

@@ -21,6 +21,8 @@ pub struct FrameDiff {
     pub p99: u8,
     /// The largest pixel difference.
     pub max: u8,
+    /// How many pixels were compared (all of them, unless some were left out).
+    pub pixels: usize,
     /// How many pixels differ at all.
     pub differing: usize,
 }
@@ -35,9 +37,8 @@ impl FrameDiff {
     /// One line: "RMSE 0.42 · p99 3 · max 17 steps (1.2% of pixels differ)".
     #[must_use]
     pub fn summary(&self) -> String {
-        let pixels = f64::from(self.width) * f64::from(self.height);
-        let share = if pixels > 0.0 {
-            100.0 * self.differing as f64 / pixels
+        let share = if self.pixels > 0 {
+            100.0 * self.differing as f64 / self.pixels as f64
         } else {
             0.0
         };
@@ -76,10 +77,25 @@ fn pixel_steps(a: image::Rgba<u8>, b: image::Rgba<u8>) -> u8 {
 
 /// Measures how far `a` and `b` are apart.
 pub fn compare(a: &RgbaImage, b: &RgbaImage) -> Result<FrameDiff, SizeMismatch> {
+    compare_where(a, b, |_| true)
+}
+
+/// Measures how far `a` and `b` are apart over the pixels (by index, row by row) that `keep`
+/// keeps: the interior of a reference frame, for one.
+pub fn compare_where(
+    a: &RgbaImage,
+    b: &RgbaImage,
+    keep: impl Fn(usize) -> bool,
+) -> Result<FrameDiff, SizeMismatch> {
     check_sizes(a, b)?;
     let mut histogram = [0_usize; 256];
     let mut squares = 0.0_f64;
-    for (pa, pb) in a.pixels().zip(b.pixels()) {
+    for (_, (pa, pb)) in a
+        .pixels()
+        .zip(b.pixels())
+        .enumerate()
+        .filter(|(i, _)| keep(*i))
+    {
         for c in 0..3 {
             let d = f64::from(pa[c].abs_diff(pb[c]));
             squares += d * d;
@@ -107,6 +123,7 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage) -> Result<FrameDiff, SizeMismatch> 
     Ok(FrameDiff {
         width: a.width(),
         height: a.height(),
+        pixels,
         rmse,
         p99,
         max,

@@ -9,5 +9,5 @@
 pub mod frames;
 pub mod params;
 
-pub use frames::{FrameDiff, SizeMismatch, compare, diff_image, false_colour};
+pub use frames::{FrameDiff, SizeMismatch, compare, compare_where, diff_image, false_colour};
 pub use params::{Difference, differences};

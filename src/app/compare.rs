@@ -75,7 +75,13 @@ pub struct HeldA {
     pub cost: String,
     /// The reference was computed for another view or size.
     pub stale: bool,
+    /// For a reference: the pixels where its rays hit more than one surface (there MSAA
+    /// and supersampling differ by design), so the figures can leave them out too.
+    pub edges: Option<Vec<bool>>,
 }
+
+/// A finished reference frame: its image and edge mask.
+pub type ReferenceImage = (RgbaImage, Vec<bool>);
 
 /// A reference frame being computed.
 struct Job {
@@ -83,13 +89,15 @@ struct Job {
     height: u32,
     scene: Scene,
     started: Instant,
-    answer: Receiver<Result<RgbaImage, String>>,
+    answer: Receiver<Result<ReferenceImage, String>>,
 }
 
 /// The figures of the last comparison.
 pub struct Figures {
     /// How far A and B are apart.
     pub diff: FrameDiff,
+    /// The same without the reference's edge pixels (a reference A only).
+    pub interior: Option<FrameDiff>,
     /// The parameters that differ between A's scene and B's.
     pub params: Vec<Difference>,
     /// The difference picture (in difference mode).
@@ -176,7 +184,11 @@ impl Comparison {
                     counter.fetch_add(1, Ordering::Relaxed);
                 },
             );
-            let _ = tx.send(frame.map(|f| f.to_rgba8()).map_err(|e| e.to_string()));
+            let _ = tx.send(
+                frame
+                    .map(|f| (f.to_rgba8(), f.edge))
+                    .map_err(|e| e.to_string()),
+            );
         });
         self.job = Some(Job {
             rows,
@@ -188,7 +200,7 @@ impl Comparison {
     }
 
     /// The finished reference, if it finished: (its scene, image or error, seconds).
-    pub fn poll_reference(&mut self) -> Option<(Scene, Result<RgbaImage, String>, f64)> {
+    pub fn poll_reference(&mut self) -> Option<(Scene, Result<ReferenceImage, String>, f64)> {
         let job = self.job.as_ref()?;
         let result = match job.answer.try_recv() {
             Ok(r) => r,

@@ -111,6 +111,7 @@ impl LightlabApp {
             still,
             cost,
             stale: false,
+            edges: None,
         });
         self.compare.open = true;
         self.messages.info("Holding the frame as A");
@@ -165,6 +166,7 @@ impl LightlabApp {
             image: frame.image,
             still,
             stale: false,
+            edges: None,
         })
     }
 
@@ -240,10 +242,10 @@ impl LightlabApp {
     fn reference_done(
         &mut self,
         scene: Scene,
-        result: Result<image::RgbaImage, String>,
+        result: Result<compare::ReferenceImage, String>,
         seconds: f64,
     ) {
-        let image = match result {
+        let (image, edges) = match result {
             Ok(i) => i,
             Err(e) => {
                 self.messages
@@ -265,6 +267,7 @@ impl LightlabApp {
             still,
             cost: format!("{seconds:.1} s CPU"),
             stale: false,
+            edges: Some(edges),
         });
         self.messages
             .info("The f64 reference is A: the difference is lightlab's error");
@@ -289,12 +292,16 @@ impl LightlabApp {
         } else {
             None
         };
+        let interior = a.edges.as_ref().and_then(|edges| {
+            crate::ab::compare_where(&a.image, &b, |i| !edges.get(i).copied().unwrap_or(true)).ok()
+        });
         let params = crate::ab::differences(&a.scene, &self.render_scene());
         let b_cost = v
             .last_frame_time
             .map_or_else(|| "not measured".to_owned(), |t| ms(t, v.has_timestamps()));
         self.compare.figures = Some(compare::Figures {
             diff,
+            interior,
             params,
             picture,
             b_cost,
@@ -495,12 +502,19 @@ fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA) {
             ui.label(format!("{} steps", f.diff.max));
             ui.end_row();
             ui.label("differ");
-            ui.label(format!(
-                "{} of {} pixels",
-                f.diff.differing,
-                u64::from(f.diff.width) * u64::from(f.diff.height)
-            ));
+            ui.label(format!("{} of {} pixels", f.diff.differing, f.diff.pixels));
             ui.end_row();
+            if let Some(i) = &f.interior {
+                ui.label("no edges");
+                ui.label(format!(
+                    "RMSE {:.3} · p99 {} · max {} (without the {} edge pixels)",
+                    i.rmse,
+                    i.p99,
+                    i.max,
+                    f.diff.pixels - i.pixels
+                ));
+                ui.end_row();
+            }
         });
     super::panels::note(
         ui,

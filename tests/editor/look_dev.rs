@@ -601,3 +601,39 @@ fn with_watching_off_a_save_changes_nothing_until_it_is_on_again() {
     );
     assert_ne!(frame(&harness), before);
 }
+
+#[test]
+fn the_f64_reference_as_a_measures_lightlabs_error_and_goes_stale_with_the_view() {
+    let Some(mut harness) = editor() else { return };
+    harness.state_mut().apply(Action::ShowHelpers(false));
+    harness
+        .state_mut()
+        .apply(Action::HoldAsA(Source::Reference));
+    assert!(
+        harness.state().comparison().progress().is_some(),
+        "a job runs"
+    );
+    harness.run();
+    let start = Instant::now();
+    while harness.state().comparison().a.is_none() {
+        assert!(start.elapsed() < Duration::from_mins(5), "no reference");
+        std::thread::sleep(Duration::from_millis(100));
+        harness.run();
+    }
+    harness.run();
+    let c = harness.state().comparison();
+    let f = c.figures.as_ref().expect("figures");
+    let interior = f.interior.expect("the interior figures");
+    assert!(interior.pixels < f.diff.pixels, "edges are left out");
+    assert!(f.diff.rmse > 0.0 && f.diff.rmse < 8.0, "{:?}", f.diff);
+    assert!(f.params.is_empty(), "the reference is of the live scene");
+    harness.get_by_label_contains("f64 reference (2×2 rays per pixel)");
+    harness.get_by_label_contains("A is the f64 reference of this scene");
+    // Another view: the reference is of the old one until recomputed.
+    let mut view = harness.state().view().clone();
+    view.yaw_deg += 5.0;
+    harness.state_mut().apply(Action::SetView(Box::new(view)));
+    harness.run();
+    assert!(harness.state().comparison().a.as_ref().expect("A").stale);
+    harness.get_by_label("Recompute");
+}
