@@ -13,6 +13,7 @@ pub mod action;
 pub mod camera_control;
 pub mod compare;
 mod compare_view;
+mod compare_window;
 mod composite;
 mod files;
 pub mod gizmo;

@@ -1,0 +1,168 @@
+//! The Compare window: where A comes from, how A and B show, and their figures (RMSE, p99
+//! and max in 8-bit steps, each side's cost, the parameters that differ). It reads the
+//! comparison and pushes actions; [`super::compare_view`] carries them out.
+
+use super::compare::{Comparison, HeldA, Kind, Mode, Source};
+use super::{Action, LightlabApp};
+use crate::scene::preset;
+
+impl LightlabApp {
+    /// The Compare window: where A comes from, how A and B show, and their figures.
+    pub(super) fn compare_window(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        if !self.compare.open {
+            return;
+        }
+        let mut open = true;
+        let c = &self.compare;
+        egui::Window::new("Compare")
+            .open(&mut open)
+            // Over the bottom of the lights panel: the viewport stays in view.
+            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(8.0, -40.0))
+            .pivot(egui::Align2::LEFT_BOTTOM)
+            .default_width(340.0)
+            .show(ctx, |ui| {
+                ui.horizontal_wrapped(|ui| {
+                    if ui
+                        .button("Hold as A")
+                        .on_hover_text("Keep the frame on screen, and its scene, as A")
+                        .clicked()
+                    {
+                        actions.push(Action::HoldAsA(Source::Held));
+                    }
+                    ui.menu_button("A from preset", |ui| {
+                        if ui.button("Preset file…").clicked() {
+                            actions.push(Action::HoldAsA(Source::PickFile));
+                        }
+                        for p in &preset::BUILTIN_PRESETS {
+                            if ui.button(p.label).clicked() {
+                                actions.push(Action::HoldAsA(Source::Builtin(p.name)));
+                            }
+                        }
+                    });
+                    let running = c.progress().is_some();
+                    if ui
+                        .add_enabled(!running, egui::Button::new("A = f64 reference"))
+                        .on_hover_text(
+                            "The exact frame of the live scene, computed on the CPU: the \
+                             difference is lightlab's error",
+                        )
+                        .clicked()
+                    {
+                        actions.push(Action::HoldAsA(Source::Reference));
+                    }
+                    if c.a.is_some() && ui.button("Clear A").clicked() {
+                        actions.push(Action::ClearA);
+                    }
+                });
+                if let Some(p) = c.progress() {
+                    ui.add(egui::ProgressBar::new(p).text("computing the f64 reference"));
+                }
+                let Some(a) = &c.a else {
+                    super::panels::note(
+                        ui,
+                        "Hold a frame, pick a preset, or compute the reference to compare with.",
+                    );
+                    return;
+                };
+                ui.horizontal(|ui| {
+                    for (mode, text) in [
+                        (Mode::Split, "Split"),
+                        (Mode::Toggle, "Toggle (T)"),
+                        (Mode::Difference, "Difference"),
+                    ] {
+                        if ui.selectable_label(c.mode == mode, text).clicked() {
+                            actions.push(Action::CompareMode(mode));
+                        }
+                    }
+                });
+                if a.stale {
+                    ui.horizontal(|ui| {
+                        ui.label("The reference is of an earlier view.");
+                        if ui.button("Recompute").clicked() {
+                            actions.push(Action::HoldAsA(Source::Reference));
+                        }
+                    });
+                }
+                figures_ui(ui, c, a);
+            });
+        if !open {
+            // Closing the window ends the comparison: nothing over the viewport is left
+            // without the window that explains it.
+            actions.push(Action::ClearA);
+        }
+        self.compare.open = open;
+    }
+}
+
+fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA) {
+    let Some(f) = &c.figures else {
+        ui.label("Measuring…");
+        return;
+    };
+    egui::Grid::new("ab figures")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("A");
+            ui.label(format!("{} · {}", a.label, a.cost));
+            ui.end_row();
+            ui.label("B");
+            ui.label(format!("live · {}", f.b_cost));
+            ui.end_row();
+            ui.label("RMSE");
+            ui.label(format!("{:.3} steps", f.diff.rmse));
+            ui.end_row();
+            ui.label("p99");
+            ui.label(format!("{} steps", f.diff.p99));
+            ui.end_row();
+            ui.label("max");
+            ui.label(format!("{} steps", f.diff.max));
+            ui.end_row();
+            ui.label("differ");
+            ui.label(format!("{} of {} pixels", f.diff.differing, f.diff.pixels));
+            ui.end_row();
+            if let Some(i) = &f.interior {
+                ui.label("no edges");
+                ui.label(format!(
+                    "RMSE {:.3} · p99 {} · max {} (without the {} edge pixels)",
+                    i.rmse,
+                    i.p99,
+                    i.max,
+                    f.diff.pixels - i.pixels
+                ));
+                ui.end_row();
+            }
+        });
+    super::panels::note(
+        ui,
+        &format!(
+            "Steps of 1/255 per channel; a pixel's difference is its largest channel's. \
+             Measured in {:.0} ms (B read back, compared{}).",
+            f.took.as_secs_f64() * 1e3,
+            if f.picture.is_some() {
+                ", pictured"
+            } else {
+                ""
+            }
+        ),
+    );
+    ui.separator();
+    if a.kind == Kind::Reference {
+        super::panels::note(
+            ui,
+            "A is the f64 reference of this scene: the difference is lightlab's error.",
+        );
+    }
+    if f.params.is_empty() {
+        ui.label("No parameter differs.");
+    } else {
+        ui.label(format!("Parameters that differ ({}):", f.params.len()));
+        egui::ScrollArea::vertical()
+            .max_height(200.0)
+            .show(ui, |ui| {
+                for d in &f.params {
+                    ui.add(egui::Label::new(d.ascii()).wrap());
+                }
+            });
+    }
+}
