@@ -47,6 +47,9 @@ pub struct Live {
     pub enabled: bool,
     /// The question waiting for an answer.
     pub prompt: Option<DiskChange>,
+    /// The file's scene the user answered "keep mine" or "compare" to: the same scene on a
+    /// later event (a second event of one save, a touch) does not ask again.
+    answered: Option<Scene>,
     /// The last shader error, shown as a banner until a good shader replaces it.
     pub shader_error: Option<String>,
     /// A change applied, waiting for its frame: when its first event came, the frame count
@@ -62,10 +65,19 @@ impl Default for Live {
             watch: None,
             enabled: true,
             prompt: None,
+            answered: None,
             shader_error: None,
             waiting: None,
             last_latency: None,
         }
+    }
+}
+
+impl Live {
+    /// Forgets the answer to the last prompt (after a save or a reload, the file and the
+    /// document agree again, so a later change is news).
+    pub fn forget_answer(&mut self) {
+        self.answered = None;
     }
 }
 
@@ -225,8 +237,8 @@ impl LightlabApp {
                 }
             },
         };
-        if &scene == self.doc.saved() {
-            // Our own save, or a touch: nothing new.
+        if &scene == self.doc.saved() || self.live.answered.as_ref() == Some(&scene) {
+            // Our own save, a touch, or what the user already answered: nothing new.
             return;
         }
         if self.doc.is_dirty() {
@@ -245,6 +257,7 @@ impl LightlabApp {
         let Some(change) = self.live.prompt.take() else {
             return;
         };
+        self.live.answered = (choice != DiskChoice::Reload).then(|| (*change.scene).clone());
         match choice {
             DiskChoice::Reload => self.reload_from_disk(&change.path, *change.scene),
             DiskChoice::KeepMine => self.messages.info(format!(

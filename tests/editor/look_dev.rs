@@ -39,10 +39,19 @@ fn changed(path: &Path, kind: Kind) -> Action {
     })
 }
 
-fn open(harness: &mut Harness<'_, LightlabApp>, path: &Path) {
+/// Opens `path`. Unless `watching`, the editor's own watcher is off, so the test's events
+/// are the only ones (a real save's event would otherwise arrive a moment later too).
+fn open_watching(harness: &mut Harness<'_, LightlabApp>, path: &Path, watching: bool) {
+    if !watching {
+        harness.state_mut().apply(Action::WatchFiles(false));
+    }
     harness.state_mut().open_path(path);
     harness.run();
     assert_eq!(harness.state().path(), Some(path), "{}", latest(harness));
+}
+
+fn open(harness: &mut Harness<'_, LightlabApp>, path: &Path) {
+    open_watching(harness, path, false);
 }
 
 #[test]
@@ -50,7 +59,7 @@ fn rewriting_a_referenced_png_changes_the_frame_through_the_watcher() {
     let Some(mut harness) = editor() else { return };
     let dir = scratch("watch-png");
     let (path, png) = preset_with_texture(&dir, [200, 40, 40]);
-    open(&mut harness, &path);
+    open_watching(&mut harness, &path, true);
     let before = frame(&harness);
     assert!(
         harness
@@ -257,14 +266,21 @@ fn a_preset_changed_on_disk_with_unsaved_edits_asks_before_anything_changes() {
     assert_eq!(harness.state().scene(), &mine);
     let a = harness.state().comparison().a.as_ref().expect("A");
     assert_eq!(a.scene.material.shininess, 9.0);
-    // Reload takes the file; undo brings the edits back.
+    // The same file again (a second event of that save) does not ask again.
     harness.state_mut().apply(changed(&path, Kind::Preset));
     harness.run();
+    assert!(harness.query_by_label("Changed on disk").is_none());
+    // Reload takes the next save; undo brings the edits back.
+    theirs.material.shininess = 10.0;
+    preset::save(&theirs, &path).expect("save theirs");
+    harness.state_mut().apply(changed(&path, Kind::Preset));
+    harness.run();
+    harness.get_by_label("Changed on disk");
     harness
         .state_mut()
         .apply(Action::DiskChoice(DiskChoice::Reload));
     harness.run();
-    assert_eq!(harness.state().scene().material.shininess, 9.0);
+    assert_eq!(harness.state().scene().material.shininess, 10.0);
     harness.state_mut().apply(Action::Undo);
     assert_eq!(harness.state().scene(), &mine);
 }
@@ -577,7 +593,7 @@ fn with_watching_off_a_save_changes_nothing_until_it_is_on_again() {
     let Some(mut harness) = editor() else { return };
     let dir = scratch("watch-off");
     let (path, png) = preset_with_texture(&dir, [200, 200, 40]);
-    open(&mut harness, &path);
+    open_watching(&mut harness, &path, true);
     harness.state_mut().apply(Action::WatchFiles(false));
     harness.run();
     let before = frame(&harness);

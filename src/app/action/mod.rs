@@ -404,6 +404,7 @@ impl LightlabApp {
         match preset::save(&scene, path) {
             Ok(()) => {
                 self.doc.saved_as(scene, path.to_owned());
+                self.live.forget_answer();
                 self.remember(path.to_owned());
                 self.asset_dir_changed();
                 self.messages.info(format!("Saved {}", path.display()));
@@ -432,6 +433,7 @@ impl LightlabApp {
             self.nav.control.follow(&self.nav.view);
         }
         self.doc.reloaded(scene);
+        self.live.forget_answer();
         self.asset_dir_changed();
         self.messages
             .info(format!("Reloaded {} (changed on disk)", path.display()));
