@@ -38,7 +38,6 @@ impl std::fmt::Display for Difference {
 
 /// How each top-level field is named, and how an item of a list is.
 const SECTIONS: [(&str, &str, &str); 9] = [
-    ("description", "Description", ""),
     ("camera", "Camera", ""),
     ("material", "Material", ""),
     ("directional_light", "Sun", ""),
@@ -47,9 +46,12 @@ const SECTIONS: [(&str, &str, &str); 9] = [
     ("objects", "Containers", "Container"),
     ("background", "Background", ""),
     ("render", "Render", ""),
+    // Last: free text, long, and no light's business.
+    ("description", "Description", ""),
 ];
 
-/// Every parameter that differs between `a` and `b`, in the order of the preset file.
+/// Every parameter that differs between `a` and `b`, in the order of the preset file (the
+/// description last).
 #[must_use]
 pub fn differences(a: &Scene, b: &Scene) -> Vec<Difference> {
     let (Ok(Value::Object(va)), Ok(Value::Object(vb))) =

@@ -102,8 +102,6 @@ pub struct Figures {
     pub params: Vec<Difference>,
     /// The difference picture (in difference mode).
     pub picture: Option<Still>,
-    /// B's cost when measured.
-    pub b_cost: String,
     /// What measuring cost: reading B back, the figures, the picture and the list.
     pub took: std::time::Duration,
 }

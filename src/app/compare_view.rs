@@ -10,7 +10,8 @@ use super::files::Purpose;
 use super::{Action, LightlabApp};
 use crate::scene::{Scene, preset};
 
-fn ms(d: std::time::Duration, gpu: bool) -> String {
+/// A frame time as the Compare window shows it: "12.3 ms GPU".
+pub(super) fn ms(d: std::time::Duration, gpu: bool) -> String {
     format!(
         "{:.1} ms {}",
         d.as_secs_f64() * 1e3,
@@ -130,6 +131,10 @@ impl LightlabApp {
         };
         self.compare.clear();
         if let Some(a) = self.draw_a(label, scene, dir) {
+            // B's cost is then a frame drawn now, not whatever the last one was.
+            if let Some(v) = &mut self.viewport {
+                v.request();
+            }
             self.messages
                 .info(format!("Comparing with {} as A", a.label));
             self.compare.a = Some(a);
@@ -297,15 +302,11 @@ impl LightlabApp {
             crate::ab::compare_where(&a.image, &b, |i| !edges.get(i).copied().unwrap_or(true)).ok()
         });
         let params = crate::ab::differences(&a.scene, &self.render_scene());
-        let b_cost = v
-            .last_frame_time
-            .map_or_else(|| "not measured".to_owned(), |t| ms(t, v.has_timestamps()));
         self.compare.figures = Some(compare::Figures {
             diff,
             interior,
             params,
             picture,
-            b_cost,
             took: start.elapsed(),
         });
         self.compare.measured_frame = Some(v.frames_rendered);

@@ -14,6 +14,13 @@ impl LightlabApp {
         }
         let mut open = true;
         let c = &self.compare;
+        // B's cost: the live frame's last reading (a frame's time arrives a frame later).
+        let b_cost = self.viewport.as_ref().map_or_else(String::new, |v| {
+            v.last_frame_time.map_or_else(
+                || "not measured".to_owned(),
+                |t| super::compare_view::ms(t, v.has_timestamps()),
+            )
+        });
         egui::Window::new("Compare")
             .open(&mut open)
             // Over the bottom of the lights panel: the viewport stays in view.
@@ -83,7 +90,7 @@ impl LightlabApp {
                         }
                     });
                 }
-                figures_ui(ui, c, a);
+                figures_ui(ui, c, a, &b_cost);
             });
         if !open {
             // Closing the window ends the comparison: nothing over the viewport is left
@@ -94,7 +101,7 @@ impl LightlabApp {
     }
 }
 
-fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA) {
+fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA, b_cost: &str) {
     let Some(f) = &c.figures else {
         ui.label("Measuring…");
         return;
@@ -107,7 +114,7 @@ fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA) {
             ui.label(format!("{} · {}", a.label, a.cost));
             ui.end_row();
             ui.label("B");
-            ui.label(format!("live · {}", f.b_cost));
+            ui.label(format!("live · {b_cost}"));
             ui.end_row();
             ui.label("RMSE");
             ui.label(format!("{:.3} steps", f.diff.rmse));
