@@ -653,3 +653,38 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_goes_stale_with_the_view(
     assert!(harness.state().comparison().a.as_ref().expect("A").stale);
     harness.get_by_label("Recompute");
 }
+
+#[test]
+fn an_idle_editor_with_a_comparison_the_shader_window_and_watching_renders_nothing() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-idle");
+    let (path, _) = preset_with_texture(&dir, [120, 90, 60]);
+    open_watching(&mut harness, &path, true);
+    harness.state_mut().apply(Action::HoldAsA(Source::Held));
+    harness
+        .state_mut()
+        .apply(Action::CompareMode(Mode::Difference));
+    harness.get_by_label("Shader…").click();
+    harness.run();
+    // Let the frame timings and the figures settle.
+    for _ in 0..10 {
+        std::thread::sleep(Duration::from_millis(20));
+        harness.run();
+    }
+    let rendered = harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .frames_rendered;
+    let measured = harness.state().comparison().measured_frame;
+    for i in 0..20 {
+        harness.step();
+        let v = harness.state().viewport().expect("viewport");
+        assert_eq!(v.frames_rendered, rendered, "a frame on idle step {i}");
+        assert_eq!(harness.state().comparison().measured_frame, measured);
+    }
+    assert!(
+        !harness.ctx.has_requested_repaint(),
+        "nothing asks for another frame"
+    );
+}
