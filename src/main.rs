@@ -85,7 +85,7 @@ enum Command {
         /// Preset A: a file or the name of a built-in preset.
         a: String,
         /// Preset B (leave out with --reference).
-        #[arg(required_unless_present = "reference", conflicts_with = "reference")]
+        #[arg(conflicts_with = "reference")]
         b: Option<String>,
         /// Compare A's GPU frame with A's f64 reference frame (lightlab's error).
         #[arg(long)]
@@ -96,8 +96,8 @@ enum Command {
         /// Frame size as WIDTHxHEIGHT.
         #[arg(long, default_value = "800x600", value_parser = parse_size)]
         size: (u32, u32),
-        /// The largest RMSE (8-bit steps) that counts as the same; exit 1 above it.
-        #[arg(long)]
+        /// The largest RMSE (8-bit steps, a number ≥ 0) that counts as the same; exit 1 above it.
+        #[arg(long, value_parser = parse_max_rmse, allow_hyphen_values = true)]
         max_rmse: Option<f64>,
         /// Reference rays per pixel along each axis (with --reference).
         #[arg(long, default_value_t = 4)]
@@ -132,6 +132,16 @@ enum Command {
         #[arg(long)]
         adapter: Option<String>,
     },
+}
+
+/// Parses `--max-rmse`: a finite number of 8-bit steps, 0 or more.
+fn parse_max_rmse(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!(
+            "{s:?} is not an RMSE: give a number of 8-bit steps, 0 or more (e.g. 1.5)"
+        )),
+    }
 }
 
 /// Parses `WIDTHxHEIGHT`.
@@ -374,12 +384,43 @@ fn diff_side(
     Ok((scene, dir, frame))
 }
 
-/// `lightlab diff`: true when the frames are within --max-rmse (or none was given).
-fn diff(args: &DiffArgs<'_>) -> Result<bool> {
-    let (width, height) = args.size;
+/// Refuses what can be refused before any rendering: the samples, the picture's name and
+/// folder, presets that are neither files nor built in.
+fn check_diff_args(args: &DiffArgs<'_>) -> Result<()> {
     if args.samples == 0 || args.samples > 64 {
         bail!("--samples must be between 1 and 64, got {}", args.samples);
     }
+    if let Some(path) = args.output {
+        let png = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        if !png {
+            bail!(
+                "{}: the difference picture is a PNG; name it *.png",
+                path.display()
+            );
+        }
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty())
+            && !dir.is_dir()
+        {
+            bail!(
+                "{}: no such folder to write the picture into",
+                dir.display()
+            );
+        }
+    }
+    for preset in std::iter::once(args.a).chain(args.b) {
+        if !Path::new(preset).exists() && preset::builtin(preset).is_none() {
+            load_preset(preset)?;
+        }
+    }
+    Ok(())
+}
+
+/// `lightlab diff`: true when the frames are within --max-rmse (or none was given).
+fn diff(args: &DiffArgs<'_>) -> Result<bool> {
+    let (width, height) = args.size;
+    check_diff_args(args)?;
     let gpu = Gpu::new(args.adapter)?;
     println!("{width}×{height} on {}", describe(&gpu.info));
     let (scene_a, dir_a, a) = diff_side(&gpu, args.a, args.size)?;
@@ -416,11 +457,15 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
         // Pixels where the reference's rays hit more than one surface: there MSAA and
         // supersampling differ by design, not by a shading error.
         let interior = lightlab::ab::compare_where(&a.image, &b_image, |i| !edges[i])?;
-        println!(
-            "without edge pixels ({:.1}% of the frame): {}",
-            100.0 * (1.0 - interior.pixels as f64 / figures.pixels.max(1) as f64),
-            interior.summary()
-        );
+        let left_out = 100.0 * (1.0 - interior.pixels as f64 / figures.pixels.max(1) as f64);
+        if interior.pixels == 0 {
+            println!("without edge pixels: none is left at this size (every pixel is on an edge)");
+        } else {
+            println!(
+                "without edge pixels (the {left_out:.1}% of the frame on edges left out): {}",
+                interior.summary()
+            );
+        }
     }
     if args.b.is_some() {
         if changes.is_empty() {
@@ -682,6 +727,13 @@ fn main() -> ExitCode {
             samples,
             adapter,
         }) => {
+            if b.is_none() && !reference {
+                eprintln!(
+                    "error: diff needs a second preset B, or --reference to compare {a} with \
+                     its f64 reference frame"
+                );
+                return ExitCode::from(2);
+            }
             let args = DiffArgs {
                 a: &a,
                 b: if reference { None } else { b.as_deref() },

@@ -300,3 +300,32 @@ fn diff_against_the_reference_measures_lightlabs_error() {
     assert!(rmse > 0.0 && rmse < 12.0, "{rmse}");
     assert!(text.contains("without edge pixels ("), "{text}");
 }
+
+#[test]
+fn diff_refuses_bad_arguments_before_rendering() {
+    for (args, says) in [
+        (
+            &["diff", "desert", "horror", "--max-rmse", "nan"][..],
+            "is not an RMSE",
+        ),
+        (
+            &["diff", "desert", "horror", "--max-rmse", "-1"][..],
+            "is not an RMSE",
+        ),
+        (
+            &["diff", "desert", "horror", "-o", "d.jpg"][..],
+            "name it *.png",
+        ),
+        (&["diff", "desert"][..], "or --reference"),
+        (
+            &["diff", "desert", "horror", "--reference"][..],
+            "cannot be used with",
+        ),
+    ] {
+        let o = lightlab(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}: nothing rendered");
+    }
+}

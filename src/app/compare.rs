@@ -123,6 +123,9 @@ pub struct Comparison {
     pub figures: Option<Figures>,
     /// The B frame count the figures are of.
     pub measured_frame: Option<u64>,
+    /// When A is the open preset as changed on disk: its file and scene (as in the file,
+    /// camera included), which the user may take.
+    pub from_disk: Option<(PathBuf, Box<Scene>)>,
     job: Option<Job>,
 }
 
@@ -211,18 +214,23 @@ impl Comparison {
 
     /// Forgets A and its figures.
     pub fn clear(&mut self) {
+        self.split = 0.5;
         self.a = None;
+        self.from_disk = None;
         self.figures = None;
         self.measured_frame = None;
         self.job = None;
     }
 
-    /// Whether A's frame was drawn for another view or size than `view` at `size`.
+    /// Whether A's frame was drawn for another view or size than `view` at `size`, or, for
+    /// a reference (which is of the live scene), for another scene than `live`.
     #[must_use]
-    pub fn outdated(&self, view: &Camera, size: (u32, u32)) -> bool {
-        self.a
-            .as_ref()
-            .is_some_and(|a| &a.scene.camera != view || a.image.dimensions() != size)
+    pub fn outdated(&self, view: &Camera, size: (u32, u32), live: &Scene) -> bool {
+        self.a.as_ref().is_some_and(|a| {
+            &a.scene.camera != view
+                || a.image.dimensions() != size
+                || (a.kind == Kind::Reference && !a.stale && &a.scene != live)
+        })
     }
 }
 

@@ -62,10 +62,23 @@ impl LightlabApp {
                     .doc
                     .path()
                     .and_then(std::path::Path::parent)
-                    .map(std::path::Path::to_owned);
-                self.ui.dialogs.ask(Purpose::CompareWith, start);
+                    .map(std::path::Path::to_owned)
+                    .or_else(|| std::env::current_dir().ok());
+                self.ui
+                    .dialogs
+                    .ask(Purpose::CompareWith, start.map(super::action::folder_text));
             }
         }
+    }
+
+    /// Whether A is held.
+    pub(super) const fn compare_active(&self) -> bool {
+        self.compare.active()
+    }
+
+    /// Marks A as the open preset as changed on disk (the Compare window then offers it).
+    pub(super) fn set_from_disk(&mut self, path: std::path::PathBuf, scene: Box<Scene>) {
+        self.compare.from_disk = Some((path, scene));
     }
 
     /// The viewport frame's size in pixels, once it has one.
@@ -104,9 +117,13 @@ impl LightlabApp {
                 .error("the comparison is not available after a device loss");
             return;
         };
-        let cost = v
-            .last_frame_time
-            .map_or_else(|| "not measured".to_owned(), |t| ms(t, v.has_timestamps()));
+        // What the scene costs: a warm frame of it (the frame on screen may be the session's
+        // first, which is a cold one).
+        let size = image.dimensions();
+        let cost = match self.viewport.as_mut().map(|v| v.render_exact(&scene, size)) {
+            Some(Ok(f)) => ms(f.median, f.gpu),
+            _ => "not measured".to_owned(),
+        };
         self.compare.clear();
         self.compare.a = Some(HeldA {
             label: "held frame".into(),
@@ -225,7 +242,9 @@ impl LightlabApp {
         {
             return;
         }
-        if self.compare.outdated(&self.nav.view, size)
+        if self
+            .compare
+            .outdated(&self.nav.view, size, &self.render_scene())
             && let Some(a) = self.compare.a.take()
         {
             match a.kind {
@@ -351,12 +370,38 @@ impl LightlabApp {
                     [egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())],
                     egui::Stroke::new(stroke, egui::Color32::from_gray(240)),
                 );
-                label(
-                    egui::pos2(x - 8.0, top),
-                    egui::Align2::RIGHT_TOP,
-                    &format!("A · {}{stale}", a.label),
-                );
-                label(egui::pos2(x + 8.0, top), egui::Align2::LEFT_TOP, "B · live");
+                // Each label on its side of the line, or inside the viewport where its side
+                // is too narrow for it (then a row lower, so the two never overlap).
+                let a_text = format!("A · {}{stale}", a.label);
+                let width = |t: &str| {
+                    painter
+                        .layout_no_wrap(
+                            t.to_owned(),
+                            egui::FontId::proportional(13.0),
+                            egui::Color32::WHITE,
+                        )
+                        .size()
+                        .x
+                        + 18.0
+                };
+                if x - width(&a_text) >= rect.left() {
+                    label(egui::pos2(x - 8.0, top), egui::Align2::RIGHT_TOP, &a_text);
+                } else {
+                    label(
+                        egui::pos2(rect.left() + 8.0, top + 24.0),
+                        egui::Align2::LEFT_TOP,
+                        &a_text,
+                    );
+                }
+                if x + width("B · live") <= rect.right() {
+                    label(egui::pos2(x + 8.0, top), egui::Align2::LEFT_TOP, "B · live");
+                } else {
+                    label(
+                        egui::pos2(rect.right() - 8.0, top + 24.0),
+                        egui::Align2::RIGHT_TOP,
+                        "B · live",
+                    );
+                }
             }
             Mode::Toggle => {
                 if self.compare.showing_a {

@@ -23,46 +23,19 @@ impl LightlabApp {
         });
         egui::Window::new("Compare")
             .open(&mut open)
-            // Over the bottom of the lights panel: the viewport stays in view.
-            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(8.0, -40.0))
-            .pivot(egui::Align2::LEFT_BOTTOM)
+            // Its top-left corner is fixed (a bottom anchor would move the buttons whenever
+            // the contents grow); it opens low over the lights panel.
+            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(8.0, -460.0))
             .default_width(340.0)
             .show(ctx, |ui| {
-                ui.horizontal_wrapped(|ui| {
-                    if ui
-                        .button("Hold as A")
-                        .on_hover_text("Keep the frame on screen, and its scene, as A")
-                        .clicked()
-                    {
-                        actions.push(Action::HoldAsA(Source::Held));
-                    }
-                    ui.menu_button("A from preset", |ui| {
-                        if ui.button("Preset file…").clicked() {
-                            actions.push(Action::HoldAsA(Source::PickFile));
-                        }
-                        for p in &preset::BUILTIN_PRESETS {
-                            if ui.button(p.label).clicked() {
-                                actions.push(Action::HoldAsA(Source::Builtin(p.name)));
-                            }
-                        }
-                    });
-                    let running = c.progress().is_some();
-                    if ui
-                        .add_enabled(!running, egui::Button::new("A = f64 reference"))
-                        .on_hover_text(
-                            "The exact frame of the live scene, computed on the CPU: the \
-                             difference is lightlab's error",
-                        )
-                        .clicked()
-                    {
-                        actions.push(Action::HoldAsA(Source::Reference));
-                    }
-                    if c.a.is_some() && ui.button("Clear A").clicked() {
-                        actions.push(Action::ClearA);
-                    }
-                });
+                sources_ui(ui, c, actions);
                 if let Some(p) = c.progress() {
-                    ui.add(egui::ProgressBar::new(p).text("computing the f64 reference"));
+                    ui.horizontal(|ui| {
+                        if ui.button("Cancel").clicked() {
+                            actions.push(Action::ClearA);
+                        }
+                        ui.add(egui::ProgressBar::new(p).text("computing the f64 reference"));
+                    });
                 }
                 let Some(a) = &c.a else {
                     super::panels::note(
@@ -82,9 +55,23 @@ impl LightlabApp {
                         }
                     }
                 });
+                if let Some((path, _)) = &c.from_disk {
+                    let name = path
+                        .file_name()
+                        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+                    if ui
+                        .button(format!("Take A: reload {name}"))
+                        .on_hover_text(
+                            "Your edits are replaced by the file (Undo brings them back)",
+                        )
+                        .clicked()
+                    {
+                        actions.push(Action::TakeDiskA);
+                    }
+                }
                 if a.stale {
                     ui.horizontal(|ui| {
-                        ui.label("The reference is of an earlier view.");
+                        ui.label("The reference is of an earlier view or scene.");
                         if ui.button("Recompute").clicked() {
                             actions.push(Action::HoldAsA(Source::Reference));
                         }
@@ -99,6 +86,43 @@ impl LightlabApp {
         }
         self.compare.open = open;
     }
+}
+
+/// Where A comes from: the buttons along the window's top.
+fn sources_ui(ui: &mut egui::Ui, c: &Comparison, actions: &mut Vec<Action>) {
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("Hold as A")
+            .on_hover_text("Keep the frame on screen, and its scene, as A")
+            .clicked()
+        {
+            actions.push(Action::HoldAsA(Source::Held));
+        }
+        ui.menu_button("A from preset", |ui| {
+            if ui.button("Preset file…").clicked() {
+                actions.push(Action::HoldAsA(Source::PickFile));
+            }
+            for p in &preset::BUILTIN_PRESETS {
+                if ui.button(p.label).clicked() {
+                    actions.push(Action::HoldAsA(Source::Builtin(p.name)));
+                }
+            }
+        });
+        let running = c.progress().is_some();
+        if ui
+            .add_enabled(!running, egui::Button::new("A = f64 reference"))
+            .on_hover_text(
+                "The exact frame of the live scene, computed on the CPU: the \
+                 difference is lightlab's error",
+            )
+            .clicked()
+        {
+            actions.push(Action::HoldAsA(Source::Reference));
+        }
+        if c.a.is_some() && ui.button("Clear A").clicked() {
+            actions.push(Action::ClearA);
+        }
+    });
 }
 
 fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA, b_cost: &str) {
@@ -154,7 +178,7 @@ fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA, b_cost: &str) {
         ),
     );
     ui.separator();
-    if a.kind == Kind::Reference {
+    if a.kind == Kind::Reference && !a.stale {
         super::panels::note(
             ui,
             "A is the f64 reference of this scene: the difference is lightlab's error.",

@@ -269,7 +269,10 @@ impl LightlabApp {
                     .path
                     .file_name()
                     .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-                self.compare_with_scene(format!("{name} on disk"), *change.scene);
+                self.compare_with_scene(format!("{name} on disk"), (*change.scene).clone());
+                if self.compare_active() {
+                    self.set_from_disk(change.path, change.scene);
+                }
             }
         }
     }

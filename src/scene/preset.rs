@@ -172,8 +172,10 @@ fn ron_options() -> ron::Options {
     ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 }
 
-/// Only the version, read before the whole scene so newer files fail politely.
+/// Only the version, read before the whole scene so newer files fail politely. Named as the
+/// scene, since its name shows in syntax errors ("Expected struct `Scene` but found …").
 #[derive(Deserialize)]
+#[serde(rename = "Scene")]
 struct VersionProbe {
     #[serde(default = "current_version")]
     version: u32,

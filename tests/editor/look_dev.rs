@@ -645,6 +645,19 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_goes_stale_with_the_view(
     assert!(f.params.is_empty(), "the reference is of the live scene");
     harness.get_by_label_contains("f64 reference (2×2 rays per pixel)");
     harness.get_by_label_contains("A is the f64 reference of this scene");
+    // An edit: the reference is of the scene before it until recomputed.
+    let mut edited = harness.state().scene().clone();
+    edited.background = [0.2, 0.3, 0.4];
+    harness.state_mut().apply(Action::Edit(Box::new(edited)));
+    harness.run();
+    assert!(harness.state().comparison().a.as_ref().expect("A").stale);
+    assert!(
+        harness
+            .query_by_label_contains("A is the f64 reference of this scene")
+            .is_none()
+    );
+    harness.state_mut().apply(Action::Undo);
+    harness.run();
     // Another view: the reference is of the old one until recomputed.
     let mut view = harness.state().view().clone();
     view.yaw_deg += 5.0;
@@ -687,4 +700,39 @@ fn an_idle_editor_with_a_comparison_the_shader_window_and_watching_renders_nothi
         !harness.ctx.has_requested_repaint(),
         "nothing asks for another frame"
     );
+}
+
+#[test]
+fn a_preset_changed_on_disk_shown_as_a_can_be_taken_from_the_compare_window() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-take");
+    let path = dir.join("scene.ron");
+    preset::save(&preset::default_scene(), &path).expect("save");
+    open(&mut harness, &path);
+    select(&mut harness, "Point light 0");
+    slide(&mut harness, "Diffuse intensity", 4.0);
+    let mine = harness.state().scene().clone();
+    harness.state_mut().apply(Action::SetSplit(0.95));
+    let mut theirs = preset::default_scene();
+    theirs.material.shininess = 5.0;
+    preset::save(&theirs, &path).expect("save theirs");
+    harness.state_mut().apply(changed(&path, Kind::Preset));
+    harness.run();
+    harness.get_by_label("Compare").click();
+    harness.run();
+    assert_eq!(
+        harness.state().comparison().split,
+        0.5,
+        "a new A starts in the middle"
+    );
+    harness.get_by_label("Take A: reload scene.ron").click();
+    harness.run();
+    assert_eq!(harness.state().scene(), &theirs);
+    assert!(!harness.state().is_dirty());
+    assert!(
+        !harness.state().comparison().active(),
+        "A is taken: nothing to compare"
+    );
+    harness.state_mut().apply(Action::Undo);
+    assert_eq!(harness.state().scene(), &mine);
 }

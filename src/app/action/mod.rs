@@ -129,6 +129,8 @@ pub enum Action {
     CompareMode(super::compare::Mode),
     /// Show the other of A and B (toggle mode).
     ToggleAB,
+    /// A is the preset as changed on disk: take it (a reload, one undo step).
+    TakeDiskA,
     /// Move the split line (a fraction of the viewport's width).
     SetSplit(f32),
 }
@@ -280,6 +282,7 @@ impl LightlabApp {
             | Action::ClearA
             | Action::CompareMode(_)
             | Action::ToggleAB
+            | Action::TakeDiskA
             | Action::SetSplit(_) => self.apply_look_dev(action),
         }
     }
@@ -467,7 +470,12 @@ impl LightlabApp {
             Action::DiskChoice(choice) => self.disk_choice(choice),
             Action::WatchFiles(on) => self.watch_files_on(on),
             Action::HoldAsA(source) => self.hold_as_a(source),
-            Action::ClearA => self.compare.clear(),
+            Action::ClearA => {
+                if self.compare.active() || self.compare.progress().is_some() {
+                    self.messages.info("Stopped comparing");
+                }
+                self.compare.clear();
+            }
             Action::CompareMode(mode) => {
                 self.compare.mode = mode;
                 // The difference picture is made with the figures.
@@ -477,6 +485,15 @@ impl LightlabApp {
                 self.compare.mode = super::compare::Mode::Toggle;
                 self.compare.showing_a = !self.compare.showing_a;
             }
+            Action::TakeDiskA => {
+                if let Some((path, scene)) = self.compare.from_disk.take() {
+                    self.reload_from_disk(&path, *scene);
+                    self.compare.clear();
+                }
+            }
+            Action::ToggleAB => self
+                .messages
+                .info("Nothing to toggle: hold a frame as A first (Compare…)"),
             Action::SetSplit(x) => self.compare.split = x.clamp(0.0, 1.0),
             _ => {}
         }
@@ -654,7 +671,7 @@ impl LightlabApp {
 }
 
 /// A folder as the path field's text: with a trailing separator, so typing adds a name.
-fn folder_text(dir: PathBuf) -> PathBuf {
+pub(super) fn folder_text(dir: PathBuf) -> PathBuf {
     let mut text = dir.into_os_string();
     text.push(std::path::MAIN_SEPARATOR_STR);
     PathBuf::from(text)
