@@ -3,8 +3,9 @@
 //!
 //! "Hold as A" keeps the frame on screen and the scene it shows. A is then drawn again from
 //! its scene whenever the view or the viewport's size changes (so orbiting keeps A and B
-//! aligned); a reference A is computed on a helper thread and marked stale when the view
-//! moves. The viewport shows A and the live frame B side by side with a draggable split
+//! aligned); a reference A is computed on a helper thread, marked stale when the view or
+//! the scene changes, and computed again once no gesture is going on (so the difference
+//! stays lightlab's error, live). The viewport shows A and the live frame B side by side with a draggable split
 //! line, or one of them (T toggles), or their difference in false colour with its legend
 //! ([`crate::ab`], the same figures `lightlab diff` prints). The figures are measured when a
 //! new full-size B frame is drawn and no gesture is going on (B is read back then).

@@ -257,7 +257,14 @@ impl LightlabApp {
                     self.compare.measured_frame = None;
                 }
                 Kind::Reference => {
+                    // Stale until a reference of the scene and view as they are now is
+                    // ready: one is computed as soon as no gesture is going on.
                     self.compare.a = Some(HeldA { stale: true, ..a });
+                    if self.compare.progress().is_none() {
+                        let live = self.render_scene();
+                        self.compare
+                            .start_reference(live, self.doc.asset_dir(), size);
+                    }
                 }
             }
         }
@@ -275,6 +282,8 @@ impl LightlabApp {
             Err(e) => {
                 self.messages
                     .error(format!("the reference could not be computed: {e}"));
+                // Nothing to recompute from: a stale reference would be retried for ever.
+                self.compare.clear();
                 return;
             }
         };
@@ -282,7 +291,18 @@ impl LightlabApp {
             return;
         };
         let n = compare::REFERENCE_SAMPLES;
-        self.compare.clear();
+        let recomputed = self
+            .compare
+            .a
+            .as_ref()
+            .is_some_and(|a| a.kind == Kind::Reference);
+        if recomputed {
+            // The same comparison, brought up to date: its mode and split stay.
+            self.compare.figures = None;
+            self.compare.measured_frame = None;
+        } else {
+            self.compare.clear();
+        }
         self.compare.a = Some(HeldA {
             label: format!("f64 reference ({n}×{n} rays per pixel)"),
             dir: self.doc.asset_dir(),
@@ -294,8 +314,14 @@ impl LightlabApp {
             stale: false,
             edges: Some(edges),
         });
-        self.messages
-            .info("The f64 reference is A: the difference is lightlab's error");
+        if !recomputed {
+            self.messages
+                .info("The f64 reference is A: the difference is lightlab's error");
+            // B's cost is then a frame drawn now, not whatever the last one was.
+            if let Some(v) = &mut self.viewport {
+                v.request();
+            }
+        }
     }
 
     /// Measures A against a new full-size B frame.

@@ -24,9 +24,17 @@ impl LightlabApp {
         egui::Window::new("Compare")
             .open(&mut open)
             // Its top-left corner is fixed (a bottom anchor would move the buttons whenever
-            // the contents grow); it opens low over the lights panel.
-            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(8.0, -460.0))
-            .default_width(340.0)
+            // the contents grow). It opens low over the right panel, below the camera
+            // section: the light sliders on the left and the viewport stay free.
+            .default_pos(ctx.content_rect().right_bottom() + egui::vec2(-336.0, -400.0))
+            // Never moved to keep it on screen either: its buttons stay under the pointer
+            // (drag it by the title to see a long parameter list).
+            .constrain(false)
+            // A fixed width: a long line wraps instead of widening the window, which at the
+            // screen's edge would push it sideways under the pointer.
+            .default_width(330.0)
+            .min_width(330.0)
+            .max_width(330.0)
             .show(ctx, |ui| {
                 sources_ui(ui, c, actions);
                 if let Some(p) = c.progress() {
@@ -70,11 +78,11 @@ impl LightlabApp {
                     }
                 }
                 if a.stale {
-                    ui.horizontal(|ui| {
-                        ui.label("The reference is of an earlier view or scene.");
-                        if ui.button("Recompute").clicked() {
-                            actions.push(Action::HoldAsA(Source::Reference));
-                        }
+                    ui.label(if c.progress().is_some() {
+                        "The reference is of an earlier view or scene; recomputing it."
+                    } else {
+                        "The reference is of an earlier view or scene; it is recomputed \
+                         when the drag ends."
                     });
                 }
                 figures_ui(ui, c, a, &b_cost);
@@ -155,15 +163,22 @@ fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA, b_cost: &str) {
             if let Some(i) = &f.interior {
                 ui.label("no edges");
                 ui.label(format!(
-                    "RMSE {:.3} · p99 {} · max {} (without the {} edge pixels)",
-                    i.rmse,
-                    i.p99,
-                    i.max,
-                    f.diff.pixels - i.pixels
+                    "RMSE {:.3} · p99 {} · max {}",
+                    i.rmse, i.p99, i.max
                 ));
                 ui.end_row();
             }
         });
+    if let Some(i) = &f.interior {
+        super::panels::note(
+            ui,
+            &format!(
+                "No edges: without the {} pixels where the reference's rays hit more than one \
+                 surface (there MSAA and supersampling differ by design).",
+                f.diff.pixels - i.pixels
+            ),
+        );
+    }
     super::panels::note(
         ui,
         &format!(

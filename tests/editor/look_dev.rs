@@ -619,7 +619,7 @@ fn with_watching_off_a_save_changes_nothing_until_it_is_on_again() {
 }
 
 #[test]
-fn the_f64_reference_as_a_measures_lightlabs_error_and_goes_stale_with_the_view() {
+fn the_f64_reference_as_a_measures_lightlabs_error_and_follows_the_scene_and_view() {
     let Some(mut harness) = editor() else { return };
     harness.state_mut().apply(Action::ShowHelpers(false));
     harness
@@ -645,10 +645,13 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_goes_stale_with_the_view(
     assert!(f.params.is_empty(), "the reference is of the live scene");
     harness.get_by_label_contains("f64 reference (2×2 rays per pixel)");
     harness.get_by_label_contains("A is the f64 reference of this scene");
-    // An edit: the reference is of the scene before it until recomputed.
+    // An edit: the reference is of the scene before it until it is computed again, which
+    // starts by itself.
     let mut edited = harness.state().scene().clone();
     edited.background = [0.2, 0.3, 0.4];
-    harness.state_mut().apply(Action::Edit(Box::new(edited)));
+    harness
+        .state_mut()
+        .apply(Action::Edit(Box::new(edited.clone())));
     harness.run();
     assert!(harness.state().comparison().a.as_ref().expect("A").stale);
     assert!(
@@ -656,15 +659,41 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_goes_stale_with_the_view(
             .query_by_label_contains("A is the f64 reference of this scene")
             .is_none()
     );
-    harness.state_mut().apply(Action::Undo);
+    let start = Instant::now();
+    while harness.state().comparison().a.as_ref().expect("A").stale {
+        assert!(start.elapsed() < Duration::from_mins(5), "not recomputed");
+        std::thread::sleep(Duration::from_millis(100));
+        harness.run();
+    }
+    let a = harness.state().comparison().a.as_ref().expect("A");
+    assert_eq!(a.scene.background, edited.background, "of the edited scene");
     harness.run();
-    // Another view: the reference is of the old one until recomputed.
+    assert!(harness.state().comparison().figures.is_some());
+    // Another view: the same.
     let mut view = harness.state().view().clone();
     view.yaw_deg += 5.0;
-    harness.state_mut().apply(Action::SetView(Box::new(view)));
+    harness
+        .state_mut()
+        .apply(Action::SetView(Box::new(view.clone())));
     harness.run();
     assert!(harness.state().comparison().a.as_ref().expect("A").stale);
-    harness.get_by_label("Recompute");
+    harness.get_by_label_contains("recomputing it");
+    while harness.state().comparison().a.as_ref().expect("A").stale {
+        assert!(start.elapsed() < Duration::from_mins(5), "not recomputed");
+        std::thread::sleep(Duration::from_millis(100));
+        harness.run();
+    }
+    assert_eq!(
+        harness
+            .state()
+            .comparison()
+            .a
+            .as_ref()
+            .expect("A")
+            .scene
+            .camera,
+        view
+    );
 }
 
 #[test]
