@@ -264,42 +264,24 @@ pub mod legend {
     /// Paints the legend.
     pub fn paint(painter: &egui::Painter, rect: egui::Rect, top: u8) {
         let bar = bar_rect(rect);
-        let rows = bar.height().round().max(1.0) as usize;
-        for k in 0..rows {
-            let t = 1.0 - (k as f64 + 0.5) / rows as f64;
-            let [r, g, b] = false_colour(steps_at(t, top), top);
-            let y = bar.top() + k as f32;
-            painter.rect_filled(
-                egui::Rect::from_min_max(
-                    egui::pos2(bar.left(), y),
-                    egui::pos2(bar.right(), y + 1.0),
-                ),
-                0.0,
-                egui::Color32::from_rgb(r, g, b),
-            );
-        }
-        let text = egui::Color32::from_gray(230);
-        let font = egui::FontId::monospace(11.0);
         let range = f64::from(top.max(1)) - 1.0;
-        for tick in ticks(top) {
-            let t = if range > 0.0 {
-                (f64::from(tick) - 1.0) / range
-            } else {
-                1.0
-            };
-            let y = bar.bottom() - t as f32 * bar.height();
-            painter.line_segment(
-                [egui::pos2(bar.right(), y), egui::pos2(bar.right() + 4.0, y)],
-                egui::Stroke::new(1.0, text),
-            );
-            painter.text(
-                egui::pos2(bar.right() + 6.0, y),
-                egui::Align2::LEFT_CENTER,
-                tick.to_string(),
-                font.clone(),
-                text,
-            );
-        }
+        let ticks: Vec<(f64, String)> = ticks(top)
+            .into_iter()
+            .map(|tick| {
+                let t = if range > 0.0 {
+                    (f64::from(tick) - 1.0) / range
+                } else {
+                    1.0
+                };
+                (t, tick.to_string())
+            })
+            .collect();
+        let colour = |t: f64| {
+            let [r, g, b] = false_colour(steps_at(t, top), top);
+            egui::Color32::from_rgb(r, g, b)
+        };
+        super::super::legend::paint_bar(painter, bar, colour, &ticks, "steps");
+        let (text, font) = super::super::legend::label_style();
         let swatch = egui::Rect::from_min_size(
             egui::pos2(bar.left(), bar.bottom() + 6.0),
             egui::vec2(bar.width(), 10.0),
@@ -315,13 +297,6 @@ pub mod legend {
             egui::pos2(bar.right() + 6.0, swatch.center().y),
             egui::Align2::LEFT_CENTER,
             "0",
-            font.clone(),
-            text,
-        );
-        painter.text(
-            egui::pos2(bar.center().x, bar.top() - 6.0),
-            egui::Align2::CENTER_BOTTOM,
-            "steps",
             font,
             text,
         );

@@ -71,16 +71,6 @@ impl LightlabApp {
         }
     }
 
-    /// Whether A is held.
-    pub(super) const fn compare_active(&self) -> bool {
-        self.compare.active()
-    }
-
-    /// Marks A as the open preset as changed on disk (the Compare window then offers it).
-    pub(super) fn set_from_disk(&mut self, path: std::path::PathBuf, scene: Box<Scene>) {
-        self.compare.from_disk = Some((path, scene));
-    }
-
     /// The viewport frame's size in pixels, once it has one.
     fn viewport_size(&self) -> Option<(u32, u32)> {
         self.viewport
@@ -230,6 +220,10 @@ impl LightlabApp {
         }
         if let Some((scene, result, seconds)) = self.compare.poll_reference() {
             self.reference_done(scene, result, seconds);
+        }
+        if !self.compare.active() {
+            // Nothing to redraw or measure (and no scene to copy on every frame).
+            return;
         }
         let Some(size) = self.viewport_size() else {
             return;

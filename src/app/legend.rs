@@ -45,7 +45,45 @@ pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
     if scene.render.debug_view != DebugView::Attenuation {
         return;
     }
-    let bar = bar_rect(rect);
+    // The ends stand for everything beyond them.
+    let ticks: Vec<(f64, String)> = TICKS
+        .iter()
+        .map(|&v| {
+            let label = if v >= TICKS[0] {
+                format!("≥{v}")
+            } else if v <= TICKS[TICKS.len() - 1] {
+                format!("≤{v}")
+            } else {
+                format!("{v}")
+            };
+            (position(v), label)
+        })
+        .collect();
+    paint_bar(
+        painter,
+        bar_rect(rect),
+        |t| colour_at(scene, t),
+        &ticks,
+        "Σ F_att",
+    );
+}
+
+/// The text colour and font of a legend's labels.
+#[must_use]
+pub fn label_style() -> (egui::Color32, egui::FontId) {
+    (egui::Color32::from_gray(230), egui::FontId::monospace(11.0))
+}
+
+/// Paints a colour bar in `bar`: `colour(t)` for each row (t 0 at the bottom, 1 at the top),
+/// a tick and its label at each (t, label) of `ticks`, and `title` above it. The attenuation
+/// view's legend and the A/B difference's share it.
+pub fn paint_bar(
+    painter: &egui::Painter,
+    bar: egui::Rect,
+    colour: impl Fn(f64) -> egui::Color32,
+    ticks: &[(f64, String)],
+    title: &str,
+) {
     let rows = bar.height().round().max(1.0) as usize;
     for k in 0..rows {
         let t = 1.0 - (k as f64 + 0.5) / rows as f64;
@@ -53,25 +91,16 @@ pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
         painter.rect_filled(
             egui::Rect::from_min_max(egui::pos2(bar.left(), y), egui::pos2(bar.right(), y + 1.0)),
             0.0,
-            colour_at(scene, t),
+            colour(t),
         );
     }
-    let text = egui::Color32::from_gray(230);
-    let font = egui::FontId::monospace(11.0);
-    for v in TICKS {
-        let y = bar.bottom() - position(v) as f32 * bar.height();
+    let (text, font) = label_style();
+    for (t, label) in ticks {
+        let y = bar.bottom() - *t as f32 * bar.height();
         painter.line_segment(
             [egui::pos2(bar.right(), y), egui::pos2(bar.right() + 4.0, y)],
             egui::Stroke::new(1.0, text),
         );
-        // The ends stand for everything beyond them.
-        let label = if v >= TICKS[0] {
-            format!("≥{v}")
-        } else if v <= TICKS[TICKS.len() - 1] {
-            format!("≤{v}")
-        } else {
-            format!("{v}")
-        };
         painter.text(
             egui::pos2(bar.right() + 6.0, y),
             egui::Align2::LEFT_CENTER,
@@ -83,7 +112,7 @@ pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
     painter.text(
         egui::pos2(bar.center().x, bar.top() - 6.0),
         egui::Align2::CENTER_BOTTOM,
-        "Σ F_att",
+        title,
         font,
         text,
     );

@@ -206,7 +206,7 @@ impl LightlabApp {
         if self
             .doc
             .path()
-            .is_none_or(|p| !super::super::render::texture::same_file(p, path))
+            .is_none_or(|p| !crate::render::texture::same_file(p, path))
         {
             return;
         }
@@ -270,8 +270,9 @@ impl LightlabApp {
                     .file_name()
                     .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
                 self.compare_with_scene(format!("{name} on disk"), (*change.scene).clone());
-                if self.compare_active() {
-                    self.set_from_disk(change.path, change.scene);
+                // The Compare window then offers to take it.
+                if self.compare.active() {
+                    self.compare.from_disk = Some((change.path, change.scene));
                 }
             }
         }

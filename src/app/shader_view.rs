@@ -88,14 +88,6 @@ impl ShaderView {
         &self.cached.as_ref().expect("just filled").shown
     }
 
-    /// The composed WGSL of `key` (for the tests and the status of the window).
-    pub fn source(&mut self, key: ShaderKey, sources: &ShaderSources) -> Option<String> {
-        self.shown(key, sources)
-            .as_ref()
-            .ok()
-            .map(|s| s.composed.source.clone())
-    }
-
     /// The window, when open: `key` is the scene's key, `target` its format and samples.
     pub fn ui(
         &mut self,

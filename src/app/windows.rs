@@ -337,8 +337,9 @@ impl LightlabApp {
         if self.shader_view.open
             && let Some(v) = &self.viewport
         {
-            let scene = self.render_scene();
-            let key = v.renderer.shader_key(&scene);
+            // The key does not depend on the camera: the document's scene, uncopied.
+            let scene = self.doc.scene();
+            let key = v.renderer.shader_key(scene);
             let samples = v.renderer.supported_samples(scene.render.msaa);
             let target = format!("{:?} output, MSAA {samples}", scene.render.output);
             self.shader_view

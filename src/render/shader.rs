@@ -682,7 +682,7 @@ pub fn lighting_source(key: &ShaderKey) -> Result<String, TemplateError> {
 /// The WGSL of the light-cube shader.
 #[must_use]
 pub fn light_cube_source() -> String {
-    format!("{GLOBALS_WGSL}\n{LIGHT_CUBE_WGSL}")
+    ShaderSources::default().light_cube().source
 }
 
 /// The `override` constants of a key in overrides mode (empty otherwise).
