@@ -228,7 +228,7 @@ pub fn execute(target: Target, input: &[u8]) -> String {
                 Ok(scene) => {
                     // A valid scene must also survive the renderer's preparation and a save.
                     let s = scene.sanitized();
-                    let _ = crate::reference::shading::Lights::prepare(&s);
+                    let _ = crate::lights::Lights::prepare(&s);
                     let again = crate::scene::preset::to_ron(&scene);
                     match crate::scene::preset::parse(&again, Path::new("fuzz.ron")) {
                         Ok(back) if back == scene => "ok".to_owned(),

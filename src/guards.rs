@@ -6,6 +6,8 @@
 //! them into `shaders/lighting.wgsl` (`{{NAME}}` placeholders), the reference reads them
 //! here. Change a value here and both follow.
 
+use glam::DVec3;
+
 pub use crate::attenuation::ATT_MIN_DENOMINATOR;
 
 /// Squared lengths at or below this are "no direction": the vector takes its fallback.
@@ -24,6 +26,17 @@ pub const MAX_OUTPUT: f64 = 65_504.0;
 /// Attenuation sums below this are shown as the bottom of the false-colour scale (keeps the
 /// logarithm away from −∞).
 pub const MIN_FALSE_COLOR_INPUT: f64 = 1.0e-30;
+
+/// `v` normalised, or `fallback` when |v|² <= [`NORMALIZE_MIN_LEN2`].
+#[must_use]
+pub fn safe_normalize(v: DVec3, fallback: DVec3) -> DVec3 {
+    let len2 = v.length_squared();
+    if len2 > NORMALIZE_MIN_LEN2 {
+        v / len2.sqrt()
+    } else {
+        fallback
+    }
+}
 
 /// The guard constants by the names the WGSL uses for them, for the shader composer.
 #[must_use]

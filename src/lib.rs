@@ -9,6 +9,8 @@
 //! - [`scene`]: the scene as plain data, which is also the preset format (RON);
 //! - [`attenuation`]: F_att, the Ogre3D table, coefficients for a range, the rated range;
 //! - [`guards`]: the numeric guards shared by the WGSL and the reference;
+//! - [`lights`]: the lights as the shaders take them (the one conversion from user units);
+//! - [`raycast`]: the scene's boxes and the ray tests the reference and the editor share;
 //! - [`cube`]: the classic cube's faces and texture coordinates;
 //! - [`texels`]: decoding images with limits, sRGB, mip chains;
 //! - [`reference`]: f64 shading, ray-cast reference frames, and comparing GPU frames to them;
@@ -25,6 +27,8 @@ pub mod check;
 pub mod cube;
 pub mod fuzz;
 pub mod guards;
+pub mod lights;
+pub mod raycast;
 pub mod reference;
 pub mod render;
 pub mod report;

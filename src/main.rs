@@ -708,7 +708,7 @@ fn report(
 }
 
 fn main() -> ExitCode {
-    lightlab::app::smoke::mark_launch();
+    lightlab::app::ui::smoke::mark_launch();
     let _ = log::set_logger(&StderrLogger);
     log::set_max_level(log::LevelFilter::Warn);
     let cli = Cli::parse();

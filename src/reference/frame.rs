@@ -11,15 +11,18 @@
 //! a light's cube the scene shows. Rows are
 //! shaded in parallel (rayon).
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use glam::{DMat4, DVec2, DVec3, DVec4};
+use glam::{DVec2, DVec3, DVec4};
+
 use rayon::prelude::*;
 
-use super::shading::{Fragment, Lights, SpecularParams, shade};
-use super::{Materials, specular_params};
+use super::Materials;
+use super::shading::{Fragment, shade};
 use crate::cube::{face_normal, face_uv};
-use crate::scene::{LIGHT_CUBE_SCALE, OutputEncoding, Scene};
+use crate::lights::{Lights, SpecularParams, specular_params};
+use crate::raycast::{BoxKind, Hit, SceneBox, intersect_box, scene_boxes};
+use crate::scene::{OutputEncoding, Scene};
 use crate::texels::linear_to_srgb;
 
 /// What a reference frame needs besides the scene.
@@ -75,125 +78,6 @@ impl ReferenceFrame {
             image::Rgba([encode(c.x), encode(c.y), encode(c.z), 255])
         })
     }
-}
-
-/// What a box is in the frame.
-#[derive(Clone, Copy, Debug)]
-enum BoxKind {
-    /// A container: shaded with the material.
-    Container,
-    /// A light's marker: a flat colour.
-    LightCube(DVec3),
-}
-
-/// A box with its transforms.
-#[derive(Clone, Copy, Debug)]
-struct SceneBox {
-    model_from_world: DMat4,
-    /// (model_from_world)ᵀ: takes model normals to world normals.
-    normal_from_model: DMat4,
-    kind: BoxKind,
-}
-
-/// A ray's nearest visible surface.
-#[derive(Clone, Copy, Debug)]
-struct Hit {
-    t: f64,
-    box_index: usize,
-    /// 0..6: axis · 2 + (1 if the face's normal is +axis).
-    face: usize,
-}
-
-/// The boxes of a scene in draw order (containers, then light cubes).
-fn scene_boxes(scene: &Scene) -> Vec<SceneBox> {
-    let containers = scene
-        .objects
-        .iter()
-        .map(|o| (o.world_from_model_f64(), BoxKind::Container));
-    let cubes = scene.light_cubes().into_iter().map(|(pos, color)| {
-        let world_from_model = DMat4::from_scale_rotation_translation(
-            DVec3::splat(f64::from(LIGHT_CUBE_SCALE)),
-            glam::DQuat::IDENTITY,
-            DVec3::from(pos.map(f64::from)),
-        );
-        (
-            world_from_model,
-            BoxKind::LightCube(DVec3::from(color.map(f64::from))),
-        )
-    });
-    containers
-        .chain(cubes)
-        .map(|(world_from_model, kind)| {
-            let model_from_world = world_from_model.inverse();
-            SceneBox {
-                model_from_world,
-                normal_from_model: model_from_world.transpose(),
-                kind,
-            }
-        })
-        .collect()
-}
-
-/// Slab test of the unit box ±0.5 in model space; returns the visible (t, face) at t >= near.
-/// A `culled` box is only seen through its front faces (where the ray enters it).
-fn intersect_box(o: DVec3, d: DVec3, near: f64, culled: bool) -> Option<(f64, usize)> {
-    let mut t_enter = f64::NEG_INFINITY;
-    let mut t_exit = f64::INFINITY;
-    let mut enter_face = 0;
-    let mut exit_face = 0;
-    for axis in 0..3 {
-        let (oa, da) = (o[axis], d[axis]);
-        if da.abs() < 1e-300 {
-            if oa.abs() > 0.5 {
-                return None;
-            }
-            continue;
-        }
-        let t1 = (-0.5 - oa) / da;
-        let t2 = (0.5 - oa) / da;
-        // Entering through the face whose normal opposes the ray.
-        let (t_in, t_out) = if da > 0.0 { (t1, t2) } else { (t2, t1) };
-        let (in_face, out_face) = if da > 0.0 {
-            (axis * 2, axis * 2 + 1)
-        } else {
-            (axis * 2 + 1, axis * 2)
-        };
-        if t_in > t_enter {
-            t_enter = t_in;
-            enter_face = in_face;
-        }
-        if t_out < t_exit {
-            t_exit = t_out;
-            exit_face = out_face;
-        }
-    }
-    if t_enter > t_exit {
-        return None;
-    }
-    if t_enter >= near {
-        Some((t_enter, enter_face))
-    } else if t_exit >= near && !culled {
-        Some((t_exit, exit_face))
-    } else {
-        None
-    }
-}
-
-/// The nearest container a world-space ray from `origin` along `dir` meets: its distance
-/// (in units of `dir`) and index (picking and placing lights in the editor).
-#[must_use]
-pub fn first_container_hit(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<(f64, usize)> {
-    scene
-        .objects
-        .iter()
-        .enumerate()
-        .filter_map(|(i, o)| {
-            let model_from_world = o.world_from_model_f64().inverse();
-            let mo = model_from_world.transform_point3(origin);
-            let md = model_from_world.transform_vector3(dir);
-            intersect_box(mo, md, 0.0, true).map(|(t, _)| (t, i))
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 /// The ray generator of a camera for a frame size.
@@ -341,6 +225,20 @@ pub fn render_frame(
     options: FrameOptions,
     progress: &(dyn Fn(usize) + Sync),
 ) -> ReferenceFrame {
+    let never = AtomicBool::new(false);
+    let frame = render_frame_until(scene, materials, options, progress, &never);
+    frame.unwrap_or_else(|| unreachable!("nothing stops a frame whose flag is never set"))
+}
+
+/// [`render_frame`], stopped early (None) once `stop` is set: each row checks it first, so
+/// a cancelled frame ends within a row's time.
+pub fn render_frame_until(
+    scene: &Scene,
+    materials: &Materials,
+    options: FrameOptions,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &AtomicBool,
+) -> Option<ReferenceFrame> {
     let FrameOptions {
         width,
         height,
@@ -362,6 +260,9 @@ pub fn render_frame(
     let rows: Vec<Vec<(DVec3, DVec3, u32, bool)>> = (0..height)
         .into_par_iter()
         .map(|py| {
+            if stop.load(Ordering::Relaxed) {
+                return Vec::new();
+            }
             let row = (0..width)
                 .map(|px| {
                     let (pxf, pyf) = (f64::from(px), f64::from(py));
@@ -387,6 +288,9 @@ pub fn render_frame(
             row
         })
         .collect();
+    if stop.load(Ordering::Relaxed) {
+        return None;
+    }
     let pixels: Vec<_> = rows.into_iter().flatten().collect();
     let (w, h) = (width as usize, height as usize);
     let ids: Vec<u32> = pixels.iter().map(|p| p.2).collect();
@@ -399,7 +303,7 @@ pub fn render_frame(
             pixels[i].3 || neighbours_differ
         })
         .collect();
-    ReferenceFrame {
+    Some(ReferenceFrame {
         width,
         height,
         radiance: pixels.iter().map(|p| p.0).collect(),
@@ -407,7 +311,7 @@ pub fn render_frame(
         ids,
         edge,
         encoding: scene.render.output,
-    }
+    })
 }
 
 #[cfg(test)]

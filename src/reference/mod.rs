@@ -13,9 +13,8 @@ pub mod shading;
 
 use std::path::Path;
 
-pub use frame::{FrameOptions, ReferenceFrame, render_frame};
+pub use frame::{FrameOptions, ReferenceFrame, render_frame, render_frame_until};
 use sampling::{MapSampler, TextureSampler};
-use shading::SpecularParams;
 
 use crate::scene::{Map, OutputEncoding, Scene};
 use crate::texels::{MipChain, TextureError, load_map};
@@ -57,16 +56,6 @@ impl Materials {
     }
 }
 
-/// The specular parameters of a scene.
-#[must_use]
-pub fn specular_params(scene: &Scene) -> SpecularParams {
-    SpecularParams {
-        shininess: f64::from(scene.material.shininess),
-        model: scene.render.shading,
-        gate: scene.render.specular_gate,
-    }
-}
-
 /// Loads the maps and renders the reference frame in one call.
 pub fn render(
     scene: &Scene,
@@ -76,4 +65,18 @@ pub fn render(
 ) -> Result<ReferenceFrame, TextureError> {
     let materials = Materials::load(scene, preset_dir)?;
     Ok(render_frame(scene, &materials, options, progress))
+}
+
+/// [`render`], stopped early (`Ok(None)`) once `stop` is set.
+pub fn render_until(
+    scene: &Scene,
+    preset_dir: Option<&Path>,
+    options: FrameOptions,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<Option<ReferenceFrame>, TextureError> {
+    let materials = Materials::load(scene, preset_dir)?;
+    Ok(render_frame_until(
+        scene, &materials, options, progress, stop,
+    ))
 }

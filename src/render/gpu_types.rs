@@ -3,14 +3,14 @@
 //! Keep in sync with `shaders/globals.wgsl` and `shaders/lighting.wgsl`: same field names,
 //! same order, every field a vec4-sized slot (explicit padding) so the std140-like uniform
 //! layout matches byte for byte. The conversions start from the f64 preparation the
-//! reference uses ([`crate::reference::shading::Lights::prepare`]: normalised directions,
+//! reference uses ([`crate::lights::Lights::prepare`]: normalised directions,
 //! cone cosines, flashlights resolved), then make positions eye-relative and cast to f32.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
 use super::shader::{ShaderKey, debug_view_index};
-use crate::reference::shading::{self, Lights};
+use crate::lights::{self, Lights};
 use crate::scene::{LIGHT_CUBE_SCALE, Map, Scene, ShadingModel, SpecularGate};
 
 fn v4(v: DVec3, w: f32) -> [f32; 4] {
@@ -140,7 +140,7 @@ pub struct Vertex {
 impl DirLight {
     /// `to_gpu` of the prepared directional light.
     #[must_use]
-    pub fn to_gpu(l: &shading::DirLight) -> Self {
+    pub fn to_gpu(l: &lights::DirLight) -> Self {
         Self {
             to_light: v4(l.to_light, 0.0),
             ambient: v4(l.ambient, 0.0),
@@ -153,7 +153,7 @@ impl DirLight {
 impl PointLight {
     /// `to_gpu` of a prepared point light, relative to `eye`.
     #[must_use]
-    pub fn to_gpu(l: &shading::PointLight, eye: DVec3) -> Self {
+    pub fn to_gpu(l: &lights::PointLight, eye: DVec3) -> Self {
         Self {
             position: v4(l.position - eye, 1.0),
             attenuation: v4(l.attenuation, 0.0),
@@ -167,7 +167,7 @@ impl PointLight {
 impl SpotLight {
     /// `to_gpu` of a prepared spotlight, relative to `eye`.
     #[must_use]
-    pub fn to_gpu(l: &shading::SpotLight, eye: DVec3) -> Self {
+    pub fn to_gpu(l: &lights::SpotLight, eye: DVec3) -> Self {
         Self {
             position: v4(l.position - eye, 1.0),
             direction: v4(l.direction, 0.0),
@@ -228,7 +228,7 @@ pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
     }
     Globals {
         clip_from_rel,
-        shininess: crate::reference::specular_params(scene).shininess as f32,
+        shininess: crate::lights::specular_params(scene).shininess as f32,
         debug_view: debug_view_index(scene.render.debug_view),
         flags: f,
         pad: 0,

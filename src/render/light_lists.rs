@@ -17,7 +17,7 @@
 use glam::DVec3;
 
 use crate::attenuation::f_att;
-use crate::reference::shading::Lights;
+use crate::lights::Lights;
 use crate::scene::Scene;
 
 /// The lights that can reach one container: indices into the scene's enabled point lights

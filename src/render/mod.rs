@@ -442,7 +442,10 @@ impl Renderer {
     /// Re-reads one image file now and uploads it in place of its texture. When the file
     /// cannot be read (deleted, half written, not an image) the last good texture stays and
     /// the error is returned. Returns Ok(false) when no map uses the file.
-    pub fn reload_texture_file(&mut self, path: &std::path::Path) -> Result<bool, String> {
+    pub fn reload_texture_file(
+        &mut self,
+        path: &std::path::Path,
+    ) -> Result<bool, crate::texels::TextureError> {
         let reloaded = self.textures.reload_file(&self.device, &self.queue, path)?;
         if reloaded {
             self.maps = None;
@@ -455,6 +458,13 @@ impl Renderer {
     /// something outside the scene changed: a texture or the shader.
     fn forget_frames(&mut self) {
         self.reshade.forget();
+    }
+
+    /// How many times image files were read again: what else shows them (thumbnails) reads
+    /// them again when this changes.
+    #[must_use]
+    pub const fn texture_generation(&self) -> u64 {
+        self.textures.generation()
     }
 
     /// Messages about maps that failed to load (shown as a magenta checker) since last asked.
@@ -753,7 +763,7 @@ impl Renderer {
         )>,
         RenderError,
     > {
-        let prepared = crate::reference::shading::Lights::prepare(scene);
+        let prepared = crate::lights::Lights::prepare(scene);
         let culls = key.shader.mode == ShaderMode::Specialized
             && scene.render.light_cull_steps > 0.0
             && matches!(

@@ -14,7 +14,7 @@ use image::RgbaImage;
 use super::wgpu;
 use crate::scene::preset::resolve_map_path;
 use crate::scene::{BuiltinTexture, Map};
-use crate::texels::{MipChain, load_map};
+use crate::texels::{MipChain, TextureError, load_map};
 
 /// One uploaded texture.
 #[derive(Debug)]
@@ -57,6 +57,9 @@ enum Source {
 pub struct TextureCache {
     entries: HashMap<(Source, bool), Arc<GpuTexture>>,
     problems: Vec<String>,
+    /// Counts the times image files were (to be) read again, so what shows them (the
+    /// editor's thumbnails) knows when to read them again too.
+    generation: u64,
 }
 
 /// An 8×8 magenta and black checker.
@@ -256,6 +259,14 @@ impl TextureCache {
     pub fn forget_files(&mut self) {
         self.entries
             .retain(|(s, _), _| !matches!(s, Source::File(_)));
+        self.generation += 1;
+    }
+
+    /// How many times image files were read again (see [`Self::forget_files`] and
+    /// [`Self::reload_file`]).
+    #[must_use]
+    pub const fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Reads the image file at `path` again and replaces the textures of every map that uses
@@ -266,7 +277,7 @@ impl TextureCache {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         path: &Path,
-    ) -> Result<bool, String> {
+    ) -> Result<bool, TextureError> {
         let keys: Vec<(Source, bool)> = self
             .entries
             .keys()
@@ -276,9 +287,11 @@ impl TextureCache {
         if keys.is_empty() {
             return Ok(false);
         }
-        let image = load_map(&Map::File(path.to_owned()), None)
-            .map_err(|e| e.to_string())?
-            .ok_or_else(|| format!("{}: not an image file", path.display()))?;
+        let image =
+            load_map(&Map::File(path.to_owned()), None)?.ok_or_else(|| TextureError::Decode {
+                path: path.to_owned(),
+                message: "not an image file".to_owned(),
+            })?;
         let max = device.limits().max_texture_dimension_2d;
         let (image, _) = fit(image, max);
         for (source, srgb) in keys {
@@ -286,6 +299,7 @@ impl TextureCache {
             let texture = Arc::new(upload(device, queue, image.clone(), srgb, &label));
             self.entries.insert((source, srgb), texture);
         }
+        self.generation += 1;
         Ok(true)
     }
 

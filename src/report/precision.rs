@@ -11,8 +11,9 @@ use glam::DVec3;
 use serde::Serialize;
 
 use super::{ReportError, ReportOptions};
+use crate::lights::Lights;
 use crate::reference::compare::stats_of;
-use crate::reference::shading::{Fragment, Lights, shade};
+use crate::reference::shading::{Fragment, shade};
 use crate::render::shader::Probe;
 use crate::render::{RenderTarget, Renderer, TargetKind};
 use crate::scene::Scene;
@@ -69,7 +70,7 @@ pub fn measure(
     let specular = read(renderer, &s, Probe::SpecularTexel, w, h)?;
     let emission = read(renderer, &s, Probe::Emission, w, h)?;
     let lights = Lights::prepare(&s);
-    let params = crate::reference::specular_params(&s);
+    let params = crate::lights::specular_params(&s);
     let eye = s.camera.basis_f64().eye;
     let errors: Vec<[f64; 3]> = (0..color.len())
         .filter(|&i| v3(normal[i]).length() > 0.5)

@@ -160,9 +160,34 @@ impl Camera {
     }
 }
 
+/// The yaw and pitch (degrees) that turn a camera at `eye` toward `target` (None when they
+/// are the same point): the inverse of [`Camera::front_f64`].
+#[must_use]
+pub fn look_at(eye: DVec3, target: DVec3) -> Option<(f32, f32)> {
+    let d = (target - eye).try_normalize()?;
+    let pitch = d.y.clamp(-1.0, 1.0).asin().to_degrees();
+    let yaw = d.z.atan2(d.x).to_degrees();
+    Some((yaw as f32, pitch as f32))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn looking_at_a_point_turns_the_front_toward_it() {
+        let eye = DVec3::new(1.0, 2.0, 3.0);
+        let target = DVec3::new(-2.0, 0.5, 7.0);
+        let (yaw_deg, pitch_deg) = look_at(eye, target).expect("distinct points");
+        let camera = Camera {
+            yaw_deg,
+            pitch_deg,
+            ..Camera::default()
+        };
+        let towards = (target - eye).normalize();
+        assert!((camera.front_f64() - towards).length() < 1e-6);
+        assert_eq!(look_at(eye, eye), None);
+    }
 
     #[test]
     fn default_camera_looks_down_negative_z() {

@@ -19,6 +19,7 @@ pub mod validate;
 
 pub use camera::{
     Camera, CameraBasis, FAR, FOV_DEG, MOUSE_SENSITIVITY, MOVE_SPEED, NEAR, PITCH_DEG, YAW_DEG,
+    look_at,
 };
 pub use light::{
     Attenuation, DirectionalLight, INNER_CUTOFF_DEG, LightColors, OUTER_CUTOFF_DEG, PointLight,

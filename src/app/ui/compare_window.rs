@@ -1,0 +1,209 @@
+//! The Compare window: where A comes from, how A and B show, and their figures (RMSE, p99
+//! and max in 8-bit steps, each side's cost, the parameters that differ). It reads the
+//! comparison and pushes actions; the viewport (`viewport::ab`) carries them out.
+
+use crate::app::action::{Action, Editor, Mode, Source, Window};
+use crate::app::viewport::Panel;
+use crate::app::viewport::compare::{Comparison, HeldA, Kind};
+use crate::scene::preset;
+
+/// The Compare window, when open: where A comes from, how A and B show, and their figures.
+pub fn ui(ctx: &egui::Context, editor: &Editor, viewport: &Panel, actions: &mut Vec<Action>) {
+    if !editor.windows().compare {
+        return;
+    }
+    let mut open = true;
+    let c = &viewport.compare;
+    // B's cost: the live frame's last reading (a frame's time arrives a frame later).
+    let b_cost = viewport.frame.as_ref().map_or_else(String::new, |v| {
+        v.last_frame_time.map_or_else(
+            || "not measured".to_owned(),
+            |t| crate::app::viewport::ab::ms(t, v.has_timestamps()),
+        )
+    });
+    egui::Window::new("Compare")
+        .open(&mut open)
+        // Its top-left corner is fixed (a bottom anchor would move the buttons whenever
+        // the contents grow). It opens low over the right panel, below the camera
+        // section: the light sliders on the left and the viewport stay free.
+        .default_pos(ctx.content_rect().right_bottom() + egui::vec2(-336.0, -400.0))
+        // Never moved to keep it on screen either: its buttons stay under the pointer
+        // (drag it by the title to see a long parameter list).
+        .constrain(false)
+        // A fixed width: a long line wraps instead of widening the window, which at the
+        // screen's edge would push it sideways under the pointer.
+        .default_width(330.0)
+        .min_width(330.0)
+        .max_width(330.0)
+        .show(ctx, |ui| {
+            sources_ui(ui, c, actions);
+            if let Some(p) = c.progress() {
+                ui.horizontal(|ui| {
+                    if ui.button("Cancel").clicked() {
+                        actions.push(Action::CancelReference);
+                    }
+                    ui.add(egui::ProgressBar::new(p).text("computing the f64 reference"));
+                });
+            }
+            let Some(a) = &c.a else {
+                super::widgets::note(
+                    ui,
+                    "Hold a frame, pick a preset, or compute the reference to compare with.",
+                );
+                return;
+            };
+            ui.horizontal(|ui| {
+                for (mode, text) in [
+                    (Mode::Split, "Split"),
+                    (Mode::Toggle, "Toggle (T)"),
+                    (Mode::Difference, "Difference"),
+                ] {
+                    if ui.selectable_label(c.mode == mode, text).clicked() {
+                        actions.push(Action::CompareMode(mode));
+                    }
+                }
+            });
+            if let Some((path, _)) = &c.from_disk {
+                let name = path
+                    .file_name()
+                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+                if ui
+                    .button(format!("Take A: reload {name}"))
+                    .on_hover_text("Your edits are replaced by the file (Undo brings them back)")
+                    .clicked()
+                {
+                    actions.push(Action::TakeDiskA);
+                }
+            }
+            if a.stale {
+                ui.label(if c.progress().is_some() {
+                    "The reference is of an earlier view or scene; recomputing it."
+                } else {
+                    "The reference is of an earlier view or scene; it is recomputed \
+                     when the drag ends."
+                });
+            }
+            figures_ui(ui, c, a, &b_cost);
+        });
+    if !open {
+        // Closing the window ends the comparison (see `Action::Show`).
+        actions.push(Action::Show(Window::Compare, false));
+    }
+}
+
+/// Where A comes from: the buttons along the window's top.
+fn sources_ui(ui: &mut egui::Ui, c: &Comparison, actions: &mut Vec<Action>) {
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("Hold as A")
+            .on_hover_text("Keep the frame on screen, and its scene, as A")
+            .clicked()
+        {
+            actions.push(Action::HoldAsA(Source::Held));
+        }
+        ui.menu_button("A from preset", |ui| {
+            if ui.button("Preset file…").clicked() {
+                actions.push(Action::HoldAsA(Source::PickFile));
+            }
+            for p in &preset::BUILTIN_PRESETS {
+                if ui.button(p.label).clicked() {
+                    actions.push(Action::HoldAsA(Source::Builtin(p.name)));
+                }
+            }
+        });
+        let running = c.progress().is_some();
+        if ui
+            .add_enabled(!running, egui::Button::new("A = f64 reference"))
+            .on_hover_text(
+                "The exact frame of the live scene, computed on the CPU: the \
+                 difference is lightlab's error",
+            )
+            .clicked()
+        {
+            actions.push(Action::HoldAsA(Source::Reference));
+        }
+        if c.a.is_some() && ui.button("Clear A").clicked() {
+            actions.push(Action::ClearA);
+        }
+    });
+}
+
+fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA, b_cost: &str) {
+    let Some(f) = &c.figures else {
+        ui.label("Measuring…");
+        return;
+    };
+    egui::Grid::new("ab figures")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("A");
+            ui.label(format!("{} · {}", a.label, a.cost));
+            ui.end_row();
+            ui.label("B");
+            ui.label(format!("live · {b_cost}"));
+            ui.end_row();
+            ui.label("RMSE");
+            ui.label(format!("{:.3} steps", f.diff.rmse));
+            ui.end_row();
+            ui.label("p99");
+            ui.label(format!("{} steps", f.diff.p99));
+            ui.end_row();
+            ui.label("max");
+            ui.label(format!("{} steps", f.diff.max));
+            ui.end_row();
+            ui.label("differ");
+            ui.label(format!("{} of {} pixels", f.diff.differing, f.diff.pixels));
+            ui.end_row();
+            if let Some(i) = &f.interior {
+                ui.label("no edges");
+                ui.label(format!(
+                    "RMSE {:.3} · p99 {} · max {}",
+                    i.rmse, i.p99, i.max
+                ));
+                ui.end_row();
+            }
+        });
+    if let Some(i) = &f.interior {
+        super::widgets::note(
+            ui,
+            &format!(
+                "No edges: without the {} pixels where the reference's rays hit more than one \
+                 surface (there MSAA and supersampling differ by design).",
+                f.diff.pixels - i.pixels
+            ),
+        );
+    }
+    super::widgets::note(
+        ui,
+        &format!(
+            "Steps of 1/255 per channel; a pixel's difference is its largest channel's. \
+             Measured in {:.0} ms (B read back, compared{}).",
+            f.took.as_secs_f64() * 1e3,
+            if f.picture.is_some() {
+                ", pictured"
+            } else {
+                ""
+            }
+        ),
+    );
+    ui.separator();
+    if a.kind == Kind::Reference && !a.stale {
+        super::widgets::note(
+            ui,
+            "A is the f64 reference of this scene: the difference is lightlab's error.",
+        );
+    }
+    if f.params.is_empty() {
+        ui.label("No parameter differs.");
+    } else {
+        ui.label(format!("Parameters that differ ({}):", f.params.len()));
+        egui::ScrollArea::vertical()
+            .max_height(200.0)
+            .show(ui, |ui| {
+                for d in &f.params {
+                    ui.add(egui::Label::new(d.ascii()).wrap());
+                }
+            });
+    }
+}

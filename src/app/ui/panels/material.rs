@@ -1,0 +1,209 @@
+//! The material panel: the diffuse, specular and emission maps, and shininess.
+//!
+//! Each map shows a thumbnail (a fixed-size box, whatever the map is, so the panel never
+//! reflows) and where it comes from, and can be opened from a file, set to a built-in
+//! texture, made a flat colour or cleared. A flat map is a uniform (no texture is sampled).
+//! Images are checked when picked: an unreadable one leaves the old map and says why.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use egui::{ComboBox, Ui};
+
+use crate::app::action::Action;
+use crate::app::document::Document;
+use crate::app::ui::widgets::{color_row, grid, push_edit, row, slider, wide_slider};
+use crate::scene::{BuiltinTexture, FLAT_COLOR, Map, MapSlot, SHININESS};
+
+/// The thumbnails' side, in points.
+const THUMB: f32 = 48.0;
+
+/// Thumbnails of maps, made once per source (and again when the renderer reads image files
+/// again: its texture generation).
+#[derive(Default)]
+pub struct Thumbnails {
+    cache: HashMap<String, Option<egui::TextureHandle>>,
+    generation: u64,
+}
+
+impl std::fmt::Debug for Thumbnails {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Thumbnails")
+            .field("cached", &self.cache.len())
+            .field("generation", &self.generation)
+            .finish()
+    }
+}
+
+impl Thumbnails {
+    /// The thumbnail of a texture map (None for a flat map or an unreadable image).
+    fn get(
+        &mut self,
+        ctx: &egui::Context,
+        map: &Map,
+        dir: Option<&Path>,
+    ) -> Option<egui::TextureHandle> {
+        if !map.is_texture() {
+            return None;
+        }
+        self.cache
+            .entry(format!("{map:?} in {dir:?}"))
+            .or_insert_with(|| {
+                let image = crate::texels::load_map(map, dir).ok().flatten()?;
+                let small = image::imageops::thumbnail(&image, 64, 64);
+                let color = egui::ColorImage::from_rgba_unmultiplied(
+                    [small.width() as usize, small.height() as usize],
+                    small.as_raw(),
+                );
+                Some(ctx.load_texture(
+                    format!("thumbnail {map:?}"),
+                    color,
+                    egui::TextureOptions::LINEAR,
+                ))
+            })
+            .clone()
+    }
+
+    /// Forgets the thumbnails when the renderer's textures are of a newer `generation`.
+    pub fn sync(&mut self, generation: u64) {
+        if generation != self.generation {
+            self.cache.clear();
+            self.generation = generation;
+        }
+    }
+}
+
+fn describe(map: &Map) -> String {
+    match map {
+        Map::Builtin(b) => b.label().to_owned(),
+        Map::File(p) => p.file_name().map_or_else(
+            || p.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        ),
+        Map::Flat(_) if map.is_black() => "none".to_owned(),
+        Map::Flat(_) => "flat colour".to_owned(),
+    }
+}
+
+/// The thumbnail box: the image, a flat colour's swatch, or "missing" for an unreadable file.
+fn thumbnail_ui(ui: &mut Ui, thumb: Option<&egui::TextureHandle>, map: &Map) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(THUMB, THUMB), egui::Sense::hover());
+    let painter = ui.painter();
+    match (thumb, map) {
+        (Some(t), _) => {
+            painter.image(
+                t.id(),
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                egui::Color32::WHITE,
+            );
+        }
+        (None, Map::Flat(c)) => {
+            let [r, g, b] = c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
+            painter.rect_filled(rect, 2.0, egui::Color32::from_rgb(r, g, b));
+        }
+        (None, _) => {
+            painter.rect_filled(rect, 2.0, egui::Color32::from_rgb(255, 0, 255));
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "missing",
+                egui::FontId::proportional(11.0),
+                egui::Color32::BLACK,
+            );
+        }
+    }
+    ui.painter().rect_stroke(
+        rect,
+        2.0,
+        ui.visuals().widgets.noninteractive.bg_stroke,
+        egui::StrokeKind::Inside,
+    );
+}
+
+/// The panel.
+pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Vec<Action>) {
+    let original = doc.scene();
+    let mut scene = original.clone();
+    let dir = doc.asset_dir();
+    ui.heading("Material");
+    let encoding = scene.render.output;
+    for slot in MapSlot::ALL {
+        let map = slot.get_mut(&mut scene.material);
+        ui.push_id(slot.label(), |ui| {
+            ui.horizontal(|ui| {
+                let thumb = thumbs.get(ui.ctx(), map, dir.as_deref());
+                thumbnail_ui(ui, thumb.as_ref(), map);
+                ui.vertical(|ui| {
+                    ui.strong(slot.label());
+                    let source = ui.add(egui::Label::new(describe(map)).truncate());
+                    if let Map::File(p) = map {
+                        source.on_hover_text(p.display().to_string());
+                    }
+                });
+            });
+            ui.horizontal(|ui| {
+                if ui
+                    .button("Open…")
+                    .on_hover_text("Pick an image file (or drop one on the window)")
+                    .clicked()
+                {
+                    actions.push(Action::PickMap(slot));
+                }
+                // The line above names the map; the picker's own text stays short, so the row
+                // keeps its width whatever is picked.
+                ComboBox::from_id_salt("built-in")
+                    .selected_text("Built-in…")
+                    .show_ui(ui, |ui| {
+                        for b in BuiltinTexture::ALL {
+                            if ui
+                                .selectable_label(*map == Map::Builtin(b), b.label())
+                                .clicked()
+                            {
+                                *map = Map::Builtin(b);
+                            }
+                        }
+                    })
+                    .response
+                    .accessible_name(format!("{} built-in", slot.short()))
+                    .on_hover_text("A texture that comes with lightlab");
+                let is_emission = slot == MapSlot::Emission;
+                // A black map is "no map" (Clear): Flat gives it a colour again.
+                let flat_now = matches!(map, Map::Flat(_)) && !map.is_black();
+                if ui
+                    .add_enabled(!flat_now, egui::Button::new("Flat"))
+                    .on_hover_text("A single colour instead of an image")
+                    .clicked()
+                {
+                    *map = Map::Flat(if is_emission { [0.1; 3] } else { [0.5; 3] });
+                }
+                if ui
+                    .add_enabled(!map.is_black(), egui::Button::new("Clear"))
+                    .on_hover_text("No map: black (no specular, no emission)")
+                    .clicked()
+                {
+                    *map = Map::Flat([0.0; 3]);
+                }
+            });
+            if let Map::Flat(c) = map
+                && c.iter().any(|&x| x != 0.0)
+            {
+                grid(ui, "flat colour", |ui| {
+                    let label = format!("{} colour", slot.short());
+                    color_row(ui, &label, c, &FLAT_COLOR, encoding);
+                });
+            }
+        });
+        ui.add_space(4.0);
+    }
+    grid(ui, "shininess", |ui| {
+        row(ui, "Shininess", |ui| {
+            wide_slider(
+                ui,
+                slider(&mut scene.material.shininess, SHININESS.ui_range()).logarithmic(true),
+            )
+            .on_hover_text("The Phong exponent: higher is a smaller, sharper highlight")
+        });
+    });
+    push_edit(original, scene, actions);
+}

@@ -1,0 +1,11 @@
+//! The editor's side panels: lights (and their attenuation), material, rendering and camera.
+//!
+//! A panel reads the document and returns actions: the value widgets edit a copy of the
+//! scene, which becomes one `Action::Edit`; buttons and selections are actions of their own.
+//! Rows are laid out in two-column grids (label, widget) sized to the panel, so nothing wraps
+//! or widens it (the widgets are in `ui::widgets`).
+
+pub mod attenuation;
+pub mod lights;
+pub mod material;
+pub mod render_options;

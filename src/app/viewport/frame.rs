@@ -1,0 +1,639 @@
+//! The 3D viewport: the scene rendered by the shared [`Renderer`] into a texture egui shows.
+//!
+//! The frame is drawn into our own offscreen target (MSAA colour + depth, resolved into an
+//! Rgba8Unorm texture) at the panel's size in physical pixels, submitted, and shown inside
+//! egui's render pass by a paint callback ([`super::composite`]): the bytes the renderer
+//! wrote are the bytes the user sees, in classic and gamma-correct mode alike; it is what a
+//! screenshot saves. Nothing waits for the GPU: the frame's cost comes from timestamps read
+//! back on a later frame ([`FrameTimer`]). A new frame is rendered only when the scene
+//! differs from the last one drawn, the size changed, or something outside the scene
+//! changed (`request`: a texture or shader reload), never while idle.
+//!
+//! During a gesture (a slider or camera drag) on a slow adapter, when the last frame cost
+//! more than [`INTERACTIVE_BUDGET`] at full resolution, frames are drawn at a reduced resolution without MSAA
+//! so the viewport keeps up with the hand; the full frame follows when the gesture ends.
+
+use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use eframe::egui_wgpu::{self, wgpu};
+
+use super::composite::{Compositor, ShowFrame};
+use crate::render::frame_timer::{FrameTime, FrameTimer};
+use crate::render::headless::{Gpu, render_image, sample_counts};
+use crate::render::{RenderError, RenderTarget, Renderer, TargetKind};
+use crate::scene::Scene;
+
+/// The most a frame may cost during a gesture before the viewport draws at a reduced
+/// resolution (a scene at 30 updates a second).
+pub const INTERACTIVE_BUDGET: Duration = Duration::from_millis(33);
+
+/// The smallest resolution scale of a gesture's frames.
+const MIN_SCALE: f32 = 0.25;
+
+/// What work on another thread (the quality report) needs of the GPU that renders now.
+#[derive(Clone, Debug)]
+pub struct GpuHandles {
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// Supported MSAA counts.
+    pub sample_counts: Vec<u32>,
+    /// The adapter's description.
+    pub adapter: String,
+}
+
+/// A target and the bind group that composites it.
+struct Shown {
+    target: RenderTarget,
+    bind: Option<Arc<wgpu::BindGroup>>,
+}
+
+/// A still frame the viewport can show: A of a comparison, or its difference picture.
+pub struct Still {
+    shown: Shown,
+}
+
+impl Still {
+    /// Its size in pixels.
+    #[must_use]
+    pub const fn size(&self) -> (u32, u32) {
+        (self.shown.target.width, self.shown.target.height)
+    }
+}
+
+/// The viewport's measured rates, for the overlay and the smoke run.
+#[derive(Debug, Default)]
+pub struct Rates {
+    /// When the last frames were rendered (the last second's).
+    updates: VecDeque<Instant>,
+    /// The pass number and time of the last render.
+    last: Option<(u64, Instant)>,
+    /// The time between two frames rendered in consecutive passes of the window.
+    pub window_frame: Option<Duration>,
+}
+
+impl Rates {
+    fn rendered(&mut self, pass: u64) {
+        let now = Instant::now();
+        if let Some((p, t)) = self.last
+            && p + 1 == pass
+        {
+            self.window_frame = Some(now.duration_since(t));
+        }
+        self.last = Some((pass, now));
+        self.updates.push_back(now);
+        while self
+            .updates
+            .front()
+            .is_some_and(|t| now.duration_since(*t) > Duration::from_secs(1))
+        {
+            self.updates.pop_front();
+        }
+    }
+
+    /// Frames rendered in the second up to the last one (the rate of the last burst).
+    #[must_use]
+    pub fn updates_per_second(&self) -> usize {
+        self.updates.len()
+    }
+}
+
+/// After the window's device was lost: a fresh headless device whose frames reach the screen
+/// through the CPU (slower, but the editor carries on).
+struct Fallback {
+    /// Keeps the new device alive.
+    _gpu: Gpu,
+    texture: Option<egui::TextureHandle>,
+    image: Option<image::RgbaImage>,
+}
+
+/// The viewport's renderer, targets and frame timer.
+pub struct Viewport {
+    render_state: egui_wgpu::RenderState,
+    /// The renderer every frame, screenshot and quality run goes through.
+    pub renderer: Renderer,
+    /// The full-resolution frame.
+    target: Option<Shown>,
+    /// The reduced frame of a gesture.
+    reduced: Option<Shown>,
+    /// Whether the frame on screen is the reduced one.
+    showing_reduced: bool,
+    /// The resolution scale of the gesture in progress (fixed at its first frame).
+    gesture_scale: Option<f32>,
+    needs_render: bool,
+    /// Whether the frame on screen was drawn (in part) with the general shader.
+    drawn_with_fallback: bool,
+    /// Where the frame was last shown, in points.
+    pub shown_rect: Option<egui::Rect>,
+    /// The scene of the frame on screen.
+    drawn: Option<Scene>,
+    /// The adapter that renders now (the fallback's after a device loss).
+    adapter: String,
+    /// How many frames were rendered since start (an idle editor renders none).
+    pub frames_rendered: u64,
+    /// The last measured frame's cost (GPU timestamps where the device has them).
+    pub last_frame_time: Option<Duration>,
+    /// The last reading in full, and the resolution scale of its frame.
+    pub last_reading: Option<(FrameTime, f32)>,
+    /// How many frames were measured (each reading counts once).
+    pub readings: u64,
+    /// The CPU time to prepare, record and submit the last frame.
+    pub last_record_time: Option<Duration>,
+    timer: FrameTimer,
+    timed_scale: f32,
+    /// Updates per second and the window's frame time.
+    pub rates: Rates,
+    /// The most a frame may cost during a gesture before frames are reduced
+    /// (default [`INTERACTIVE_BUDGET`]).
+    pub interactive_budget: Duration,
+    /// Where the live frame shows (None: the whole viewport; an A/B comparison shows it in
+    /// part or not at all).
+    pub live_clip: Option<egui::Rect>,
+    last_error: Option<String>,
+    lost: Arc<Mutex<Option<String>>>,
+    fallback: Option<Fallback>,
+}
+
+impl std::fmt::Debug for Viewport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Viewport")
+            .field("frames_rendered", &self.frames_rendered)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Viewport {
+    /// A viewport on eframe's device; `ctx` is repainted when a background build is ready.
+    #[must_use]
+    pub fn new(render_state: &egui_wgpu::RenderState, ctx: &egui::Context) -> Self {
+        crate::render::headless::install_error_handler(&render_state.device);
+        let lost = Arc::new(Mutex::new(None));
+        let flag = Arc::clone(&lost);
+        render_state
+            .device
+            .set_device_lost_callback(move |reason, message| {
+                if let Ok(mut l) = flag.lock() {
+                    *l = Some(format!("{reason:?}: {message}"));
+                }
+            });
+        let mut renderer = Renderer::new(
+            render_state.device.clone(),
+            render_state.queue.clone(),
+            sample_counts(&render_state.adapter),
+        );
+        // A slider on one light re-shades only that light.
+        renderer.reshade_edits = true;
+        // A structural edit draws with the general shader while its pipeline builds.
+        let wake = ctx.clone();
+        renderer.build_in_background(Some(Arc::new(move || wake.request_repaint())));
+        Compositor::install(render_state);
+        Self {
+            render_state: render_state.clone(),
+            timer: FrameTimer::new(&render_state.device, &render_state.queue),
+            timed_scale: 1.0,
+            renderer,
+            target: None,
+            reduced: None,
+            showing_reduced: false,
+            gesture_scale: None,
+            needs_render: true,
+            shown_rect: None,
+            drawn_with_fallback: false,
+            drawn: None,
+            adapter: crate::render::headless::describe(&render_state.adapter.get_info()),
+            frames_rendered: 0,
+            last_frame_time: None,
+            last_reading: None,
+            readings: 0,
+            last_record_time: None,
+            rates: Rates::default(),
+            interactive_budget: INTERACTIVE_BUDGET,
+            live_clip: None,
+            last_error: None,
+            lost,
+            fallback: None,
+        }
+    }
+
+    /// If the device was lost since the last call: switches to a fresh headless device (the
+    /// renderer is replaced, so screenshots and reports keep working) and returns the reason
+    /// and whether the switch worked.
+    pub fn take_device_loss(&mut self) -> Option<(String, Result<String, RenderError>)> {
+        let reason = self.lost.lock().ok()?.take()?;
+        let switched = Gpu::new(None).map(|gpu| {
+            let name = crate::render::headless::describe(&gpu.info);
+            self.adapter.clone_from(&name);
+            self.renderer = gpu.renderer();
+            self.fallback = Some(Fallback {
+                _gpu: gpu,
+                texture: None,
+                image: None,
+            });
+            self.needs_render = true;
+            name
+        });
+        Some((reason, switched))
+    }
+
+    /// Destroys the device, as a driver reset would (for the fault-injection tests).
+    pub fn simulate_device_loss(&self) {
+        self.render_state.device.destroy();
+        // The loss is delivered once the queue has drained.
+        let _ = self
+            .render_state
+            .device
+            .poll(wgpu::PollType::wait_indefinitely());
+    }
+
+    /// Whether frames come from the fallback device.
+    #[must_use]
+    pub fn on_fallback_device(&self) -> bool {
+        self.fallback.is_some()
+    }
+
+    /// Replaces the shader files; on error the last good shaders stay.
+    pub fn reload_shaders(
+        &mut self,
+        sources: crate::render::shader::ShaderSources,
+        scene: &Scene,
+    ) -> Result<(), RenderError> {
+        let Some(shown) = &self.target else {
+            return Err(RenderError::NoFrame);
+        };
+        self.renderer
+            .set_shader_sources(sources, scene, &shown.target)?;
+        self.needs_render = true;
+        Ok(())
+    }
+
+    /// Relative image paths start from `dir` now: textures are read from there, a frame is
+    /// drawn.
+    pub fn asset_dir_changed(&mut self, dir: Option<std::path::PathBuf>) {
+        self.renderer.set_asset_dir(dir);
+        self.request();
+    }
+
+    /// A map was set to an image file: textures are read again, a frame is drawn.
+    pub fn textures_changed(&mut self) {
+        self.renderer.reload_textures();
+        self.request();
+    }
+
+    /// Asks for a new frame (the scene, camera or options changed).
+    pub fn request(&mut self) {
+        self.needs_render = true;
+    }
+
+    /// The device, queue and MSAA counts that render now (after a device loss, the
+    /// fallback's), for work on another thread.
+    #[must_use]
+    pub fn gpu_handles(&self) -> GpuHandles {
+        GpuHandles {
+            device: self.renderer.device().clone(),
+            queue: self.renderer.queue().clone(),
+            sample_counts: self.renderer.sample_counts().to_vec(),
+            adapter: self.adapter.clone(),
+        }
+    }
+
+    /// The name and backend of the adapter that renders now.
+    #[must_use]
+    pub fn adapter_name(&self) -> &str {
+        &self.adapter
+    }
+
+    /// A target of `size` and `samples`: the one in `slot` when it fits, else a new one.
+    fn ensure(
+        render_state: &egui_wgpu::RenderState,
+        slot: &mut Option<Shown>,
+        size: [u32; 2],
+        samples: u32,
+    ) -> bool {
+        let fits = slot.as_ref().is_some_and(|s| {
+            let t = &s.target;
+            t.width == size[0] && t.height == size[1] && t.samples == samples
+        });
+        if !fits {
+            let target = RenderTarget::new(
+                &render_state.device,
+                size[0],
+                size[1],
+                samples,
+                TargetKind::Display,
+            );
+            let bind = Compositor::bind(render_state, &target);
+            *slot = Some(Shown { target, bind });
+        }
+        !fits
+    }
+
+    /// The resolution scale of the next frame: below 1 only during a gesture whose frames
+    /// cost more than the budget at full resolution.
+    fn scale(&mut self, gesture: bool) -> f32 {
+        if !gesture {
+            self.gesture_scale = None;
+            return 1.0;
+        }
+        if let Some(s) = self.gesture_scale {
+            return s;
+        }
+        let Some((reading, scale)) = self.last_reading else {
+            return 1.0;
+        };
+        let full = reading.scene().as_secs_f64() / f64::from(scale * scale);
+        let budget = self.interactive_budget.as_secs_f64();
+        let s = if full > budget {
+            ((budget / full).sqrt() as f32).clamp(MIN_SCALE, 1.0)
+        } else {
+            1.0
+        };
+        // Fixed for the whole gesture, so its frames re-shade one target.
+        self.gesture_scale = Some(s);
+        s
+    }
+
+    /// Takes a frame reading that arrived, if any.
+    fn poll_timer(&mut self) {
+        if let Some(t) = self.timer.poll() {
+            self.last_frame_time = Some(t.scene());
+            self.last_reading = Some((t, self.timed_scale));
+            self.readings += 1;
+        }
+    }
+
+    /// Renders (when needed) and shows `scene` in `rect`; `gesture` says a drag is going on.
+    /// Returns an error to report once.
+    pub fn paint(
+        &mut self,
+        ui: &egui::Ui,
+        rect: egui::Rect,
+        scene: &Scene,
+        gesture: bool,
+    ) -> Option<RenderError> {
+        let ppp = ui.ctx().pixels_per_point();
+        let size = [
+            ((rect.width() * ppp).round() as u32).clamp(1, 16_384),
+            ((rect.height() * ppp).round() as u32).clamp(1, 16_384),
+        ];
+        let samples = self.renderer.supported_samples(scene.render.msaa);
+        if self.fallback.is_some() {
+            return self.paint_fallback(ui, rect, scene, size, samples);
+        }
+        // Without waiting: fires finished callbacks (timings, a device loss).
+        let _ = self.render_state.device.poll(wgpu::PollType::Poll);
+        self.poll_timer();
+        if self.renderer.take_background_ready() && self.drawn_with_fallback {
+            // The frame on screen is the general shader's: draw it with its own pipelines.
+            self.needs_render = true;
+        }
+        let new_target = Self::ensure(&self.render_state, &mut self.target, size, samples);
+        self.needs_render |= new_target;
+        let scale = self.scale(gesture);
+        let reduce = scale < 1.0;
+        if reduce {
+            let small = size.map(|n| ((n as f32 * scale).round() as u32).max(1));
+            Self::ensure(&self.render_state, &mut self.reduced, small, 1);
+        }
+        let stale = self.needs_render
+            || self.drawn.as_ref() != Some(scene)
+            || self.showing_reduced != reduce;
+        let mut error = None;
+        let shown = if reduce { &self.reduced } else { &self.target };
+        if stale && let Some(shown) = shown {
+            let start = Instant::now();
+            let fallbacks = self.renderer.background.fallback_passes;
+            self.timer.begin();
+            let result = self.renderer.render(scene, &shown.target);
+            self.timer.end();
+            self.drawn_with_fallback = self.renderer.background.fallback_passes != fallbacks;
+            match result {
+                Ok(_) => {
+                    self.last_record_time = Some(start.elapsed());
+                    self.timed_scale = scale;
+                    self.frames_rendered += 1;
+                    self.rates.rendered(ui.ctx().cumulative_pass_nr());
+                    self.last_error = None;
+                }
+                Err(e) => {
+                    if self.last_error.as_deref() != Some(&e.to_string()) {
+                        self.last_error = Some(e.to_string());
+                        error = Some(e);
+                    }
+                }
+            }
+            self.needs_render = false;
+            self.showing_reduced = reduce;
+            self.drawn = Some(scene.clone());
+        }
+        if new_target && let Some(shown) = &self.target {
+            // After the frame, so the first frame does not share the CPU with these builds.
+            self.renderer.prewarm_general(scene, &shown.target);
+        }
+        if self.timer.pending() {
+            // The reading arrives on a later frame.
+            ui.ctx().request_repaint_after(Duration::from_millis(4));
+        }
+        let shown = if self.showing_reduced {
+            &self.reduced
+        } else {
+            &self.target
+        };
+        self.shown_rect = Some(rect);
+        if let Some(bind) = shown.as_ref().and_then(|s| s.bind.clone()) {
+            let clip = self
+                .live_clip
+                .map_or(ui.clip_rect(), |c| c.intersect(ui.clip_rect()));
+            if clip.is_positive() {
+                ui.painter()
+                    .with_clip_rect(clip)
+                    .add(egui_wgpu::Callback::new_paint_callback(
+                        rect,
+                        ShowFrame(bind),
+                    ));
+            }
+        }
+        error
+    }
+
+    /// Uploads `image` as a still the viewport can show (None on the fallback device, whose
+    /// frames reach the window another way).
+    #[must_use]
+    pub fn still(&self, image: &image::RgbaImage) -> Option<Still> {
+        if self.fallback.is_some() {
+            return None;
+        }
+        let device = &self.render_state.device;
+        let target = RenderTarget::new(
+            device,
+            image.width(),
+            image.height(),
+            1,
+            TargetKind::Display,
+        );
+        self.render_state.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &target.color,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            image.as_raw(),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * image.width()),
+                rows_per_image: Some(image.height()),
+            },
+            wgpu::Extent3d {
+                width: image.width(),
+                height: image.height(),
+                depth_or_array_layers: 1,
+            },
+        );
+        let bind = Compositor::bind(&self.render_state, &target);
+        Some(Still {
+            shown: Shown { target, bind },
+        })
+    }
+
+    /// Shows `still` over `rect`, only inside `clip`.
+    pub fn show_still(
+        &self,
+        painter: &egui::Painter,
+        rect: egui::Rect,
+        clip: egui::Rect,
+        still: &Still,
+    ) {
+        let clip = clip.intersect(painter.clip_rect());
+        if let Some(bind) = still.shown.bind.clone()
+            && clip.is_positive()
+        {
+            painter
+                .with_clip_rect(clip)
+                .add(egui_wgpu::Callback::new_paint_callback(
+                    rect,
+                    ShowFrame(bind),
+                ));
+        }
+    }
+
+    /// Draws `scene` at `size` with its own pipelines (no general-shader stand-in, no
+    /// re-shading), waits for it and reads it back, with its GPU (or wall) time: A of a
+    /// comparison, which must be exactly what the renderer makes of its scene.
+    pub fn render_exact(
+        &mut self,
+        scene: &Scene,
+        size: (u32, u32),
+    ) -> Result<crate::render::headless::TimedFrame, RenderError> {
+        let samples = self.renderer.supported_samples(scene.render.msaa);
+        let (reshade, background) = (self.renderer.reshade_edits, self.renderer.background_builds);
+        self.renderer.reshade_edits = false;
+        self.renderer.background_builds = false;
+        let frame =
+            crate::render::headless::timed_frame(&mut self.renderer, scene, size, samples, 1);
+        self.renderer.reshade_edits = reshade;
+        self.renderer.background_builds = background;
+        frame
+    }
+
+    /// Renders on the fallback device and shows the frame through an egui texture.
+    fn paint_fallback(
+        &mut self,
+        ui: &egui::Ui,
+        rect: egui::Rect,
+        scene: &Scene,
+        size: [u32; 2],
+        samples: u32,
+    ) -> Option<RenderError> {
+        let mut error = None;
+        let stale = self
+            .fallback
+            .as_ref()
+            .and_then(|f| f.image.as_ref())
+            .is_none_or(|i| i.dimensions() != (size[0], size[1]));
+        if self.needs_render || stale || self.drawn.as_ref() != Some(scene) {
+            let start = Instant::now();
+            match render_image(
+                &mut self.renderer,
+                scene,
+                size[0],
+                size[1],
+                samples,
+                &mut |_, _| {},
+            ) {
+                Ok(image) => {
+                    let color = egui::ColorImage::from_rgba_unmultiplied(
+                        [image.width() as usize, image.height() as usize],
+                        image.as_raw(),
+                    );
+                    if let Some(f) = &mut self.fallback {
+                        match &mut f.texture {
+                            Some(t) => t.set(color, egui::TextureOptions::LINEAR),
+                            None => {
+                                f.texture = Some(ui.ctx().load_texture(
+                                    "lightlab fallback frame",
+                                    color,
+                                    egui::TextureOptions::LINEAR,
+                                ));
+                            }
+                        }
+                        f.image = Some(image);
+                    }
+                    self.last_frame_time = Some(start.elapsed());
+                    self.frames_rendered += 1;
+                }
+                Err(e) => error = Some(e),
+            }
+            self.needs_render = false;
+            self.drawn = Some(scene.clone());
+        }
+        if let Some(t) = self.fallback.as_ref().and_then(|f| f.texture.as_ref()) {
+            ui.painter().image(
+                t.id(),
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                egui::Color32::WHITE,
+            );
+        }
+        error
+    }
+
+    /// The size of the current frame in physical pixels.
+    #[must_use]
+    pub fn size(&self) -> Option<(u32, u32)> {
+        if let Some(image) = self.fallback.as_ref().and_then(|f| f.image.as_ref()) {
+            return Some(image.dimensions());
+        }
+        self.target
+            .as_ref()
+            .map(|s| (s.target.width, s.target.height))
+    }
+
+    /// Whether the frame on screen was drawn at a reduced resolution (during a gesture).
+    #[must_use]
+    pub fn showing_reduced(&self) -> bool {
+        self.showing_reduced
+    }
+
+    /// Whether frame times are GPU timestamps (else wall times from submission).
+    #[must_use]
+    pub fn has_timestamps(&self) -> bool {
+        self.timer.has_timestamps()
+    }
+
+    /// Reads the last frame back (for the tests).
+    pub fn read_pixels(&self) -> Result<image::RgbaImage, RenderError> {
+        if let Some(f) = &self.fallback {
+            return f.image.clone().ok_or(RenderError::NoFrame);
+        }
+        let shown = if self.showing_reduced {
+            &self.reduced
+        } else {
+            &self.target
+        };
+        let target = &shown.as_ref().ok_or(RenderError::NoFrame)?.target;
+        target.read_rgba8(&self.render_state.device, &self.render_state.queue)
+    }
+}

@@ -1,0 +1,26 @@
+//! The viewport: the frame, what is drawn over it, and what the mouse does in it.
+//!
+//! [`Panel`] (`panel.rs`) is the viewport's state and its frame's steps. [`Viewport`]
+//! (`frame.rs`) renders the scene into its own target and composites it
+//! (`composite.rs`); the comparison (`compare.rs`, `ab.rs`) shows A beside it; over it the
+//! light helpers (`helpers.rs`), the gizmo (`gizmo.rs`), the attenuation legend (`legend.rs`)
+//! and the overlay's figures (`overlay.rs`). Input comes first each frame ([`Panel::input`]):
+//! a gizmo drag, the camera (`camera_control.rs`) and a click on a light (`picking.rs`)
+//! become actions, applied before [`Panel::paint`] draws the result. This layer reads the
+//! editor's state and pushes actions; it never changes the document itself.
+
+pub mod ab;
+pub mod camera_control;
+pub mod compare;
+pub mod composite;
+pub mod frame;
+pub mod gizmo;
+pub mod helpers;
+pub mod legend;
+pub mod overlay;
+pub mod panel;
+pub mod picking;
+
+pub use compare::Comparison;
+pub use frame::{GpuHandles, Still, Viewport};
+pub use panel::{Input, Panel};

@@ -1,0 +1,74 @@
+//! Text over the viewport: the figures (updates per second, the scene's GPU time, the
+//! window's frame time, size and MSAA), the navigation hint, and the banner of a shader that
+//! did not replace the last good one. Each line sits on a dark backing, readable on any
+//! background.
+
+use super::frame::Viewport;
+use crate::app::action::CameraMode;
+
+/// Text over the viewport on a dark backing.
+pub fn text(ui: &egui::Ui, pos: egui::Pos2, align: egui::Align2, text: &str, font: egui::FontId) {
+    if text.is_empty() {
+        return;
+    }
+    let painter = ui.painter();
+    let galley = painter.layout_no_wrap(text.to_owned(), font, egui::Color32::from_gray(235));
+    let rect = align.anchor_size(pos, galley.size());
+    painter.rect_filled(
+        rect.expand2(egui::vec2(5.0, 2.0)),
+        3.0,
+        egui::Color32::from_black_alpha(170),
+    );
+    painter.galley(rect.min, galley, egui::Color32::from_gray(235));
+}
+
+/// The overlay's figures: updates per second, the scene's cost (GPU time where the device
+/// has timestamps), the window's frame time, the size and MSAA.
+#[must_use]
+pub fn info(v: &Viewport, samples: u32) -> String {
+    let Some((w, h)) = v.size() else {
+        return String::new();
+    };
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let mut parts = vec![format!("{} updates/s", v.rates.updates_per_second())];
+    if let Some(t) = v.last_frame_time {
+        let what = if v.has_timestamps() { "GPU" } else { "wall" };
+        parts.push(format!("scene {:.1} ms {what}", ms(t)));
+    }
+    if let Some(t) = v.rates.window_frame {
+        parts.push(format!("window {:.0} ms", ms(t)));
+    }
+    if v.showing_reduced() {
+        parts.push(format!("{w}×{h} (reduced while dragging)"));
+    } else {
+        parts.push(format!("{w}×{h}  ·  MSAA {samples}"));
+    }
+    parts.join("  ·  ")
+}
+
+/// How the mouse moves the view in `mode`, in a line.
+#[must_use]
+pub const fn hint(mode: CameraMode) -> &'static str {
+    match mode {
+        CameraMode::Fly => "click, then W A S D Q E to fly · right-drag to look · wheel zooms",
+        CameraMode::Orbit => "drag to orbit · Shift+drag or middle-drag to pan · wheel dollies",
+    }
+}
+
+/// The shader error banner over the top of the viewport.
+pub fn shader_banner(painter: &egui::Painter, rect: egui::Rect, error: &str) {
+    let text = format!("Shader not replaced: {error}");
+    let galley = painter.layout(
+        text,
+        egui::FontId::proportional(13.0),
+        egui::Color32::WHITE,
+        rect.width() - 24.0,
+    );
+    let at = rect.left_top() + egui::vec2(12.0, 28.0);
+    painter.rect_filled(
+        egui::Rect::from_min_size(at, galley.size()).expand(5.0),
+        4.0,
+        egui::Color32::from_rgba_unmultiplied(150, 30, 30, 230),
+    );
+    painter.galley(at, galley, egui::Color32::WHITE);
+}

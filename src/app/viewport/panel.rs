@@ -1,0 +1,195 @@
+//! The viewport's state (its frame, the comparison over it, the gizmo drag) and its two
+//! steps each frame: the input, which becomes actions applied at once, and the drawing.
+
+use super::compare::Comparison;
+use super::frame::Viewport;
+use super::picking::View;
+use super::{camera_control, gizmo, helpers, legend, overlay};
+use crate::app::action::{Action, CompareCommand, Editor};
+use crate::app::document::LightId;
+
+/// The viewport's state: its frame (None without wgpu), the comparison shown over it and the
+/// gizmo drag in progress.
+pub struct Panel {
+    /// The frame and its renderer (None when eframe runs without wgpu).
+    pub frame: Option<Viewport>,
+    /// The A/B comparison.
+    pub compare: Comparison,
+    /// The gizmo drag in progress.
+    drag: Option<gizmo::Drag>,
+}
+
+/// This frame's input on the viewport: where it is and what the pointer did there.
+pub struct Input {
+    /// The viewport's rectangle (points).
+    pub rect: egui::Rect,
+    /// The pointer's interaction with it.
+    pub response: egui::Response,
+    /// A light is being dragged by its gizmo (the camera stays).
+    pub moving_light: bool,
+    /// Keys are held: the next frame comes without waiting for input.
+    pub animating: bool,
+}
+
+impl Panel {
+    /// The viewport around `frame`.
+    #[must_use]
+    pub fn new(frame: Option<Viewport>) -> Self {
+        Self {
+            frame,
+            compare: Comparison::new(),
+            drag: None,
+        }
+    }
+
+    /// Takes the viewport's area and its input: a gizmo drag moves the light, otherwise the
+    /// camera moves; a click on a light's cube selects it. The actions are applied before
+    /// [`Self::paint`].
+    pub fn input(
+        &mut self,
+        ui: &mut egui::Ui,
+        editor: &Editor,
+        actions: &mut Vec<Action>,
+    ) -> Input {
+        let (rect, response) =
+            ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        // A drag on a gizmo handle moves the light, not the camera.
+        let moving_light = gizmo::input(&mut self.drag, editor, rect, &response, actions);
+        let animating =
+            !moving_light && camera_control::navigate(editor.navigation(), &response, actions);
+        if animating {
+            ui.ctx().request_repaint();
+        }
+        pick(editor, rect, &response, actions);
+        Input {
+            rect,
+            response,
+            moving_light,
+            animating,
+        }
+    }
+
+    /// Draws the frame (rendering it when something changed) and what goes over it: A of a
+    /// comparison, the helpers, the legend, the gizmo, the overlay. `banner` is a shader error
+    /// to show; `in_gesture` says a scripted drag is going on (the smoke run's).
+    pub fn paint(
+        &mut self,
+        ui: &mut egui::Ui,
+        input: &Input,
+        editor: &mut Editor,
+        banner: Option<&str>,
+        in_gesture: bool,
+        actions: &mut Vec<Action>,
+    ) {
+        let rect = input.rect;
+        if self.frame.is_none() {
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "no wgpu renderer",
+                egui::FontId::proportional(18.0),
+                egui::Color32::LIGHT_RED,
+            );
+            return;
+        }
+        self.compare.clip(&mut self.frame, rect);
+        let scene = editor.render_scene();
+        let gesture = input.animating
+            || input.response.dragged()
+            || ui.input(|i| i.pointer.any_down())
+            || in_gesture;
+        if let Some(v) = &mut self.frame {
+            if let Some(e) = v.paint(ui, rect, &scene, gesture) {
+                editor.messages.error(e.to_string());
+            }
+            for problem in v.renderer.take_texture_problems() {
+                editor.messages.warn(problem);
+            }
+        }
+        self.compare
+            .update(ui.ctx(), &mut self.frame, editor, gesture);
+        if let Some(v) = &self.frame {
+            self.compare.paint(ui, v, rect, actions);
+        }
+        if let Some(e) = banner {
+            overlay::shader_banner(ui.painter(), rect, e);
+        }
+        let view = View {
+            camera: &scene.camera,
+            rect,
+        };
+        let nav = editor.navigation();
+        let selection = editor.document().selection();
+        if nav.show_helpers {
+            let others = LightId::all(&scene)
+                .filter(|l| nav.all_helpers && !selection.contains(*l) && l.enabled(&scene));
+            for light in others.chain(selection.iter()) {
+                helpers::paint(ui.painter(), &view, &scene, light);
+            }
+        }
+        legend::paint(ui.painter(), rect, &scene);
+        if nav.show_helpers
+            && let Some(t) = selection
+                .active()
+                .and_then(|light| gizmo::target(&view, &scene, light))
+        {
+            gizmo::paint(ui.painter(), &view, &t, self.drag.map(|d| d.axis));
+        }
+        let Some(v) = &self.frame else { return };
+        let info = overlay::info(v, v.renderer.supported_samples(scene.render.msaa));
+        overlay::text(
+            ui,
+            rect.left_top() + egui::vec2(8.0, 6.0),
+            egui::Align2::LEFT_TOP,
+            &info,
+            egui::FontId::monospace(13.0),
+        );
+        overlay::text(
+            ui,
+            rect.left_bottom() + egui::vec2(8.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+            overlay::hint(nav.control.mode),
+            egui::FontId::proportional(13.0),
+        );
+    }
+}
+
+impl Panel {
+    /// Carries out a command of the comparison (see `ab.rs`).
+    pub fn compare_command(&mut self, command: CompareCommand, editor: &mut Editor) -> Vec<Action> {
+        self.compare.command(command, &mut self.frame, editor)
+    }
+}
+
+/// A click on a light's cube selects it (Ctrl or Shift+click adds it to the selection or
+/// takes it out); hovering one shows its name.
+fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &mut Vec<Action>) {
+    let clicked = response.clicked();
+    let hovering = response.hover_pos().filter(|_| !response.dragged());
+    if !clicked && hovering.is_none() {
+        return;
+    }
+    let scene = editor.render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    if clicked
+        && let Some(pos) = response.interact_pointer_pos()
+        && let Some(light) = view.light_at(&scene, pos)
+    {
+        let adding = response
+            .ctx
+            .input(|i| i.modifiers.shift || i.modifiers.command);
+        actions.push(if adding {
+            Action::ToggleSelected(light)
+        } else {
+            Action::Select(light.into())
+        });
+    }
+    if let Some(pos) = hovering
+        && let Some(name) = view.light_at(&scene, pos).and_then(|l| l.name(&scene))
+    {
+        response.clone().on_hover_text_at_pointer(name);
+    }
+}

@@ -1,0 +1,647 @@
+//! Headless GPU frames against the f64 reference: the shipped presets, flat textures, the
+//! stability table in a float target, every specialisation against the general shader, and
+//! tiling. Pictures go to `target/tmp/gpu_frames/` (`*-diff.png` on failure).
+
+use crate::common;
+
+use common::{
+    Shared, check_interior, gpu, gpu_float_frame, gpu_frame, out_dir, reference_frame,
+    save_pictures,
+};
+use lightlab::reference::compare::{Region, compare_f32};
+use lightlab::render::ShaderMode;
+use lightlab::render::headless::render_image_in_tiles;
+use lightlab::scene::extremes::extreme_cases;
+use lightlab::scene::preset::{BUILTIN_PRESETS, default_scene};
+use lightlab::scene::{DebugView, Map, OutputEncoding, Scene, ShadingModel, SpecularGate};
+
+fn matches_reference(
+    shared: &mut Shared,
+    name: &str,
+    scene: &Scene,
+    (w, h): (u32, u32),
+    mean: f64,
+    p99: f64,
+) -> Result<String, String> {
+    let reference = reference_frame(scene, w, h, 1);
+    let actual = gpu_frame(shared, scene, w, h, 1);
+    let result = check_interior(&actual, &reference, mean, p99);
+    save_pictures(
+        &out_dir("gpu_frames"),
+        name,
+        &actual,
+        &reference,
+        result.is_ok(),
+    );
+    result
+        .map(|s| format!("{name}: {s}"))
+        .map_err(|s| format!("{name}: {s}"))
+}
+
+#[test]
+fn classic_preset_matches_the_reference() {
+    let Some(mut shared) = gpu() else { return };
+    let result = matches_reference(
+        &mut shared,
+        "classic",
+        &default_scene(),
+        (512, 384),
+        0.5,
+        2.0,
+    );
+    match result {
+        Ok(s) => eprintln!("{s}"),
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
+fn every_shipped_preset_matches_the_reference() {
+    let Some(mut shared) = gpu() else { return };
+    let mut failures = Vec::new();
+    for preset in &BUILTIN_PRESETS {
+        let scene = preset.scene().expect("parses");
+        match matches_reference(&mut shared, preset.name, &scene, (512, 384), 0.5, 2.0) {
+            Ok(s) => eprintln!("{s}"),
+            Err(s) => failures.push(s),
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn flat_textures_match_to_one_step() {
+    let Some(mut shared) = gpu() else { return };
+    let dir = out_dir("gpu_frames");
+    let one = |name: &str, rgb: [u8; 3]| {
+        let path = dir.join(name);
+        image::RgbaImage::from_pixel(1, 1, image::Rgba([rgb[0], rgb[1], rgb[2], 255]))
+            .save(&path)
+            .expect("save 1×1");
+        Map::File(path)
+    };
+    let mut scene = default_scene();
+    scene.material.diffuse_map = one("flat_diffuse.png", [200, 150, 100]);
+    scene.material.specular_map = one("flat_specular.png", [128, 128, 128]);
+    let mut failures = Vec::new();
+    let mut flat = scene.clone();
+    flat.material.diffuse_map = Map::Flat([0.8, 0.6, 0.4]);
+    flat.material.specular_map = Map::Flat([0.5; 3]);
+    let mut gamma = scene.clone();
+    gamma.render.output = OutputEncoding::GammaCorrect;
+    for (name, s) in [
+        ("flat-1x1", &scene),
+        ("flat-uniform", &flat),
+        ("flat-1x1-gamma", &gamma),
+    ] {
+        let reference = reference_frame(s, 512, 384, 1);
+        let actual = gpu_frame(&mut shared, s, 512, 384, 1);
+        let stats =
+            lightlab::reference::compare::compare_rgba8(&actual, &reference, Region::Interior);
+        let ok = stats.max <= 1.0;
+        save_pictures(&dir, name, &actual, &reference, ok);
+        eprintln!("{name}: max {:.3}, mean {:.3}", stats.max, stats.mean);
+        if !ok {
+            failures.push(format!("{name}: {stats:?}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The stability table, three ways. (1) Textured, into an Rgba32Float target: no NaN, no
+/// Inf. (2) With flat maps, which isolates the shading arithmetic: float frames within
+/// 1/255 relative, 8-bit frames within one step of the reference. (3) Textured 8-bit frames
+/// within the classic bounds (mean 0.5, p99 2). Texture filtering is the only difference
+/// left in (3): GPUs blend texels with 8-bit weights where the reference is exact, about
+/// 1/255 per unit of light gain at high-contrast texels, so the two cases whose broad
+/// highlight multiplies the specular map across whole faces get mean 0.6 and p99 3.5.
+#[test]
+fn extreme_scenes_stay_finite_and_match() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (192, 144);
+    let mut failures = Vec::new();
+    for case in extreme_cases() {
+        let pixels = gpu_float_frame(&mut shared, &case.scene, w, h);
+        let bad = pixels
+            .iter()
+            .filter(|p| p.iter().any(|c| !c.is_finite()))
+            .count();
+        if bad > 0 {
+            failures.push(format!("{}: {bad} pixels NaN or Inf", case.name));
+            continue;
+        }
+        let mut flat = case.scene.clone();
+        flat.material.diffuse_map = Map::Flat([0.6, 0.4, 0.2]);
+        flat.material.specular_map = Map::Flat([0.5; 3]);
+        let flat_reference = reference_frame(&flat, w, h, 1);
+        let float = compare_f32(
+            &gpu_float_frame(&mut shared, &flat, w, h),
+            &flat_reference,
+            Region::Interior,
+        );
+        let flat_8bit = lightlab::reference::compare::compare_rgba8(
+            &gpu_frame(&mut shared, &flat, w, h, 1),
+            &flat_reference,
+            Region::Interior,
+        );
+        let (mean, p99) = if matches!(case.name, "shininess_1" | "shininess_0") {
+            (0.6, 3.5)
+        } else {
+            (0.5, 2.0)
+        };
+        let textured = matches_reference(
+            &mut shared,
+            &format!("extreme-{}", case.name),
+            &case.scene,
+            (w, h),
+            mean,
+            p99,
+        );
+        eprintln!(
+            "{:<22} flat: float max {:.4}, 8-bit max {:.3} | {}",
+            case.name,
+            float.max,
+            flat_8bit.max,
+            textured.as_ref().unwrap_or_else(|e| e)
+        );
+        if float.max > 1.0 {
+            failures.push(format!(
+                "{}: flat float frame max {:.4}",
+                case.name, float.max
+            ));
+        }
+        if flat_8bit.max > 1.0 {
+            failures.push(format!(
+                "{}: flat 8-bit frame max {:.3}",
+                case.name, flat_8bit.max
+            ));
+        }
+        if let Err(e) = textured {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Scenes that together use every kind of specialisation key.
+fn key_scenes() -> Vec<(String, Scene)> {
+    let mut base = default_scene();
+    base.render.msaa = 1;
+    let mut out = Vec::new();
+    for dir in [false, true] {
+        for points in [0, 1, 4] {
+            for spots in [0, 1] {
+                let mut s = base.clone();
+                s.directional_light.as_mut().expect("sun").enabled = dir;
+                s.point_lights.truncate(points);
+                s.spot_lights.truncate(spots);
+                out.push((format!("dir{dir}-points{points}-spots{spots}"), s));
+            }
+        }
+    }
+    let maps = [
+        (
+            "tex",
+            Map::Builtin(lightlab::scene::BuiltinTexture::ContainerDiffuse),
+        ),
+        ("flat", Map::Flat([0.6, 0.5, 0.4])),
+    ];
+    for (dn, d) in &maps {
+        for (sn, sp) in &maps {
+            for (en, e) in [
+                ("none", Map::Flat([0.0; 3])),
+                ("flat", Map::Flat([0.1, 0.0, 0.05])),
+                (
+                    "tex",
+                    Map::Builtin(lightlab::scene::BuiltinTexture::ContainerEmission),
+                ),
+            ] {
+                let mut s = base.clone();
+                s.material.diffuse_map = d.clone();
+                s.material.specular_map = sp.clone();
+                s.material.emission_map = e;
+                out.push((format!("diffuse-{dn}-specular-{sn}-emission-{en}"), s));
+            }
+        }
+    }
+    for shading in [ShadingModel::Phong, ShadingModel::BlinnPhong] {
+        for gate in [SpecularGate::Classic, SpecularGate::FacingLight] {
+            for view in DebugView::ALL {
+                let mut s = base.clone();
+                s.render.shading = shading;
+                s.render.specular_gate = gate;
+                s.render.debug_view = view;
+                out.push((format!("{shading:?}-{gate:?}-{view:?}"), s));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_specialisation_equals_the_general_shader() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (128, 96);
+    let mut failures = Vec::new();
+    let scenes = key_scenes();
+    for (name, scene) in &scenes {
+        shared.renderer.mode = ShaderMode::General;
+        let general = gpu_frame(&mut shared, scene, w, h, 1);
+        for mode in [ShaderMode::Specialized, ShaderMode::Overrides] {
+            shared.renderer.mode = mode;
+            let frame = gpu_frame(&mut shared, scene, w, h, 1);
+            let max = frame
+                .pixels()
+                .zip(general.pixels())
+                .flat_map(|(a, b)| (0..3).map(move |c| a[c].abs_diff(b[c])))
+                .max()
+                .unwrap_or(0);
+            if max > 1 {
+                frame
+                    .save(
+                        out_dir("gpu_frames")
+                            .join(format!("key-{name}-{}-actual.png", mode.label())),
+                    )
+                    .expect("save");
+                general
+                    .save(out_dir("gpu_frames").join(format!("key-{name}-general.png")))
+                    .expect("save");
+                failures.push(format!("{name} ({}): max difference {max}", mode.label()));
+            }
+        }
+    }
+    shared.renderer.mode = ShaderMode::Specialized;
+    eprintln!(
+        "{} scenes, {} pipelines cached",
+        scenes.len(),
+        shared.renderer.cached_pipelines()
+    );
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn tiles_assemble_into_the_same_frame() {
+    let Some(mut shared) = gpu() else { return };
+    let scene = default_scene();
+    let whole = render_image_in_tiles(
+        &mut shared.renderer,
+        &scene,
+        (320, 200),
+        1,
+        4096,
+        &mut |_, _| {},
+    )
+    .expect("whole");
+    let mut tiles_done = 0;
+    let tiled = render_image_in_tiles(
+        &mut shared.renderer,
+        &scene,
+        (320, 200),
+        1,
+        96,
+        &mut |done, total| {
+            tiles_done = done;
+            assert_eq!(total, 12);
+        },
+    )
+    .expect("tiled");
+    assert_eq!(tiles_done, 12);
+    let differing = whole
+        .pixels()
+        .zip(tiled.pixels())
+        .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 1))
+        .count();
+    tiled
+        .save(out_dir("gpu_frames").join("tiled-actual.png"))
+        .expect("save");
+    // Only pixels exactly on a triangle edge may flip between tiles.
+    assert!(differing < 40, "{differing} pixels differ");
+}
+
+#[test]
+fn msaa_smooths_edges_against_the_supersampled_reference() {
+    let Some(mut shared) = gpu() else { return };
+    let scene = default_scene();
+    let (w, h) = (256, 192);
+    let reference = reference_frame(&scene, w, h, 8);
+    let one = gpu_frame(&mut shared, &scene, w, h, 1);
+    let four = gpu_frame(&mut shared, &scene, w, h, 4);
+    let e1 = lightlab::reference::compare::compare_rgba8(&one, &reference, Region::Edges);
+    let e4 = lightlab::reference::compare::compare_rgba8(&four, &reference, Region::Edges);
+    eprintln!(
+        "edges: MSAA 1 rmse {:.2}, MSAA 4 rmse {:.2}",
+        e1.rmse, e4.rmse
+    );
+    assert!(e4.rmse < e1.rmse * 0.75, "MSAA 4 {e4:?} vs MSAA 1 {e1:?}");
+}
+
+/// Culling containers' back faces and drawing them front to back saves work and changes
+/// nothing but single samples exactly on a silhouette (where a back face's triangle covers a
+/// sample its front faces leave to the background under the rasteriser's fill rule) and depth
+/// ties between touching containers: on every shipped preset and every case of the stability
+/// table (the eye inside a box, on its corner, 1000 containers), with MSAA 1 and 4, at most
+/// 0.05% of the pixels differ.
+#[test]
+fn culling_and_sorting_change_no_pixel() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let mut scenes: Vec<(String, lightlab::scene::Scene)> =
+        lightlab::scene::preset::BUILTIN_PRESETS
+            .iter()
+            .map(|p| (p.name.to_owned(), p.scene().expect("parses")))
+            .collect();
+    scenes.extend(
+        extreme_cases()
+            .into_iter()
+            .map(|c| (c.name.to_owned(), c.scene)),
+    );
+    let mut checked = 0;
+    for (name, scene) in &scenes {
+        for samples in [1, 4] {
+            shared.renderer.cull_and_sort = false;
+            let classic = gpu_frame(&mut shared, scene, w, h, samples);
+            shared.renderer.cull_and_sort = true;
+            let optimized = gpu_frame(&mut shared, scene, w, h, samples);
+            let diffs: Vec<u8> = classic
+                .pixels()
+                .zip(optimized.pixels())
+                .map(|(a, b)| {
+                    a.0.iter()
+                        .zip(b.0.iter())
+                        .map(|(x, y)| x.abs_diff(*y))
+                        .max()
+                        .unwrap_or(0)
+                })
+                .filter(|&d| d > 0)
+                .collect();
+            eprintln!(
+                "{name} MSAA {samples}: {} pixels differ, max {}",
+                diffs.len(),
+                diffs.iter().max().copied().unwrap_or(0)
+            );
+            let allowed = (w * h) as usize / 2000;
+            assert!(
+                diffs.len() <= allowed,
+                "{name}, MSAA {samples}: {} pixels differ (at most {allowed})",
+                diffs.len()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40, "{checked}");
+}
+
+/// The largest channel difference between two 8-bit frames.
+fn max_step(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
+    a.pixels()
+        .zip(b.pixels())
+        .flat_map(|(p, q)| p.0.iter().zip(q.0.iter()).map(|(x, y)| x.abs_diff(*y)))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Light culling by reach at its default half step leaves every preset's 8-bit frame within
+/// one step of the unculled frame, in both output encodings (the many-lights preset too, where
+/// it culls three quarters of the work).
+#[test]
+fn light_culling_stays_within_a_step_of_the_unculled_frame() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    for preset in &BUILTIN_PRESETS {
+        for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
+            let mut scene = preset.scene().expect("parses");
+            scene.render.output = output;
+            let culled = gpu_frame(&mut shared, &scene, w, h, 1);
+            scene.render.light_cull_steps = 0.0;
+            let unculled = gpu_frame(&mut shared, &scene, w, h, 1);
+            let step = max_step(&culled, &unculled);
+            eprintln!(
+                "{} {output:?}: culled frame within {step} step(s)",
+                preset.name
+            );
+            assert!(step <= 1, "{} {output:?}: {step} steps", preset.name);
+        }
+    }
+}
+
+/// Culling never removes a light that adds a step or more anywhere: one container and one
+/// point light moved away step by step, so its bound crosses the threshold; wherever the light
+/// changes the frame by a step or more, the culled frame equals the unculled one.
+#[test]
+fn culling_never_removes_a_light_that_contributes_a_step() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (128, 96);
+    let mut base = lightlab::scene::Scene::classic();
+    base.objects.truncate(1);
+    base.directional_light = None;
+    base.spot_lights.clear();
+    base.point_lights.truncate(1);
+    base.render.show_light_cubes = false;
+    base.point_lights[0].attenuation = lightlab::scene::Attenuation::new(1.0, 0.7, 1.8);
+    let mut dark = base.clone();
+    dark.point_lights[0].enabled = false;
+    let without = gpu_frame(&mut shared, &dark, w, h, 1);
+    let mut kept_at_a_step = 0;
+    for k in 0..24 {
+        let mut scene = base.clone();
+        // Beside the container, 0.5 to 30 units from its face.
+        scene.point_lights[0].position = [0.0, 0.0, 0.5 + 1.25 * k as f32];
+        let culled = gpu_frame(&mut shared, &scene, w, h, 1);
+        scene.render.light_cull_steps = 0.0;
+        let unculled = gpu_frame(&mut shared, &scene, w, h, 1);
+        let adds = max_step(&unculled, &without);
+        let step = max_step(&culled, &unculled);
+        if adds >= 1 {
+            assert_eq!(
+                step, 0,
+                "a light adding {adds} steps was culled at distance {k}"
+            );
+            kept_at_a_step += 1;
+        } else {
+            assert!(step <= 1);
+        }
+    }
+    assert!(
+        kept_at_a_step >= 3,
+        "the sweep starts where the light shows"
+    );
+}
+
+/// Re-shading only the edited light gives the frame a full render gives, within one 8-bit
+/// step (at MSAA 4, two steps at no more than 0.05% of the pixels, edges): every preset, a
+/// point light and a spotlight edited twice each (the first edit draws the base, the second
+/// reuses it).
+#[test]
+fn reshading_one_light_equals_a_full_frame() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let device = shared.gpu.device.clone();
+    let queue = shared.gpu.queue.clone();
+    let mut reshaded_frames = 0;
+    for preset in &BUILTIN_PRESETS {
+        let scene = preset.scene().expect("parses");
+
+        for samples in [1, 4] {
+            let samples = shared.renderer.supported_samples(samples);
+            let target = lightlab::render::RenderTarget::new(
+                &device,
+                w,
+                h,
+                samples,
+                lightlab::render::TargetKind::Display,
+            );
+            let mut edits: Vec<Scene> = Vec::new();
+            for k in 1..=2 {
+                let mut s = scene.clone();
+                if let Some(p) = s.point_lights.first_mut() {
+                    p.colors.diffuse = p.colors.diffuse.map(|c| c * (1.0 + k as f32));
+                    p.position[0] += 0.3 * k as f32;
+                }
+                edits.push(s);
+            }
+            for k in 1..=2 {
+                let mut s = edits[1].clone();
+                if let Some(l) = s.spot_lights.first_mut() {
+                    l.outer_cutoff_deg += 2.0 * k as f32;
+                    l.colors.specular = [0.5 * k as f32; 3];
+                }
+                edits.push(s);
+            }
+            shared.renderer.reshade_edits = true;
+            shared
+                .renderer
+                .render(&scene, &target)
+                .expect("first frame");
+            for (i, edited) in edits.iter().enumerate() {
+                shared.renderer.reshade_edits = true;
+                shared.renderer.render(edited, &target).expect("reshaded");
+                let reshaded = target.read_rgba8(&device, &queue).expect("read");
+                shared.renderer.reshade_edits = false;
+                shared.renderer.render(edited, &target).expect("full");
+                let full = target.read_rgba8(&device, &queue).expect("read");
+                let step = max_step(&reshaded, &full);
+                let over: usize = reshaded
+                    .pixels()
+                    .zip(full.pixels())
+                    .filter(|(p, q)| p.0.iter().zip(q.0.iter()).any(|(a, b)| a.abs_diff(*b) > 1))
+                    .count();
+                eprintln!(
+                    "{} MSAA {samples} edit {i}: max {step} steps, {over} pixels over 1",
+                    preset.name
+                );
+                // MSAA rounds each sample to 8 bits before the resolve averages them, so a
+                // sample one step off (float rounding of a different sum) can put the average
+                // on the other side of a rounding: two steps, at a few edge pixels.
+                let (most, allowed) = if samples > 1 {
+                    (2, (w * h) as usize / 2000)
+                } else {
+                    (1, 0)
+                };
+                assert!(
+                    step <= most && over <= allowed,
+                    "{} MSAA {samples}, edit {i}: {step} steps, {over} pixels over one step",
+                    preset.name
+                );
+            }
+            reshaded_frames = shared.renderer.reshade.reshaded_frames;
+        }
+    }
+    // Every preset with a point light or a spotlight took the re-shading path.
+    assert!(reshaded_frames >= 20, "{reshaded_frames}");
+}
+
+/// A structural edit with background builds: the frame is drawn at once with the general
+/// shader (nothing built in the frame), then, once the worker has built the specialised
+/// pipeline, the next frame uses it; both frames agree within one 8-bit step.
+#[test]
+fn a_pipeline_built_in_the_background_is_used_once_ready() {
+    let Some(shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let device = shared.gpu.device.clone();
+    let queue = shared.gpu.queue.clone();
+    // A renderer of its own: the shared one's cache already holds these keys.
+    let mut renderer = shared.gpu.renderer();
+    drop(shared);
+    renderer.build_in_background(None);
+    let target = lightlab::render::RenderTarget::new(
+        &device,
+        w,
+        h,
+        1,
+        lightlab::render::TargetKind::Display,
+    );
+    let scene = default_scene();
+    let first = renderer.render(&scene, &target).expect("first frame");
+    assert_eq!(
+        first.key.shader.mode,
+        ShaderMode::Specialized,
+        "nothing to fall back on yet"
+    );
+    renderer.prewarm_general(&scene, &target);
+    let wait = |r: &mut lightlab::render::Renderer| {
+        let start = std::time::Instant::now();
+        while !r.background_idle() {
+            assert!(start.elapsed().as_secs() < 120, "the worker finished");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+    };
+    wait(&mut renderer);
+
+    let mut edited = scene.clone();
+    let mut lamp = edited.point_lights[0].clone();
+    lamp.position = [0.5, -1.0, -2.0];
+    edited.point_lights.push(lamp);
+    let fallback = renderer.render(&edited, &target).expect("fallback frame");
+    assert_eq!(fallback.key.shader.mode, ShaderMode::General);
+    assert_eq!(fallback.pipeline_build_time, std::time::Duration::ZERO);
+    let general = target.read_rgba8(&device, &queue).expect("read");
+    wait(&mut renderer);
+    assert!(
+        renderer.take_background_ready(),
+        "the worker reports its builds"
+    );
+    let ready = renderer
+        .render(&edited, &target)
+        .expect("specialised frame");
+    assert_eq!(ready.key.shader.mode, ShaderMode::Specialized);
+    assert_eq!(ready.key.shader.point_lights, 5);
+    assert_eq!(
+        ready.pipeline_build_time,
+        std::time::Duration::ZERO,
+        "built already"
+    );
+    let specialised = target.read_rgba8(&device, &queue).expect("read");
+    let step = max_step(&general, &specialised);
+    assert!(
+        step <= 1,
+        "general and specialised frames differ by {step} steps"
+    );
+    assert!(
+        renderer.background.built >= 2,
+        "{}",
+        renderer.background.built
+    );
+}
+
+#[test]
+fn the_background_is_the_references_byte_even_on_a_tie() {
+    let Some(mut shared) = gpu() else { return };
+    // 0.3 × 255 = 76.500003: a tie in f32, which the GPU's own clear rounds down.
+    for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
+        for bg in [[0.3, 0.52, 0.75], [0.1, 0.9, 0.002]] {
+            let mut scene = default_scene();
+            scene.objects.clear();
+            scene.point_lights.clear();
+            scene.background = bg;
+            scene.render.output = output;
+            let reference = reference_frame(&scene, 64, 64, 1).to_rgba8();
+            let actual = gpu_frame(&mut shared, &scene, 64, 64, 1);
+            assert_eq!(
+                actual.get_pixel(5, 5),
+                reference.get_pixel(5, 5),
+                "{bg:?} in {output:?}"
+            );
+            assert!(actual.pixels().all(|p| p == actual.get_pixel(0, 0)));
+        }
+    }
+}
