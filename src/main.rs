@@ -695,6 +695,7 @@ fn report(
             bar.set_position((fraction * 1000.0) as u64);
             bar.set_message(stage.to_owned());
         },
+        &std::sync::atomic::AtomicBool::new(false),
     )?;
     bar.finish_and_clear();
     lightlab::report::write(&report, output)?;

@@ -385,6 +385,7 @@ impl LightlabApp {
                     .messages
                     .error("no renderer: cannot run the quality report"),
             },
+            Effect::CancelQualityReport => self.ui.quality.cancel(),
             Effect::WatchFiles(on) => return self.files.live.watch_files(on, editor, frame),
             Effect::FileChanged(change) => {
                 return self
@@ -402,6 +403,19 @@ impl LightlabApp {
             Effect::Compare(command) => return self.viewport.compare_command(command, editor),
         }
         Vec::new()
+    }
+
+    /// Stops every helper thread and waits for those on the GPU: the quality report, the f64
+    /// reference, the pipeline builder, the file watcher. Called before the device and the
+    /// window go: no driver work may still run for a thread while the device is destroyed
+    /// and the process exits.
+    pub fn stop_helpers(&mut self) {
+        self.ui.quality.cancel();
+        self.viewport.compare.clear();
+        if let Some(v) = &self.viewport.frame {
+            v.renderer.resources().stop_background();
+        }
+        self.files.live.watch = None;
     }
 
     /// A lost GPU device: the scene goes to the recovery file and rendering moves on.
@@ -430,7 +444,7 @@ impl LightlabApp {
             if step.render {
                 v.request();
             }
-            actions.extend(step.action);
+            actions.extend(step.actions);
         }
     }
 }
@@ -503,6 +517,7 @@ impl eframe::App for LightlabApp {
         self.files.save_session(&mut self.editor);
         // A clean exit: nothing to recover next time.
         self.files.forget_recovery();
+        self.stop_helpers();
     }
 
     fn auto_save_interval(&self) -> Duration {

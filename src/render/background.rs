@@ -8,13 +8,16 @@
 //! not built yet either (the first frame) does the frame build what it needs at once. A
 //! build that fails is retried in the frame, which then reports the error as before. Jobs
 //! carry the template's generation: a build from a replaced template (hot reload) is
-//! dropped.
+//! dropped. The worker belongs to the device's [`Resources`]; stopping it (or dropping the
+//! resources) waits for the build in progress, so no compile is running in the driver when
+//! the device and the process go.
 
 use std::collections::HashSet;
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
 
 use super::pipeline::{LightingPipeline, PipelineKey, build_lighting};
+use super::resources::Resources;
 use super::{Renderer, wgpu};
 
 type Finished = Vec<(PipelineKey, u64, Option<Arc<LightingPipeline>>)>;
@@ -29,6 +32,7 @@ struct Job {
 #[derive(Default)]
 pub struct Background {
     jobs: Option<mpsc::Sender<Job>>,
+    worker: Option<std::thread::JoinHandle<()>>,
     finished: Arc<Mutex<Finished>>,
     queued: HashSet<PipelineKey>,
     failed: HashSet<PipelineKey>,
@@ -39,8 +43,8 @@ pub struct Background {
     ready: usize,
     /// Pipelines built in the background so far.
     pub built: usize,
-    /// Passes drawn with the general shader while their own pipelines were built.
-    pub fallback_passes: u64,
+    /// Stopped for good: nothing is queued any more, frames build what they need.
+    stopped: bool,
 }
 
 impl std::fmt::Debug for Background {
@@ -52,12 +56,22 @@ impl std::fmt::Debug for Background {
     }
 }
 
+impl Drop for Background {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
 impl Background {
-    fn queue(&mut self, device: &wgpu::Device, layout: &wgpu::BindGroupLayout, job: Job) {
-        if !self.queued.insert(job.key) {
-            return;
+    /// Queues a build; returns false when no worker takes it (stopped, or no thread).
+    fn queue(&mut self, device: &wgpu::Device, layout: &wgpu::BindGroupLayout, job: Job) -> bool {
+        if self.stopped {
+            return false;
         }
-        let jobs = self.jobs.get_or_insert_with(|| {
+        if !self.queued.insert(job.key) {
+            return true;
+        }
+        if self.jobs.is_none() {
             let (send, receive) = mpsc::channel::<Job>();
             let finished = Arc::clone(&self.finished);
             let wake = self.wake.clone();
@@ -78,15 +92,116 @@ impl Background {
                         }
                     }
                 });
-            if spawned.is_err() {
+            let Ok(handle) = spawned else {
                 // No thread: nothing is queued, frames build what they need.
-                let (dead, _) = mpsc::channel();
-                return dead;
-            }
-            send
-        });
-        if jobs.send(job).is_err() {
+                self.stopped = true;
+                self.queued.clear();
+                return false;
+            };
+            self.jobs = Some(send);
+            self.worker = Some(handle);
+        }
+        if self.jobs.as_ref().is_some_and(|j| j.send(job).is_err()) {
             self.failed.extend(self.queued.drain());
+        }
+        true
+    }
+
+    /// Whether [`Self::stop`] was called (or no worker could start).
+    #[must_use]
+    pub const fn is_stopped(&self) -> bool {
+        self.stopped && self.worker.is_none()
+    }
+
+    /// Ends the worker after the build in progress (the queued ones are dropped) and waits
+    /// for it; later frames build what they need themselves.
+    pub fn stop(&mut self) {
+        self.stopped = true;
+        self.jobs = None;
+        if let Some(worker) = self.worker.take() {
+            let _ = worker.join();
+        }
+        self.queued.clear();
+    }
+}
+
+impl Resources {
+    /// Moves finished builds into the cache; returns how many arrived.
+    pub(crate) fn collect_background(&self) -> usize {
+        let (finished, generation) = {
+            let mut b = self.background();
+            let finished = match b.finished.lock() {
+                Ok(mut f) => std::mem::take(&mut *f),
+                Err(_) => return 0,
+            };
+            for (key, ..) in &finished {
+                b.queued.remove(key);
+            }
+            (finished, b.generation)
+        };
+        let mut arrived = 0;
+        let mut failed = Vec::new();
+        {
+            let mut p = self.pipelines();
+            for (key, built_generation, built) in finished {
+                if built_generation != generation {
+                    continue;
+                }
+                match built {
+                    Some(built) => {
+                        p.insert_lighting(key, built);
+                        arrived += 1;
+                    }
+                    None => failed.push(key),
+                }
+            }
+        }
+        let mut b = self.background();
+        b.failed.extend(failed);
+        b.built += arrived;
+        b.ready += arrived;
+        arrived
+    }
+
+    /// Forgets queued builds of the old template (call when the template changes).
+    pub(crate) fn new_template_generation(&self) {
+        let mut b = self.background();
+        b.generation += 1;
+        b.queued.clear();
+        b.failed.clear();
+    }
+
+    /// The pipeline of `key` when it is cached; otherwise queues it on the worker and
+    /// returns None. A key whose background build failed (or with no worker) is built here
+    /// (for its error).
+    pub(crate) fn lighting_or_queue(
+        &self,
+        key: &PipelineKey,
+    ) -> Result<Option<Arc<LightingPipeline>>, super::RenderError> {
+        let sources = {
+            let p = self.pipelines();
+            if let Some(cached) = p.cached_lighting(key) {
+                return Ok(Some(cached));
+            }
+            Arc::clone(&p.sources)
+        };
+        let queued = {
+            let mut b = self.background();
+            if b.failed.contains(key) {
+                false
+            } else {
+                let job = Job {
+                    key: *key,
+                    generation: b.generation,
+                    sources,
+                };
+                b.queue(&self.device, &self.frame_layout, job)
+            }
+        };
+        if queued {
+            Ok(None)
+        } else {
+            self.lighting(key).map(Some)
         }
     }
 }
@@ -95,82 +210,29 @@ impl Renderer {
     /// Builds pipelines on a worker thread from now on; `wake` is called when one is ready.
     pub fn build_in_background(&mut self, wake: Option<Arc<dyn Fn() + Send + Sync>>) {
         self.background_builds = true;
-        self.background.wake = wake;
-        self.background.jobs = None;
-    }
-
-    /// Moves finished builds into the cache; returns how many arrived.
-    pub(crate) fn collect_background(&mut self) -> usize {
-        let finished = match self.background.finished.lock() {
-            Ok(mut f) => std::mem::take(&mut *f),
-            Err(_) => return 0,
-        };
-        let mut arrived = 0;
-        for (key, generation, built) in finished {
-            self.background.queued.remove(&key);
-            if generation != self.background.generation {
-                continue;
-            }
-            match built {
-                Some(p) => {
-                    self.pipelines.insert_lighting(key, p);
-                    self.background.built += 1;
-                    arrived += 1;
-                }
-                None => {
-                    self.background.failed.insert(key);
-                }
-            }
-        }
-        self.background.ready += arrived;
-        arrived
+        self.res.background().wake = wake;
     }
 
     /// Whether builds finished since the last call (the frame on screen may have been drawn
     /// with the general shader: draw it again).
     pub fn take_background_ready(&mut self) -> bool {
-        self.collect_background();
-        std::mem::take(&mut self.background.ready) > 0
+        self.res.collect_background();
+        std::mem::take(&mut self.res.background().ready) > 0
     }
 
     /// Whether no build is queued or running.
     #[must_use]
-    pub fn background_idle(&mut self) -> bool {
-        self.collect_background();
-        self.background.queued.is_empty()
+    pub fn background_idle(&self) -> bool {
+        self.res.collect_background();
+        self.res.background().queued.is_empty()
     }
 
-    /// Forgets queued builds of the old template (call when the template changes).
-    pub(crate) fn new_template_generation(&mut self) {
-        self.background.generation += 1;
-        self.background.queued.clear();
-        self.background.failed.clear();
+    /// Pipelines built in the background so far.
+    #[must_use]
+    pub fn background_built(&self) -> usize {
+        self.res.background().built
     }
 
-    /// The pipeline of `key` when it is cached; otherwise queues it on the worker and
-    /// returns None. A key whose background build failed is built here (for its error).
-    pub(crate) fn lighting_or_queue(
-        &mut self,
-        key: &PipelineKey,
-    ) -> Result<Option<Arc<LightingPipeline>>, super::RenderError> {
-        if let Some(p) = self.pipelines.cached_lighting(key) {
-            return Ok(Some(p));
-        }
-        if self.background.failed.contains(key) {
-            return self.pipelines.lighting(&self.device, key).map(Some);
-        }
-        let job = Job {
-            key: *key,
-            generation: self.background.generation,
-            sources: Arc::new(self.pipelines.sources.clone()),
-        };
-        self.background
-            .queue(&self.device, &self.pipelines.frame_layout, job);
-        Ok(None)
-    }
-}
-
-impl Renderer {
     /// Queues the general pipelines a viewport into `target` falls back on (its sample count
     /// and MSAA 1, opaque and additive) for `scene`'s output, so the first structural edit
     /// or gesture already has them.
@@ -191,7 +253,7 @@ impl Renderer {
                     additive,
                 };
                 // A key that fails here is built (and reported) by the frame that needs it.
-                let _ = self.lighting_or_queue(&key);
+                let _ = self.res.lighting_or_queue(&key);
             }
         }
     }

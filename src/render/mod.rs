@@ -12,12 +12,14 @@
 pub mod background;
 pub mod bench;
 pub mod draw_order;
+mod frame_data;
 pub mod frame_timer;
 pub mod gpu_types;
 pub mod headless;
 pub mod light_lists;
 pub mod pipeline;
 pub mod reshade;
+pub mod resources;
 pub mod shader;
 pub mod supersample;
 pub mod target;
@@ -29,10 +31,10 @@ use std::time::{Duration, Instant};
 
 pub use eframe::egui_wgpu::wgpu;
 use glam::DMat4;
-use wgpu::util::DeviceExt;
 
 use crate::scene::{DebugView, OutputEncoding, Scene};
 pub use pipeline::PipelineKey;
+pub use resources::Resources;
 pub use shader::{ShaderKey, ShaderMode};
 pub use target::{RenderTarget, TargetKind};
 
@@ -104,106 +106,12 @@ pub struct FrameInfo {
     pub pipeline_build_time: Duration,
 }
 
-/// A buffer that grows to fit what is written to it.
-#[derive(Debug)]
-struct GrowingBuffer {
-    buffer: wgpu::Buffer,
-    label: &'static str,
-    usage: wgpu::BufferUsages,
-}
-
-impl GrowingBuffer {
-    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages) -> Self {
-        let usage = usage | wgpu::BufferUsages::COPY_DST;
-        Self {
-            buffer: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: 256,
-                usage,
-                mapped_at_creation: false,
-            }),
-            label,
-            usage,
-        }
-    }
-
-    /// Makes room for `size` bytes; returns whether the buffer was replaced.
-    fn reserve(&mut self, device: &wgpu::Device, size: u64) -> bool {
-        if size <= self.buffer.size() {
-            return false;
-        }
-        self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(self.label),
-            size: size.next_power_of_two(),
-            usage: self.usage,
-            mapped_at_creation: false,
-        });
-        true
-    }
-
-    /// Writes `bytes` at the start; returns whether the buffer was replaced.
-    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) -> bool {
-        if bytes.is_empty() {
-            return false;
-        }
-        let replaced = self.reserve(device, bytes.len() as u64);
-        queue.write_buffer(&self.buffer, 0, bytes);
-        replaced
-    }
-}
-
-/// Group 0: the globals and a window of one `Lights` block into `lights`.
-fn frame_group(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    globals: &wgpu::Buffer,
-    lights: &wgpu::Buffer,
-) -> wgpu::BindGroup {
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("lightlab frame bind group"),
-        layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: lights,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(gpu_types::MAX_LIGHTS_BYTES as u64),
-                }),
-            },
-        ],
-    })
-}
-
-/// The maps bind group and what it was made from (held, so the comparison stays valid).
-#[derive(Debug)]
-struct MapsBinding {
-    pipeline: Arc<pipeline::LightingPipeline>,
-    textures: Vec<Arc<texture::GpuTexture>>,
-    group: wgpu::BindGroup,
-}
-
-/// Draws scenes. One per device.
+/// Draws scenes into targets: one target's frames (its buffers and re-shade base) on the
+/// device's shared [`Resources`].
 #[derive(Debug)]
 pub struct Renderer {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    sample_counts: Vec<u32>,
-    pipelines: pipeline::Pipelines,
-    textures: texture::TextureCache,
-    sampler: wgpu::Sampler,
-    vertices: wgpu::Buffer,
-    globals: wgpu::Buffer,
-    /// Every draw's `Lights` block, each at a multiple of the offset alignment.
-    lights: GrowingBuffer,
-    frame_group: wgpu::BindGroup,
-    containers: GrowingBuffer,
-    cubes: GrowingBuffer,
-    maps: Option<MapsBinding>,
+    res: Arc<Resources>,
+    frame: frame_data::FrameData,
     asset_dir: Option<PathBuf>,
     /// How the lighting shader is specialised (default: text composition).
     pub mode: ShaderMode,
@@ -223,8 +131,8 @@ pub struct Renderer {
     /// Build missing pipelines on a worker and draw with the general shader meanwhile
     /// (default false; the editor's viewport turns it on, see `background`).
     pub background_builds: bool,
-    /// The background builds.
-    pub background: background::Background,
+    /// Passes drawn with the general shader while their own pipelines were built.
+    pub fallback_passes: u64,
 }
 
 /// What a pass draws into: the colour format and samples, and whether it adds to what is
@@ -340,67 +248,20 @@ pub fn tile_transform(full_w: u32, full_h: u32, x0: u32, y0: u32, w: u32, h: u32
 }
 
 impl Renderer {
-    /// A renderer on `device`; `sample_counts` are the MSAA counts the adapter supports for
-    /// the display format (see [`headless::sample_counts`]).
+    /// A renderer on `device`, with resources of its own; `sample_counts` are the MSAA
+    /// counts the adapter supports for the display format (see [`headless::sample_counts`]).
     #[must_use]
     pub fn new(device: wgpu::Device, queue: wgpu::Queue, sample_counts: Vec<u32>) -> Self {
-        let pipelines = pipeline::Pipelines::new(&device);
-        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("lightlab cube vertices"),
-            contents: bytemuck::cast_slice(&gpu_types::cube_vertices()),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let uniform = |label, size| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        };
-        let globals = uniform("lightlab globals", size_of::<gpu_types::Globals>() as u64);
-        let mut lights =
-            GrowingBuffer::new(&device, "lightlab lights", wgpu::BufferUsages::UNIFORM);
-        lights.reserve(&device, gpu_types::MAX_LIGHTS_BYTES as u64);
-        let frame_group = frame_group(&device, &pipelines.frame_layout, &globals, &lights.buffer);
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("lightlab map sampler (repeat, trilinear)"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            address_mode_w: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        });
-        let containers = GrowingBuffer::new(
-            &device,
-            "lightlab container instances",
-            wgpu::BufferUsages::VERTEX,
-        );
-        let cubes = GrowingBuffer::new(
-            &device,
-            "lightlab light-cube instances",
-            wgpu::BufferUsages::VERTEX,
-        );
-        let mut sample_counts = sample_counts;
-        if sample_counts.is_empty() {
-            sample_counts.push(1);
-        }
+        Self::on(Resources::new(device, queue, sample_counts))
+    }
+
+    /// A renderer of its own targets and frames on the device's shared `res`.
+    #[must_use]
+    pub fn on(res: Arc<Resources>) -> Self {
+        let frame = frame_data::FrameData::new(&res);
         Self {
-            device,
-            queue,
-            sample_counts,
-            pipelines,
-            textures: texture::TextureCache::default(),
-            sampler,
-            vertices,
-            globals,
-            lights,
-            frame_group,
-            containers,
-            cubes,
-            maps: None,
+            res,
+            frame,
             asset_dir: None,
             mode: ShaderMode::Specialized,
             probe: shader::Probe::Color,
@@ -409,33 +270,56 @@ impl Renderer {
             reshade_edits: false,
             reshade: reshade::Reshade::default(),
             background_builds: false,
-            background: background::Background::default(),
+            fallback_passes: 0,
         }
+    }
+
+    /// Another renderer on the same resources, with this one's folder and options, its
+    /// own buffers and no re-shade base or background builds (it draws whole frames).
+    #[must_use]
+    pub fn sibling(&self) -> Self {
+        let mut other = Self::on(Arc::clone(&self.res));
+        other.follow(self);
+        other
+    }
+
+    /// Takes `other`'s folder and the options that shape a whole frame (shader mode, probe,
+    /// culling, the image budget).
+    pub fn follow(&mut self, other: &Self) {
+        self.asset_dir.clone_from(&other.asset_dir);
+        self.mode = other.mode;
+        self.probe = other.probe;
+        self.image_budget_bytes = other.image_budget_bytes;
+        self.cull_and_sort = other.cull_and_sort;
+    }
+
+    /// The device's shared resources.
+    #[must_use]
+    pub const fn resources(&self) -> &Arc<Resources> {
+        &self.res
     }
 
     /// The device.
     #[must_use]
     pub fn device(&self) -> &wgpu::Device {
-        &self.device
+        &self.res.device
     }
 
     /// The queue.
     #[must_use]
     pub fn queue(&self) -> &wgpu::Queue {
-        &self.queue
+        &self.res.queue
     }
 
-    /// The folder relative image paths start from (the preset's folder).
+    /// The folder relative image paths start from (the preset's folder). The texture cache
+    /// is keyed by the resolved path, so renderers with other folders share it.
     pub fn set_asset_dir(&mut self, dir: Option<PathBuf>) {
-        if dir != self.asset_dir {
-            self.asset_dir = dir;
-            self.textures.forget_files();
-        }
+        self.asset_dir = dir;
     }
 
-    /// Reads image files again on the next frame.
+    /// Reads image files again on the next frame (every renderer on the device).
     pub fn reload_textures(&mut self) {
-        self.textures.forget_files();
+        self.res.textures().forget_files();
         self.forget_frames();
     }
 
@@ -446,9 +330,11 @@ impl Renderer {
         &mut self,
         path: &std::path::Path,
     ) -> Result<bool, crate::texels::TextureError> {
-        let reloaded = self.textures.reload_file(&self.device, &self.queue, path)?;
+        let reloaded = self
+            .res
+            .textures()
+            .reload_file(&self.res.device, &self.res.queue, path)?;
         if reloaded {
-            self.maps = None;
             self.forget_frames();
         }
         Ok(reloaded)
@@ -463,20 +349,21 @@ impl Renderer {
     /// How many times image files were read again: what else shows them (thumbnails) reads
     /// them again when this changes.
     #[must_use]
-    pub const fn texture_generation(&self) -> u64 {
-        self.textures.generation()
+    pub fn texture_generation(&self) -> u64 {
+        self.res.textures().generation()
     }
 
     /// Messages about maps that failed to load (shown as a magenta checker) since last asked.
     pub fn take_texture_problems(&mut self) -> Vec<String> {
-        self.textures.take_problems()
+        self.res.textures().take_problems()
     }
 
     /// The sample count actually used for a requested one: the largest supported count not
     /// above it.
     #[must_use]
     pub fn supported_samples(&self, requested: u32) -> u32 {
-        self.sample_counts
+        self.res
+            .sample_counts()
             .iter()
             .copied()
             .filter(|&n| n <= requested.max(1))
@@ -487,13 +374,13 @@ impl Renderer {
     /// Every supported sample count.
     #[must_use]
     pub fn sample_counts(&self) -> &[u32] {
-        &self.sample_counts
+        self.res.sample_counts()
     }
 
     /// How many lighting pipelines are cached.
     #[must_use]
     pub fn cached_pipelines(&self) -> usize {
-        self.pipelines.cached()
+        self.res.pipelines().cached()
     }
 
     /// Replaces the lighting template (hot reload); the other shader files stay. See
@@ -506,7 +393,7 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         let sources = shader::ShaderSources {
             lighting: template,
-            ..self.pipelines.sources.clone()
+            ..self.shader_sources().as_ref().clone()
         };
         self.set_shader_sources(sources, scene, target)
     }
@@ -529,9 +416,10 @@ impl Renderer {
                 .into_iter()
                 .map(|shader| PipelineKey { shader, ..current }),
         );
-        self.pipelines.try_sources(&self.device, sources, &keys)?;
-        self.new_template_generation();
-        self.maps = None;
+        self.res
+            .pipelines()
+            .try_sources(&self.res.device, sources, &keys)?;
+        self.res.new_template_generation();
         self.forget_frames();
         Ok(())
     }
@@ -547,8 +435,8 @@ impl Renderer {
 
     /// The shader files in use (the embedded ones, or the last good hot reload).
     #[must_use]
-    pub fn shader_sources(&self) -> &shader::ShaderSources {
-        &self.pipelines.sources
+    pub fn shader_sources(&self) -> Arc<shader::ShaderSources> {
+        Arc::clone(&self.res.pipelines().sources)
     }
 
     /// The key a sanitized scene's frame into `target` uses.
@@ -576,12 +464,13 @@ impl Renderer {
             return self.render_reshaded(scene, target);
         }
         let mut encoder = self
+            .res
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("lightlab frame"),
             });
         let info = self.encode(scene, target, &mut encoder, DMat4::IDENTITY, None, None)?;
-        self.queue.submit([encoder.finish()]);
+        self.res.queue.submit([encoder.finish()]);
         Ok(info)
     }
 
@@ -639,7 +528,7 @@ impl Renderer {
         };
         let order = draw_order::draw_order(scene, aspect, self.cull_and_sort);
         let build_start = Instant::now();
-        let had = self.pipelines.cached();
+        let had = self.res.pipelines().cached();
         let queued = self.draws(scene, &key, &order, srgb, self.background_builds)?;
         let (grouped, draws, blocks) = if let Some(drawn) = queued {
             drawn
@@ -653,43 +542,57 @@ impl Renderer {
                 },
                 ..key
             };
-            if self.lighting_or_queue(&general)?.is_some() {
+            if self.res.lighting_or_queue(&general)?.is_some() {
                 key = general;
-                self.background.fallback_passes += 1;
+                self.fallback_passes += 1;
             }
             self.draws(scene, &key, &order, srgb, false)?
                 .ok_or_else(|| RenderError::Shader("no pipeline".to_owned()))?
         };
         let lighting = match draws.first() {
             Some((p, _, _)) => Arc::clone(p),
-            None => self.pipelines.lighting(&self.device, &key)?,
+            None => self.res.lighting(&key)?,
         };
-        let cube_pipeline =
-            self.pipelines
-                .cubes(&self.device, key.format, key.samples, !shape.additive)?;
-        let pipeline_build_time = if self.pipelines.cached() > had {
+        let cube_pipeline = self.res.pipelines().cubes(
+            &self.res.device,
+            key.format,
+            key.samples,
+            !shape.additive,
+        )?;
+        let pipeline_build_time = if self.res.pipelines().cached() > had {
             build_start.elapsed()
         } else {
             Duration::ZERO
         };
 
         let globals = gpu_types::globals(scene, gpu_types::clip_from_rel(scene, aspect, tile));
-        self.queue
-            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        if self.lights.write(&self.device, &self.queue, &blocks) {
-            self.frame_group = frame_group(
-                &self.device,
-                &self.pipelines.frame_layout,
-                &self.globals,
-                &self.lights.buffer,
+        self.res
+            .queue
+            .write_buffer(&self.frame.globals, 0, bytemuck::bytes_of(&globals));
+        if self
+            .frame
+            .lights
+            .write(&self.res.device, &self.res.queue, &blocks)
+        {
+            self.frame.frame_group = frame_data::frame_group(
+                &self.res.device,
+                &self.res.frame_layout,
+                &self.frame.globals,
+                &self.frame.lights.buffer,
             );
         }
         let containers = gpu_types::container_instances(scene, &grouped.objects);
-        self.containers
-            .write(&self.device, &self.queue, bytemuck::cast_slice(&containers));
+        self.frame.containers.write(
+            &self.res.device,
+            &self.res.queue,
+            bytemuck::cast_slice(&containers),
+        );
         let cubes = gpu_types::cube_instances(scene);
-        self.cubes
-            .write(&self.device, &self.queue, bytemuck::cast_slice(&cubes));
+        self.frame.cubes.write(
+            &self.res.device,
+            &self.res.queue,
+            bytemuck::cast_slice(&cubes),
+        );
         self.bind_maps(scene, &key, &lighting, srgb);
         Ok(Plan {
             info: FrameInfo {
@@ -708,14 +611,14 @@ impl Renderer {
     /// Records a prepared pass's draws: the containers, then (with `cubes`) the light cubes.
     pub(crate) fn record(&self, pass: &mut wgpu::RenderPass<'_>, plan: &Plan, cubes: bool) {
         if plan.containers > 0 {
-            if let Some(maps) = &self.maps {
+            if let Some(maps) = &self.frame.maps {
                 pass.set_bind_group(1, &maps.group, &[]);
             }
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.set_vertex_buffer(1, self.containers.buffer.slice(..));
+            pass.set_vertex_buffer(0, self.res.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.frame.containers.buffer.slice(..));
             for (pipeline, offset, g) in &plan.draws {
                 let group = &plan.grouped.groups[*g];
-                pass.set_bind_group(0, &self.frame_group, &[*offset]);
+                pass.set_bind_group(0, &self.frame.frame_group, &[*offset]);
                 pass.set_pipeline(if group.two_sided {
                     &pipeline.pipeline
                 } else {
@@ -733,9 +636,9 @@ impl Renderer {
     pub(crate) fn record_cubes(&self, pass: &mut wgpu::RenderPass<'_>, plan: &Plan) {
         if plan.cubes > 0 {
             pass.set_pipeline(&plan.cube_pipeline);
-            pass.set_bind_group(0, &self.frame_group, &[0]);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.set_vertex_buffer(1, self.cubes.buffer.slice(..));
+            pass.set_bind_group(0, &self.frame.frame_group, &[0]);
+            pass.set_vertex_buffer(0, self.res.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.frame.cubes.buffer.slice(..));
             pass.draw(0..36, 0..plan.cubes as u32);
         }
     }
@@ -792,7 +695,7 @@ impl Renderer {
         let mut draws = Vec::with_capacity(grouped.groups.len());
         let mut blocks = Vec::new();
         let mut missing = false;
-        let align = u64::from(self.device.limits().min_uniform_buffer_offset_alignment);
+        let align = u64::from(self.res.device.limits().min_uniform_buffer_offset_alignment);
         for (g, group) in grouped.groups.iter().enumerate() {
             if key.additive && group.lights.points.is_empty() && group.lights.spots.is_empty() {
                 // Added onto the other lights' frame, no light adds nothing.
@@ -809,13 +712,13 @@ impl Renderer {
             };
             let pk = PipelineKey { shader, ..*key };
             let pipeline = if queue_missing {
-                let Some(p) = self.lighting_or_queue(&pk)? else {
+                let Some(p) = self.res.lighting_or_queue(&pk)? else {
                     missing = true;
                     continue;
                 };
                 p
             } else {
-                self.pipelines.lighting(&self.device, &pk)?
+                self.res.lighting(&pk)?
             };
             let offset = (blocks.len() as u64).next_multiple_of(align);
             blocks.resize(offset as usize, 0);
@@ -836,13 +739,14 @@ impl Renderer {
 
     /// The brightest samples the scene's diffuse and specular maps can give (light culling's
     /// bound), in the shading's units.
-    fn max_texels(&mut self, scene: &Scene, srgb: bool) -> light_lists::MaxTexels {
+    fn max_texels(&self, scene: &Scene, srgb: bool) -> light_lists::MaxTexels {
         let dir = self.asset_dir.clone();
-        let mut brightest = |map: &crate::scene::Map| match map {
+        let brightest = |map: &crate::scene::Map| match map {
             crate::scene::Map::Flat(c) => f64::from(c[0].max(c[1]).max(c[2]).max(0.0)),
             _ => self
-                .textures
-                .get(&self.device, &self.queue, map, dir.as_deref(), srgb)
+                .res
+                .textures()
+                .get(&self.res.device, &self.res.queue, map, dir.as_deref(), srgb)
                 .max_sample(srgb),
         };
         light_lists::MaxTexels {
@@ -860,7 +764,7 @@ impl Renderer {
         srgb: bool,
     ) {
         let Some(layout) = &lighting.maps_layout else {
-            self.maps = None;
+            self.frame.maps = None;
             return;
         };
         let (diffuse, specular, emission) = key.shader.textures();
@@ -874,15 +778,22 @@ impl Renderer {
         ] {
             if present {
                 let t = if map.is_texture() {
-                    self.textures
-                        .get(&self.device, &self.queue, map, dir.as_deref(), srgb)
+                    self.res.textures().get(
+                        &self.res.device,
+                        &self.res.queue,
+                        map,
+                        dir.as_deref(),
+                        srgb,
+                    )
                 } else {
-                    self.textures.white(&self.device, &self.queue, srgb)
+                    self.res
+                        .textures()
+                        .white(&self.res.device, &self.res.queue, srgb)
                 };
                 textures.push((binding, t));
             }
         }
-        let unchanged = self.maps.as_ref().is_some_and(|m| {
+        let unchanged = self.frame.maps.as_ref().is_some_and(|m| {
             Arc::ptr_eq(&m.pipeline, lighting)
                 && m.textures.len() == textures.len()
                 && m.textures
@@ -902,14 +813,17 @@ impl Renderer {
             .collect();
         entries.push(wgpu::BindGroupEntry {
             binding: 3,
-            resource: wgpu::BindingResource::Sampler(&self.sampler),
+            resource: wgpu::BindingResource::Sampler(&self.res.sampler),
         });
-        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("lightlab maps bind group"),
-            layout,
-            entries: &entries,
-        });
-        self.maps = Some(MapsBinding {
+        let group = self
+            .res
+            .device
+            .create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("lightlab maps bind group"),
+                layout,
+                entries: &entries,
+            });
+        self.frame.maps = Some(frame_data::MapsBinding {
             pipeline: Arc::clone(lighting),
             textures: textures.into_iter().map(|(_, t)| t).collect(),
             group,

@@ -51,7 +51,7 @@ pub struct Pipelines {
     lighting: HashMap<PipelineKey, Arc<LightingPipeline>>,
     cubes: HashMap<(wgpu::TextureFormat, u32, bool), Arc<wgpu::RenderPipeline>>,
     /// The shader files pipelines are built from (replaceable for hot reload).
-    pub sources: ShaderSources,
+    pub sources: Arc<ShaderSources>,
 }
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
@@ -166,7 +166,7 @@ impl Pipelines {
             frame_layout,
             lighting: HashMap::new(),
             cubes: HashMap::new(),
-            sources: ShaderSources::default(),
+            sources: Arc::new(ShaderSources::default()),
         }
     }
 
@@ -215,7 +215,7 @@ impl Pipelines {
         }
         check_wgsl(&sources.light_cube())
             .map_err(|e| in_context("light cubes' shader".to_owned(), e))?;
-        let old_sources = std::mem::replace(&mut self.sources, sources);
+        let old_sources = std::mem::replace(&mut self.sources, Arc::new(sources));
         let old_cache = std::mem::take(&mut self.lighting);
         let old_cubes = std::mem::take(&mut self.cubes);
         let built = keys.first().map_or(Ok(()), |key| {

@@ -211,12 +211,13 @@ impl Renderer {
     /// A full frame (the scene is sanitized already; sanitizing again is idempotent).
     fn render_full(&mut self, s: &Scene, target: &RenderTarget) -> Result<FrameInfo, RenderError> {
         let mut encoder = self
+            .res
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("lightlab frame"),
             });
         let info = self.encode(s, target, &mut encoder, DMat4::IDENTITY, None, None)?;
-        self.queue.submit([encoder.finish()]);
+        self.res.queue.submit([encoder.finish()]);
         Ok(info)
     }
 
@@ -239,14 +240,14 @@ impl Renderer {
         };
         let plain = target.format(false);
         let base = texture(
-            &self.device,
+            &self.res.device,
             "lightlab reshade base",
             plain,
             &[format],
             &key,
         );
         let depth = texture(
-            &self.device,
+            &self.res.device,
             "lightlab reshade depth",
             DEPTH_FORMAT,
             &[],
@@ -274,6 +275,7 @@ impl Renderer {
         )?;
         let bg = key.scene.background;
         let mut encoder = self
+            .res
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("lightlab reshade base"),
@@ -303,7 +305,7 @@ impl Renderer {
         });
         self.record(&mut pass, &plan, false);
         drop(pass);
-        self.queue.submit([encoder.finish()]);
+        self.res.queue.submit([encoder.finish()]);
         self.reshade.cache = Some(Cache { key, base, depth });
         Ok(())
     }
@@ -336,16 +338,21 @@ impl Renderer {
             DVec3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2])).length_squared()
         };
         cubes.sort_by(|a, b| distance(b).total_cmp(&distance(a)));
-        self.cubes
-            .write(&self.device, &self.queue, bytemuck::cast_slice(&cubes));
-        let cube_pipeline = self
-            .pipelines
-            .cubes(&self.device, format, target.samples, false)?;
+        self.frame.cubes.write(
+            &self.res.device,
+            &self.res.queue,
+            bytemuck::cast_slice(&cubes),
+        );
+        let cube_pipeline =
+            self.res
+                .pipelines()
+                .cubes(&self.res.device, format, target.samples, false)?;
         let srgb = s.render.output == OutputEncoding::GammaCorrect;
         let Some(cache) = &self.reshade.cache else {
             return Err(RenderError::NoFrame);
         };
         let mut encoder = self
+            .res
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("lightlab reshaded frame"),
@@ -390,13 +397,13 @@ impl Renderer {
         self.record(&mut pass, &plan, false);
         if !cubes.is_empty() {
             pass.set_pipeline(&cube_pipeline);
-            pass.set_bind_group(0, &self.frame_group, &[0]);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.set_vertex_buffer(1, self.cubes.buffer.slice(..));
+            pass.set_bind_group(0, &self.frame.frame_group, &[0]);
+            pass.set_vertex_buffer(0, self.res.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.frame.cubes.buffer.slice(..));
             pass.draw(0..36, 0..cubes.len() as u32);
         }
         drop(pass);
-        self.queue.submit([encoder.finish()]);
+        self.res.queue.submit([encoder.finish()]);
         Ok(plan.info)
     }
 }

@@ -12,6 +12,7 @@ pub mod chart;
 pub mod precision;
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use serde::Serialize;
@@ -58,6 +59,9 @@ pub enum ReportError {
     /// A configuration's output encoding has no reference frame (a bug in the spec list).
     #[error("no reference frame for {0:?} output")]
     MissingReference(OutputEncoding),
+    /// Stopped before it finished (the user cancelled it).
+    #[error("the report was cancelled")]
+    Cancelled,
     /// A report file could not be written.
     #[error("{}: cannot write the report: {source}", path.display())]
     Write {
@@ -254,23 +258,25 @@ fn difference(a: &ReferenceFrame, b: &ReferenceFrame, region: Region) -> f64 {
 /// Progress: the fraction done and what is running.
 pub type Progress<'a> = &'a (dyn Fn(f32, &str) + Sync);
 
-/// Makes the report of `scene` (whose relative image paths start at `preset_dir`).
-pub fn run(
-    renderer: &mut Renderer,
-    adapter: &str,
-    preset: &str,
+/// Each output's reference frame.
+type References = Vec<(OutputEncoding, ReferenceFrame)>;
+
+/// The reference frame of each output (classic and gamma-correct) and what is known of its
+/// convergence: its difference to a check frame of 4× the rays, which is the frame kept.
+fn reference_frames(
     scene: &Scene,
     preset_dir: Option<&Path>,
     options: ReportOptions,
+    configs: usize,
     progress: Progress<'_>,
-) -> Result<Report, ReportError> {
+    stop: &AtomicBool,
+) -> Result<(Vec<ReferenceInfo>, References), ReportError> {
     let (w, h) = options.size;
-    let specs = specs(renderer.sample_counts());
     let (n, check) = options.reference_samples();
     let mut references = Vec::new();
-    let mut frames: Vec<(OutputEncoding, ReferenceFrame)> = Vec::new();
+    let mut frames: References = Vec::new();
     let encodings = [OutputEncoding::Classic, OutputEncoding::GammaCorrect];
-    let steps = (encodings.len() * 2 + specs.len() + 1) as f32;
+    let steps = (encodings.len() * 2 + configs + 1) as f32;
     let mut done = 0.0_f32;
     for output in encodings {
         let s = Scene {
@@ -291,13 +297,16 @@ pub fn run(
             height: h,
             samples,
         };
-        let frame = reference::render_frame(&s, &materials, frame_options(n), &|_| {});
+        let frame = reference::render_frame_until(&s, &materials, frame_options(n), &|_| {}, stop)
+            .ok_or(ReportError::Cancelled)?;
         done += 1.0;
         progress(
             done / steps,
             &format!("checking it against {check}×{check}"),
         );
-        let check_frame = reference::render_frame(&s, &materials, frame_options(check), &|_| {});
+        let check_frame =
+            reference::render_frame_until(&s, &materials, frame_options(check), &|_| {}, stop)
+                .ok_or(ReportError::Cancelled)?;
         done += 1.0;
         let difference_all = difference(&frame, &check_frame, Region::All);
         references.push(ReferenceInfo {
@@ -314,6 +323,39 @@ pub fn run(
         frames.push((output, check_frame));
     }
 
+    Ok((references, frames))
+}
+
+/// Makes the report of `scene` (whose relative image paths start at `preset_dir`). Setting
+/// `stop` ends it early with [`ReportError::Cancelled`] (a reference frame within a row's
+/// time, a configuration within a frame's).
+#[expect(
+    clippy::too_many_arguments,
+    reason = "what to measure, where, how, and the two channels to the caller"
+)]
+pub fn run(
+    renderer: &mut Renderer,
+    adapter: &str,
+    preset: &str,
+    scene: &Scene,
+    preset_dir: Option<&Path>,
+    options: ReportOptions,
+    progress: Progress<'_>,
+    stop: &AtomicBool,
+) -> Result<Report, ReportError> {
+    let stopped = || {
+        if stop.load(Ordering::Relaxed) {
+            Err(ReportError::Cancelled)
+        } else {
+            Ok(())
+        }
+    };
+    let specs = specs(renderer.sample_counts());
+    let (mut references, frames) =
+        reference_frames(scene, preset_dir, options, specs.len(), progress, stop)?;
+    let encodings = 2;
+    let steps = (encodings * 2 + specs.len() + 1) as f32;
+    let mut done = (encodings * 2) as f32;
     renderer.set_asset_dir(preset_dir.map(Path::to_owned));
     let mut downsampler = Downsampler::new(renderer.device());
     let mut configs = Vec::new();
@@ -323,6 +365,7 @@ pub fn run(
         measure(renderer, &mut downsampler, scene, first, options, reference)?;
     }
     for spec in &specs {
+        stopped()?;
         progress(done / steps, &spec.label);
         let s = spec.scene(scene);
         let reference = frames
@@ -353,6 +396,7 @@ pub fn run(
         info.converged = info.difference_all <= info.tolerance;
     }
 
+    stopped()?;
     progress(done / steps, "shading precision");
     let precision = precision::table(renderer, scene, options)?;
     progress(1.0, "done");

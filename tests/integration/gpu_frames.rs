@@ -617,9 +617,9 @@ fn a_pipeline_built_in_the_background_is_used_once_ready() {
         "general and specialised frames differ by {step} steps"
     );
     assert!(
-        renderer.background.built >= 2,
+        renderer.background_built() >= 2,
         "{}",
-        renderer.background.built
+        renderer.background_built()
     );
 }
 

@@ -24,6 +24,7 @@ fn quick_report_has_its_invariants() {
         None,
         options,
         &|_, _| {},
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .expect("the report runs");
     let dir = common::out_dir("report");

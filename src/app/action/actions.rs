@@ -105,6 +105,8 @@ pub enum Action {
     ReloadShaders,
     /// Run the quick quality report of the current view.
     RunQualityReport,
+    /// Stop the quality report that is running.
+    CancelQualityReport,
     /// Open or close one of the editor's windows.
     Show(Window, bool),
     /// Use the system's file dialogs (or the built-in path field).

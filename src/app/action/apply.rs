@@ -109,6 +109,7 @@ impl Editor {
             Action::SetScreenshotSettings(settings) => self.screenshot = settings,
             Action::ReloadShaders => effects.push(Effect::ReloadShaders),
             Action::RunQualityReport => effects.push(Effect::RunQualityReport),
+            Action::CancelQualityReport => effects.push(Effect::CancelQualityReport),
             Action::Show(window, open) => {
                 self.windows.set(window, open);
                 if window == Window::Compare && !open {

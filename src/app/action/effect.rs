@@ -27,6 +27,8 @@ pub enum Effect {
     ReloadShaders,
     /// Run the quick quality report of the view.
     RunQualityReport,
+    /// Stop the quality report that is running.
+    CancelQualityReport,
     /// Watching files was turned on (read what changed meanwhile) or off.
     WatchFiles(bool),
     /// A watched file changed: read it again.

@@ -223,7 +223,7 @@ impl Live {
         frame: &mut Viewport,
     ) -> bool {
         let scene = editor.render_scene();
-        let mut sources = frame.renderer.shader_sources().clone();
+        let mut sources = frame.renderer.shader_sources().as_ref().clone();
         let mut read = Vec::new();
         for file in SourceFile::ALL {
             let path = dir.join(file.name());

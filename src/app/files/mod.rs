@@ -83,7 +83,8 @@ impl Files {
         };
         let size = v.size();
         let scene = editor.render_scene();
-        match screenshot::export(&mut v.renderer, &scene, &settings, size, &path) {
+        let renderer = v.exact_renderer(editor.document().asset_dir());
+        match screenshot::export(renderer, &scene, &settings, size, &path) {
             Ok((w, h)) => {
                 editor
                     .messages

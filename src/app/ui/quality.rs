@@ -6,6 +6,7 @@
 //! replace it.
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use std::sync::{Arc, Mutex};
 
@@ -28,6 +29,37 @@ pub enum QualityError {
 struct Job {
     progress: Arc<Mutex<(f32, String)>>,
     answer: Receiver<Result<Report, ReportError>>,
+    /// Set to stop the helper thread (checked between configurations and frame rows).
+    stop: Arc<AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Job {
+    /// Stops the helper thread and waits for it (a row or a frame: well under 0.2 s).
+    fn stop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+impl Drop for Job {
+    fn drop(&mut self) {
+        // The thread renders on the editor's device: it must not outlive the window.
+        self.stop();
+    }
+}
+
+/// What the user asked of the Quality window this frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct QualityAsks {
+    /// Run a new report.
+    pub start: bool,
+    /// Stop the running one.
+    pub cancel: bool,
+    /// The window stays open.
+    pub open: bool,
 }
 
 /// The report's state: the one running, and the last result.
@@ -69,8 +101,11 @@ impl Quality {
         let progress = Arc::new(Mutex::new((0.0, "starting".to_owned())));
         let (tx, rx) = channel();
         let shared = Arc::clone(&progress);
-        std::thread::spawn(move || {
-            let mut renderer = Renderer::new(gpu.device, gpu.queue, gpu.sample_counts);
+        let stop = Arc::new(AtomicBool::new(false));
+        let stopped = Arc::clone(&stop);
+        let thread = std::thread::spawn(move || {
+            // Its own buffers on the viewport's pipelines and textures.
+            let mut renderer = Renderer::on(gpu.resources);
             let options = ReportOptions {
                 size: SIZE,
                 quick: true,
@@ -87,13 +122,22 @@ impl Quality {
                         *p = (fraction, stage.to_owned());
                     }
                 },
+                &stopped,
             );
             let _ = tx.send(report);
         });
         self.job = Some(Job {
             progress,
             answer: rx,
+            stop,
+            thread: Some(thread),
         });
+    }
+
+    /// Stops the running report (if any) and waits for its thread; the last finished report
+    /// stays.
+    pub fn cancel(&mut self) {
+        self.job = None;
     }
 
     /// Collects a finished report. Returns the error to show, once.
@@ -113,9 +157,10 @@ impl Quality {
         error
     }
 
-    /// The window, when `open`. Returns (a new report is asked for, the window stays open).
-    pub fn ui(&mut self, ctx: &egui::Context, open: bool) -> (bool, bool) {
-        let mut start = false;
+    /// The window, when `open`. Returns what the user asked for: a new report, to cancel
+    /// the running one, to keep the window open.
+    pub fn ui(&mut self, ctx: &egui::Context, open: bool) -> QualityAsks {
+        let (mut start, mut cancel) = (false, false);
         let mut open = open;
         egui::Window::new("Quality")
             .open(&mut open)
@@ -131,11 +176,16 @@ impl Quality {
                 if let Some(job) = &self.job {
                     let (fraction, stage) =
                         job.progress.lock().map(|p| p.clone()).unwrap_or_default();
-                    ui.add(
-                        egui::ProgressBar::new(fraction)
-                            .show_percentage()
-                            .text(stage),
-                    );
+                    ui.horizontal(|ui| {
+                        if ui.button("Cancel").clicked() {
+                            cancel = true;
+                        }
+                        ui.add(
+                            egui::ProgressBar::new(fraction)
+                                .show_percentage()
+                                .text(stage),
+                        );
+                    });
                 } else if ui.button("Run the quick report").clicked() {
                     start = true;
                 }
@@ -147,7 +197,11 @@ impl Quality {
                     None => {}
                 }
             });
-        (start, open)
+        QualityAsks {
+            start,
+            cancel,
+            open,
+        }
     }
 }
 

@@ -53,8 +53,8 @@ enum Phase {
 pub struct SmokeStep {
     /// Render the viewport again.
     pub render: bool,
-    /// Apply this edit (the drag's or the added light).
-    pub action: Option<crate::app::action::Action>,
+    /// Apply these (the drag's edit, the added light, the helpers a busy quit starts).
+    pub actions: Vec<crate::app::action::Action>,
 }
 
 /// The smoke run in progress.
@@ -81,6 +81,21 @@ pub struct Smoke {
     original: Option<crate::scene::Scene>,
     /// The point light to select before the capture (`LIGHTLAB_SMOKE_SELECT_POINT`).
     select: Option<usize>,
+    /// `LIGHTLAB_SMOKE_QUIT_MS`: instead of measuring, start every helper and close the
+    /// window this long after the first frame.
+    busy_quit: Option<BusyQuit>,
+}
+
+/// The quit-while-busy run: on the first frame the scene is saved to a scratch file (so it
+/// is watched) and the f64 reference, a quality report and a new spotlight's pipeline (a
+/// background build) are started; the file is then rewritten (a watcher event in flight),
+/// and the window is closed `after` the first frame, with all of it still running.
+#[derive(Debug)]
+struct BusyQuit {
+    after: Duration,
+    scratch: PathBuf,
+    started: Option<Instant>,
+    touched: bool,
 }
 
 /// Frames of the drag and of the frames after adding a light.
@@ -118,6 +133,16 @@ impl Smoke {
             select: std::env::var("LIGHTLAB_SMOKE_SELECT_POINT")
                 .ok()
                 .and_then(|i| i.parse().ok()),
+            busy_quit: std::env::var("LIGHTLAB_SMOKE_QUIT_MS")
+                .ok()
+                .and_then(|ms| ms.parse().ok())
+                .map(|ms| BusyQuit {
+                    after: Duration::from_millis(ms),
+                    scratch: std::env::temp_dir()
+                        .join(format!("lightlab-busy-quit-{}.ron", std::process::id())),
+                    started: None,
+                    touched: false,
+                }),
         })
     }
 
@@ -130,6 +155,9 @@ impl Smoke {
         size: Option<(u32, u32)>,
         scene: &crate::scene::Scene,
     ) -> SmokeStep {
+        if let Some(busy) = &mut self.busy_quit {
+            return busy.step(ctx, rendered);
+        }
         let now = Instant::now();
         self.steps += 1;
         // Each reading once (it arrives a frame or two after its frame).
@@ -147,7 +175,7 @@ impl Smoke {
             ctx.request_repaint();
             return SmokeStep {
                 render: true,
-                action: None,
+                actions: Vec::new(),
             };
         };
         let done = rendered.saturating_sub(from);
@@ -161,7 +189,7 @@ impl Smoke {
                 if done < self.frames {
                     return SmokeStep {
                         render: true,
-                        action: None,
+                        actions: Vec::new(),
                     };
                 }
                 self.steady_ms = per_frame_ms(done);
@@ -189,12 +217,12 @@ impl Smoke {
                     self.next(Phase::AddLight, now, rendered);
                     return SmokeStep {
                         render: false,
-                        action: Some(crate::app::action::Action::AddPointLight),
+                        actions: vec![crate::app::action::Action::AddPointLight],
                     };
                 }
                 SmokeStep {
                     render: false,
-                    action: drag_edit(scene, done),
+                    actions: drag_edit(scene, done).into_iter().collect(),
                 }
             }
             Phase::AddLight => {
@@ -202,16 +230,18 @@ impl Smoke {
                 if done < AFTER_ADD_FRAMES {
                     return SmokeStep {
                         render: true,
-                        action: None,
+                        actions: Vec::new(),
                     };
                 }
                 self.next(Phase::Restore, now, rendered);
                 SmokeStep {
                     render: true,
-                    action: self
+                    actions: self
                         .original
                         .take()
-                        .map(|s| crate::app::action::Action::Edit(Box::new(s))),
+                        .map(|s| crate::app::action::Action::Edit(Box::new(s)))
+                        .into_iter()
+                        .collect(),
                 }
             }
             Phase::Restore | Phase::Frame => self.show_selected(now, rendered),
@@ -239,7 +269,7 @@ impl Smoke {
         self.next(next, now, rendered);
         SmokeStep {
             render: true,
-            action,
+            actions: action.into_iter().collect(),
         }
     }
 
@@ -311,6 +341,49 @@ impl Smoke {
             c.send_viewport_cmd(egui::ViewportCommand::Close);
             c.request_repaint();
         });
+    }
+}
+
+impl BusyQuit {
+    fn step(&mut self, ctx: &egui::Context, rendered: u64) -> SmokeStep {
+        use crate::app::action::{Action, Source};
+        ctx.request_repaint();
+        if rendered == 0 {
+            return SmokeStep {
+                render: true,
+                actions: Vec::new(),
+            };
+        }
+        let Some(started) = self.started else {
+            self.started = Some(Instant::now());
+            return SmokeStep {
+                render: true,
+                actions: vec![
+                    Action::SaveTo(self.scratch.clone()),
+                    Action::HoldAsA(Source::Reference),
+                    Action::RunQualityReport,
+                    Action::AddSpotLight,
+                ],
+            };
+        };
+        if !self.touched {
+            // A save in another editor: the watcher's event is in flight at the close.
+            self.touched = true;
+            let mut scene = crate::scene::preset::default_scene();
+            scene.material.shininess = 64.0;
+            if let Err(e) = crate::scene::preset::save(&scene, &self.scratch) {
+                eprintln!("smoke: {}: {e}", self.scratch.display());
+            }
+        }
+        if started.elapsed() >= self.after {
+            println!(
+                "smoke: closing {:.0} ms after the first frame, with the helpers running",
+                started.elapsed().as_secs_f64() * 1e3
+            );
+            let _ = std::fs::remove_file(&self.scratch);
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        SmokeStep::default()
     }
 }
 

@@ -25,11 +25,14 @@ pub fn windows(
         editor.messages.error(e);
     }
     if editor.windows().quality {
-        let (start, open) = quality.ui(ctx, true);
-        if start {
+        let asks = quality.ui(ctx, true);
+        if asks.start {
             actions.push(Action::RunQualityReport);
         }
-        if !open {
+        if asks.cancel {
+            actions.push(Action::CancelQualityReport);
+        }
+        if !asks.open {
             actions.push(Action::Show(Window::Quality, false));
         }
     }
@@ -42,7 +45,7 @@ pub fn windows(
         let key = v.renderer.shader_key(scene);
         let samples = v.renderer.supported_samples(scene.render.msaa);
         let target = format!("{:?} output, MSAA {samples}", scene.render.output);
-        if !shader_view.ui(ctx, key, v.renderer.shader_sources(), &target) {
+        if !shader_view.ui(ctx, key, &v.renderer.shader_sources(), &target) {
             actions.push(Action::Show(Window::Shader, false));
         }
     }

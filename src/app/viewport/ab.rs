@@ -145,7 +145,7 @@ impl Comparison {
         };
         // What the scene costs: a warm frame of it (the frame on screen may be the session's
         // first, which is a cold one).
-        let cost = match v.render_exact(&scene, image.dimensions()) {
+        let cost = match v.render_exact(&scene, image.dimensions(), dir.clone()) {
             Ok(f) => ms(f.median, f.gpu),
             Err(_) => "not measured".to_owned(),
         };
@@ -200,11 +200,8 @@ impl Comparison {
     ) -> Option<HeldA> {
         let v = frame.as_mut()?;
         let size = v.size()?;
-        // A's images resolve against A's folder; the live scene's folder comes back after.
-        v.renderer.set_asset_dir(dir.clone());
-        let frame = v.render_exact(&scene, size);
-        v.renderer.set_asset_dir(editor.document().asset_dir());
-        let frame = match frame {
+        // A's images resolve against A's folder.
+        let frame = match v.render_exact(&scene, size, dir.clone()) {
             Ok(f) => f,
             Err(e) => {
                 editor.messages.error(format!("A could not be drawn: {e}"));

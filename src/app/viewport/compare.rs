@@ -79,6 +79,17 @@ struct Job {
     scene: Scene,
     started: Instant,
     answer: Receiver<Result<ReferenceImage, TextureError>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for Job {
+    /// Stops the helper thread and waits for it (the rows in progress: milliseconds).
+    fn drop(&mut self) {
+        self.cancel.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
 }
 
 /// The figures of the last comparison.
@@ -157,15 +168,14 @@ impl Comparison {
     /// Starts the f64 reference of `scene` (with the view's camera) at `size` on a helper
     /// thread.
     pub fn start_reference(&mut self, scene: Scene, dir: Option<PathBuf>, size: (u32, u32)) {
-        if let Some(old) = self.job.take() {
-            old.cancel.store(true, Ordering::Relaxed);
-        }
+        // A reference of an older scene is not wanted any more (dropping it stops it).
+        self.job = None;
         let rows = Arc::new(AtomicUsize::new(0));
         let cancel = Arc::new(AtomicBool::new(false));
         let (tx, answer) = channel();
         let (counter, stop) = (Arc::clone(&rows), Arc::clone(&cancel));
         let job_scene = scene.clone();
-        std::thread::spawn(move || {
+        let thread = std::thread::spawn(move || {
             let frame = crate::reference::render_until(
                 &job_scene,
                 dir.as_deref(),
@@ -187,6 +197,7 @@ impl Comparison {
         self.job = Some(Job {
             rows,
             cancel,
+            thread: Some(thread),
             height: size.1,
             scene,
             started: Instant::now(),
@@ -204,16 +215,16 @@ impl Comparison {
             Err(TryRecvError::Empty) => return None,
             Err(TryRecvError::Disconnected) => Err(ReferenceError::Stopped),
         };
-        let job = self.job.take()?;
-        Some((job.scene, result, job.started.elapsed().as_secs_f64()))
+        let mut job = self.job.take()?;
+        let scene = std::mem::take(&mut job.scene);
+        Some((scene, result, job.started.elapsed().as_secs_f64()))
     }
 
     /// Stops computing the reference: what is shown (an earlier A, stale or not) stays, and
     /// a stale reference is not computed again until the scene or view changes.
     pub fn cancel_reference(&mut self) {
         if let Some(job) = self.job.take() {
-            job.cancel.store(true, Ordering::Relaxed);
-            self.cancelled = Some(job.scene);
+            self.cancelled = Some(job.scene.clone());
         }
     }
 
@@ -225,9 +236,7 @@ impl Comparison {
         self.figures = None;
         self.measured_frame = None;
         self.cancelled = None;
-        if let Some(job) = self.job.take() {
-            job.cancel.store(true, Ordering::Relaxed);
-        }
+        self.job = None;
     }
 
     /// Whether A's frame was drawn for another view or size than `view` at `size`, or, for

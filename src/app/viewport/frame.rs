@@ -22,7 +22,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use super::composite::{Compositor, ShowFrame};
 use crate::render::frame_timer::{FrameTime, FrameTimer};
 use crate::render::headless::{Gpu, render_image, sample_counts};
-use crate::render::{RenderError, RenderTarget, Renderer, TargetKind};
+use crate::render::{RenderError, RenderTarget, Renderer, Resources, TargetKind};
 use crate::scene::Scene;
 
 /// The most a frame may cost during a gesture before the viewport draws at a reduced
@@ -35,12 +35,8 @@ const MIN_SCALE: f32 = 0.25;
 /// What work on another thread (the quality report) needs of the GPU that renders now.
 #[derive(Clone, Debug)]
 pub struct GpuHandles {
-    /// The device.
-    pub device: wgpu::Device,
-    /// Its queue.
-    pub queue: wgpu::Queue,
-    /// Supported MSAA counts.
-    pub sample_counts: Vec<u32>,
+    /// The device's pipelines, textures and caches, shared with the viewport's renderer.
+    pub resources: Arc<Resources>,
     /// The adapter's description.
     pub adapter: String,
 }
@@ -113,8 +109,11 @@ struct Fallback {
 /// The viewport's renderer, targets and frame timer.
 pub struct Viewport {
     render_state: egui_wgpu::RenderState,
-    /// The renderer every frame, screenshot and quality run goes through.
+    /// The renderer of the live frame (it owns the re-shade base).
     pub renderer: Renderer,
+    /// A second renderer on the same resources, for whole frames drawn beside the live one
+    /// (A of a comparison, screenshots): its own buffers, never the live frame's.
+    exact: Option<Renderer>,
     /// The full-resolution frame.
     target: Option<Shown>,
     /// The reduced frame of a gesture.
@@ -195,6 +194,7 @@ impl Viewport {
             timer: FrameTimer::new(&render_state.device, &render_state.queue),
             timed_scale: 1.0,
             renderer,
+            exact: None,
             target: None,
             reduced: None,
             showing_reduced: false,
@@ -227,6 +227,7 @@ impl Viewport {
             let name = crate::render::headless::describe(&gpu.info);
             self.adapter.clone_from(&name);
             self.renderer = gpu.renderer();
+            self.exact = None;
             self.fallback = Some(Fallback {
                 _gpu: gpu,
                 texture: None,
@@ -292,9 +293,7 @@ impl Viewport {
     #[must_use]
     pub fn gpu_handles(&self) -> GpuHandles {
         GpuHandles {
-            device: self.renderer.device().clone(),
-            queue: self.renderer.queue().clone(),
-            sample_counts: self.renderer.sample_counts().to_vec(),
+            resources: Arc::clone(self.renderer.resources()),
             adapter: self.adapter.clone(),
         }
     }
@@ -404,11 +403,11 @@ impl Viewport {
         let shown = if reduce { &self.reduced } else { &self.target };
         if stale && let Some(shown) = shown {
             let start = Instant::now();
-            let fallbacks = self.renderer.background.fallback_passes;
+            let fallbacks = self.renderer.fallback_passes;
             self.timer.begin();
             let result = self.renderer.render(scene, &shown.target);
             self.timer.end();
-            self.drawn_with_fallback = self.renderer.background.fallback_passes != fallbacks;
+            self.drawn_with_fallback = self.renderer.fallback_passes != fallbacks;
             match result {
                 Ok(_) => {
                     self.last_record_time = Some(start.elapsed());
@@ -519,23 +518,28 @@ impl Viewport {
         }
     }
 
-    /// Draws `scene` at `size` with its own pipelines (no general-shader stand-in, no
-    /// re-shading), waits for it and reads it back, with its GPU (or wall) time: A of a
-    /// comparison, which must be exactly what the renderer makes of its scene.
+    /// The renderer for whole frames beside the live one (A of a comparison, a screenshot)
+    /// on the live one's resources and with its options, its images resolved from `dir`.
+    pub fn exact_renderer(&mut self, dir: Option<std::path::PathBuf>) -> &mut Renderer {
+        let exact = self.exact.get_or_insert_with(|| self.renderer.sibling());
+        exact.follow(&self.renderer);
+        exact.set_asset_dir(dir);
+        exact
+    }
+
+    /// Draws `scene` (its images resolved from `dir`) at `size` with its own pipelines (no
+    /// general-shader stand-in, no re-shading), waits for it and reads it back, with its GPU
+    /// (or wall) time: A of a comparison, which must be exactly what the renderer makes of
+    /// its scene.
     pub fn render_exact(
         &mut self,
         scene: &Scene,
         size: (u32, u32),
+        dir: Option<std::path::PathBuf>,
     ) -> Result<crate::render::headless::TimedFrame, RenderError> {
         let samples = self.renderer.supported_samples(scene.render.msaa);
-        let (reshade, background) = (self.renderer.reshade_edits, self.renderer.background_builds);
-        self.renderer.reshade_edits = false;
-        self.renderer.background_builds = false;
-        let frame =
-            crate::render::headless::timed_frame(&mut self.renderer, scene, size, samples, 1);
-        self.renderer.reshade_edits = reshade;
-        self.renderer.background_builds = background;
-        frame
+        let renderer = self.exact_renderer(dir);
+        crate::render::headless::timed_frame(renderer, scene, size, samples, 1)
     }
 
     /// Renders on the fallback device and shows the frame through an egui texture.

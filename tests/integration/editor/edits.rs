@@ -357,7 +357,7 @@ fn after_a_device_loss_the_quality_report_uses_the_device_that_renders() {
     assert!(v.on_fallback_device());
     let handles = v.gpu_handles();
     assert!(
-        handles.device == *v.renderer.device(),
+        *handles.resources.device() == *v.renderer.device(),
         "the fallback device"
     );
     assert_eq!(handles.adapter, v.adapter_name());

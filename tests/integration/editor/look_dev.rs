@@ -316,7 +316,7 @@ fn fresh(harness: &mut Harness<'_, LightlabApp>, scene: &Scene) -> image::RgbaIm
         .state_mut()
         .viewport_mut()
         .expect("viewport")
-        .render_exact(scene, size)
+        .render_exact(scene, size, None)
         .expect("renders")
         .image
 }

@@ -10,6 +10,7 @@ use lightlab::scene::MapSlot;
 mod edits;
 mod lights_in_view;
 mod look_dev;
+mod quit;
 mod viewport;
 
 fn scratch(name: &str) -> std::path::PathBuf {
@@ -300,8 +301,7 @@ fn an_idle_editor_renders_no_frames() {
             .viewport()
             .expect("viewport")
             .renderer
-            .background
-            .built
+            .background_built()
     };
     let built_before = built(&harness);
     slide(&mut harness, "Ambient intensity", 0.5);

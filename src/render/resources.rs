@@ -1,0 +1,147 @@
+//! What lives as long as the device: pipelines, textures, the sampler, the cube mesh and the
+//! background pipeline builder, shared by every [`super::Renderer`] on the device.
+//!
+//! A renderer is one target's frames (its uniforms, instances, light lists and re-shade
+//! base); the editor has several on one device (the viewport's, the A/B drawing's, the
+//! Quality report's on its helper thread), and they share these through an `Arc`. The caches
+//! sit behind mutexes held only to look up or insert: a pipeline is compiled outside its lock,
+//! so a report compiling on its thread never holds the viewport's frame back.
+
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use wgpu::util::DeviceExt;
+
+use super::background::Background;
+use super::pipeline::{LightingPipeline, PipelineKey, Pipelines, build_lighting};
+use super::texture::TextureCache;
+use super::{RenderError, gpu_types, wgpu};
+
+/// The device's long-lived objects.
+#[derive(Debug)]
+pub struct Resources {
+    pub(crate) device: wgpu::Device,
+    pub(crate) queue: wgpu::Queue,
+    sample_counts: Vec<u32>,
+    /// Group 0's layout (globals and one draw's lights), shared by every pipeline.
+    pub(crate) frame_layout: wgpu::BindGroupLayout,
+    pipelines: Mutex<Pipelines>,
+    textures: Mutex<TextureCache>,
+    pub(crate) sampler: wgpu::Sampler,
+    pub(crate) vertices: wgpu::Buffer,
+    background: Mutex<Background>,
+}
+
+/// A lock that a panic elsewhere did not make unusable (the caches stay consistent: every
+/// change to them is a single insert or removal).
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+impl Resources {
+    /// The resources of `device`; `sample_counts` are the MSAA counts the adapter supports
+    /// for the display format (see [`super::headless::sample_counts`]).
+    #[must_use]
+    pub fn new(device: wgpu::Device, queue: wgpu::Queue, sample_counts: Vec<u32>) -> Arc<Self> {
+        let pipelines = Pipelines::new(&device);
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("lightlab cube vertices"),
+            contents: bytemuck::cast_slice(&gpu_types::cube_vertices()),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("lightlab map sampler (repeat, trilinear)"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
+        let mut sample_counts = sample_counts;
+        if sample_counts.is_empty() {
+            sample_counts.push(1);
+        }
+        Arc::new(Self {
+            frame_layout: pipelines.frame_layout.clone(),
+            pipelines: Mutex::new(pipelines),
+            textures: Mutex::new(TextureCache::default()),
+            background: Mutex::new(Background::default()),
+            device,
+            queue,
+            sample_counts,
+            sampler,
+            vertices,
+        })
+    }
+
+    /// The device.
+    #[must_use]
+    pub const fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The queue.
+    #[must_use]
+    pub const fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// Every supported sample count.
+    #[must_use]
+    pub fn sample_counts(&self) -> &[u32] {
+        &self.sample_counts
+    }
+
+    /// The pipeline cache (held only to look up or insert).
+    pub(crate) fn pipelines(&self) -> MutexGuard<'_, Pipelines> {
+        lock(&self.pipelines)
+    }
+
+    /// The texture cache.
+    pub(crate) fn textures(&self) -> MutexGuard<'_, TextureCache> {
+        lock(&self.textures)
+    }
+
+    /// The background builder.
+    pub(crate) fn background(&self) -> MutexGuard<'_, Background> {
+        lock(&self.background)
+    }
+
+    /// The lighting pipeline of `key`, built now (outside the cache's lock) if it is not
+    /// cached. A build from shader files replaced meanwhile (a hot reload) is used once and
+    /// not cached.
+    pub(crate) fn lighting(&self, key: &PipelineKey) -> Result<Arc<LightingPipeline>, RenderError> {
+        let sources = {
+            let p = self.pipelines();
+            if let Some(cached) = p.cached_lighting(key) {
+                return Ok(cached);
+            }
+            Arc::clone(&p.sources)
+        };
+        let built = Arc::new(build_lighting(
+            &self.device,
+            &self.frame_layout,
+            &sources,
+            key,
+        )?);
+        let mut p = self.pipelines();
+        if Arc::ptr_eq(&p.sources, &sources) {
+            p.insert_lighting(*key, Arc::clone(&built));
+        }
+        Ok(built)
+    }
+
+    /// Stops the background builder, waiting for the build in progress (before the device
+    /// goes: a driver must not be compiling while the process exits). Later frames build
+    /// what they need themselves.
+    pub fn stop_background(&self) {
+        self.background().stop();
+    }
+
+    /// Whether the background builder was stopped (no worker runs, none will start).
+    #[must_use]
+    pub fn background_stopped(&self) -> bool {
+        self.background().is_stopped()
+    }
+}
