@@ -358,21 +358,18 @@ struct DiffArgs<'a> {
     adapter: Option<&'a str>,
 }
 
-/// One side of a diff, rendered on the GPU: its frame, its cost, and a line about it.
+/// One side of a diff (`arg`, read as `scene` with its folder `dir`), rendered on the GPU:
+/// its frame, its cost, and a line about it.
 fn diff_side(
     gpu: &Gpu,
     arg: &str,
+    (scene, dir): &(Scene, Option<PathBuf>),
     size: (u32, u32),
-) -> Result<(
-    Scene,
-    Option<PathBuf>,
-    lightlab::render::headless::TimedFrame,
-)> {
-    let (scene, dir) = load_preset(arg)?;
+) -> Result<lightlab::render::headless::TimedFrame> {
     let mut renderer = gpu.renderer();
     renderer.set_asset_dir(dir.clone());
     let samples = renderer.supported_samples(scene.render.msaa);
-    let frame = lightlab::render::headless::timed_frame(&mut renderer, &scene, size, samples, 5)?;
+    let frame = lightlab::render::headless::timed_frame(&mut renderer, scene, size, samples, 5)?;
     for problem in renderer.take_texture_problems() {
         eprintln!("warning: {problem}");
     }
@@ -381,11 +378,11 @@ fn diff_side(
         "{arg}: MSAA {samples}, scene {:.2} ms ({kind}, median of 5)",
         frame.median.as_secs_f64() * 1e3
     );
-    Ok((scene, dir, frame))
+    Ok(frame)
 }
 
 /// Refuses what can be refused before any rendering: the samples, the picture's name and
-/// folder, presets that are neither files nor built in.
+/// folder (the presets are read before anything renders too).
 fn check_diff_args(args: &DiffArgs<'_>) -> Result<()> {
     if args.samples == 0 || args.samples > 64 {
         bail!("--samples must be between 1 and 64, got {}", args.samples);
@@ -409,11 +406,6 @@ fn check_diff_args(args: &DiffArgs<'_>) -> Result<()> {
             );
         }
     }
-    for preset in std::iter::once(args.a).chain(args.b) {
-        if !Path::new(preset).exists() && preset::builtin(preset).is_none() {
-            load_preset(preset)?;
-        }
-    }
     Ok(())
 }
 
@@ -421,13 +413,20 @@ fn check_diff_args(args: &DiffArgs<'_>) -> Result<()> {
 fn diff(args: &DiffArgs<'_>) -> Result<bool> {
     let (width, height) = args.size;
     check_diff_args(args)?;
+    // Both presets are read (and any problem of either reported) before anything renders.
+    let side_a = load_preset(args.a)?;
+    let side_b = args
+        .b
+        .map(|b| load_preset(b).map(|side| (b, side)))
+        .transpose()?;
     let gpu = Gpu::new(args.adapter)?;
     println!("{width}×{height} on {}", describe(&gpu.info));
-    let (scene_a, dir_a, a) = diff_side(&gpu, args.a, args.size)?;
+    let a = diff_side(&gpu, args.a, &side_a, args.size)?;
+    let (scene_a, dir_a) = side_a;
     let mut edges = None;
-    let (b_image, changes) = if let Some(b) = args.b {
-        let (scene_b, _, frame) = diff_side(&gpu, b, args.size)?;
-        (frame.image, lightlab::ab::differences(&scene_a, &scene_b))
+    let (b_image, changes) = if let Some((b, side)) = &side_b {
+        let frame = diff_side(&gpu, b, side, args.size)?;
+        (frame.image, lightlab::ab::differences(&scene_a, &side.0))
     } else {
         let start = std::time::Instant::now();
         let bar = progress_bar(u64::from(height), "reference");

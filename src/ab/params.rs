@@ -146,14 +146,11 @@ fn show(v: &Value) -> String {
     }
 }
 
-/// A number with at most 4 decimals, trailing zeros dropped.
+/// A number as it was typed: the shortest text that reads back as the same f32 (every scene
+/// number is one), so Kq 9.28e-5 shows as 0.0000928 and two values that differ never print
+/// alike. A fixed number of decimals would round it to 0.0001, hiding the change.
 fn number(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_owned()
-    } else {
-        s
-    };
+    let s = (x as f32).to_string();
     if s == "-0" { "0".into() } else { s }
 }
 
@@ -207,6 +204,20 @@ mod tests {
         assert_eq!(d.len(), 1);
         assert_eq!(d[0].b, "(0.25, 0.5, 1)");
         assert_eq!(number(0.090_000_003_576_278_69), "0.09");
-        assert_eq!(number(-0.000_01), "0");
+        assert_eq!(number(-0.0), "0");
+    }
+
+    #[test]
+    fn small_terms_keep_their_significant_digits() {
+        let a = preset::default_scene();
+        let mut b = a.clone();
+        b.point_lights[0].attenuation.quadratic = 9.28e-5;
+        let mut c = a.clone();
+        c.point_lights[0].attenuation.quadratic = 9.3e-5;
+        let [db] = differences(&a, &b).try_into().expect("one difference");
+        assert_eq!(db.b, "0.0000928");
+        let [dc] = differences(&b, &c).try_into().expect("one difference");
+        assert_ne!(dc.a, dc.b, "the change shows: {dc}");
+        assert_eq!(number(-0.000_01), "-0.00001");
     }
 }

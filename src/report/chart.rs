@@ -30,6 +30,28 @@ pub fn draw(report: &Report) -> Result<image::RgbaImage, String> {
     Ok(image::DynamicImage::ImageRgb8(rgb).into_rgba8())
 }
 
+/// Where each label goes (its top-left corner, pixels): right of its point, moved down until
+/// it overlaps no label placed before it. `sizes` are the labels' widths and heights.
+#[must_use]
+pub fn label_positions(points: &[(i32, i32)], sizes: &[(i32, i32)]) -> Vec<(i32, i32)> {
+    let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+    let mut out = Vec::with_capacity(points.len());
+    for (&(x, y), &(w, h)) in points.iter().zip(sizes) {
+        let mut at = (x + 8, y - h / 2);
+        let overlaps = |at: (i32, i32), placed: &[(i32, i32, i32, i32)]| {
+            placed.iter().any(|&(px, py, pw, ph)| {
+                at.0 < px + pw && px < at.0 + w && at.1 < py + ph && py < at.1 + h
+            })
+        };
+        while overlaps(at, &placed) {
+            at.1 += 2;
+        }
+        placed.push((at.0, at.1, w, h));
+        out.push(at);
+    }
+    out
+}
+
 fn draw_into(
     report: &Report,
     buffer: &mut [u8],
@@ -93,21 +115,28 @@ fn draw_into(
             .label(format!("{output} output"))
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
     }
-    // Labels, nudged apart where configurations share a point.
-    for (i, r) in rows.iter().enumerate() {
-        let point = (r.gpu_median_ms, r.all.rmse.max(1e-3));
-        let twins = rows[..i]
-            .iter()
-            .filter(|o| (o.all.rmse - r.all.rmse).abs() < 0.02 * r.all.rmse.max(1e-3))
-            .count() as i32;
-        chart.draw_series(std::iter::once(
-            EmptyElement::at(point)
-                + Text::new(
-                    r.label.clone(),
-                    (8, -4 + 15 * twins),
-                    (family, 13).into_font().color(&BLACK),
-                ),
-        ))?;
+    // Labels right of their points, moved down past every label already placed where
+    // configurations share (or nearly share) a point, with a line back to a moved one's.
+    let label_font = (family, 13).into_font().color(&BLACK);
+    let points: Vec<(i32, i32)> = rows
+        .iter()
+        .map(|r| chart.backend_coord(&(r.gpu_median_ms, r.all.rmse.max(1e-3))))
+        .collect();
+    let sizes: Vec<(i32, i32)> = rows
+        .iter()
+        .map(|r| {
+            root.estimate_text_size(&r.label, &label_font)
+                .map_or((8 * r.label.len() as i32, 14), |(w, h)| (w as i32, h as i32))
+        })
+        .collect();
+    for ((r, &point), at) in rows.iter().zip(&points).zip(label_positions(&points, &sizes)) {
+        if at.1 - point.1 > 12 {
+            root.draw(&PathElement::new(
+                vec![point, (at.0 - 2, at.1 + 6)],
+                BLACK.mix(0.4),
+            ))?;
+        }
+        root.draw(&Text::new(r.label.clone(), at, label_font.clone()))?;
     }
     chart
         .configure_series_labels()
@@ -118,4 +147,29 @@ fn draw_into(
         .draw()?;
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::label_positions;
+
+    #[test]
+    fn labels_of_configurations_at_one_point_never_overlap() {
+        // Three configurations on (almost) the same point, one apart, as MSAA 1, the
+        // overrides shader and gamma-correct MSAA 1 are in the classic scene's report.
+        let points = [(100, 200), (101, 200), (98, 203), (400, 200)];
+        let sizes = [(120, 14), (160, 14), (150, 14), (60, 14)];
+        let at = label_positions(&points, &sizes);
+        for i in 0..at.len() {
+            for j in 0..i {
+                let (a, b) = (at[i], at[j]);
+                let apart = a.0 >= b.0 + sizes[j].0
+                    || b.0 >= a.0 + sizes[i].0
+                    || a.1 >= b.1 + sizes[j].1
+                    || b.1 >= a.1 + sizes[i].1;
+                assert!(apart, "labels {j} and {i} overlap: {at:?}");
+            }
+        }
+        assert_eq!(at[3], (408, 193), "a label with room stays beside its point");
+    }
 }

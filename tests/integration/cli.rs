@@ -329,3 +329,23 @@ fn diff_refuses_bad_arguments_before_rendering() {
         assert!(o.stdout.is_empty(), "{args:?}: nothing rendered");
     }
 }
+
+#[test]
+fn diff_reads_both_presets_before_it_renders_either() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("diff-invalid-b");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let neg = dir.join("neg.ron");
+    std::fs::write(&neg, "(camera: (near: -1.0))").expect("write");
+    let neg = neg.display().to_string();
+    for args in [["diff", "learnopengl", &neg], ["diff", &neg, "learnopengl"]] {
+        let o = lightlab(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("neg.ron: camera.near: must be > 0"), "{err}");
+        assert!(
+            o.stdout.is_empty(),
+            "{args:?}: nothing rendered: {}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+    }
+}

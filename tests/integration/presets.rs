@@ -316,3 +316,16 @@ fn a_failed_save_leaves_the_old_file_byte_identical() {
         .collect();
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
+
+#[test]
+fn the_readme_names_every_built_in_preset() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README.md");
+    for p in &BUILTIN_PRESETS {
+        assert!(
+            readme.contains(&format!("`{}`", p.name)),
+            "README.md does not name the built-in preset `{}`",
+            p.name
+        );
+    }
+}

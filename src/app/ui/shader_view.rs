@@ -11,10 +11,22 @@ use crate::render::shader::{
     self, Composed, EmissionKind, MapKind, ShaderKey, ShaderMode, ShaderSources, TemplateError,
 };
 
-/// The last composition the window showed.
-#[derive(Debug, Default)]
+/// The last composition the window showed, and how it shows long lines.
+#[derive(Debug)]
 pub struct ShaderView {
     cached: Option<Cached>,
+    /// Long lines wrap at the window's edge (default); off, they run on and the code
+    /// scrolls sideways, its scroll bars always shown.
+    pub wrap: bool,
+}
+
+impl Default for ShaderView {
+    fn default() -> Self {
+        Self {
+            cached: None,
+            wrap: true,
+        }
+    }
 }
 
 #[derive(Debug)]
@@ -94,6 +106,8 @@ impl ShaderView {
     ) -> bool {
         let mut open = true;
         let words = describe(&key);
+        let mut wrap_now = self.wrap;
+        let wrap = &mut wrap_now;
         let shown = self.shown(key, sources);
         egui::Window::new("Shader")
             .open(&mut open)
@@ -102,18 +116,21 @@ impl ShaderView {
             .show(ctx, |ui| {
                 ui.label(format!("Pipeline key: {}", words.join(" · ")));
                 ui.label(format!("Target: {target}"));
+                ui.checkbox(wrap, "Wrap long lines")
+                    .on_hover_text("Off: lines run on, and the code scrolls sideways");
                 match shown {
                     Err(e) => {
                         ui.colored_label(egui::Color32::from_rgb(240, 90, 80), e.to_string());
                     }
-                    Ok(s) => code_ui(ui, s, key.mode),
+                    Ok(s) => code_ui(ui, s, key.mode, *wrap),
                 }
             });
+        self.wrap = wrap_now;
         open
     }
 }
 
-fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
+fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode, wrap: bool) {
     let lines = s.composed.source.lines().count();
     let bytes = s.composed.source.len();
     let left_out: usize = s
@@ -135,8 +152,23 @@ fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
         ui.label("Counts and switches are read at run time in this mode, not literals.");
     }
     ui.separator();
-    egui::ScrollArea::both()
+    // A code line: wrapped at the window's edge, or running on (then the bars always show,
+    // so the way sideways can be seen).
+    let line = |text: egui::RichText| {
+        if wrap {
+            egui::Label::new(text).wrap()
+        } else {
+            egui::Label::new(text).extend()
+        }
+    };
+    let bars = if wrap {
+        egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded
+    } else {
+        egui::scroll_area::ScrollBarVisibility::AlwaysVisible
+    };
+    egui::ScrollArea::new([!wrap, true])
         .auto_shrink([false, false])
+        .scroll_bar_visibility(bars)
         .show(ui, |ui| {
             ui.label(
                 egui::RichText::new(format!(
@@ -149,7 +181,7 @@ fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
             for (i, seg) in s.composed.segments.iter().enumerate() {
                 let text = seg.text.trim_end_matches('\n');
                 if seg.kept {
-                    ui.add(egui::Label::new(egui::RichText::new(text).monospace()).extend());
+                    ui.add(line(egui::RichText::new(text).monospace()));
                 } else {
                     let why = seg
                         .condition
@@ -168,10 +200,7 @@ fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode) {
                         .id_salt(("left out", i, seg.first_line))
                         .default_open(false)
                         .show(ui, |ui| {
-                            ui.add(
-                                egui::Label::new(egui::RichText::new(text).monospace().weak())
-                                    .extend(),
-                            );
+                            ui.add(line(egui::RichText::new(text).monospace().weak()));
                         });
                 }
             }

@@ -524,6 +524,30 @@ fn the_shader_window_shows_no_light_code_the_scene_does_not_use() {
 }
 
 #[test]
+fn the_shader_windows_long_lines_wrap_inside_it_or_scroll() {
+    let Some(mut harness) = editor() else { return };
+    harness.get_by_label("Shader…").click();
+    harness.run();
+    // The window's left edge and width: where its first line starts, and its default size.
+    let left = harness.get_by_label_contains("Pipeline key:").rect().left();
+    let right = left + 620.0;
+    let long_line = "Keep in sync with src/reference/shading.rs";
+    let wrapped = harness.get_by_label_contains(long_line).rect();
+    assert!(
+        wrapped.right() <= right,
+        "the code ends at {} inside a window ending at {right}",
+        wrapped.right()
+    );
+    harness.get_by_label("Wrap long lines").click();
+    harness.run();
+    let running_on = harness.get_by_label_contains(long_line).rect();
+    assert!(
+        running_on.right() > right && running_on.height() < wrapped.height(),
+        "unwrapped, the lines run on ({running_on:?} against {wrapped:?})"
+    );
+}
+
+#[test]
 fn the_other_shader_files_reload_too_and_their_errors_name_them() {
     let Some(mut harness) = editor() else { return };
     // A light cube in the middle of the view.

@@ -147,6 +147,23 @@ fn ogre_dropdown_sets_the_triplet() {
 }
 
 #[test]
+fn the_range_shows_one_value_in_the_frame_it_is_dragged() {
+    let Some(mut harness) = editor() else { return };
+    select(&mut harness, "Point light 1");
+    // A drag is a run of frames, each with a new value: look at the frame a value arrives
+    // in, where the caption was once a frame behind the slider (450.0 against 400.0).
+    for value in [400.0, 450.0, 460.0] {
+        harness
+            .get_by_role_and_label(Role::Slider, "Range")
+            .set_value_accesskit(value);
+        harness.step();
+        let captions = harness.query_all_by_label_contains("Rated range").count();
+        assert_eq!(captions, 1, "the range is said once");
+        harness.get_by_label_contains(&format!("Rated range {value:.1} units"));
+    }
+}
+
+#[test]
 fn inner_cutoff_pushes_the_outer() {
     let Some(mut harness) = editor() else { return };
     select(&mut harness, "Flashlight");

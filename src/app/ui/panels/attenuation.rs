@@ -4,6 +4,9 @@
 //! slider (the foundation's coefficients for any range: a monotone curve through the table,
 //! the 4.5/d and 75/d² rule beyond it), or the three terms themselves; a plot shows F_att
 //! over distance with the rated range marked (where F_att falls to the table's threshold).
+//! The range shows once, as the slider reads it: the caption and the plot show the same
+//! value in the same frame. The plot's distance axis is logarithmic and the same for every
+//! light (0.1 to 10 000 units), so two rows of the table look as far apart as they reach.
 
 use egui::{ComboBox, Slider, Ui};
 
@@ -16,6 +19,16 @@ use crate::scene::{ATTENUATION_TERM, Attenuation};
 /// The range slider's distances, in world units (the Ogre3D table spans 7 to 3250).
 const RANGE_SLIDER: (f64, f64) = (1.0, 5000.0);
 
+/// The rated range of `a`: where F_att falls to the table's threshold.
+fn rated_of(a: &Attenuation) -> f64 {
+    rated_range(
+        f64::from(a.constant),
+        f64::from(a.linear),
+        f64::from(a.quadratic),
+        DEFAULT_THRESHOLD,
+    )
+}
+
 /// The attenuation editor: table rows, range slider, terms and plot.
 pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
     ui.separator();
@@ -24,17 +37,14 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
         ui,
         "F_att = 1 / (Kc + Kl·d + Kq·d²), d the distance in world units",
     );
-    let rated = rated_range(
-        f64::from(a.constant),
-        f64::from(a.linear),
-        f64::from(a.quadratic),
-        DEFAULT_THRESHOLD,
-    );
+    let rated = rated_of(a);
     // Table values pass through f32 when set, so compare them as f32.
     let row_now = OGRE_TABLE.iter().find(|r| {
         (r.constant as f32, r.linear as f32, r.quadratic as f32)
             == (a.constant, a.linear, a.quadratic)
     });
+    // The range the slider shows this frame, unless a term typed after it changed the light.
+    let mut shown_range = None;
     grid(ui, "attenuation", |ui| {
         let label = ui.label("Ogre3D range");
         let reach = |r: &crate::attenuation::OgreRow| {
@@ -95,6 +105,7 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
             *a = Attenuation::new(c as f32, l as f32, q as f32);
             ui.data_mut(|d| d.insert_temp(id, range));
         }
+        let after_slider = *a;
         drag_row(
             ui,
             "Kc (constant)",
@@ -110,9 +121,13 @@ pub fn ui(ui: &mut Ui, a: &mut Attenuation) {
             0.0005,
             &ATTENUATION_TERM,
         );
+        if *a == after_slider && rated_of(a).is_finite() {
+            shown_range = Some(range);
+        }
     });
-    rated_note(ui, rated);
-    plot_ui(ui, a, rated);
+    let range = shown_range.unwrap_or_else(|| rated_of(a));
+    rated_note(ui, range);
+    plot_ui(ui, a, range);
 }
 
 /// What the rated range is, in one sentence.
@@ -134,45 +149,133 @@ fn rated_note(ui: &mut Ui, rated: f64) {
     }
 }
 
-fn plot_ui(ui: &mut Ui, a: &Attenuation, rated: f64) {
-    let max_d = if rated.is_finite() {
-        (rated * 1.6).max(5.0)
-    } else {
-        100.0
-    };
+/// The plot's distances, as log10 of world units: the same axis for every light.
+pub const DISTANCE_DECADES: (f64, f64) = (-1.0, 4.0);
+
+/// F_att of `a` over the plot's distances: (log10 d, F_att) pairs.
+#[must_use]
+pub fn curve(a: &Attenuation) -> Vec<[f64; 2]> {
     let (c, l, q) = (
         f64::from(a.constant),
         f64::from(a.linear),
         f64::from(a.quadratic),
     );
-    let points: Vec<[f64; 2]> = (0..=200)
+    let (lo, hi) = DISTANCE_DECADES;
+    (0..=250)
         .map(|i| {
-            let d = max_d * f64::from(i) / 200.0;
-            [d, f_att(c, l, q, d).min(1.5)]
+            let x = lo + (hi - lo) * f64::from(i) / 250.0;
+            [x, f_att(c, l, q, 10_f64.powf(x)).min(1.5)]
         })
-        .collect();
+        .collect()
+}
+
+/// A distance tick's label: the distance at log10 `x`, as written ("0.1", "10", "1000").
+#[must_use]
+pub fn distance_label(x: f64) -> String {
+    let d = 10_f64.powf(x);
+    if d >= 1.0 {
+        format!("{d:.0}")
+    } else {
+        format!("{d:.1}")
+    }
+}
+
+/// The distance axis's marks: a labelled one at every decade, small ones at 2 to 9 of it.
+#[expect(
+    clippy::needless_pass_by_value,
+    reason = "egui_plot's grid spacer takes its input by value"
+)]
+fn distance_marks(input: egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    let mut marks = Vec::new();
+    for decade in (lo.floor() as i32)..=(hi.ceil() as i32) {
+        for k in 1..10 {
+            let value = f64::from(decade) + f64::from(k).log10();
+            if value >= lo && value <= hi {
+                let step_size = if k == 1 { 1.0 } else { 0.1 };
+                marks.push(egui_plot::GridMark { value, step_size });
+            }
+        }
+    }
+    marks
+}
+
+fn plot_ui(ui: &mut Ui, a: &Attenuation, range: f64) {
+    let (lo, hi) = DISTANCE_DECADES;
     egui_plot::Plot::new(ui.scope_id().with("attenuation_plot"))
         .height(130.0)
         .width(ui.available_width() - 8.0)
         .allow_scroll(false)
         .allow_drag(false)
         .allow_zoom(false)
-        .x_axis_label("distance (world units)")
+        .allow_boxed_zoom(false)
         .y_axis_label("F_att")
+        .x_grid_spacer(distance_marks)
+        // The decades' labels are short ("1000"): shown down to 24 points apart (egui_plot
+        // hides x labels closer than 60, which in a side panel hid them all).
+        .custom_x_axes(vec![
+            egui_plot::AxisHints::new_x()
+                .label("distance (world units, log)")
+                .label_spacing(24.0..=40.0)
+                .formatter(|mark, _| {
+                    if mark.step_size >= 1.0 {
+                        distance_label(mark.value)
+                    } else {
+                        String::new()
+                    }
+                }),
+        ])
+        .include_x(lo)
+        .include_x(hi)
         .include_y(0.0)
         .include_y(1.0)
-        .legend(egui_plot::Legend::default())
+        // Bottom left is where no curve goes (F_att is near 1 close to the light).
+        .legend(egui_plot::Legend::default().position(egui_plot::Corner::LeftBottom))
         .show(ui, |plot| {
-            plot.line(egui_plot::Line::new("F_att", points).allow_band(false));
+            plot.line(egui_plot::Line::new("F_att", curve(a)).allow_band(false));
             plot.hline(egui_plot::HLine::new(
                 format!("threshold 1/{:.1}", 1.0 / DEFAULT_THRESHOLD),
                 DEFAULT_THRESHOLD,
             ));
-            if rated.is_finite() {
+            if range.is_finite() {
                 plot.vline(egui_plot::VLine::new(
-                    format!("rated range {rated:.1} units"),
-                    rated,
+                    format!("rated range {range:.1} units"),
+                    range.log10(),
                 ));
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Where a curve falls through F_att = 0.5 (log10 of the distance).
+    fn half_way(points: &[[f64; 2]]) -> f64 {
+        points
+            .iter()
+            .find(|p| p[1] < 0.5)
+            .map_or(f64::INFINITY, |p| p[0])
+    }
+
+    #[test]
+    fn the_table_rows_fall_off_where_they_reach_on_one_axis() {
+        let row = |d: f64| {
+            let r = OGRE_TABLE
+                .iter()
+                .find(|r| r.distance == d)
+                .expect("a row");
+            Attenuation::new(r.constant as f32, r.linear as f32, r.quadratic as f32)
+        };
+        let (near, far) = (curve(&row(7.0)), curve(&row(3250.0)));
+        assert_eq!(near[0][0], far[0][0], "one axis for every light");
+        let apart = half_way(&far) - half_way(&near);
+        assert!(apart > 2.0, "7 and 3250 fall off {apart} decades apart");
+    }
+
+    #[test]
+    fn the_distance_axis_reads_in_units_at_every_decade() {
+        let labels: Vec<String> = (-1..=4).map(|x| distance_label(f64::from(x))).collect();
+        assert_eq!(labels, ["0.1", "1", "10", "100", "1000", "10000"]);
+    }
 }
