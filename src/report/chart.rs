@@ -31,10 +31,15 @@ pub fn draw(report: &Report) -> Result<image::RgbaImage, String> {
 }
 
 /// Where each label goes (its top-left corner, pixels): right of its point, moved down until
-/// it overlaps no label placed before it. `sizes` are the labels' widths and heights.
+/// it overlaps no label placed before it and no point. `sizes` are the labels' widths and
+/// heights.
 #[must_use]
 pub fn label_positions(points: &[(i32, i32)], sizes: &[(i32, i32)]) -> Vec<(i32, i32)> {
-    let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+    // The points' dots (radius 5) are in the way too.
+    let mut placed: Vec<(i32, i32, i32, i32)> = points
+        .iter()
+        .map(|&(x, y)| (x - 6, y - 6, 12, 12))
+        .collect();
     let mut out = Vec::with_capacity(points.len());
     for (&(x, y), &(w, h)) in points.iter().zip(sizes) {
         let mut at = (x + 8, y - h / 2);
@@ -125,11 +130,20 @@ fn draw_into(
     let sizes: Vec<(i32, i32)> = rows
         .iter()
         .map(|r| {
-            root.estimate_text_size(&r.label, &label_font)
-                .map_or((8 * r.label.len() as i32, 14), |(w, h)| (w as i32, h as i32))
+            // The estimate is of the glyphs alone: add the line's leading and a gap.
+            let (w, h) = root
+                .estimate_text_size(&r.label, &label_font)
+                .map_or((8 * r.label.len() as i32, 14), |(w, h)| {
+                    (w as i32, h as i32)
+                });
+            (w + 6, h.max(13) + 3)
         })
         .collect();
-    for ((r, &point), at) in rows.iter().zip(&points).zip(label_positions(&points, &sizes)) {
+    for ((r, &point), at) in rows
+        .iter()
+        .zip(&points)
+        .zip(label_positions(&points, &sizes))
+    {
         if at.1 - point.1 > 12 {
             root.draw(&PathElement::new(
                 vec![point, (at.0 - 2, at.1 + 6)],
@@ -170,6 +184,19 @@ mod tests {
                 assert!(apart, "labels {j} and {i} overlap: {at:?}");
             }
         }
-        assert_eq!(at[3], (408, 193), "a label with room stays beside its point");
+        assert_eq!(
+            at[3],
+            (408, 193),
+            "a label with room stays beside its point"
+        );
+        for (i, a) in at.iter().enumerate() {
+            for &(x, y) in &points {
+                let on = x + 6 > a.0
+                    && x - 6 < a.0 + sizes[i].0
+                    && y + 6 > a.1
+                    && y - 6 < a.1 + sizes[i].1;
+                assert!(!on, "label {i} covers the point at ({x}, {y})");
+            }
+        }
     }
 }

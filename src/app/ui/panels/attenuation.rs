@@ -261,10 +261,7 @@ mod tests {
     #[test]
     fn the_table_rows_fall_off_where_they_reach_on_one_axis() {
         let row = |d: f64| {
-            let r = OGRE_TABLE
-                .iter()
-                .find(|r| r.distance == d)
-                .expect("a row");
+            let r = OGRE_TABLE.iter().find(|r| r.distance == d).expect("a row");
             Attenuation::new(r.constant as f32, r.linear as f32, r.quadratic as f32)
         };
         let (near, far) = (curve(&row(7.0)), curve(&row(3250.0)));
