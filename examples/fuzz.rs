@@ -1,4 +1,4 @@
-//! The long fuzzing run: `cargo run --release --example fuzz -- [--minutes M] [--target preset|image|both]`.
+//! The long fuzzing run: `cargo run --release --features tools --example fuzz -- [--minutes M] [--target preset|image|both]`.
 //!
 //! Splits the time between the targets, prints executions, corpus size, distinct outcomes,
 //! the slowest input and any crash; crashing inputs are written to `target/fuzz-crashes/`.

@@ -1,5 +1,5 @@
 //! Writes `presets/many_lights.ron`: 128 small lamps over a 20×20 field of containers, to
-//! measure light culling by reach. Reproducible: `cargo run --example make_many_lights`.
+//! measure light culling by reach. Reproducible: `cargo run --features tools --example make_many_lights`.
 //!
 //! Quadratic fall-off has a long tail: a lamp of Ogre3D range 7 and brightness 1 still gives
 //! half an 8-bit step 22 units away, and a hundred such tails add up to several steps. Culling

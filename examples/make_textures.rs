@@ -7,7 +7,7 @@
 //! - `container_emission.png` (512×512): green circuit traces over the wood, black elsewhere.
 //!
 //! Everything is procedural (hashed value noise), so the images are reproducible:
-//! `cargo run --example make_textures`. The layout is described in normalised coordinates
+//! `cargo run --features tools --example make_textures`. The layout is described in normalised coordinates
 //! (0..1 across the image), which is why the 500×500 specular map lines up with the 512×512
 //! diffuse map when both are sampled with the same uv.
 

@@ -1,5 +1,5 @@
 //! A/B timing of two lighting templates on the same scene, interleaved to cancel the noise of
-//! a shared machine: `cargo run --release --example shader_ab -- A.wgsl B.wgsl [PRESET]
+//! a shared machine: `cargo run --release --features tools --example shader_ab -- A.wgsl B.wgsl [PRESET]
 //! [--size WxH] [--frames N] [--rounds R] [--points N] [--a-unoptimized]`. Prints each round's median GPU time
 //! and the median over rounds for each template. A development tool; timings, not tests.
 

@@ -7,7 +7,7 @@
 //! and any panic is caught and kept. As a stand-in for coverage, each outcome is reduced to a
 //! signature (the error's kind and the fields it names); an input with a new signature joins
 //! the corpus. `tests/fuzz.rs` runs a bounded number of cases in `cargo test`;
-//! `cargo run --release --example fuzz -- --minutes 10` runs for longer.
+//! `cargo run --release --features tools --example fuzz -- --minutes 10` runs for longer.
 
 use std::collections::HashSet;
 use std::panic::{AssertUnwindSafe, catch_unwind};

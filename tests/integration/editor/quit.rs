@@ -98,7 +98,7 @@ fn quitting_while_every_helper_runs_stops_them_all() {
 /// The editor in a small window (the quits make many).
 fn small_editor() -> Harness<'static, LightlabApp> {
     let mut harness = Harness::builder()
-        .with_size(egui::vec2(800.0, 500.0))
+        .with_size(egui::vec2(640.0, 400.0))
         .with_max_steps(8)
         .wgpu()
         .build_eframe(|cc| {
