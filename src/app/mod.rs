@@ -49,6 +49,9 @@ pub struct AppOptions {
     pub data_dir: Option<PathBuf>,
     /// Native file dialogs (true), the path field (false), or decide by the desktop (None).
     pub native_dialogs: Option<bool>,
+    /// Draw every pipeline first on a private device (true; see `render::warm`), never
+    /// (false), or where the adapter is a CPU device (None).
+    pub warm_pipelines: Option<bool>,
 }
 
 impl std::fmt::Debug for LightlabApp {
@@ -127,6 +130,11 @@ impl LightlabApp {
             AppOptions {
                 data_dir,
                 native_dialogs: None,
+                // `LIGHTLAB_WARM_PIPELINES=0` turns the warmer off (to measure what it buys),
+                // `=1` on for any adapter.
+                warm_pipelines: std::env::var("LIGHTLAB_WARM_PIPELINES")
+                    .ok()
+                    .map(|v| v != "0"),
             },
         )
     }
@@ -140,7 +148,7 @@ impl LightlabApp {
         let frame = cc
             .wgpu_render_state
             .as_ref()
-            .map(|rs| Viewport::new(rs, &cc.egui_ctx));
+            .map(|rs| Viewport::new(rs, &cc.egui_ctx, options.warm_pipelines));
         let mut app = Self::assemble(Editor::restored(session), frame, files);
         for m in messages.all() {
             app.editor.messages.push(m.level, m.text.clone());
@@ -435,12 +443,14 @@ impl LightlabApp {
     /// A smoke run's step: its edit is made before the viewport renders, as a slider's is.
     fn smoke_step(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
         if let (Some(smoke), Some(v)) = (&mut self.ui.smoke, &mut self.viewport.frame) {
-            let step = smoke.step(
-                ctx,
-                (v.frames_rendered, v.readings, v.last_frame_time),
-                v.size(),
-                self.editor.scene(),
-            );
+            let stats = ui::smoke::FrameStats {
+                rendered: v.frames_rendered,
+                readings: v.readings,
+                last: v.last_frame_time,
+                size: v.size(),
+                idle: v.renderer.background_idle() && !v.priming.busy,
+            };
+            let step = smoke.step(ctx, stats, &self.editor);
             if step.render {
                 v.request();
             }
@@ -452,12 +462,20 @@ impl LightlabApp {
 impl eframe::App for LightlabApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        // What this frame draws: everything, unless a smoke run measures a part alone.
+        let parts = self
+            .ui
+            .smoke
+            .as_ref()
+            .map_or(ui::smoke::Parts::ALL, ui::smoke::Smoke::parts);
         let mut actions = Vec::new();
         self.ui.close_request(&ctx, &self.editor, &mut actions);
         ui::shortcuts::pressed(&ctx, &mut actions);
         self.files.poll(&ctx, &mut self.editor, &mut actions);
-        self.ui
-            .side_panels(ui, &self.editor, &self.viewport, &mut actions);
+        if parts.panels {
+            self.ui
+                .side_panels(ui, &self.editor, &self.viewport, &mut actions);
+        }
         self.smoke_step(&ctx, &mut actions);
         self.apply_all(actions);
         // A drag or a typed value is one undo step: it ends when the pointer is up and no
@@ -470,6 +488,9 @@ impl eframe::App for LightlabApp {
 
         let mut later = Vec::new();
         egui::CentralPanel::no_frame().show(ui, |ui| {
+            if !parts.viewport {
+                return;
+            }
             let mut moved = Vec::new();
             let input = self.viewport.input(ui, &self.editor, &mut moved);
             // The view or light the pointer moved is drawn in this very frame.
@@ -484,7 +505,7 @@ impl eframe::App for LightlabApp {
                 ui,
                 &input,
                 &mut self.editor,
-                banner.as_deref(),
+                (banner.as_deref(), parts.overlays),
                 in_gesture,
                 &mut later,
             );

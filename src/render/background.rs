@@ -181,7 +181,8 @@ impl Resources {
         let sources = {
             let p = self.pipelines();
             if let Some(cached) = p.cached_lighting(key) {
-                return Ok(Some(cached));
+                // Built; where its first draw would compile, only once the warmer drew it.
+                return Ok(self.drawable(key).then_some(cached));
             }
             Arc::clone(&p.sources)
         };
@@ -213,18 +214,28 @@ impl Renderer {
         self.res.background().wake = wake;
     }
 
-    /// Whether builds finished since the last call (the frame on screen may have been drawn
-    /// with the general shader: draw it again).
+    /// Whether builds (or warmed pipelines) finished since the last call (the frame on
+    /// screen may have been drawn with the general shader: draw it again).
     pub fn take_background_ready(&mut self) -> bool {
         self.res.collect_background();
-        std::mem::take(&mut self.res.background().ready) > 0
+        let warmed = self
+            .res
+            .warmer()
+            .as_ref()
+            .map_or(0, super::warm::Warmer::take_finished);
+        std::mem::take(&mut self.res.background().ready) + warmed > 0
     }
 
-    /// Whether no build is queued or running.
+    /// Whether no build is queued or running, and nothing is being made ready to draw.
     #[must_use]
     pub fn background_idle(&self) -> bool {
         self.res.collect_background();
         self.res.background().queued.is_empty()
+            && self
+                .res
+                .warmer()
+                .as_ref()
+                .is_none_or(super::warm::Warmer::idle)
     }
 
     /// Pipelines built in the background so far.
@@ -234,14 +245,18 @@ impl Renderer {
     }
 
     /// Queues the general pipelines a viewport into `target` falls back on (its sample count
-    /// and MSAA 1, opaque and additive) for `scene`'s output, so the first structural edit
-    /// or gesture already has them.
-    pub fn prewarm_general(&mut self, scene: &super::Scene, target: &super::RenderTarget) {
+    /// and MSAA 1, opaque and additive, both outputs), so the first structural edit, gesture
+    /// or change of output already has them.
+    pub fn prewarm_general(&mut self, target: &super::RenderTarget) {
         if !self.background_builds {
             return;
         }
-        let srgb = scene.render.output == crate::scene::OutputEncoding::GammaCorrect;
-        for samples in [target.samples, 1] {
+        for (samples, srgb) in [
+            (target.samples, false),
+            (target.samples, true),
+            (1, false),
+            (1, true),
+        ] {
             for additive in [false, true] {
                 let key = PipelineKey {
                     shader: super::ShaderKey {

@@ -24,6 +24,7 @@ pub mod shader;
 pub mod supersample;
 pub mod target;
 pub mod texture;
+pub mod warm;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -461,17 +462,18 @@ impl Renderer {
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
         if self.reshade_edits {
-            return self.render_reshaded(scene, target);
+            self.render_reshaded(scene, target)
+        } else {
+            let mut encoder =
+                self.res
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("lightlab frame"),
+                    });
+            let info = self.encode(scene, target, &mut encoder, DMat4::IDENTITY, None, None);
+            self.res.queue.submit([encoder.finish()]);
+            info
         }
-        let mut encoder = self
-            .res
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("lightlab frame"),
-            });
-        let info = self.encode(scene, target, &mut encoder, DMat4::IDENTITY, None, None)?;
-        self.res.queue.submit([encoder.finish()]);
-        Ok(info)
     }
 
     /// Records the frame of `scene` into `encoder`. `tile` restricts the projection to a
@@ -533,8 +535,10 @@ impl Renderer {
         let (grouped, draws, blocks) = if let Some(drawn) = queued {
             drawn
         } else {
-            // Some pipeline is being built: the general shader draws this frame when it is
-            // ready, else the frame builds what it needs.
+            // Some pipeline is being built (or made ready to draw): the general shader draws
+            // this frame when it is ready, else the frame builds what it needs.
+            self.res
+                .request_warm(scene, self.asset_dir.clone(), shape.samples);
             let general = PipelineKey {
                 shader: ShaderKey {
                     probe: self.probe,

@@ -259,6 +259,20 @@ impl Pipelines {
         self.lighting.get(key).cloned()
     }
 
+    /// Every lighting pipeline's key in the cache.
+    #[must_use]
+    pub fn keys(&self) -> std::collections::HashSet<PipelineKey> {
+        self.lighting.keys().copied().collect()
+    }
+
+    /// Other shader files, taken as they are (checked where they were loaded): the cache
+    /// starts empty.
+    pub fn replace_sources(&mut self, sources: Arc<ShaderSources>) {
+        self.sources = sources;
+        self.lighting.clear();
+        self.cubes.clear();
+    }
+
     /// Adds a pipeline built elsewhere (on the background worker) to the cache.
     pub fn insert_lighting(&mut self, key: PipelineKey, pipeline: Arc<LightingPipeline>) {
         self.lighting.insert(key, pipeline);

@@ -201,11 +201,43 @@ impl Renderer {
                 self.reshade.cache = None;
                 return self.render_full(&s, target);
             };
+            if !self.additive_ready(&s, light, target, format) {
+                // Its pipeline would compile at its first draw: whole frames until it is
+                // ready (the edit still shows, at a whole frame's cost).
+                return self.render_full(&s, target);
+            }
             self.draw_base(&s, light, target, format)?;
             light
         };
         self.reshade.reshaded_frames += 1;
         self.draw_edited(&s, light, target, format)
+    }
+
+    /// Whether the pipeline that adds `light` alone can be drawn without a compile at its
+    /// first draw (where the driver compiles then, once the warmer drew it); asks the warmer
+    /// for it if not. Built here if it is not cached (a build alone is quick).
+    fn additive_ready(
+        &mut self,
+        s: &Scene,
+        light: EditedLight,
+        target: &RenderTarget,
+        format: wgpu::TextureFormat,
+    ) -> bool {
+        let key = super::PipelineKey {
+            shader: super::ShaderKey {
+                probe: self.probe,
+                ..super::ShaderKey::for_scene(&alone(s, light), self.mode)
+            },
+            format,
+            samples: target.samples,
+            additive: true,
+        };
+        let ready = self.res.drawable(&key);
+        if !ready {
+            self.res
+                .request_warm(s, self.asset_dir.clone(), target.samples);
+        }
+        ready
     }
 
     /// A full frame (the scene is sanitized already; sanitizing again is idempotent).

@@ -13,7 +13,9 @@ use wgpu::util::DeviceExt;
 
 use super::background::Background;
 use super::pipeline::{LightingPipeline, PipelineKey, Pipelines, build_lighting};
+use super::shader::ShaderSources;
 use super::texture::TextureCache;
+use super::warm::Warmer;
 use super::{RenderError, gpu_types, wgpu};
 
 /// The device's long-lived objects.
@@ -29,6 +31,8 @@ pub struct Resources {
     pub(crate) sampler: wgpu::Sampler,
     pub(crate) vertices: wgpu::Buffer,
     background: Mutex<Background>,
+    /// Where the driver compiles at the first draw: the private device that draws first.
+    warmer: Mutex<Option<Warmer>>,
 }
 
 /// A lock that a panic elsewhere did not make unusable (the caches stay consistent: every
@@ -67,6 +71,7 @@ impl Resources {
             pipelines: Mutex::new(pipelines),
             textures: Mutex::new(TextureCache::default()),
             background: Mutex::new(Background::default()),
+            warmer: Mutex::new(None),
             device,
             queue,
             sample_counts,
@@ -108,6 +113,53 @@ impl Resources {
         lock(&self.background)
     }
 
+    /// The warmer, if the device has one.
+    pub(crate) fn warmer(&self) -> MutexGuard<'_, Option<Warmer>> {
+        lock(&self.warmer)
+    }
+
+    /// Draws every pipeline first on a private device of `adapter` (see `warm.rs`), starting
+    /// with the general pipeline of every output and sample count; `wake` is called when
+    /// something is ready.
+    pub fn warm_on(&self, adapter: &str, wake: Option<Arc<dyn Fn() + Send + Sync>>) {
+        let sources = Arc::clone(&self.pipelines().sources);
+        let mut w = self.warmer();
+        if w.is_none() {
+            *w = Warmer::start(adapter, wake);
+            if let Some(w) = w.as_mut() {
+                w.request_general(&self.sample_counts, &sources);
+            }
+        }
+    }
+
+    /// Whether `key` may be drawn without a compile at its first draw: built, and drawn by
+    /// the warmer where there is one.
+    pub(crate) fn drawable(&self, key: &PipelineKey) -> bool {
+        self.warmer().as_ref().is_none_or(|w| w.is_ready(key))
+    }
+
+    /// Asks the warmer (if any) to make `scene`'s pipelines into targets of `samples` ready.
+    pub(crate) fn request_warm(
+        &self,
+        scene: &crate::scene::Scene,
+        dir: Option<std::path::PathBuf>,
+        samples: u32,
+    ) {
+        let sources = Arc::clone(&self.pipelines().sources);
+        if let Some(w) = self.warmer().as_mut() {
+            w.request(scene, dir, samples, &sources);
+        }
+    }
+
+    /// Uses `sources` (already checked elsewhere) if they are not the ones in use: the
+    /// warmer's device follows the viewport's hot reloads this way.
+    pub(crate) fn use_sources(&self, sources: &Arc<ShaderSources>) {
+        let mut p = self.pipelines();
+        if !Arc::ptr_eq(&p.sources, sources) && *p.sources != **sources {
+            p.replace_sources(Arc::clone(sources));
+        }
+    }
+
     /// The lighting pipeline of `key`, built now (outside the cache's lock) if it is not
     /// cached. A build from shader files replaced meanwhile (a hot reload) is used once and
     /// not cached.
@@ -137,6 +189,9 @@ impl Resources {
     /// what they need themselves.
     pub fn stop_background(&self) {
         self.background().stop();
+        if let Some(w) = self.warmer().as_mut() {
+            w.stop();
+        }
     }
 
     /// Whether the background builder was stopped (no worker runs, none will start).

@@ -577,7 +577,7 @@ fn a_pipeline_built_in_the_background_is_used_once_ready() {
         ShaderMode::Specialized,
         "nothing to fall back on yet"
     );
-    renderer.prewarm_general(&scene, &target);
+    renderer.prewarm_general(&target);
     let wait = |r: &mut lightlab::render::Renderer| {
         let start = std::time::Instant::now();
         while !r.background_idle() {
@@ -644,4 +644,60 @@ fn the_background_is_the_references_byte_even_on_a_tie() {
             assert!(actual.pixels().all(|p| p == actual.get_pixel(0, 0)));
         }
     }
+}
+
+/// Where the driver compiles at the first draw, a pipeline is drawn with only once the
+/// warmer drew it on its private device: until then the general pipeline draws, then the
+/// specialised one, one step apart at most; and both first draws stay as cheap as a frame.
+#[test]
+fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
+    let Some(shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let device = shared.gpu.device.clone();
+    let queue = shared.gpu.queue.clone();
+    let adapter = shared.gpu.info.name.clone();
+    let mut renderer = shared.gpu.renderer();
+    drop(shared);
+    renderer.build_in_background(None);
+    renderer.resources().warm_on(&adapter, None);
+    let wait = |r: &mut lightlab::render::Renderer| {
+        let start = std::time::Instant::now();
+        while !r.background_idle() {
+            assert!(start.elapsed().as_secs() < 300, "the warmer finished");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+    };
+    let target = lightlab::render::RenderTarget::new(
+        &device,
+        w,
+        h,
+        4,
+        lightlab::render::TargetKind::Display,
+    );
+    // The first frame builds what it needs; the warmer makes the general pipelines ready.
+    let scene = default_scene();
+    renderer.render(&scene, &target).expect("first frame");
+    renderer.prewarm_general(&target);
+    wait(&mut renderer);
+    let mut edited = scene.clone();
+    for k in 0..2 {
+        let mut lamp = edited.point_lights[0].clone();
+        lamp.position = [0.5 + k as f32, -1.0, -2.0];
+        edited.point_lights.push(lamp);
+    }
+    let during = renderer
+        .render(&edited, &target)
+        .expect("a frame during the swap");
+    assert_eq!(during.key.shader.mode, ShaderMode::General, "not ready yet");
+    let general = target.read_rgba8(&device, &queue).expect("read");
+    wait(&mut renderer);
+    assert!(renderer.take_background_ready(), "the warmer says so");
+    let after = renderer
+        .render(&edited, &target)
+        .expect("the swapped frame");
+    assert_eq!(after.key.shader.mode, ShaderMode::Specialized);
+    assert_eq!(after.key.shader.point_lights, 6);
+    let specialised = target.read_rgba8(&device, &queue).expect("read");
+    let step = max_step(&general, &specialised);
+    assert!(step <= 1, "the swap changed the picture by {step} steps");
 }

@@ -80,20 +80,55 @@ fn the_editor_window_shows_the_lit_containers() {
         .lines()
         .find_map(|l| l.strip_prefix("smoke-json: "))
         .unwrap_or_else(|| panic!("no smoke-json line in {stdout}"));
+    check_smoke_figures(json);
+    assert_lit_wood(&capture);
+}
+
+/// Every figure of the smoke run's JSON is there and positive.
+fn check_smoke_figures(json: &str) {
     let figures: serde_json::Value = serde_json::from_str(json).expect("json");
+    let positive = |what: String, v: &serde_json::Value| {
+        let v = v.as_f64().unwrap_or(-1.0);
+        assert!(v > 0.0 && v.is_finite(), "{what} = {v} in {json}");
+    };
     for key in [
         "first_frame_ms",
         "window_frame_ms",
         "window_frame_ms_without_scene",
+        "window_frame_ms_floor",
+        "ready_ms",
         "scene_ms",
-        "drag_updates_per_s",
         "longest_frame_ms_after_add_light",
     ] {
-        let v = figures[key].as_f64().unwrap_or(-1.0);
-        assert!(v > 0.0 && v.is_finite(), "{key} = {v} in {json}");
+        positive(key.to_owned(), &figures[key]);
     }
-
-    assert_lit_wood(&capture);
+    for part in ["floor", "panels", "panels_and_viewport", "everything"] {
+        positive(
+            format!("part {part}"),
+            &figures["window_frame_ms_parts"][part],
+        );
+    }
+    for drag in ["slider", "gizmo", "camera"] {
+        positive(format!("{drag} drag"), &figures["drag_updates_per_s"][drag]);
+    }
+    let after = figures["longest_frame_ms_after"]
+        .as_object()
+        .expect("longest frames after each action");
+    for action in [
+        "add point",
+        "add spot",
+        "duplicate",
+        "remove",
+        "gamma-correct",
+        "debug normals",
+        "msaa 1",
+        "msaa 4",
+        "preset load",
+        "open compare",
+        "open shader",
+    ] {
+        positive(format!("after {action}"), &after[action]);
+    }
 }
 
 fn bench_with_window(display: &str) -> std::process::Output {
@@ -102,6 +137,8 @@ fn bench_with_window(display: &str) -> std::process::Output {
             "bench", "--config", "edit one", "--size", "64x48", "--frames", "1",
         ])
         .args(["--window", "900x600", "--json"])
+        // The frames and drags only: the test above follows every action.
+        .env("LIGHTLAB_SMOKE_ACTIONS", "0")
         .env("DISPLAY", format!(":{display}"))
         .env_remove("WAYLAND_DISPLAY")
         .output()
@@ -121,7 +158,7 @@ fn check_window_figures(bench: &std::process::Output) {
         .find(|v| v["configuration"] == "editor window (smoke)")
         .unwrap_or_else(|| panic!("no window figures in {bench_out}"));
     assert!(
-        window_line["window"]["drag_updates_per_s"]
+        window_line["window"]["drag_updates_per_s"]["slider"]
             .as_f64()
             .unwrap_or(0.0)
             > 0.0

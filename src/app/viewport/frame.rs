@@ -125,6 +125,8 @@ pub struct Viewport {
     needs_render: bool,
     /// Whether the frame on screen was drawn (in part) with the general shader.
     drawn_with_fallback: bool,
+    /// The general pipelines drawn once while idle (see `Renderer::prime_general`).
+    pub priming: Priming,
     /// Where the frame was last shown, in points.
     pub shown_rect: Option<egui::Rect>,
     /// The scene of the frame on screen.
@@ -156,6 +158,14 @@ pub struct Viewport {
     fallback: Option<Fallback>,
 }
 
+/// The general pipelines the viewport drew once while idle (see `Renderer::prime_general`).
+#[derive(Debug, Default)]
+pub struct Priming {
+    done: std::collections::HashSet<crate::render::pipeline::PipelineKey>,
+    /// This frame drew one of them (more may follow).
+    pub busy: bool,
+}
+
 impl std::fmt::Debug for Viewport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Viewport")
@@ -166,8 +176,14 @@ impl std::fmt::Debug for Viewport {
 
 impl Viewport {
     /// A viewport on eframe's device; `ctx` is repainted when a background build is ready.
+    /// `warm`: draw every pipeline first on a private device (see `render::warm`); None: where
+    /// the adapter is a CPU device, which compiles at the first draw.
     #[must_use]
-    pub fn new(render_state: &egui_wgpu::RenderState, ctx: &egui::Context) -> Self {
+    pub fn new(
+        render_state: &egui_wgpu::RenderState,
+        ctx: &egui::Context,
+        warm: Option<bool>,
+    ) -> Self {
         crate::render::headless::install_error_handler(&render_state.device);
         let lost = Arc::new(Mutex::new(None));
         let flag = Arc::clone(&lost);
@@ -187,7 +203,12 @@ impl Viewport {
         renderer.reshade_edits = true;
         // A structural edit draws with the general shader while its pipeline builds.
         let wake = ctx.clone();
-        renderer.build_in_background(Some(Arc::new(move || wake.request_repaint())));
+        let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(move || wake.request_repaint());
+        renderer.build_in_background(Some(Arc::clone(&wake)));
+        let info = render_state.adapter.get_info();
+        if warm.unwrap_or(info.device_type == wgpu::DeviceType::Cpu) {
+            renderer.resources().warm_on(&info.name, Some(wake));
+        }
         Compositor::install(render_state);
         Self {
             render_state: render_state.clone(),
@@ -202,6 +223,7 @@ impl Viewport {
             needs_render: true,
             shown_rect: None,
             drawn_with_fallback: false,
+            priming: Priming::default(),
             drawn: None,
             adapter: crate::render::headless::describe(&render_state.adapter.get_info()),
             frames_rendered: 0,
@@ -429,7 +451,17 @@ impl Viewport {
         }
         if new_target && let Some(shown) = &self.target {
             // After the frame, so the first frame does not share the CPU with these builds.
-            self.renderer.prewarm_general(scene, &shown.target);
+            self.renderer.prewarm_general(&shown.target);
+        }
+        let idle = !gesture && !stale && !ui.ctx().input(|i| i.pointer.any_down());
+        let p = &mut self.priming;
+        p.busy = idle
+            && self
+                .renderer
+                .prime_general(scene, &[samples, 1], &mut p.done);
+        if p.busy {
+            // One a frame, until every fallback is drawn once.
+            ui.ctx().request_repaint();
         }
         if self.timer.pending() {
             // The reading arrives on a later frame.

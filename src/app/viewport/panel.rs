@@ -70,14 +70,15 @@ impl Panel {
     }
 
     /// Draws the frame (rendering it when something changed) and what goes over it: A of a
-    /// comparison, the helpers, the legend, the gizmo, the overlay. `banner` is a shader error
-    /// to show; `in_gesture` says a scripted drag is going on (the smoke run's).
+    /// comparison, the helpers, the legend, the gizmo, the overlay (`overlays`: whether to,
+    /// and `banner`, a shader error to show); `in_gesture` says a scripted drag is going on
+    /// (the smoke run's).
     pub fn paint(
         &mut self,
         ui: &mut egui::Ui,
         input: &Input,
         editor: &mut Editor,
-        banner: Option<&str>,
+        (banner, overlays): (Option<&str>, bool),
         in_gesture: bool,
         actions: &mut Vec<Action>,
     ) {
@@ -113,6 +114,9 @@ impl Panel {
         }
         if let Some(e) = banner {
             overlay::shader_banner(ui.painter(), rect, e);
+        }
+        if !overlays {
+            return;
         }
         let view = View {
             camera: &scene.camera,

@@ -276,12 +276,26 @@ fn showing_any_control_never_edits_the_scene() {
             .apply(lightlab::app::Action::OpenBuiltin(preset.name));
         harness.run();
         let scene = harness.state().scene().clone();
+        // Of many lights of a kind (many_lights has 128 lamps), the first few and the last:
+        // their editors are the same; clicking all 128 took 40 s of the suite.
+        let sample = |names: Vec<String>| {
+            let n = names.len();
+            names
+                .into_iter()
+                .enumerate()
+                .filter(move |(i, _)| *i < 4 || *i + 1 == n)
+                .map(|(_, name)| name)
+        };
         let lights: Vec<String> = scene
             .directional_light
             .iter()
             .map(|l| l.name.clone())
-            .chain(scene.point_lights.iter().map(|l| l.name.clone()))
-            .chain(scene.spot_lights.iter().map(|l| l.name.clone()))
+            .chain(sample(
+                scene.point_lights.iter().map(|l| l.name.clone()).collect(),
+            ))
+            .chain(sample(
+                scene.spot_lights.iter().map(|l| l.name.clone()).collect(),
+            ))
             .collect();
         for name in lights {
             if let Some(node) = harness

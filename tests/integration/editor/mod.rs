@@ -49,6 +49,9 @@ fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, 
                 AppOptions {
                     data_dir,
                     native_dialogs: Some(false),
+                    // Frames drawn with the pipelines a test expects, at once (the warmer
+                    // has tests of its own, and the quit stress runs with it).
+                    warm_pipelines: Some(false),
                 },
             )
         });

@@ -10,12 +10,13 @@ use lightlab::app::{Action, LightlabApp};
 
 use super::{editor, scratch};
 
-/// How many quits the test makes (`LIGHTLAB_QUIT_STRESS` overrides).
+/// How many quits the test makes: 40, or `LIGHTLAB_QUIT_STRESS` (CI makes 200; each quit
+/// starts and stops a whole editor, 0.5 s here).
 fn quits() -> usize {
     std::env::var("LIGHTLAB_QUIT_STRESS")
         .ok()
         .and_then(|n| n.parse().ok())
-        .unwrap_or(200)
+        .unwrap_or(40)
 }
 
 /// A small deterministic generator (xorshift), so a failure names a reproducible moment.
@@ -107,6 +108,8 @@ fn small_editor() -> Harness<'static, LightlabApp> {
                 lightlab::app::AppOptions {
                     data_dir: None,
                     native_dialogs: Some(false),
+                    // On a CPU adapter: the warmer's private device compiling too.
+                    warm_pipelines: None,
                 },
             )
         });

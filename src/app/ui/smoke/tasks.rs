@@ -1,0 +1,236 @@
+//! The smoke run's script: what it measures, in order.
+//!
+//! 1. Once nothing waits to be built (the figure `ready_ms`), window frames drawing part of
+//!    the window: nothing (the floor: egui and presenting an
+//!    empty window), the panels, the panels and the viewport's last frame, everything; then
+//!    everything with a new scene frame each time (the steady frame).
+//! 2. Three drags, one edit a frame as a gesture: a slider (the first point light's diffuse
+//!    level), a gizmo handle (its position), the camera (the view turns).
+//! 3. Every action that may build something new, each followed until no pipeline waits (or
+//!    for at most 90 frames): the longest window frame after it is its figure.
+
+use crate::app::action::{Action, Decision, Window};
+use crate::app::document::LightId;
+use crate::scene::{Camera, DebugView, OutputEncoding, Scene};
+
+/// What a window frame draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "four independent switches, one per part of the window"
+)]
+pub struct Parts {
+    /// The side panels.
+    pub panels: bool,
+    /// The viewport's frame (its last one, unless `render_each`).
+    pub viewport: bool,
+    /// What goes over the viewport: helpers, gizmo, legend, the figures.
+    pub overlays: bool,
+    /// A new scene frame every window frame.
+    pub render_each: bool,
+}
+
+impl Parts {
+    /// The whole window, the scene rendered only when something changed.
+    pub const ALL: Self = Self {
+        panels: true,
+        viewport: true,
+        overlays: true,
+        render_each: false,
+    };
+    /// The empty window.
+    const NOTHING: Self = Self {
+        panels: false,
+        viewport: false,
+        overlays: false,
+        render_each: false,
+    };
+}
+
+/// A scripted drag.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Drag {
+    /// The first point light's diffuse level, up and down (the editor re-shades that light).
+    Slider,
+    /// The first point light moved along x, as its gizmo's arrow does.
+    Gizmo,
+    /// The view turned left and right (every frame a full one).
+    Camera,
+}
+
+impl Drag {
+    /// Its name in the figures.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Slider => "slider",
+            Self::Gizmo => "gizmo",
+            Self::Camera => "camera",
+        }
+    }
+
+    /// The edit on the drag's frame `k`, from the scene and view before the run.
+    #[must_use]
+    pub fn edit(self, scene: &Scene, view: &Camera, k: u64) -> Option<Action> {
+        let wave = (k as f32 * 0.3).sin();
+        match self {
+            Self::Slider => {
+                let mut s = scene.clone();
+                let light = s.point_lights.first_mut()?;
+                light.colors.diffuse = [0.5 + 0.05 * (k % 20) as f32; 3];
+                Some(Action::Edit(Box::new(s)))
+            }
+            Self::Gizmo => {
+                let mut s = scene.clone();
+                let light = s.point_lights.first_mut()?;
+                light.position[0] += 0.3 * wave;
+                Some(Action::Edit(Box::new(s)))
+            }
+            Self::Camera => {
+                let mut v = view.clone();
+                v.yaw_deg += 4.0 * wave;
+                Some(Action::SetView(Box::new(v)))
+            }
+        }
+    }
+}
+
+/// One step of the script.
+#[derive(Debug)]
+pub enum Task {
+    /// `frames` window frames drawing `parts`; the figure `name` is their median (their mean
+    /// with a scene frame each).
+    Frames {
+        name: &'static str,
+        parts: Parts,
+        frames: u64,
+    },
+    /// A drag until the viewport showed this many of its edits.
+    Drag(Drag, u64),
+    /// These actions, then frames until nothing waits: the longest is the figure `name`.
+    Act {
+        name: &'static str,
+        actions: Vec<Action>,
+    },
+    /// These actions, then frames until nothing waits, measured by no figure (putting the
+    /// scene back between actions).
+    Quietly(Vec<Action>),
+    /// Frames until no pipeline waits to be built or made ready (for at most 30 s): the
+    /// figure `ready_ms`, from the first frame on.
+    Ready,
+}
+
+/// The edits the drags show.
+const DRAG_UPDATES: u64 = 24;
+
+/// The script for `scene` seen from `view`, with `steady` full frames; `actions`: with the
+/// actions of step 3.
+#[must_use]
+pub fn script(scene: &Scene, view: &Camera, steady: u64, actions: bool) -> Vec<Task> {
+    let part = steady.clamp(6, 20);
+    let frames = |name, parts| Task::Frames {
+        name,
+        parts,
+        frames: part,
+    };
+    let mut tasks = vec![
+        Task::Ready,
+        Task::Frames {
+            name: "steady",
+            parts: Parts {
+                render_each: true,
+                ..Parts::ALL
+            },
+            frames: steady,
+        },
+        frames("floor", Parts::NOTHING),
+        frames(
+            "panels",
+            Parts {
+                panels: true,
+                ..Parts::NOTHING
+            },
+        ),
+        frames(
+            "viewport",
+            Parts {
+                overlays: false,
+                ..Parts::ALL
+            },
+        ),
+        frames("still", Parts::ALL),
+    ];
+    let back = || Task::Quietly(vec![Action::Edit(Box::new(scene.clone()))]);
+    for drag in [Drag::Slider, Drag::Gizmo, Drag::Camera] {
+        tasks.push(Task::Drag(drag, DRAG_UPDATES));
+        tasks.push(back());
+    }
+    tasks.push(Task::Quietly(vec![Action::SetView(Box::new(view.clone()))]));
+    if actions {
+        tasks.extend(each_action(scene, &back));
+    }
+    tasks
+}
+
+/// Every action a user takes that may need something new built, each undone after.
+fn each_action(scene: &Scene, back: &dyn Fn() -> Task) -> Vec<Task> {
+    let act = |name, actions| Task::Act { name, actions };
+    let with = |change: &dyn Fn(&mut Scene)| {
+        let mut s = scene.clone();
+        change(&mut s);
+        Action::Edit(Box::new(s))
+    };
+    let first_point = || Action::Select(LightId::Point(0).into());
+    let mut tasks = vec![
+        act("add point", vec![Action::AddPointLight]),
+        back(),
+        act("add spot", vec![Action::AddSpotLight]),
+        back(),
+    ];
+    if !scene.point_lights.is_empty() {
+        tasks.extend([
+            act("duplicate", vec![first_point(), Action::DuplicateLight]),
+            back(),
+            act("remove", vec![first_point(), Action::RemoveLight]),
+            back(),
+        ]);
+    }
+    tasks.push(act(
+        "gamma-correct",
+        vec![with(&|s| s.render.output = OutputEncoding::GammaCorrect)],
+    ));
+    tasks.push(back());
+    for view in DebugView::ALL.into_iter().filter(|v| *v != DebugView::Full) {
+        let name = match view {
+            DebugView::Ambient => "debug ambient",
+            DebugView::Diffuse => "debug diffuse",
+            DebugView::Specular => "debug specular",
+            DebugView::Attenuation => "debug attenuation",
+            DebugView::SpotIntensity => "debug spot intensity",
+            DebugView::Full | DebugView::Normals => "debug normals",
+        };
+        tasks.push(act(name, vec![with(&|s| s.render.debug_view = view)]));
+    }
+    tasks.push(back());
+    // From the preset's count (4 by default) to 1 and back.
+    for (name, samples) in [("msaa 1", 1), ("msaa 4", 4)] {
+        tasks.push(act(name, vec![with(&|s| s.render.msaa = samples)]));
+    }
+    tasks.push(back());
+    for (name, window) in [
+        ("open compare", Window::Compare),
+        ("open shader", Window::Shader),
+    ] {
+        tasks.push(act(name, vec![Action::Show(window, true)]));
+        tasks.push(Task::Quietly(vec![Action::Show(window, false)]));
+    }
+    tasks.push(act(
+        "preset load",
+        vec![
+            Action::OpenBuiltin("many_lights"),
+            Action::Confirm(Decision::Discard),
+        ],
+    ));
+    tasks.push(back());
+    tasks
+}
