@@ -146,7 +146,9 @@ impl Quality {
         let result = match job.answer.try_recv() {
             Ok(result) => result.map_err(QualityError::from),
             Err(TryRecvError::Empty) => {
-                ctx.request_repaint_after(std::time::Duration::from_millis(100));
+                // The bar moves four times a second: a window frame costs 50 ms or more of
+                // the CPU the report's threads share on a software adapter.
+                ctx.request_repaint_after(std::time::Duration::from_millis(250));
                 return None;
             }
             Err(TryRecvError::Disconnected) => Err(QualityError::Stopped),
