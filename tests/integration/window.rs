@@ -139,6 +139,7 @@ fn bench_with_window(display: &str) -> std::process::Output {
         .args(["--window", "900x600", "--json"])
         // The frames and drags only: the test above follows every action.
         .env("LIGHTLAB_SMOKE_ACTIONS", "0")
+        .env("LIGHTLAB_SMOKE_FRAMES", "6")
         .env("DISPLAY", format!(":{display}"))
         .env_remove("WAYLAND_DISPLAY")
         .output()

@@ -10,13 +10,13 @@ use lightlab::app::{Action, LightlabApp};
 
 use super::{editor, scratch};
 
-/// How many quits the test makes: 40, or `LIGHTLAB_QUIT_STRESS` (CI makes 200; each quit
+/// How many quits the test makes: 20, or `LIGHTLAB_QUIT_STRESS` (CI makes 200; each quit
 /// starts and stops a whole editor, 0.5 s here).
 fn quits() -> usize {
     std::env::var("LIGHTLAB_QUIT_STRESS")
         .ok()
         .and_then(|n| n.parse().ok())
-        .unwrap_or(40)
+        .unwrap_or(20)
 }
 
 /// A small deterministic generator (xorshift), so a failure names a reproducible moment.
