@@ -153,6 +153,15 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     canon(a) == canon(b)
 }
 
+/// Where `map`'s texels come from.
+fn source_of(map: &Map, asset_dir: Option<&Path>) -> Source {
+    match map {
+        Map::Builtin(b) => Source::Builtin(*b),
+        Map::File(p) => Source::File(resolve_map_path(p, asset_dir)),
+        Map::Flat(_) => Source::White,
+    }
+}
+
 /// Scales `image` down to fit `max` texels on a side, keeping its aspect ratio.
 fn fit(image: RgbaImage, max: u32) -> (RgbaImage, Option<(u32, u32)>) {
     let (w, h) = image.dimensions();
@@ -177,11 +186,7 @@ impl TextureCache {
         asset_dir: Option<&Path>,
         srgb: bool,
     ) -> Arc<GpuTexture> {
-        let source = match map {
-            Map::Builtin(b) => Source::Builtin(*b),
-            Map::File(p) => Source::File(resolve_map_path(p, asset_dir)),
-            Map::Flat(_) => Source::White,
-        };
+        let source = source_of(map, asset_dir);
         if let Some(t) = self.entries.get(&(source.clone(), srgb)) {
             return Arc::clone(t);
         }
@@ -301,6 +306,30 @@ impl TextureCache {
         }
         self.generation += 1;
         Ok(true)
+    }
+
+    /// Whether the texture of `map` in this encoding is loaded (or stands in for a file that
+    /// failed).
+    #[must_use]
+    pub fn has(&self, map: &Map, asset_dir: Option<&Path>, srgb: bool) -> bool {
+        self.entries
+            .contains_key(&(source_of(map, asset_dir), srgb))
+    }
+
+    /// Loads `map` in the other encoding too, so that switching the output does not decode
+    /// and filter its images in the frame of the switch (about 100 ms for the container's
+    /// maps here). Its failures stay unreported: they were reported for the encoding in use.
+    pub fn load_quietly(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        map: &Map,
+        asset_dir: Option<&Path>,
+        srgb: bool,
+    ) {
+        let reported = self.problems.len();
+        let _ = self.get(device, queue, map, asset_dir, srgb);
+        self.problems.truncate(reported);
     }
 
     /// Takes the messages of textures that failed to load since the last call.

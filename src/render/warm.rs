@@ -333,3 +333,36 @@ impl Renderer {
         false
     }
 }
+
+impl Renderer {
+    /// Where the warmer runs (a CPU adapter, where the editor's idle frames are few and
+    /// dear): loads one of `scene`'s maps in the encoding it does not use yet (see
+    /// `TextureCache::load_quietly`); returns whether it loaded one (one a call). Call while
+    /// the editor is idle.
+    pub fn prime_textures(&mut self, scene: &Scene) -> bool {
+        if self.res.warmer().is_none() {
+            return false;
+        }
+        let m = &scene.material;
+        let dir = self.asset_dir.clone();
+        for map in [&m.diffuse_map, &m.specular_map, &m.emission_map] {
+            if !map.is_texture() {
+                continue;
+            }
+            for srgb in [false, true] {
+                let mut textures = self.res.textures();
+                if !textures.has(map, dir.as_deref(), srgb) {
+                    textures.load_quietly(
+                        &self.res.device,
+                        &self.res.queue,
+                        map,
+                        dir.as_deref(),
+                        srgb,
+                    );
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}

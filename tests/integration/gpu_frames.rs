@@ -701,3 +701,21 @@ fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
     let step = max_step(&general, &specialised);
     assert!(step <= 1, "the swap changed the picture by {step} steps");
 }
+
+#[test]
+fn a_map_loaded_for_the_other_output_is_cached_and_reports_nothing_twice() {
+    let Some(shared) = gpu() else { return };
+    let (device, queue) = (shared.gpu.device.clone(), shared.gpu.queue.clone());
+    drop(shared);
+    let mut cache = lightlab::render::texture::TextureCache::default();
+    let missing = Map::File("no-such-map.png".into());
+    let builtin = default_scene().material.diffuse_map;
+    for map in [&missing, &builtin] {
+        let _ = cache.get(&device, &queue, map, None, false);
+        assert!(!cache.has(map, None, true), "only the encoding in use");
+        cache.load_quietly(&device, &queue, map, None, true);
+        assert!(cache.has(map, None, true), "the other encoding is ready");
+    }
+    let problems = cache.take_problems();
+    assert_eq!(problems.len(), 1, "the missing file once: {problems:?}");
+}

@@ -158,7 +158,8 @@ pub struct Viewport {
     fallback: Option<Fallback>,
 }
 
-/// The general pipelines the viewport drew once while idle (see `Renderer::prime_general`).
+/// What the viewport makes ready while idle: the general pipelines drawn once (see
+/// `Renderer::prime_general`), the maps in the other encoding (`Renderer::prime_textures`).
 #[derive(Debug, Default)]
 pub struct Priming {
     done: std::collections::HashSet<crate::render::pipeline::PipelineKey>,
@@ -456,9 +457,10 @@ impl Viewport {
         let idle = !gesture && !stale && !ui.ctx().input(|i| i.pointer.any_down());
         let p = &mut self.priming;
         p.busy = idle
-            && self
+            && (self
                 .renderer
-                .prime_general(scene, &[samples, 1], &mut p.done);
+                .prime_general(scene, &[samples, 1], &mut p.done)
+                || self.renderer.prime_textures(scene));
         if p.busy {
             // One a frame, until every fallback is drawn once.
             ui.ctx().request_repaint();
