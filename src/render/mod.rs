@@ -421,6 +421,7 @@ impl Renderer {
             .pipelines()
             .try_sources(&self.res.device, sources, &keys)?;
         self.res.new_template_generation();
+        self.res.rewarm();
         self.forget_frames();
         Ok(())
     }

@@ -132,6 +132,16 @@ impl Resources {
         }
     }
 
+    /// The shader files changed: what the warmer made ready from the old ones is not; it
+    /// starts again with the general pipelines.
+    pub(crate) fn rewarm(&self) {
+        let sources = Arc::clone(&self.pipelines().sources);
+        if let Some(w) = self.warmer().as_mut() {
+            w.forget();
+            w.request_general(&self.sample_counts, &sources);
+        }
+    }
+
     /// Whether `key` may be drawn without a compile at its first draw: built, and drawn by
     /// the warmer where there is one.
     pub(crate) fn drawable(&self, key: &PipelineKey) -> bool {
