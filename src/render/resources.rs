@@ -37,7 +37,7 @@ pub struct Resources {
 
 /// A lock that a panic elsewhere did not make unusable (the caches stay consistent: every
 /// change to them is a single insert or removal).
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 

@@ -21,6 +21,19 @@ pub enum TargetKind {
     Float,
 }
 
+impl TargetKind {
+    /// The colour format pipelines must write into a target of this kind, through its sRGB
+    /// view or not.
+    #[must_use]
+    pub const fn format(self, srgb: bool) -> wgpu::TextureFormat {
+        match (self, srgb) {
+            (Self::Float, _) => wgpu::TextureFormat::Rgba32Float,
+            (Self::Display, false) => wgpu::TextureFormat::Rgba8Unorm,
+            (Self::Display, true) => wgpu::TextureFormat::Rgba8UnormSrgb,
+        }
+    }
+}
+
 /// The colour and depth textures of one frame size and sample count.
 #[derive(Debug)]
 pub struct RenderTarget {
@@ -187,11 +200,7 @@ impl RenderTarget {
     /// The colour format pipelines must write for this target, through the sRGB view or not.
     #[must_use]
     pub fn format(&self, srgb: bool) -> wgpu::TextureFormat {
-        match (self.kind, srgb) {
-            (TargetKind::Float, _) => wgpu::TextureFormat::Rgba32Float,
-            (TargetKind::Display, false) => wgpu::TextureFormat::Rgba8Unorm,
-            (TargetKind::Display, true) => wgpu::TextureFormat::Rgba8UnormSrgb,
-        }
+        self.kind.format(srgb)
     }
 
     /// The attachment views for a pass: (render-to view, resolve view), sRGB or plain.

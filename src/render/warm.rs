@@ -27,6 +27,7 @@ use std::sync::{Arc, Mutex};
 
 use super::headless::Gpu;
 use super::pipeline::PipelineKey;
+use super::resources::lock;
 use super::shader::{ShaderMode, ShaderSources};
 use super::{RenderTarget, Renderer, TargetKind};
 use crate::scene::{OutputEncoding, Scene};
@@ -78,12 +79,6 @@ impl Drop for Warmer {
     fn drop(&mut self) {
         self.stop();
     }
-}
-
-fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
-    shared
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 impl Warmer {
@@ -307,13 +302,12 @@ impl Renderer {
         }
         for &n in samples {
             for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
-                let target = RenderTarget::new(self.device(), 16, 16, n, TargetKind::Display);
                 let key = PipelineKey {
                     shader: super::ShaderKey {
                         probe: self.probe,
                         ..super::ShaderKey::general()
                     },
-                    format: target.format(output == OutputEncoding::GammaCorrect),
+                    format: TargetKind::Display.format(output == OutputEncoding::GammaCorrect),
                     samples: n,
                     additive: false,
                 };
@@ -321,6 +315,7 @@ impl Renderer {
                 if primed.contains(&key) || !built || !self.res.drawable(&key) {
                     continue;
                 }
+                let target = RenderTarget::new(self.device(), 16, 16, n, TargetKind::Display);
                 let mut r = self.sibling();
                 r.mode = ShaderMode::General;
                 let mut s = scene.clone();
