@@ -230,6 +230,23 @@ pub fn render_frame(
     frame.unwrap_or_else(|| unreachable!("nothing stops a frame whose flag is never set"))
 }
 
+/// Adaptive sampling: a pixel whose estimate has not settled is shaded again with more rays.
+///
+/// Each pixel is first shaded with the frame's n×n rays, and with (n/2)×(n/2) (n = 1: the
+/// centre ray alone). Where the two means, encoded to 8 bits as the output will be, differ
+/// by at most `threshold` steps in every channel, and the pixel is not on or next to a
+/// silhouette or face boundary (the frame's edge mask: its rays, or its 8 neighbours'
+/// centres, see another face), the n×n mean is kept. Elsewhere (edges, texture detail the
+/// first rays do not resolve, the rim of a highlight or a cone) the pixel is shaded again
+/// with `samples`×`samples` rays. A test checks the result against the full frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Refine {
+    /// Rays per pixel along each axis where the estimate has not settled.
+    pub samples: u32,
+    /// The largest difference, in 8-bit steps, between the n×n and (n/2)×(n/2) means kept.
+    pub threshold: f64,
+}
+
 /// [`render_frame`], stopped early (None) once `stop` is set: each row checks it first, so
 /// a cancelled frame ends within a row's time.
 pub fn render_frame_until(
@@ -239,6 +256,82 @@ pub fn render_frame_until(
     progress: &(dyn Fn(usize) + Sync),
     stop: &AtomicBool,
 ) -> Option<ReferenceFrame> {
+    render_frame_refined_until(scene, materials, options, None, progress, stop).map(|r| r.frame)
+}
+
+/// An adaptively sampled frame and what its refinement did.
+#[derive(Clone, Debug)]
+pub struct RefinedFrame {
+    /// The frame.
+    pub frame: ReferenceFrame,
+    /// The first pass's `display` (n×n rays everywhere): its difference to the frame's is
+    /// what the refinement changed.
+    pub first_pass: Vec<DVec3>,
+    /// How many pixels were shaded again with more rays.
+    pub refined: usize,
+}
+
+/// One pixel's shaded rays.
+#[derive(Clone, Copy)]
+struct PixelRays {
+    radiance: DVec3,
+    display: DVec3,
+    /// Whether a ray saw another face than the pixel centre's.
+    mixed: bool,
+}
+
+impl Tracer<'_> {
+    /// Shades pixel (`px`, `py`) with n×n rays through its sub-pixel centres.
+    fn pixel(&self, px: u32, py: u32, n: u32, center_id: u32) -> PixelRays {
+        let (pxf, pyf) = (f64::from(px), f64::from(py));
+        let mut radiance = DVec3::ZERO;
+        let mut display = DVec3::ZERO;
+        let mut mixed = false;
+        for sy in 0..n {
+            for sx in 0..n {
+                let x = pxf + (f64::from(sx) + 0.5) / f64::from(n);
+                let y = pyf + (f64::from(sy) + 0.5) / f64::from(n);
+                let (c, id) = self.sample(x, y, 1.0 / f64::from(n));
+                radiance += c;
+                display += c.clamp(DVec3::ZERO, DVec3::ONE);
+                mixed |= id != center_id;
+            }
+        }
+        let count = f64::from(n * n);
+        PixelRays {
+            radiance: radiance / count,
+            display: display / count,
+            mixed,
+        }
+    }
+
+    /// The largest channel difference between two displayed colours, in 8-bit steps of the
+    /// output encoding.
+    fn steps_apart(&self, a: DVec3, b: DVec3) -> f64 {
+        let encode = |c: DVec3| match self.scene.render.output {
+            OutputEncoding::Classic => c * 255.0,
+            OutputEncoding::GammaCorrect => {
+                DVec3::new(
+                    linear_to_srgb(c.x),
+                    linear_to_srgb(c.y),
+                    linear_to_srgb(c.z),
+                ) * 255.0
+            }
+        };
+        (encode(a) - encode(b)).abs().max_element()
+    }
+}
+
+/// [`render_frame_until`] with adaptive sampling ([`Refine`]; None: n×n rays everywhere).
+/// `progress` counts the rows of the first pass, then those of the refinement.
+pub fn render_frame_refined_until(
+    scene: &Scene,
+    materials: &Materials,
+    options: FrameOptions,
+    refine: Option<Refine>,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &AtomicBool,
+) -> Option<RefinedFrame> {
     let FrameOptions {
         width,
         height,
@@ -246,6 +339,7 @@ pub fn render_frame_until(
     } = options;
     let scene = &scene.sanitized();
     let n = samples.max(1);
+    let refine = refine.filter(|r| r.samples > n);
     let tracer = Tracer {
         scene,
         boxes: scene_boxes(scene),
@@ -257,7 +351,8 @@ pub fn render_frame_until(
         far: f64::from(scene.camera.far),
     };
     let done = AtomicUsize::new(0);
-    let rows: Vec<Vec<(DVec3, DVec3, u32, bool)>> = (0..height)
+    // First pass: every pixel at n×n; with refinement, whether it settled.
+    let rows: Vec<Vec<(PixelRays, u32, bool)>> = (0..height)
         .into_par_iter()
         .map(|py| {
             if stop.load(Ordering::Relaxed) {
@@ -267,21 +362,12 @@ pub fn render_frame_until(
                 .map(|px| {
                     let (pxf, pyf) = (f64::from(px), f64::from(py));
                     let center_id = Tracer::id(tracer.trace(tracer.rays.dir(pxf + 0.5, pyf + 0.5)));
-                    let mut radiance = DVec3::ZERO;
-                    let mut display = DVec3::ZERO;
-                    let mut mixed = false;
-                    for sy in 0..n {
-                        for sx in 0..n {
-                            let x = pxf + (f64::from(sx) + 0.5) / f64::from(n);
-                            let y = pyf + (f64::from(sy) + 0.5) / f64::from(n);
-                            let (c, id) = tracer.sample(x, y, 1.0 / f64::from(n));
-                            radiance += c;
-                            display += c.clamp(DVec3::ZERO, DVec3::ONE);
-                            mixed |= id != center_id;
-                        }
-                    }
-                    let count = f64::from(n * n);
-                    (radiance / count, display / count, center_id, mixed)
+                    let p = tracer.pixel(px, py, n, center_id);
+                    let settled = refine.is_some_and(|r| {
+                        let coarser = tracer.pixel(px, py, (n / 2).max(1), center_id);
+                        tracer.steps_apart(p.display, coarser.display) <= r.threshold
+                    });
+                    (p, center_id, settled)
                 })
                 .collect();
             progress(done.fetch_add(1, Ordering::Relaxed) + 1);
@@ -291,26 +377,51 @@ pub fn render_frame_until(
     if stop.load(Ordering::Relaxed) {
         return None;
     }
-    let pixels: Vec<_> = rows.into_iter().flatten().collect();
+    let mut pixels: Vec<(PixelRays, u32, bool)> = rows.into_iter().flatten().collect();
     let (w, h) = (width as usize, height as usize);
-    let ids: Vec<u32> = pixels.iter().map(|p| p.2).collect();
-    let edge = (0..w * h)
+    let ids: Vec<u32> = pixels.iter().map(|p| p.1).collect();
+    let edge: Vec<bool> = (0..w * h)
         .map(|i| {
             let (x, y) = (i % w, i / w);
             let neighbours_differ = (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| {
                 (x.saturating_sub(1)..=(x + 1).min(w - 1)).any(|nx| ids[ny * w + nx] != ids[i])
             });
-            pixels[i].3 || neighbours_differ
+            pixels[i].0.mixed || neighbours_differ
         })
         .collect();
-    Some(ReferenceFrame {
+    let first_pass = pixels.iter().map(|p| p.0.display).collect();
+    let redo = |i: usize| refine.is_some() && (edge[i] || !pixels[i].2);
+    let refined = (0..w * h).filter(|&i| redo(i)).count();
+    // Second pass: the pixels that did not settle, or lie on an edge, with more rays.
+    if let Some(r) = refine {
+        pixels.par_chunks_mut(w).enumerate().for_each(|(py, row)| {
+            if stop.load(Ordering::Relaxed) {
+                return;
+            }
+            for (px, p) in row.iter_mut().enumerate() {
+                if edge[py * w + px] || !p.2 {
+                    p.0 = tracer.pixel(px as u32, py as u32, r.samples, p.1);
+                }
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        });
+        if stop.load(Ordering::Relaxed) {
+            return None;
+        }
+    }
+    let frame = ReferenceFrame {
         width,
         height,
-        radiance: pixels.iter().map(|p| p.0).collect(),
-        display: pixels.iter().map(|p| p.1).collect(),
+        radiance: pixels.iter().map(|p| p.0.radiance).collect(),
+        display: pixels.iter().map(|p| p.0.display).collect(),
         ids,
         edge,
         encoding: scene.render.output,
+    };
+    Some(RefinedFrame {
+        frame,
+        first_pass,
+        refined,
     })
 }
 

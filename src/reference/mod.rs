@@ -13,7 +13,10 @@ pub mod shading;
 
 use std::path::Path;
 
-pub use frame::{FrameOptions, ReferenceFrame, render_frame, render_frame_until};
+pub use frame::{
+    FrameOptions, ReferenceFrame, Refine, RefinedFrame, render_frame, render_frame_refined_until,
+    render_frame_until,
+};
 use sampling::{MapSampler, TextureSampler};
 
 use crate::scene::{Map, OutputEncoding, Scene};

@@ -12,7 +12,7 @@ pub mod chart;
 pub mod precision;
 
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use serde::Serialize;
@@ -81,7 +81,10 @@ pub struct ReferenceInfo {
     pub samples: u32,
     /// Rays per pixel along each axis of the check.
     pub check_samples: u32,
-    /// RMSE between reference and check over all pixels (8-bit units).
+    /// The share of pixels shaded again with `check_samples` (not settled, or on an edge).
+    pub refined_share: f64,
+    /// RMSE between the first pass (n×n everywhere) and the refined frame over all pixels
+    /// (8-bit units).
     pub difference_all: f64,
     /// The same over edge pixels.
     pub difference_edges: f64,
@@ -262,13 +265,13 @@ pub type Progress<'a> = &'a (dyn Fn(f32, &str) + Sync);
 type References = Vec<(OutputEncoding, ReferenceFrame)>;
 
 /// The reference frame of each output (classic and gamma-correct) and what is known of its
-/// convergence: its difference to a check frame of 4× the rays, which is the frame kept.
+/// convergence: n×n rays everywhere, again with 4× the rays where a pixel had not settled
+/// ([`reference::Refine`]); the difference between the two passes is reported.
 fn reference_frames(
     scene: &Scene,
     preset_dir: Option<&Path>,
     options: ReportOptions,
-    configs: usize,
-    progress: Progress<'_>,
+    progress: &(dyn Fn(f32, &str) + Sync),
     stop: &AtomicBool,
 ) -> Result<(Vec<ReferenceInfo>, References), ReportError> {
     let (w, h) = options.size;
@@ -276,9 +279,7 @@ fn reference_frames(
     let mut references = Vec::new();
     let mut frames: References = Vec::new();
     let encodings = [OutputEncoding::Classic, OutputEncoding::GammaCorrect];
-    let steps = (encodings.len() * 2 + configs + 1) as f32;
-    let mut done = 0.0_f32;
-    for output in encodings {
+    for (k, output) in encodings.into_iter().enumerate() {
         let s = Scene {
             render: crate::scene::RenderOptions {
                 output,
@@ -287,48 +288,68 @@ fn reference_frames(
             ..scene.clone()
         };
         let start = Instant::now();
-        progress(
-            done / steps,
-            &format!("{} reference, {n}×{n} rays per pixel", output_label(output)),
+        let label = format!(
+            "{} reference: {n}×{n} rays per pixel, {check}×{check} where unsettled",
+            output_label(output)
         );
+        let rows = AtomicUsize::new(0);
+        let total = (2 * h) as f32;
+        let row_done = |_| {
+            let done = rows.fetch_add(1, Ordering::Relaxed) + 1;
+            progress(
+                (k as f32 + done as f32 / total) / encodings.len() as f32,
+                &label,
+            );
+        };
+        progress(k as f32 / encodings.len() as f32, &label);
         let materials = reference::Materials::load(&s, preset_dir)?;
-        let frame_options = |samples| FrameOptions {
+        let frame_options = FrameOptions {
             width: w,
             height: h,
-            samples,
+            samples: n,
         };
-        let frame = reference::render_frame_until(&s, &materials, frame_options(n), &|_| {}, stop)
-            .ok_or(ReportError::Cancelled)?;
-        done += 1.0;
-        progress(
-            done / steps,
-            &format!("checking it against {check}×{check}"),
-        );
-        let check_frame =
-            reference::render_frame_until(&s, &materials, frame_options(check), &|_| {}, stop)
-                .ok_or(ReportError::Cancelled)?;
-        done += 1.0;
-        let difference_all = difference(&frame, &check_frame, Region::All);
+        let refine = reference::Refine {
+            samples: check,
+            threshold: REFINE_THRESHOLD,
+        };
+        let refined = reference::render_frame_refined_until(
+            &s,
+            &materials,
+            frame_options,
+            Some(refine),
+            &row_done,
+            stop,
+        )
+        .ok_or(ReportError::Cancelled)?;
+        let first = ReferenceFrame {
+            display: refined.first_pass.clone(),
+            ..refined.frame.clone()
+        };
+        let frame = refined.frame;
         references.push(ReferenceInfo {
             output: output_label(output).to_owned(),
             samples: n,
             check_samples: check,
-            difference_all,
-            difference_edges: difference(&frame, &check_frame, Region::Edges),
+            refined_share: refined.refined as f64 / f64::from(w * h),
+            difference_all: difference(&first, &frame, Region::All),
+            difference_edges: difference(&first, &frame, Region::Edges),
             tolerance: f64::NAN,
             converged: false,
             seconds: start.elapsed().as_secs_f64(),
         });
-        // The finer one is the better estimate: measure against it.
-        frames.push((output, check_frame));
+        frames.push((output, frame));
     }
-
     Ok((references, frames))
 }
 
+/// The reference's refinement threshold in 8-bit steps: a pixel whose n×n and (n/2)×(n/2)
+/// means differ by more is shaded again with 4× the rays (see the test against the full
+/// frame in `tests/integration`).
+const REFINE_THRESHOLD: f64 = 0.5;
+
 /// Makes the report of `scene` (whose relative image paths start at `preset_dir`). Setting
 /// `stop` ends it early with [`ReportError::Cancelled`] (a reference frame within a row's
-/// time, a configuration within a frame's).
+/// time, a configuration within a frame's, the precision table within a scene's).
 #[expect(
     clippy::too_many_arguments,
     reason = "what to measure, where, how, and the two channels to the caller"
@@ -351,22 +372,37 @@ pub fn run(
         }
     };
     let specs = specs(renderer.sample_counts());
-    let (mut references, frames) =
-        reference_frames(scene, preset_dir, options, specs.len(), progress, stop)?;
-    let encodings = 2;
-    let steps = (encodings * 2 + specs.len() + 1) as f32;
-    let mut done = (encodings * 2) as f32;
+    // The stages' shares of the progress bar, roughly their shares of the time on lavapipe.
+    let (reference_share, configs_share) = (0.45_f32, 0.45_f32);
+    let (mut references, frames) = reference_frames(
+        scene,
+        preset_dir,
+        options,
+        &|f, label| progress(f * reference_share, label),
+        stop,
+    )?;
+    let steps = specs.len() as f32;
+    let mut done = 0.0_f32;
+    let at = |done: f32| reference_share + configs_share * done / steps;
     renderer.set_asset_dir(preset_dir.map(Path::to_owned));
     let mut downsampler = Downsampler::new(renderer.device());
     let mut configs = Vec::new();
     // One untimed run first, so the first configuration does not pay for the driver's and
     // the thread pool's warm-up.
     if let (Some(first), Some((_, reference))) = (specs.first(), frames.first()) {
-        measure(renderer, &mut downsampler, scene, first, options, reference)?;
+        measure(
+            renderer,
+            &mut downsampler,
+            scene,
+            first,
+            options,
+            reference,
+            stop,
+        )?;
     }
     for spec in &specs {
         stopped()?;
-        progress(done / steps, &spec.label);
+        progress(at(done), &format!("measuring {}", spec.label));
         let s = spec.scene(scene);
         let reference = frames
             .iter()
@@ -380,12 +416,13 @@ pub fn run(
             spec,
             options,
             reference,
+            stop,
         )?);
         done += 1.0;
     }
     mark_pareto(&mut configs);
-    // The reference counts as converged when its own error, estimated by its difference to
-    // the reference with 4× the rays, is at most half the smallest error it measures.
+    // The reference counts as converged when its own error, estimated by what its refinement
+    // changed, is at most half the smallest error it measures.
     for info in &mut references {
         let best = configs
             .iter()
@@ -397,8 +434,8 @@ pub fn run(
     }
 
     stopped()?;
-    progress(done / steps, "shading precision");
-    let precision = precision::table(renderer, scene, options)?;
+    progress(at(done), "shading precision");
+    let precision = precision::table(renderer, scene, options, stop)?;
     progress(1.0, "done");
     Ok(Report {
         preset: preset.to_owned(),
@@ -411,7 +448,7 @@ pub fn run(
     })
 }
 
-/// Times one configuration and measures its last frame.
+/// Times one configuration and measures its last frame; `stop` is checked before each frame.
 fn measure(
     renderer: &mut Renderer,
     downsampler: &mut Downsampler,
@@ -419,6 +456,7 @@ fn measure(
     spec: &Spec,
     options: ReportOptions,
     reference: &ReferenceFrame,
+    stop: &AtomicBool,
 ) -> Result<ConfigRow, ReportError> {
     let (w, h) = options.size;
     let device = renderer.device().clone();
@@ -441,6 +479,9 @@ fn measure(
     let warmup = 4;
     let result = (|| -> Result<(), ReportError> {
         for frame in 0..warmup + options.frames() {
+            if stop.load(Ordering::Relaxed) {
+                return Err(ReportError::Cancelled);
+            }
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("lightlab report frame"),
             });
@@ -560,12 +601,13 @@ pub fn markdown(r: &Report) -> String {
     for reference in &r.references {
         let _ = writeln!(
             md,
-            "- {} reference: {}×{} rays per pixel checked against {}×{}: RMSE {:.3} over all pixels, {:.3} over edges ({}: tolerance {:.3}, half the best configuration's RMSE); {:.1} s on the CPU. Configurations are measured against the finer one.",
+            "- {} reference: {}×{} rays per pixel, {}×{} on the {:.0}% of pixels that had not settled or lie on an edge; the refinement changed the frame by RMSE {:.3} over all pixels, {:.3} over edges ({}: tolerance {:.3}, half the best configuration's RMSE); {:.1} s on the CPU. Configurations are measured against the refined frame.",
             reference.output,
             reference.samples,
             reference.samples,
             reference.check_samples,
             reference.check_samples,
+            100.0 * reference.refined_share,
             reference.difference_all,
             reference.difference_edges,
             if reference.converged {
@@ -579,7 +621,7 @@ pub fn markdown(r: &Report) -> String {
     }
     let _ = writeln!(
         md,
-        "\nErrors in 8-bit steps against the finer reference of each output. Times: median and p90 per frame ({}); prepare: CPU time to convert the scene and upload uniforms and instances.\n",
+        "\nErrors in 8-bit steps against the refined reference of each output. Times: median and p90 per frame ({}); prepare: CPU time to convert the scene and upload uniforms and instances.\n",
         r.configs.first().map_or("", |c| c.timing.as_str())
     );
     let _ = writeln!(

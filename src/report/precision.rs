@@ -103,10 +103,14 @@ pub fn table(
     renderer: &mut Renderer,
     scene: &Scene,
     options: ReportOptions,
+    stop: &std::sync::atomic::AtomicBool,
 ) -> Result<Vec<PrecisionRow>, ReportError> {
     let (w, h) = if options.quick { (128, 96) } else { (320, 240) };
     let mut rows = vec![measure(renderer, "this scene", scene, w, h)?];
     for case in extreme_cases() {
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err(ReportError::Cancelled);
+        }
         rows.push(measure(renderer, case.name, &case.scene, w, h)?);
     }
     Ok(rows)

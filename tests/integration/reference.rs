@@ -158,3 +158,66 @@ fn supersampling_smooths_edges_but_keeps_interiors() {
     assert!(!interior.is_empty() && !edges.is_empty());
     assert!(mean(&interior) < mean(&edges));
 }
+
+/// The report's adaptive reference (8×8 rays, 16×16 where a pixel has not settled) against
+/// the full 16×16 frame: the same picture within a small fraction of a step, for a fraction
+/// of the rays. Scenes: the classic one in both encodings and one with many spotlights.
+#[test]
+fn the_adaptive_reference_matches_the_full_one() {
+    use lightlab::reference::compare::expected_8bit;
+    use lightlab::reference::{FrameOptions, Materials, Refine};
+    use lightlab::scene::OutputEncoding;
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let mut gamma = default_scene();
+    gamma.render.output = OutputEncoding::GammaCorrect;
+    let horror = lightlab::scene::preset::builtin("horror")
+        .expect("built in")
+        .scene()
+        .expect("parses");
+    for (name, scene) in [
+        ("classic", default_scene()),
+        ("gamma", gamma),
+        ("horror", horror),
+    ] {
+        let (w, h) = (96, 54);
+        let materials = Materials::load(&scene, None).expect("maps load");
+        let options = |samples| FrameOptions {
+            width: w,
+            height: h,
+            samples,
+        };
+        let full = lightlab::reference::render_frame(&scene, &materials, options(16), &|_| {});
+        let refine = Refine {
+            samples: 16,
+            threshold: 0.5,
+        };
+        let adaptive = lightlab::reference::render_frame_refined_until(
+            &scene,
+            &materials,
+            options(8),
+            Some(refine),
+            &|_| {},
+            &never,
+        )
+        .expect("not stopped");
+        let pixels = (w * h) as usize;
+        let (mut squares, mut largest) = (0.0, 0.0_f64);
+        for i in 0..pixels {
+            let d = (expected_8bit(&adaptive.frame, i) - expected_8bit(&full, i)).abs();
+            squares += d.length_squared() / 3.0;
+            largest = largest.max(d.max_element());
+        }
+        let rmse = (squares / pixels as f64).sqrt();
+        let share = adaptive.refined as f64 / pixels as f64;
+        eprintln!(
+            "{name}: RMSE {rmse:.4}, largest {largest:.3} steps, {:.0}% refined",
+            share * 100.0
+        );
+        assert!(
+            rmse < 0.1 && largest < 2.0,
+            "{name}: RMSE {rmse}, largest {largest}"
+        );
+        assert!(share < 0.7, "{name}: {share} of the pixels refined");
+        assert_eq!(adaptive.frame.ids, full.ids, "{name}: the same faces");
+    }
+}

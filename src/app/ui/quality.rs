@@ -212,13 +212,14 @@ fn report_ui(ui: &mut egui::Ui, report: &Report) {
         super::widgets::note(
             ui,
             &format!(
-                "{} reference {}×{} rays/pixel, {:.3} RMSE from its {}×{} check ({})",
+                "{} reference {}×{} rays/pixel, {}×{} on {:.0}% of pixels, which moved it {:.3} RMSE ({})",
                 r.output,
                 r.samples,
                 r.samples,
+                r.check_samples,
+                r.check_samples,
+                100.0 * r.refined_share,
                 r.difference_all,
-                r.check_samples,
-                r.check_samples,
                 if r.converged {
                     "converged"
                 } else {
