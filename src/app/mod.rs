@@ -460,6 +460,10 @@ impl LightlabApp {
 }
 
 impl eframe::App for LightlabApp {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        ui::clear_color(visuals)
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         // What this frame draws: everything, unless a smoke run measures a part alone.

@@ -167,19 +167,22 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
     out
 }
 
-/// "Edit one light" at each size: a slider's frames, re-shading only that light.
+/// "Edit one light" at each size, without MSAA and with 4 samples (the editor's default): a
+/// slider's frames, re-shading only that light.
 fn edit_configs(scene: &Scene, sizes: &[(u32, u32)]) -> Vec<BenchConfig> {
     sizes
         .iter()
-        .map(|&(width, height)| BenchConfig {
-            label: "edit one light (re-shade)".into(),
-            scene: scene.clone(),
-            width,
-            height,
-            samples: 1,
-            mode: ShaderMode::Specialized,
-            cull_and_sort: true,
-            edit_light: true,
+        .flat_map(|&(width, height)| {
+            [(1, ""), (4, ", MSAA 4")].map(|(samples, label)| BenchConfig {
+                label: format!("edit one light (re-shade){label}"),
+                scene: scene.clone(),
+                width,
+                height,
+                samples,
+                mode: ShaderMode::Specialized,
+                cull_and_sort: true,
+                edit_light: true,
+            })
         })
         .collect()
 }

@@ -240,6 +240,38 @@ impl Renderer {
         ready
     }
 
+    /// Where the warmer runs: whether `scene`'s frames into display targets of `samples`
+    /// draw without a compile at their first draw, a full frame and the re-shading of its
+    /// first point light and first spotlight alike; asks the warmer for them when not. The
+    /// viewport asks this while idle for the reduced frame of a gesture (1 sample), so that a
+    /// slider's first frames re-shade instead of falling back on whole frames.
+    pub fn ready_to_draw(&mut self, scene: &Scene, samples: u32) -> bool {
+        if self.res.warmer().is_none() {
+            return true;
+        }
+        let s = scene.sanitized();
+        let format = TargetKind::Display.format(s.render.output == OutputEncoding::GammaCorrect);
+        let key = |scene: &Scene, additive| super::PipelineKey {
+            shader: super::ShaderKey {
+                probe: self.probe,
+                ..super::ShaderKey::for_scene(scene, self.mode)
+            },
+            format,
+            samples,
+            additive,
+        };
+        let point = s.point_lights.iter().position(|l| l.enabled);
+        let spot = s.spot_lights.iter().position(|l| l.enabled);
+        let mut keys = vec![key(&s, false)];
+        keys.extend(point.map(|i| key(&alone(&s, EditedLight::Point(i)), true)));
+        keys.extend(spot.map(|i| key(&alone(&s, EditedLight::Spot(i)), true)));
+        let ready = keys.iter().all(|k| self.res.drawable(k));
+        if !ready {
+            self.res.request_warm(&s, self.asset_dir.clone(), samples);
+        }
+        ready
+    }
+
     /// A full frame (the scene is sanitized already; sanitizing again is idempotent).
     fn render_full(&mut self, s: &Scene, target: &RenderTarget) -> Result<FrameInfo, RenderError> {
         let mut encoder = self

@@ -700,6 +700,36 @@ fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
     let specialised = target.read_rgba8(&device, &queue).expect("read");
     let step = max_step(&general, &specialised);
     assert!(step <= 1, "the swap changed the picture by {step} steps");
+
+    // A gesture's reduced frame (1 sample), asked for while idle: once ready, a slider's
+    // edit of one light re-shades from its first frames instead of drawing whole ones.
+    assert!(
+        !renderer.ready_to_draw(&edited, 1),
+        "nothing drew 1 sample yet"
+    );
+    wait(&mut renderer);
+    assert!(renderer.ready_to_draw(&edited, 1), "the warmer drew it");
+    let reduced = lightlab::render::RenderTarget::new(
+        &device,
+        w / 2,
+        h / 2,
+        1,
+        lightlab::render::TargetKind::Display,
+    );
+    renderer.reshade_edits = true;
+    renderer.render(&edited, &reduced).expect("a reduced frame");
+    let before = renderer.reshade.reshaded_frames;
+    for k in 0..3 {
+        edited.point_lights[0].colors.diffuse = [0.5 + 0.1 * k as f32; 3];
+        renderer
+            .render(&edited, &reduced)
+            .expect("a slider's frame");
+    }
+    assert_eq!(
+        renderer.reshade.reshaded_frames - before,
+        3,
+        "each re-shaded"
+    );
 }
 
 #[test]

@@ -49,11 +49,17 @@ impl Ui {
         viewport: &Panel,
         actions: &mut Vec<Action>,
     ) {
-        egui::Panel::top("menu").show(ui, |ui| menus::menu_ui(ui, editor, actions));
-        egui::Panel::bottom("status").show(ui, |ui| menus::status_ui(ui, editor, actions));
+        let frame = bare_panel(ui.style());
+        egui::Panel::top("menu")
+            .frame(frame)
+            .show(ui, |ui| menus::menu_ui(ui, editor, actions));
+        egui::Panel::bottom("status")
+            .frame(frame)
+            .show(ui, |ui| menus::status_ui(ui, editor, actions));
         let doc = editor.document();
         let nav = editor.navigation();
         egui::Panel::left("lights")
+            .frame(frame)
             .resizable(true)
             .default_size(LEFT_WIDTH.0)
             .size_range(LEFT_WIDTH.1..=LEFT_WIDTH.2)
@@ -69,6 +75,7 @@ impl Ui {
         }
         let thumbs = &mut self.thumbs;
         egui::Panel::right("material")
+            .frame(frame)
             .resizable(true)
             .default_size(RIGHT_WIDTH.0)
             .size_range(RIGHT_WIDTH.1..=RIGHT_WIDTH.2)
@@ -133,4 +140,18 @@ fn scroll(ui: &mut egui::Ui, id: &str, add: impl FnOnce(&mut egui::Ui)) {
             ui.set_max_width(ui.available_width());
             add(ui);
         });
+}
+
+/// A panel's frame without its fill: the window is cleared to the panel colour
+/// ([`clear_color`]), so a panel need not paint its area again. On a software adapter each
+/// filled pixel costs the fragment shader; the four panels' fills were a third of the
+/// window's cost above the empty window's.
+fn bare_panel(style: &egui::Style) -> egui::Frame {
+    egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
+}
+
+/// The colour the window is cleared to each frame: the panels' fill.
+#[must_use]
+pub fn clear_color(visuals: &egui::Visuals) -> [f32; 4] {
+    visuals.panel_fill.to_normalized_gamma_f32()
 }

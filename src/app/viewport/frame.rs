@@ -461,6 +461,11 @@ impl Viewport {
                 .renderer
                 .prime_general(scene, &[samples, 1], &mut p.done)
                 || self.renderer.prime_textures(scene));
+        if idle && samples > 1 {
+            // A gesture's reduced frames have one sample: their pipelines, the re-shading
+            // ones too, made ready before the hand moves (the warmer's own thread does it).
+            self.renderer.ready_to_draw(scene, 1);
+        }
         if p.busy {
             // One a frame, until every fallback is drawn once.
             ui.ctx().request_repaint();

@@ -278,6 +278,14 @@ impl Smoke {
             }
             Task::Drag(drag, _) => {
                 let updates = rendered.saturating_sub(c.rendered_at_start);
+                if std::env::var_os("LIGHTLAB_SMOKE_TRACE").is_some() {
+                    eprintln!(
+                        "smoke: {} drag: frames {:.0?} ms, scene {:.0?} ms",
+                        drag.name(),
+                        c.times,
+                        c.scene
+                    );
+                }
                 self.drag_updates.insert(
                     drag.name(),
                     updates as f64 / c.started.elapsed().as_secs_f64().max(1e-9),
