@@ -117,6 +117,28 @@ pub fn intersect_box(o: DVec3, d: DVec3, near: f64, culled: bool) -> Option<(f64
     }
 }
 
+/// Where a world-space ray from `origin` along `dir` first meets a container's face facing
+/// it: the distance (in units of `dir`) and the face's unit normal in world space (placing
+/// lights in the editor).
+#[must_use]
+pub fn first_container_surface(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<(f64, DVec3)> {
+    scene
+        .objects
+        .iter()
+        .filter_map(|o| {
+            let model_from_world = o.world_from_model_f64().inverse();
+            let mo = model_from_world.transform_point3(origin);
+            let md = model_from_world.transform_vector3(dir);
+            intersect_box(mo, md, 0.0, true).map(|(t, face)| {
+                let n = model_from_world
+                    .transpose()
+                    .transform_vector3(crate::cube::face_normal(face));
+                (t, n.normalize_or_zero())
+            })
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+}
+
 /// The nearest container a world-space ray from `origin` along `dir` meets: its distance
 /// (in units of `dir`) and index (picking and placing lights in the editor).
 #[must_use]

@@ -41,7 +41,8 @@ pub enum Action {
     AllLightsOn,
     /// Put the selected light at the eye, facing along the view (the sun: shining along it).
     MoveLightToView,
-    /// Turn the view toward the selected light (navigation, not an edit).
+    /// Frame the selected light: turn the view to it and move it back so the light and its
+    /// near reach fill a third of the view (navigation, not an edit).
     FrameSelected,
     /// Draw the selected light's helpers (range sphere, cones) and gizmo, or not.
     ShowHelpers(bool),

@@ -164,7 +164,7 @@ impl Editor {
             Action::AddPointLight => lights::add_point_light(&mut scene, &mut selection, view),
             Action::AddSpotLight => lights::add_spot_light(&mut scene, &mut selection, view),
             Action::AddSun => lights::add_sun(&mut scene, &mut selection),
-            Action::DuplicateLight => lights::duplicate(&mut scene, &mut selection),
+            Action::DuplicateLight => lights::duplicate(&mut scene, &mut selection, view),
             Action::RemoveLight => lights::remove(&mut scene, &mut selection),
             Action::SoloLight => lights::solo(&mut scene, &selection),
             Action::AllLightsOn => lights::set_all(&mut scene, true),
@@ -174,29 +174,47 @@ impl Editor {
         self.doc.step(scene, selection);
     }
 
-    /// Turns the view toward the active light (for the sun, against its direction: toward
-    /// where it shines from); orbiting then turns around the light.
+    /// Frames the active light: the view turns to it and moves so that the light and the
+    /// sphere where its F_att falls to half its value at 1 unit fill about a third of the
+    /// view's height ([`framing_distance`]); orbit mode then turns around the light. The
+    /// sun (and a spotlight attached to the camera) has no place to go to: the view turns
+    /// toward where the sun shines from, and an attached spotlight changes nothing.
     fn frame_selected(&mut self) {
         let scene = self.doc.scene();
-        let eye = self.nav.view.basis_f64().eye;
-        let target = match self.doc.selection().active() {
-            Some(LightId::Point(i)) => scene.point_lights.get(i).map(|l| l.position),
-            Some(LightId::Spot(i)) => scene.spot_lights.get(i).map(|l| l.position),
+        let view = &self.nav.view;
+        let eye = view.basis_f64().eye;
+        let v = |p: [f32; 3]| glam::DVec3::from(p.map(f64::from));
+        let framed = match self.doc.selection().active() {
+            Some(LightId::Point(i)) => scene
+                .point_lights
+                .get(i)
+                .map(|l| (v(l.position), Some(l.attenuation))),
+            Some(LightId::Spot(i)) => scene
+                .spot_lights
+                .get(i)
+                .filter(|l| !l.attach_to_camera)
+                .map(|l| (v(l.position), Some(l.attenuation))),
             Some(LightId::Sun) => scene.directional_light.as_ref().map(|s| {
                 let d = glam::Vec3::from(s.direction).normalize_or_zero();
-                (glam::Vec3::from(self.nav.view.position) - d).to_array()
+                (v((glam::Vec3::from(view.position) - d).to_array()), None)
             }),
             None => None,
         };
-        let Some(target) = target.map(|t| glam::DVec3::from(t.map(f64::from))) else {
+        let Some((target, attenuation)) = framed else {
             return;
         };
-        if let Some((yaw, pitch)) = crate::scene::look_at(eye, target) {
-            self.nav.view.yaw_deg = yaw;
-            self.nav.view.pitch_deg =
-                pitch.clamp(crate::scene::PITCH_DEG.ui.0, crate::scene::PITCH_DEG.ui.1);
-            self.nav.control.target = target.as_vec3().to_array();
+        let Some((yaw, pitch)) = crate::scene::look_at(eye, target) else {
+            return;
+        };
+        let pitch = pitch.clamp(crate::scene::PITCH_DEG.ui.0, crate::scene::PITCH_DEG.ui.1);
+        self.nav.view.yaw_deg = yaw;
+        self.nav.view.pitch_deg = pitch;
+        if let Some(a) = attenuation {
+            let distance = framing_distance(&a, self.nav.view.fov_deg);
+            let front = self.nav.view.basis_f64().front;
+            self.nav.view.position = (target - front * distance).as_vec3().to_array();
         }
+        self.nav.control.target = target.as_vec3().to_array();
     }
 
     /// Runs `replace` now, or asks first when it would lose unsaved changes.
@@ -563,6 +581,30 @@ fn suggested_stem(origin: &Origin) -> String {
     }
 }
 
+/// How far from a light Frame selected puts the eye: where the sphere in which the light's
+/// F_att stays above half its value at 1 unit fills a third of the view's height, within
+/// [`FRAMING_DISTANCE`] (the classic lights' sphere, 5 units across, would need 36 units).
+#[must_use]
+pub fn framing_distance(a: &crate::scene::Attenuation, fov_deg: f32) -> f64 {
+    let (c, l, q) = (
+        f64::from(a.constant),
+        f64::from(a.linear),
+        f64::from(a.quadratic),
+    );
+    let half = 0.5 * crate::attenuation::f_att(c, l, q, 1.0);
+    let reach = crate::attenuation::rated_range(c, l, q, half);
+    let tan = (f64::from(fov_deg).to_radians() / 2.0).tan().max(1e-3);
+    let d = 3.0 * reach / tan;
+    if d.is_finite() {
+        d.clamp(FRAMING_DISTANCE.0, FRAMING_DISTANCE.1)
+    } else {
+        FRAMING_DISTANCE.1
+    }
+}
+
+/// The nearest and farthest Frame selected puts the eye from a light (world units).
+pub const FRAMING_DISTANCE: (f64, f64) = (1.5, 8.0);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -624,6 +666,41 @@ mod tests {
             m.text
         );
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn frame_selected_centres_the_light_at_its_framing_distance() {
+        for orbit in [false, true] {
+            let mut e = editor();
+            if orbit {
+                apply(
+                    &mut e,
+                    Action::SetCameraMode(crate::app::action::CameraMode::Orbit),
+                );
+            }
+            apply(&mut e, Action::Select(point(1)));
+            let before = e.scene().clone();
+            apply(&mut e, Action::FrameSelected);
+            assert_eq!(e.scene(), &before, "navigation, not an edit");
+            let light = e.scene().point_lights[1].clone();
+            let p = glam::DVec3::from(light.position.map(f64::from));
+            let b = e.navigation().view.basis_f64();
+            let to = p - b.eye;
+            let want = framing_distance(&light.attenuation, e.navigation().view.fov_deg);
+            assert!((to.length() - want).abs() < 1e-3, "{} from it", to.length());
+            assert!(
+                to.normalize().dot(b.front) > 1.0 - 1e-6,
+                "in the middle of the view"
+            );
+            assert_eq!(e.navigation().control.target, light.position);
+        }
+        // The classic lights' half-reach sphere (5 units across) needs more than 8 units.
+        let classic = crate::scene::Attenuation {
+            constant: 1.0,
+            linear: 0.09,
+            quadratic: 0.032,
+        };
+        assert_eq!(framing_distance(&classic, 45.0), FRAMING_DISTANCE.1);
     }
 
     #[test]

@@ -17,26 +17,53 @@ use crate::scene::{
 pub const NEW_LIGHT_DISTANCE: f64 = 2.0;
 
 /// Where new lights go in `view`: (a point light's position, a spotlight's position, the
-/// spotlight's direction). A point light goes ahead of the eye, halfway to the surface under
-/// the view's centre (at most [`NEW_LIGHT_DISTANCE`] ahead); a spotlight just ahead of and
-/// above the eye, aimed at that surface (or along the view where there is none).
+/// spotlight's direction), so that they light what the view looks at without hiding it.
+/// The point light goes over the surface under the view's centre (the scene's ray caster),
+/// lifted off it along its normal by [`LIFT`] of the distance to it, and never nearer the eye
+/// than a tenth of that distance; the spotlight beside and above that point (a fifth of the
+/// distance to the right and up), aimed at the surface. With no surface in view the point is
+/// [`NEW_LIGHT_DISTANCE`] ahead.
 #[must_use]
 pub fn placement(scene: &Scene, view: &Camera) -> ([f32; 3], [f32; 3], [f32; 3]) {
     let b = view.basis_f64();
-    let hit = crate::raycast::first_container_hit(scene, b.eye, b.front)
-        .map(|(t, _)| t)
-        .filter(|t| t.is_finite());
-    let ahead = hit.map_or(NEW_LIGHT_DISTANCE, |t| (t / 2.0).min(NEW_LIGHT_DISTANCE));
-    let point = b.eye + b.front * ahead;
-    // A little ahead and above the eye, so it and its handles are in view.
-    let spot = b.eye + b.front * (ahead * 0.6).min(1.5) + b.up * 0.15;
-    let aim = hit.map_or(b.front, |t| {
-        (b.eye + b.front * t - spot)
-            .try_normalize()
-            .unwrap_or(b.front)
-    });
+    let hit = crate::raycast::first_container_surface(scene, b.eye, b.front)
+        .filter(|(t, n)| t.is_finite() && *t > 0.0 && n.is_finite());
+    let (t, surface, normal) = hit.map_or(
+        (
+            NEW_LIGHT_DISTANCE,
+            b.eye + b.front * NEW_LIGHT_DISTANCE,
+            -b.front,
+        ),
+        |(t, n)| (t, b.eye + b.front * t, n),
+    );
+    let lift = if hit.is_some() { LIFT * t } else { 0.0 };
+    let mut point = surface + normal * lift;
+    let nearest = 0.1 * t;
+    if (point - b.eye).dot(b.front) < nearest {
+        point = b.eye + b.front * nearest;
+    }
+    let spot = point + (b.right + b.up) * (0.2 * t);
+    let aim = (surface - spot).try_normalize().unwrap_or(b.front);
     let f = |v: DVec3| v.as_vec3().to_array();
     (f(point), f(spot), f(aim))
+}
+
+/// How far off the surface a new light goes, as a share of the distance to it.
+pub const LIFT: f64 = 0.1;
+
+/// How far beside the original a duplicate goes, as a share of the original's distance from
+/// the eye (at least [`DUPLICATE_MIN_OFFSET`] units): far enough that both can be seen.
+pub const DUPLICATE_OFFSET: f64 = 0.12;
+/// The smallest offset of a duplicate (world units).
+pub const DUPLICATE_MIN_OFFSET: f64 = 0.3;
+
+/// Where a copy of a light at `position` goes in `view`: to its right on screen.
+fn beside(position: [f32; 3], view: &Camera) -> [f32; 3] {
+    let b = view.basis_f64();
+    let p = DVec3::from(position.map(f64::from));
+    let depth = (p - b.eye).dot(b.front).abs();
+    let offset = (DUPLICATE_OFFSET * depth).max(DUPLICATE_MIN_OFFSET);
+    (p + b.right * offset).as_vec3().to_array()
 }
 
 /// Adds a point light where `view` looks and selects it (nothing when the scene is full).
@@ -143,15 +170,24 @@ fn selected_from_the_end(selection: &Selection) -> Vec<LightId> {
 }
 
 /// Copies every selected point light and spotlight (the sun has no copy: a scene has one),
-/// each copy just after its original; the copies become the selection.
-pub fn duplicate(scene: &mut Scene, selection: &mut Selection) {
+/// each copy just after its original in the list and beside it in `view`, so both can be
+/// seen; the copies become the selection.
+pub fn duplicate(scene: &mut Scene, selection: &mut Selection, view: &Camera) {
     let mut copies = Vec::new();
     for light in selected_from_the_end(selection) {
         match light {
             LightId::Point(i) if scene.point_lights.len() < MAX_POINT_LIGHTS => {
                 if let Some(l) = scene.point_lights.get(i).cloned() {
                     let name = copy_name(scene, &l.name);
-                    scene.point_lights.insert(i + 1, PointLight { name, ..l });
+                    let position = beside(l.position, view);
+                    scene.point_lights.insert(
+                        i + 1,
+                        PointLight {
+                            name,
+                            position,
+                            ..l
+                        },
+                    );
                     shift(&mut copies, LightId::Point(i + 1));
                     copies.push(LightId::Point(i + 1));
                 }
@@ -159,7 +195,15 @@ pub fn duplicate(scene: &mut Scene, selection: &mut Selection) {
             LightId::Spot(i) if scene.spot_lights.len() < MAX_SPOT_LIGHTS => {
                 if let Some(l) = scene.spot_lights.get(i).cloned() {
                     let name = copy_name(scene, &l.name);
-                    scene.spot_lights.insert(i + 1, SpotLight { name, ..l });
+                    let position = beside(l.position, view);
+                    scene.spot_lights.insert(
+                        i + 1,
+                        SpotLight {
+                            name,
+                            position,
+                            ..l
+                        },
+                    );
                     shift(&mut copies, LightId::Spot(i + 1));
                     copies.push(LightId::Spot(i + 1));
                 }
@@ -267,13 +311,48 @@ mod tests {
     }
 
     #[test]
+    fn a_copy_goes_to_the_right_of_its_original_on_screen() {
+        let mut scene = default_scene();
+        let view = scene.camera.clone();
+        let mut s = Selection::one(LightId::Point(0));
+        duplicate(&mut scene, &mut s, &view);
+        let b = view.basis_f64();
+        let at = |i: usize| DVec3::from(scene.point_lights[i].position.map(f64::from));
+        let moved = at(1) - at(0);
+        assert!(moved.dot(b.right) >= DUPLICATE_MIN_OFFSET - 1e-6, "{moved}");
+        assert!(moved.dot(b.up).abs() < 1e-6 && moved.dot(b.front).abs() < 1e-6);
+    }
+
+    #[test]
+    fn new_lights_go_over_the_surface_in_view_and_not_near_the_eye() {
+        let scene = default_scene();
+        let view = scene.camera.clone();
+        let b = view.basis_f64();
+        let (point, spot, aim) = placement(&scene, &view);
+        let (t, n) = crate::raycast::first_container_surface(&scene, b.eye, b.front)
+            .expect("the classic view looks at a container");
+        let surface = b.eye + b.front * t;
+        let v = |p: [f32; 3]| DVec3::from(p.map(f64::from));
+        // Lifted off the surface along its normal by a tenth of the distance.
+        assert!((v(point) - (surface + n * LIFT * t)).length() < 1e-5);
+        for p in [point, spot] {
+            let depth = (v(p) - b.eye).dot(b.front);
+            assert!(depth >= 0.1 * t - 1e-6, "{depth} ahead, the surface {t}");
+        }
+        // The spotlight beside and above, aimed at the surface under the centre.
+        assert!((v(spot) - v(point)).dot(b.up) > 0.0 && (v(spot) - v(point)).dot(b.right) > 0.0);
+        let to_surface = (surface - v(spot)).normalize();
+        assert!(v(aim).dot(to_surface) > 1.0 - 1e-5);
+    }
+
+    #[test]
     fn copies_are_named_after_their_light_and_selected() {
         let mut scene = default_scene();
         let mut s = Selection::one(LightId::Point(1));
-        duplicate(&mut scene, &mut s);
+        duplicate(&mut scene, &mut s, &default_scene().camera);
         assert_eq!(s, Selection::one(LightId::Point(2)));
         let mut s = Selection::one(LightId::Point(1));
-        duplicate(&mut scene, &mut s);
+        duplicate(&mut scene, &mut s, &default_scene().camera);
         assert_eq!(
             names(&scene)[1..4],
             [
@@ -289,7 +368,7 @@ mod tests {
         let mut scene = default_scene();
         let mut s = Selection::one(LightId::Point(0));
         s.toggle(LightId::Point(2));
-        duplicate(&mut scene, &mut s);
+        duplicate(&mut scene, &mut s, &default_scene().camera);
         assert_eq!(
             names(&scene),
             [

@@ -11,6 +11,7 @@
 pub mod history;
 pub mod lights;
 pub mod selection;
+pub mod shared_edit;
 
 use std::path::{Path, PathBuf};
 

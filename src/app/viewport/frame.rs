@@ -29,6 +29,9 @@ use crate::scene::Scene;
 /// resolution (a scene at 30 updates a second).
 pub const INTERACTIVE_BUDGET: Duration = Duration::from_millis(33);
 
+/// How long without a new frame before the overlay says "idle".
+pub const IDLE_AFTER: Duration = Duration::from_secs(1);
+
 /// The smallest resolution scale of a gesture's frames.
 const MIN_SCALE: f32 = 0.25;
 
@@ -94,6 +97,19 @@ impl Rates {
     #[must_use]
     pub fn updates_per_second(&self) -> usize {
         self.updates.len()
+    }
+
+    /// Whether no frame was rendered for [`IDLE_AFTER`] (or ever).
+    #[must_use]
+    pub fn idle(&self) -> bool {
+        self.until_idle().is_none()
+    }
+
+    /// How long until the overlay turns to "idle", unless it is already.
+    #[must_use]
+    pub fn until_idle(&self) -> Option<Duration> {
+        let (_, t) = self.last?;
+        IDLE_AFTER.checked_sub(t.elapsed())
     }
 }
 
@@ -469,6 +485,11 @@ impl Viewport {
         if p.busy {
             // One a frame, until every fallback is drawn once.
             ui.ctx().request_repaint();
+        }
+        if let Some(left) = self.rates.until_idle() {
+            // One window frame (no scene frame) when the overlay turns to "idle".
+            ui.ctx()
+                .request_repaint_after(left + Duration::from_millis(20));
         }
         if self.timer.pending() {
             // The reading arrives on a later frame.

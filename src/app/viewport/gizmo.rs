@@ -7,7 +7,8 @@
 //! The ring at the centre moves the light freely in the plane facing the view, and the three
 //! small squares move it in the yz, zx and xy planes (Ctrl: the moved coordinates snapped). The sun has only an aim handle, a few units ahead of the eye, low on
 //! the right of the view. Every frame of a drag is
-//! an `Action::Edit`, and the drag as a whole is one undo step (the editor's gesture rule).
+//! an `Action::Edit`, and the drag as a whole is one undo step (the editor's gesture rule);
+//! Esc or a right click during a drag puts the light back exactly and leaves no step.
 //! Written for lightlab: transform-gizmo 0.9 needs egui 0.34 and a newer Rust than the 1.95
 //! here.
 
@@ -22,6 +23,9 @@ use crate::scene::Scene;
 pub const HANDLE_POINTS: f32 = 70.0;
 /// How near the pointer must press to a handle, in points.
 pub const GRAB_POINTS: f32 = 6.0;
+/// The centre ring's radius, in points: all of the disc inside it grabs the light (a
+/// target the hand finds even where the light's cube is under it).
+pub const RING_POINTS: f32 = 11.0;
 /// Ctrl snaps a dragged coordinate to multiples of this (world units).
 pub const SNAP: f64 = 0.25;
 /// Ctrl snaps an aimed direction's azimuth and elevation to multiples of this (degrees).
@@ -58,6 +62,11 @@ pub struct Drag {
     /// The point under the pointer when the drag began, on the plane through `start` facing
     /// the view (the centre handle).
     pub grip: DVec3,
+    /// What the drag changes, exactly as it was when it began: the light's position, or
+    /// for the aim handle its direction (put back by Esc or a right click).
+    pub before: [f32; 3],
+    /// Esc or a right click ended it: nothing moves until the button is released.
+    pub cancelled: bool,
 }
 
 /// What the gizmo of a selection works on: the point its handles start from, the direction
@@ -230,11 +239,12 @@ pub fn on_axis_plane(view: &View<'_>, p: DVec3, k: usize, pos: egui::Pos2) -> Op
     (denom.abs() > 1e-6).then(|| eye + ray * ((p - eye).dot(n) / denom))
 }
 
-/// The handle under `pos`, if any: the centre ring, a plane square, else the nearest line.
+/// The handle under `pos`, if any: the centre ring's disc, a plane square, else the nearest
+/// line.
 #[must_use]
 pub fn grab(view: &View<'_>, t: &Target, pos: egui::Pos2) -> Option<usize> {
     let centre = view.project(t.at)?;
-    if t.moves && centre.distance(pos) <= GRAB_POINTS {
+    if t.moves && centre.distance(pos) <= RING_POINTS {
         return Some(FREE);
     }
     if t.moves
@@ -310,10 +320,17 @@ pub fn paint(painter: &egui::Painter, view: &View<'_>, t: &Target, active: Optio
     if t.moves
         && let Some(c) = view.project(t.at)
     {
+        // A dark halo under the white ring: it shows on a white light cube too.
         let width = if active == Some(FREE) { 3.0 } else { 1.5 };
+        painter.circle_filled(c, RING_POINTS, egui::Color32::from_white_alpha(28));
         painter.circle_stroke(
             c,
-            GRAB_POINTS,
+            RING_POINTS,
+            egui::Stroke::new(width + 2.0, egui::Color32::from_black_alpha(160)),
+        );
+        painter.circle_stroke(
+            c,
+            RING_POINTS,
             egui::Stroke::new(width, egui::Color32::WHITE),
         );
     }
@@ -335,8 +352,40 @@ pub fn paint(painter: &egui::Painter, view: &View<'_>, t: &Target, active: Optio
     }
 }
 
+/// What a drag of `axis` changes on `light`, as the scene holds it.
+fn changed_value(scene: &Scene, light: LightId, axis: usize) -> Option<[f32; 3]> {
+    match (light, axis == AIM) {
+        (LightId::Point(i), false) => scene.point_lights.get(i).map(|l| l.position),
+        (LightId::Spot(i), false) => scene.spot_lights.get(i).map(|l| l.position),
+        (LightId::Spot(i), true) => scene.spot_lights.get(i).map(|l| l.direction),
+        (LightId::Sun, true) => scene.directional_light.as_ref().map(|s| s.direction),
+        _ => None,
+    }
+}
+
+/// `scene` with what a drag of `axis` changes on `light` set to `value`.
+fn set_value(scene: &mut Scene, light: LightId, axis: usize, value: [f32; 3]) {
+    match (light, axis == AIM) {
+        (LightId::Point(i), false) => scene.point_lights[i].position = value,
+        (LightId::Spot(i), false) => scene.spot_lights[i].position = value,
+        (LightId::Spot(i), true) => scene.spot_lights[i].direction = value,
+        (LightId::Sun, true) => {
+            if let Some(sun) = &mut scene.directional_light {
+                sun.direction = value;
+            }
+        }
+        _ => {}
+    }
+}
+
 /// The drag that a press at `origin` on `t`'s handles starts, if it is on one.
-fn start(view: &View<'_>, t: &Target, light: LightId, origin: egui::Pos2) -> Option<Drag> {
+fn start(
+    view: &View<'_>,
+    scene: &Scene,
+    t: &Target,
+    light: LightId,
+    origin: egui::Pos2,
+) -> Option<Drag> {
     let axis = grab(view, t, origin)?;
     let t0 = match axis {
         AIM => t.aim.map(|d| aim_depth(view, t.at, d)),
@@ -354,12 +403,15 @@ fn start(view: &View<'_>, t: &Target, light: LightId, origin: egui::Pos2) -> Opt
         start: t.at,
         t0,
         grip,
+        before: changed_value(scene, light, axis)?,
+        cancelled: false,
     })
 }
 
 /// Starts, continues or ends a drag of the active light's gizmo (`drag` is the one in
 /// progress), and carries out an Alt+click aim; true while a drag is on (the camera then
-/// stays put). Each frame of a drag pushes the moved light as an edit.
+/// stays put). Each frame of a drag pushes the moved light as an edit; Esc or a right click
+/// during it puts the light back as it was (no undo step) and ends it.
 pub fn input(
     drag: &mut Option<Drag>,
     editor: &Editor,
@@ -402,62 +454,90 @@ pub fn input(
     });
     let target = target(&view, &scene, selection);
     if alt && response.clicked() {
-        // Alt+click on a container points the selected spotlight at that spot.
-        if let (LightId::Spot(i), Some(pos), Some(_)) = (
+        alt_click_aim(
+            &view,
+            &scene,
             selection,
-            response.interact_pointer_pos(),
-            target.and_then(|t| t.aim),
-        ) && let Some(surface) = view.surface_under(&scene, pos)
-        {
-            let apex = DVec3::from(scene.spot_lights[i].position.map(f64::from));
-            if let Some(d) = (surface - apex).try_normalize() {
-                edit_light(actions, &|s| {
-                    s.spot_lights[i].direction = d.as_vec3().to_array();
-                });
-            }
-        }
+            target,
+            response,
+            &edit_light,
+            actions,
+        );
         return false;
     }
     if response.drag_started_by(egui::PointerButton::Primary)
         && let (Some(t), Some(origin)) = (target, origin)
-        && let Some(started) = start(&view, &t, selection, origin)
+        && let Some(started) = start(&view, editor.scene(), &t, selection, origin)
     {
         *drag = Some(started);
     }
     let Some(drag_now) = *drag else {
         return false;
     };
+    // Esc (egui ends the drag itself on Esc) or a right click: back exactly as it was; the
+    // gesture then changed nothing and leaves no undo step.
+    let cancel = response.ctx.input(|i| {
+        i.key_pressed(egui::Key::Escape) || i.pointer.button_pressed(egui::PointerButton::Secondary)
+    });
+    if cancel && !drag_now.cancelled && drag_now.light == selection {
+        edit_light(actions, &|s| {
+            set_value(s, drag_now.light, drag_now.axis, drag_now.before);
+        });
+        *drag = Some(Drag {
+            cancelled: true,
+            ..drag_now
+        });
+        return true;
+    }
     if !response.dragged_by(egui::PointerButton::Primary) || drag_now.light != selection {
         *drag = None;
         return false;
+    }
+    if drag_now.cancelled {
+        // The button is still down after a right click: the light stays put, and so does
+        // the view.
+        return true;
     }
     let Some(pos) = response.interact_pointer_pos() else {
         return true;
     };
     let drag = drag_now;
-    if drag.axis == AIM {
-        if let Some(d) = aimed(&view, drag.start, drag.t0, pos, ctrl) {
-            let d = d.as_vec3().to_array();
-            edit_light(actions, &|s| match drag.light {
-                LightId::Spot(i) => s.spot_lights[i].direction = d,
-                LightId::Sun => {
-                    if let Some(sun) = &mut s.directional_light {
-                        sun.direction = d;
-                    }
-                }
-                LightId::Point(_) => {}
-            });
-        }
-        return true;
-    }
-    let moved = moved_to(&view, &drag, pos, ctrl);
-    if let Some(p) = moved.filter(|p| p.is_finite()) {
-        let p = p.as_vec3().to_array();
-        edit_light(actions, &|s| match drag.light {
-            LightId::Point(i) => s.point_lights[i].position = p,
-            LightId::Spot(i) => s.spot_lights[i].position = p,
-            LightId::Sun => {}
-        });
+    let value = if drag.axis == AIM {
+        aimed(&view, drag.start, drag.t0, pos, ctrl)
+    } else {
+        moved_to(&view, &drag, pos, ctrl)
+    };
+    if let Some(v) = value.filter(|v| v.is_finite()) {
+        let v = v.as_vec3().to_array();
+        edit_light(actions, &|s| set_value(s, drag.light, drag.axis, v));
     }
     true
+}
+
+/// Pushes the edit a change of the scene makes, if it changes anything.
+type EditLight<'a> = dyn Fn(&mut Vec<Action>, &dyn Fn(&mut Scene)) + 'a;
+
+/// Alt+click on a container points the selected spotlight at that spot.
+fn alt_click_aim(
+    view: &View<'_>,
+    scene: &Scene,
+    selection: LightId,
+    target: Option<Target>,
+    response: &egui::Response,
+    edit_light: &EditLight<'_>,
+    actions: &mut Vec<Action>,
+) {
+    if let (LightId::Spot(i), Some(pos), Some(_)) = (
+        selection,
+        response.interact_pointer_pos(),
+        target.and_then(|t| t.aim),
+    ) && let Some(surface) = view.surface_under(scene, pos)
+    {
+        let apex = DVec3::from(scene.spot_lights[i].position.map(f64::from));
+        if let Some(d) = (surface - apex).try_normalize() {
+            edit_light(actions, &|s| {
+                s.spot_lights[i].direction = d.as_vec3().to_array();
+            });
+        }
+    }
 }

@@ -8,29 +8,47 @@ use crate::app::action::CameraMode;
 
 /// Text over the viewport on a dark backing.
 pub fn text(ui: &egui::Ui, pos: egui::Pos2, align: egui::Align2, text: &str, font: egui::FontId) {
+    text_in(ui, pos, align, text, font, egui::Color32::from_gray(235));
+}
+
+/// [`text`] in `colour`.
+pub fn text_in(
+    ui: &egui::Ui,
+    pos: egui::Pos2,
+    align: egui::Align2,
+    text: &str,
+    font: egui::FontId,
+    colour: egui::Color32,
+) {
     if text.is_empty() {
         return;
     }
     let painter = ui.painter();
-    let galley = painter.layout_no_wrap(text.to_owned(), font, egui::Color32::from_gray(235));
+    let galley = painter.layout_no_wrap(text.to_owned(), font, colour);
     let rect = align.anchor_size(pos, galley.size());
     painter.rect_filled(
         rect.expand2(egui::vec2(5.0, 2.0)),
         3.0,
         egui::Color32::from_black_alpha(170),
     );
-    painter.galley(rect.min, galley, egui::Color32::from_gray(235));
+    painter.galley(rect.min, galley, colour);
 }
 
 /// The overlay's figures: updates per second, the scene's cost (GPU time where the device
-/// has timestamps), the window's frame time, the size and MSAA.
+/// has timestamps), the window's frame time, the size and MSAA. While no frame is being
+/// drawn (none for [`super::frame::IDLE_AFTER`]) it starts with "idle" and the rate is the last burst's.
 #[must_use]
 pub fn info(v: &Viewport, samples: u32) -> String {
     let Some((w, h)) = v.size() else {
         return String::new();
     };
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
-    let mut parts = vec![format!("{} updates/s", v.rates.updates_per_second())];
+    let rate = v.rates.updates_per_second();
+    let mut parts = if v.rates.idle() {
+        vec!["idle".to_owned(), format!("last burst {rate} updates/s")]
+    } else {
+        vec![format!("{rate} updates/s")]
+    };
     if let Some(t) = v.last_frame_time {
         let what = if v.has_timestamps() { "GPU" } else { "wall" };
         parts.push(format!("scene {:.1} ms {what}", ms(t)));
@@ -44,6 +62,16 @@ pub fn info(v: &Viewport, samples: u32) -> String {
         parts.push(format!("{w}×{h}  ·  MSAA {samples}"));
     }
     parts.join("  ·  ")
+}
+
+/// The colour of the figures: dimmed while idle (they are the last burst's).
+#[must_use]
+pub fn info_colour(v: &Viewport) -> egui::Color32 {
+    if v.rates.idle() {
+        egui::Color32::from_gray(150)
+    } else {
+        egui::Color32::from_gray(235)
+    }
 }
 
 /// How the mouse moves the view in `mode`, in a line.

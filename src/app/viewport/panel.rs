@@ -141,12 +141,13 @@ impl Panel {
         }
         let Some(v) = &self.frame else { return };
         let info = overlay::info(v, v.renderer.supported_samples(scene.render.msaa));
-        overlay::text(
+        overlay::text_in(
             ui,
             rect.left_top() + egui::vec2(8.0, 6.0),
             egui::Align2::LEFT_TOP,
             &info,
             egui::FontId::monospace(13.0),
+            overlay::info_colour(v),
         );
         overlay::text(
             ui,

@@ -486,3 +486,36 @@ fn a_slider_on_one_light_re_shades_only_that_light() {
     assert_eq!(reshade.bases_drawn, 1, "one base for the edited light");
     assert!(reshade.reshaded_frames >= 3, "{reshade:?}");
 }
+
+/// The user's steps: click a light, Shift+click two more, drag the diffuse slider: all
+/// three lights take the value, each keeps its own position, and one undo takes it back.
+#[test]
+fn a_colour_edit_with_three_lights_selected_changes_all_three_as_one_step() {
+    let Some(mut harness) = editor() else { return };
+    select(&mut harness, "Point light 0");
+    for name in ["Point light 2", "Point light 3"] {
+        harness
+            .get_by_label(name)
+            .click_modifiers(egui::Modifiers::SHIFT);
+        harness.run();
+    }
+    assert_eq!(harness.state().document().selection().len(), 3);
+    let before = harness.state().scene().clone();
+    slide(&mut harness, "Diffuse intensity", 2.5);
+    harness.state_mut().apply(lightlab::app::Action::EndGesture);
+    let after = harness.state().scene().clone();
+    for i in [0, 2, 3] {
+        assert_eq!(after.point_lights[i].colors.diffuse, [2.5; 3], "light {i}");
+        assert_eq!(
+            after.point_lights[i].position,
+            before.point_lights[i].position
+        );
+    }
+    assert_eq!(
+        after.point_lights[1], before.point_lights[1],
+        "not selected"
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene(), &before, "one undo step");
+}

@@ -95,27 +95,61 @@ fn clicking_a_lights_cube_selects_it() {
     assert_eq!(harness.state().document().selection(), &before);
 }
 
+/// The share of the viewport's pixels that show a light cube's flat white in `after` and
+/// did not in `before`: what a new light's cube hides.
+fn newly_white(before: &image::RgbaImage, after: &image::RgbaImage) -> f64 {
+    let white = |p: &image::Rgba<u8>| p.0[..3].iter().all(|&c| c >= 252);
+    let covered = before
+        .pixels()
+        .zip(after.pixels())
+        .filter(|(b, a)| white(a) && !white(b))
+        .count();
+    covered as f64 / f64::from(after.width() * after.height())
+}
+
 #[test]
 fn new_lights_appear_where_the_view_looks() {
     let Some(mut harness) = editor() else { return };
     let rect = viewport_rect(&harness);
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::ShowHelpers(false));
+    harness.run();
+    let empty = frame(&harness);
     harness.get_by_label("+ Point light").click();
     harness.run();
     let scene = harness.state().render_scene();
-    let eye = scene.camera.basis_f64().eye;
+    let b = scene.camera.basis_f64();
     let lamp = v3(scene.point_lights.last().expect("added").position);
-    let ahead = (lamp - eye).dot(scene.camera.basis_f64().front);
-    assert!(ahead > 0.1 && ahead <= 2.0 + 1e-6, "{ahead} units ahead");
+    let ahead = (lamp - b.eye).dot(b.front);
+    let (t, _) = lightlab::raycast::first_container_surface(&scene, b.eye, b.front)
+        .expect("the classic view looks at a container");
+    assert!(
+        ahead >= 0.1 * t && ahead < t,
+        "{ahead} units ahead, the surface {t}"
+    );
     let view = View {
         camera: &scene.camera,
         rect,
     };
     let on_screen = view.project(lamp).expect("in front");
     assert!(on_screen.distance(rect.center()) < 2.0, "{on_screen:?}");
+    // Its cube is no wall: it hides a small part of the view.
+    let with_point = frame(&harness);
+    let hidden = newly_white(&empty, &with_point);
+    assert!(
+        hidden < 0.03,
+        "the new point light's cube hides {hidden:.3} of the view"
+    );
 
     // A new spotlight is aimed at the surface under the view's centre: soloed, it lights it.
     harness.get_by_label("+ Spotlight").click();
     harness.run();
+    let hidden = newly_white(&with_point, &frame(&harness));
+    assert!(
+        hidden < 0.03,
+        "the new spotlight's cube hides {hidden:.3} of the view"
+    );
     let scene = harness.state().render_scene();
     let spot = scene.spot_lights.last().expect("added");
     let target = view
@@ -147,6 +181,16 @@ fn move_to_view_and_frame_selected() {
         b.front.dot((lamp - b.eye).normalize()) > 0.9999,
         "the view faces the light"
     );
+    // And it is in the middle third of the viewport, close enough to see.
+    let rect = viewport_rect(&harness);
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let seen = view.project(lamp).expect("in front");
+    let third = egui::Rect::from_center_size(rect.center(), rect.size() / 3.0);
+    assert!(third.contains(seen), "{seen:?} outside {third:?}");
+    assert!((lamp - b.eye).length() <= 8.0 + 1e-4);
     // F frames the selection too.
     select(&mut harness, "Point light 0");
     harness.key_press(egui::Key::F);
@@ -631,4 +675,132 @@ fn the_centre_ring_and_plane_squares_move_a_light_and_the_sun_handle_turns_the_s
     let k = (depth - (t.at - b.eye).dot(b.front)) / d1.dot(b.front);
     let seen = view.project(t.at + d1 * k).expect("in front");
     assert!(seen.distance(tip + by) < 1.0, "{seen:?} vs {:?}", tip + by);
+}
+
+/// The user's steps: select Point light 1, press F, press at the gizmo's centre (where the
+/// light is drawn) and drag 40 points right and 30 up.
+fn framed_point_light_1(harness: &mut Harness<'_, LightlabApp>) -> (egui::Pos2, DVec3) {
+    select(harness, "Point light 1");
+    harness.key_press(egui::Key::F);
+    harness.run();
+    let scene = harness.state().render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect: viewport_rect(harness),
+    };
+    let lamp = v3(scene.point_lights[1].position);
+    (view.project(lamp).expect("in front after F"), lamp)
+}
+
+#[test]
+fn the_centre_of_the_gizmo_moves_the_light_in_the_plane_facing_the_view() {
+    let Some(mut harness) = editor() else { return };
+    let (centre, before) = framed_point_light_1(&mut harness);
+    let rect = viewport_rect(&harness);
+    assert!(rect.contains(centre));
+    let camera = harness.state().render_scene().camera;
+    drag(
+        &mut harness,
+        centre,
+        egui::vec2(40.0, -30.0),
+        egui::Modifiers::NONE,
+    );
+    let after = v3(harness.state().scene().point_lights[1].position);
+    let b = camera.basis_f64();
+    let depth = (before - b.eye).dot(b.front);
+    let per_point = 2.0 * depth * (f64::from(camera.fov_deg) / 2.0).to_radians().tan()
+        / f64::from(rect.height());
+    let moved = after - before;
+    let (right, up, ahead) = (moved.dot(b.right), moved.dot(b.up), moved.dot(b.front));
+    assert!(
+        (right - 40.0 * per_point).abs() <= 0.03 * 40.0 * per_point,
+        "right {right}, the pointer {}",
+        40.0 * per_point
+    );
+    assert!(
+        (up - 30.0 * per_point).abs() <= 0.03 * 30.0 * per_point,
+        "up {up}, the pointer {}",
+        30.0 * per_point
+    );
+    assert!(ahead.abs() < 1e-4 * depth, "depth changed by {ahead}");
+    assert_eq!(
+        harness.state().render_scene().camera,
+        camera,
+        "the view stays"
+    );
+    // A press anywhere inside the drawn ring grabs it too (here 9 points off its centre,
+    // where the light's cube may hide the very centre).
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(v3(harness.state().scene().point_lights[1].position), before);
+    drag(
+        &mut harness,
+        centre + egui::vec2(7.2, 5.4),
+        egui::vec2(-20.0, 0.0),
+        egui::Modifiers::NONE,
+    );
+    let moved = v3(harness.state().scene().point_lights[1].position) - before;
+    assert!(moved.dot(b.right) < -0.9 * 20.0 * per_point, "{moved}");
+    assert!(moved.dot(b.up).abs() < 0.03 * 20.0 * per_point, "{moved}");
+    assert!(moved.dot(b.front).abs() < 1e-4 * depth);
+    assert_eq!(
+        harness.state().render_scene().camera,
+        camera,
+        "the view stays"
+    );
+}
+
+#[test]
+fn escape_or_a_right_click_during_a_drag_puts_the_light_back_without_an_undo_step() {
+    let Some(mut harness) = editor() else { return };
+    let (centre, _) = framed_point_light_1(&mut harness);
+    let before = harness.state().scene().clone();
+    let camera = harness.state().render_scene().camera;
+    for cancel in ["Escape", "right click"] {
+        let button = |pos, pressed| egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        };
+        harness.hover_at(centre);
+        harness.step();
+        harness.event(button(centre, true));
+        harness.step();
+        for i in 1..=3 {
+            harness.event(egui::Event::PointerMoved(
+                centre + egui::vec2(12.0, 9.0) * i as f32,
+            ));
+            harness.step();
+        }
+        assert_ne!(
+            harness.state().scene(),
+            &before,
+            "{cancel}: the drag moved it"
+        );
+        if cancel == "Escape" {
+            harness.key_press(egui::Key::Escape);
+        } else {
+            let at = centre + egui::vec2(36.0, 27.0);
+            harness.event(pointer_button(at, egui::PointerButton::Secondary, true));
+            harness.step();
+            harness.event(pointer_button(at, egui::PointerButton::Secondary, false));
+        }
+        harness.step();
+        // Moving on with the button still down changes nothing.
+        harness.event(egui::Event::PointerMoved(centre + egui::vec2(60.0, 45.0)));
+        harness.step();
+        harness.event(button(centre + egui::vec2(60.0, 45.0), false));
+        harness.run();
+        assert_eq!(harness.state().scene(), &before, "{cancel}: back exactly");
+        assert!(
+            !harness.state().document().can_undo(),
+            "{cancel}: no undo step"
+        );
+        assert_eq!(
+            harness.state().render_scene().camera,
+            camera,
+            "{cancel}: the view stays"
+        );
+    }
 }

@@ -737,11 +737,14 @@ fn an_idle_editor_with_a_comparison_the_shader_window_and_watching_renders_nothi
         .apply(Action::CompareMode(Mode::Difference));
     harness.get_by_label("Shader…").click();
     harness.run();
-    // Let the frame timings and the figures settle.
+    // Let the frame timings and the figures settle, and the overlay turn to "idle" (one
+    // window frame, no scene frame, a second after the last one).
     for _ in 0..10 {
         std::thread::sleep(Duration::from_millis(20));
         harness.run();
     }
+    std::thread::sleep(lightlab::app::viewport::frame::IDLE_AFTER + Duration::from_millis(50));
+    harness.run();
     let rendered = harness
         .state()
         .viewport()

@@ -8,7 +8,7 @@
 use egui::Ui;
 
 use crate::app::action::Action;
-use crate::app::document::{Document, LightId, Selection};
+use crate::app::document::{Document, LightId, Selection, shared_edit};
 use crate::app::ui::widgets::{
     color_row, grid, note, one_decimal, push_edit, row, slider, vec3_row, vec3_widgets, wide_slider,
 };
@@ -34,10 +34,18 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
     ui.separator();
     let encoding = scene.render.output;
     if selection.len() > 1 {
+        let mixed = shared_edit::mixed(original, selection);
+        let differs = if mixed.is_empty() {
+            String::new()
+        } else {
+            format!(" Mixed among them: {}.", mixed.join(", "))
+        };
         note(
             ui,
             &format!(
-                "{} lights selected: Duplicate, Remove and Solo act on all of them; the editor                  shows the last one picked.",
+                "{} lights selected: the editor shows the last one picked, and a change of a \
+                 colour, the attenuation, the cutoffs or Enabled is made to all of them; \
+                 Duplicate, Remove and Solo act on all.{differs}",
                 selection.len()
             ),
         );
@@ -63,6 +71,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
             "No light selected: click one in the list or its cube in the viewport.",
         ),
     }
+    shared_edit::to_selection(original, &mut scene, selection);
     push_edit(original, scene, actions);
 }
 
@@ -181,7 +190,9 @@ fn buttons_ui(ui: &mut Ui, scene: &Scene, actions: &mut Vec<Action>) {
             .format_shortcut(&crate::app::ui::shortcuts::FRAME_SELECTED);
         if ui
             .button("Frame selected")
-            .on_hover_text(format!("Turn the view toward the selected light ({frame})"))
+            .on_hover_text(format!(
+                "Turn the view to the selected light and move to see it and its reach ({frame})"
+            ))
             .clicked()
         {
             actions.push(Action::FrameSelected);
