@@ -482,9 +482,12 @@ impl eframe::App for LightlabApp {
         }
         self.smoke_step(&ctx, &mut actions);
         self.apply_all(actions);
-        // A drag or a typed value is one undo step: it ends when the pointer is up and no
-        // field is being typed in.
-        if !ctx.input(|i| i.pointer.any_down()) && !ctx.text_edit_focused() {
+        // A drag, a typed value or a keyboard grab is one undo step: it ends when the
+        // pointer is up, no field is being typed in and no grab is on.
+        if !ctx.input(|i| i.pointer.any_down())
+            && !ctx.text_edit_focused()
+            && !self.viewport.grabbing()
+        {
             self.apply(Action::EndGesture);
         }
         self.files.autosave(&mut self.editor, false);

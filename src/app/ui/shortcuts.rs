@@ -30,7 +30,7 @@ pub const QUIT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key
 pub const SCREENSHOT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F12);
 /// Reload the shaders.
 pub const RELOAD_SHADERS: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::R);
-/// Turn the view toward the selected light.
+/// Frame the selected light.
 pub const FRAME_SELECTED: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F);
 /// Show A or B, in the comparison's toggle mode.
 pub const TOGGLE_AB: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::T);
@@ -74,7 +74,7 @@ pub const ALL: [Binding; 12] = [
     (
         FRAME_SELECTED,
         || Action::FrameSelected,
-        "turn the view toward the selected light",
+        "frame the selected light (turn to it, move to see it and its reach)",
     ),
     (
         TOGGLE_AB,

@@ -3,7 +3,7 @@
 //! [`Panel`] (`panel.rs`) is the viewport's state and its frame's steps. [`Viewport`]
 //! (`frame.rs`) renders the scene into its own target and composites it
 //! (`composite.rs`); the comparison (`compare.rs`, `ab.rs`) shows A beside it; over it the
-//! light helpers (`helpers.rs`), the gizmo (`gizmo.rs`), the attenuation legend (`legend.rs`)
+//! light helpers (`helpers.rs`), the gizmo (`gizmo.rs`) and the keyboard grab (`grab.rs`), the attenuation legend (`legend.rs`)
 //! and the overlay's figures (`overlay.rs`). Input comes first each frame ([`Panel::input`]):
 //! a gizmo drag, the camera (`camera_control.rs`) and a click on a light (`picking.rs`)
 //! become actions, applied before [`Panel::paint`] draws the result. This layer reads the
@@ -15,6 +15,7 @@ pub mod compare;
 pub mod composite;
 pub mod frame;
 pub mod gizmo;
+pub mod grab;
 pub mod helpers;
 pub mod legend;
 pub mod overlay;

@@ -4,7 +4,7 @@
 use super::compare::Comparison;
 use super::frame::Viewport;
 use super::picking::View;
-use super::{camera_control, gizmo, helpers, legend, overlay};
+use super::{camera_control, gizmo, grab, helpers, legend, overlay};
 use crate::app::action::{Action, CompareCommand, Editor};
 use crate::app::document::LightId;
 
@@ -17,6 +17,10 @@ pub struct Panel {
     pub compare: Comparison,
     /// The gizmo drag in progress.
     drag: Option<gizmo::Drag>,
+    /// The keyboard grab in progress.
+    grab: Option<grab::Grab>,
+    /// Shift+D duplicated last frame: the copies are grabbed this one.
+    pending_grab: bool,
 }
 
 /// This frame's input on the viewport: where it is and what the pointer did there.
@@ -39,7 +43,15 @@ impl Panel {
             frame,
             compare: Comparison::new(),
             drag: None,
+            grab: None,
+            pending_grab: false,
         }
+    }
+
+    /// Whether a keyboard grab is on (it holds its edits in one undo step until it ends).
+    #[must_use]
+    pub fn grabbing(&self) -> bool {
+        self.grab.is_some() || self.pending_grab
     }
 
     /// Takes the viewport's area and its input: a gizmo drag moves the light, otherwise the
@@ -53,14 +65,25 @@ impl Panel {
     ) -> Input {
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
-        // A drag on a gizmo handle moves the light, not the camera.
-        let moving_light = gizmo::input(&mut self.drag, editor, rect, &response, actions);
+        // A keyboard grab or a drag on a gizmo handle moves lights, not the camera.
+        let grabbing = grab::input(
+            &mut self.grab,
+            &mut self.pending_grab,
+            editor,
+            rect,
+            &response,
+            actions,
+        );
+        let moving_light =
+            grabbing || gizmo::input(&mut self.drag, editor, rect, &response, actions);
         let animating =
             !moving_light && camera_control::navigate(editor.navigation(), &response, actions);
         if animating {
             ui.ctx().request_repaint();
         }
-        pick(editor, rect, &response, actions);
+        if !grabbing {
+            pick(editor, rect, &response, actions);
+        }
         Input {
             rect,
             response,
@@ -153,7 +176,10 @@ impl Panel {
             ui,
             rect.left_bottom() + egui::vec2(8.0, -6.0),
             egui::Align2::LEFT_BOTTOM,
-            overlay::hint(nav.control.mode),
+            &self.grab.as_ref().map_or_else(
+                || overlay::hint(nav.control.mode).to_owned(),
+                grab::Grab::status,
+            ),
             egui::FontId::proportional(13.0),
         );
     }

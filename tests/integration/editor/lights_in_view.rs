@@ -804,3 +804,66 @@ fn escape_or_a_right_click_during_a_drag_puts_the_light_back_without_an_undo_ste
         );
     }
 }
+
+/// Blender's grammar: G, X, "0.5", Enter moves the selected light by exactly 0.5 along x,
+/// in one undo step; G, a pointer move, Esc leaves it exactly where it was, with no step.
+#[test]
+fn g_x_a_typed_distance_and_enter_move_a_light_along_x() {
+    let Some(mut harness) = editor() else { return };
+    select(&mut harness, "Point light 0");
+    let before = harness.state().scene().clone();
+    let rect = viewport_rect(&harness);
+    harness.hover_at(rect.center());
+    harness.run();
+    harness.key_press(egui::Key::G);
+    harness.run();
+    harness.key_press(egui::Key::X);
+    harness.run();
+    harness.event(egui::Event::Text("0.5".into()));
+    harness.run();
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    let (was, now) = (
+        before.point_lights[0].position,
+        harness.state().scene().point_lights[0].position,
+    );
+    let moved = f64::from(now[0]) - f64::from(was[0]);
+    assert!((moved - 0.5).abs() < 1e-6, "moved {moved} along x");
+    assert_eq!((now[1], now[2]), (was[1], was[2]), "along x only");
+    assert_eq!(
+        harness.state().render_scene().camera,
+        before.camera,
+        "the view stays"
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene(), &before, "one undo step");
+    assert!(!harness.state().document().can_undo());
+
+    // G, the pointer moves (the light follows), Esc: back exactly, nothing to undo.
+    harness.key_press(egui::Key::G);
+    harness.run();
+    harness.hover_at(rect.center() + egui::vec2(50.0, -20.0));
+    harness.run();
+    assert_ne!(
+        harness.state().scene(),
+        &before,
+        "the light follows the pointer"
+    );
+    harness.key_press(egui::Key::Escape);
+    harness.run();
+    assert_eq!(harness.state().scene(), &before, "back exactly");
+    assert!(!harness.state().document().can_undo(), "no undo step");
+
+    // Shift+D: a copy, grabbed; Enter leaves it where the pointer took it.
+    harness.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::D);
+    harness.run();
+    harness.hover_at(rect.center() + egui::vec2(-40.0, 0.0));
+    harness.run();
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    let scene = harness.state().scene();
+    assert_eq!(scene.point_lights.len(), before.point_lights.len() + 1);
+    assert_eq!(scene.point_lights[0].position, was, "the original stays");
+    assert_ne!(scene.point_lights[1].position, was, "the copy moved");
+}

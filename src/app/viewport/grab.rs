@@ -1,0 +1,274 @@
+//! Keyboard transforms in Blender's grammar. **G** grabs the selected lights (point lights
+//! and spotlights not attached to the camera): they follow the pointer in the plane facing
+//! the view through the active one. **X**, **Y** or **Z** locks the move to that world axis
+//! (the pointer's motion along the axis's direction on screen), **Shift+X/Y/Z** to the plane
+//! normal to it; the same key again frees it. A typed number (digits, `.`, `-`; Backspace
+//! takes one back) moves by exactly that many units along the locked axis (x when none is).
+//! **Enter** or a left click confirms: the whole grab is one undo step. **Esc** or a right
+//! click puts every light back exactly, and leaves no undo step. **Shift+D** duplicates the
+//! selection and grabs the copies.
+
+use glam::DVec3;
+
+use super::gizmo::{movable, on_axis_plane, on_view_plane};
+use super::picking::View;
+use crate::app::action::{Action, Editor};
+use crate::app::document::LightId;
+use crate::scene::Scene;
+
+const AXES: [DVec3; 3] = [DVec3::X, DVec3::Y, DVec3::Z];
+const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
+
+/// What a grab is locked to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lock {
+    /// One world axis (0, 1, 2: x, y, z).
+    Axis(usize),
+    /// The plane normal to a world axis.
+    Plane(usize),
+}
+
+/// A keyboard grab in progress.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grab {
+    /// The grabbed lights and their positions when it began, exactly as the scene held them.
+    lights: Vec<(LightId, [f32; 3])>,
+    /// Where the active light was when it began (the plane and axes go through it).
+    pivot: DVec3,
+    /// Where the pointer was when it began.
+    anchor: egui::Pos2,
+    /// The axis or plane lock, if any.
+    pub lock: Option<Lock>,
+    /// The number typed so far.
+    pub typed: String,
+}
+
+/// What the keys and the pointer asked of a grab this frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Step {
+    Continue,
+    Confirm,
+    Cancel,
+}
+
+impl Grab {
+    /// A grab of the selection's movable lights, with the pointer at `anchor`; None when
+    /// nothing selected can move.
+    #[must_use]
+    pub fn start(editor: &Editor, anchor: egui::Pos2) -> Option<Self> {
+        let scene = editor.scene();
+        let selection = editor.document().selection();
+        let position = |l: LightId| match l {
+            LightId::Point(i) => scene.point_lights.get(i).map(|p| p.position),
+            LightId::Spot(i) => scene
+                .spot_lights
+                .get(i)
+                .filter(|s| !s.attach_to_camera)
+                .map(|s| s.position),
+            LightId::Sun => None,
+        };
+        let lights: Vec<_> = selection
+            .iter()
+            .filter_map(|l| position(l).map(|p| (l, p)))
+            .collect();
+        let active = selection.active().and_then(|l| movable(scene, l));
+        let pivot =
+            active.or_else(|| lights.first().map(|(_, p)| DVec3::from(p.map(f64::from))))?;
+        Some(Self {
+            lights,
+            pivot,
+            anchor,
+            lock: None,
+            typed: String::new(),
+        })
+    }
+
+    /// The move so far for the pointer at `pos`, in world units.
+    fn offset(&self, view: &View<'_>, pos: egui::Pos2) -> Option<DVec3> {
+        if let Ok(v) = self.typed.parse::<f64>() {
+            let k = match self.lock {
+                Some(Lock::Axis(k)) => k,
+                _ => 0,
+            };
+            return Some(AXES[k] * v);
+        }
+        match self.lock {
+            None => Some(
+                on_view_plane(view, self.pivot, pos)?
+                    - on_view_plane(view, self.pivot, self.anchor)?,
+            ),
+            Some(Lock::Plane(k)) => Some(
+                on_axis_plane(view, self.pivot, k, pos)?
+                    - on_axis_plane(view, self.pivot, k, self.anchor)?,
+            ),
+            Some(Lock::Axis(k)) => {
+                // The pointer's motion along the axis's direction on screen, in units.
+                let a = view.project(self.pivot)?;
+                let b = view.project(self.pivot + AXES[k])?;
+                let per_unit = b - a;
+                let len_sq = f64::from(per_unit.length_sq());
+                if len_sq < 1e-6 {
+                    return Some(DVec3::ZERO);
+                }
+                let t = f64::from((pos - self.anchor).dot(per_unit)) / len_sq;
+                Some(AXES[k] * t)
+            }
+        }
+    }
+
+    /// `scene` with every grabbed light moved by `offset` from where it began.
+    fn moved(&self, scene: &Scene, offset: DVec3) -> Scene {
+        let mut s = scene.clone();
+        for &(light, start) in &self.lights {
+            let p = if offset == DVec3::ZERO {
+                start
+            } else {
+                (DVec3::from(start.map(f64::from)) + offset)
+                    .as_vec3()
+                    .to_array()
+            };
+            match light {
+                LightId::Point(i) => s.point_lights[i].position = p,
+                LightId::Spot(i) => s.spot_lights[i].position = p,
+                LightId::Sun => {}
+            }
+        }
+        s
+    }
+
+    /// What this frame's keys and buttons do to the grab.
+    fn keys(&mut self, ctx: &egui::Context) -> Step {
+        let mut step = Step::Continue;
+        ctx.input_mut(|i| {
+            for event in &i.events {
+                match event {
+                    egui::Event::Key {
+                        key,
+                        pressed: true,
+                        modifiers,
+                        ..
+                    } => match key {
+                        egui::Key::Enter => step = Step::Confirm,
+                        egui::Key::Escape => step = Step::Cancel,
+                        egui::Key::Backspace => {
+                            self.typed.pop();
+                        }
+                        egui::Key::X | egui::Key::Y | egui::Key::Z => {
+                            let k = match key {
+                                egui::Key::X => 0,
+                                egui::Key::Y => 1,
+                                _ => 2,
+                            };
+                            let lock = if modifiers.shift {
+                                Lock::Plane(k)
+                            } else {
+                                Lock::Axis(k)
+                            };
+                            self.lock = (self.lock != Some(lock)).then_some(lock);
+                        }
+                        _ => {}
+                    },
+                    egui::Event::Text(t) => {
+                        self.typed.extend(
+                            t.chars()
+                                .filter(|c| c.is_ascii_digit() || *c == '.' || *c == '-'),
+                        );
+                    }
+                    _ => {}
+                }
+            }
+            if i.pointer.button_pressed(egui::PointerButton::Primary) {
+                step = Step::Confirm;
+            }
+            if i.pointer.button_pressed(egui::PointerButton::Secondary) {
+                step = Step::Cancel;
+            }
+            // The grab's keys are its own: no shortcut or fly key acts on them this frame.
+            for key in [
+                egui::Key::Enter,
+                egui::Key::Escape,
+                egui::Key::X,
+                egui::Key::Y,
+                egui::Key::Z,
+            ] {
+                i.consume_key(egui::Modifiers::NONE, key);
+                i.consume_key(egui::Modifiers::SHIFT, key);
+            }
+        });
+        step
+    }
+
+    /// The line the overlay shows while grabbing.
+    #[must_use]
+    pub fn status(&self) -> String {
+        let lock = match self.lock {
+            None => "in the view plane".to_owned(),
+            Some(Lock::Axis(k)) => format!("along {}", AXIS_NAMES[k]),
+            Some(Lock::Plane(k)) => format!("in the plane normal to {}", AXIS_NAMES[k]),
+        };
+        let typed = if self.typed.is_empty() {
+            String::new()
+        } else {
+            format!(" by {}", self.typed)
+        };
+        format!(
+            "Grab {} light{} {lock}{typed} · X Y Z lock an axis (Shift: a plane) · type a \
+             distance · Enter or click confirms · Esc or right click cancels",
+            self.lights.len(),
+            if self.lights.len() == 1 { "" } else { "s" }
+        )
+    }
+}
+
+/// Starts (G, Shift+D), continues and ends a keyboard grab (`grab`, the one in progress;
+/// `pending`: a duplicate asked for last frame, whose copies are grabbed now); true while
+/// one is on (the camera then stays put).
+pub fn input(
+    grab: &mut Option<Grab>,
+    pending: &mut bool,
+    editor: &Editor,
+    rect: egui::Rect,
+    response: &egui::Response,
+    actions: &mut Vec<Action>,
+) -> bool {
+    let ctx = &response.ctx;
+    let pointer = ctx
+        .input(|i| i.pointer.hover_pos())
+        .unwrap_or(rect.center());
+    if grab.is_none() {
+        let here = response.hovered() || response.has_focus();
+        let free = !ctx.text_edit_focused() && here;
+        if std::mem::take(pending) {
+            *grab = Grab::start(editor, pointer);
+        } else if free && ctx.input_mut(|i| i.consume_key(egui::Modifiers::SHIFT, egui::Key::D)) {
+            actions.push(Action::DuplicateLight);
+            *pending = true;
+            return true;
+        } else if free && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::G)) {
+            *grab = Grab::start(editor, pointer);
+        }
+    }
+    let Some(g) = grab else { return false };
+    let step = g.keys(ctx);
+    let scene = editor.render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let target = match step {
+        Step::Cancel => Some(g.moved(editor.scene(), DVec3::ZERO)),
+        _ => g
+            .offset(&view, pointer)
+            .filter(|o| o.is_finite())
+            .map(|o| g.moved(editor.scene(), o)),
+    };
+    if let Some(s) = target
+        && &s != editor.scene()
+    {
+        actions.push(Action::Edit(Box::new(s)));
+    }
+    if step != Step::Continue {
+        *grab = None;
+    }
+    true
+}
