@@ -150,8 +150,11 @@ impl Panel {
         if nav.show_helpers {
             let others = LightId::all(&scene)
                 .filter(|l| nav.all_helpers && !selection.contains(*l) && l.enabled(&scene));
-            for light in others.chain(selection.iter()) {
-                helpers::paint(ui.painter(), &view, &scene, light);
+            for light in others {
+                helpers::paint(ui.painter(), &view, &scene, light, true);
+            }
+            for light in selection.iter() {
+                helpers::paint(ui.painter(), &view, &scene, light, false);
             }
         }
         legend::paint(ui.painter(), rect, &scene);

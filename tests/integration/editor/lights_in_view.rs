@@ -233,26 +233,38 @@ fn pinhole(camera: &lightlab::scene::Camera, rect: egui::Rect, p: DVec3) -> egui
     )
 }
 
-#[test]
-fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots() {
-    let Some(mut harness) = editor() else { return };
-    // Point light 0 reaching half a unit, 1.8 units ahead of the eye (0, 0, 3).
+/// Point light 0 with F_att = 1/(1 + 20 d²) at (0, 0, 1.2), seen from (0, 0, 8), selected:
+/// its half-distance sphere (F_att half its value at 1 unit) has a radius of 1.43, returned.
+fn lamp_with_a_small_reach(harness: &mut Harness<'_, LightlabApp>) -> f64 {
     let mut edited = harness.state().scene().clone();
-    let (c, l, q) = lightlab::attenuation::coefficients_reaching(0.5);
+    let attenuation = lightlab::scene::Attenuation::new(1.0, 0.0, 20.0);
     edited.point_lights[0].position = [0.0, 0.0, 1.2];
-    edited.point_lights[0].attenuation =
-        lightlab::scene::Attenuation::new(c as f32, l as f32, q as f32);
+    edited.point_lights[0].attenuation = attenuation;
     harness
         .state_mut()
         .apply(lightlab::app::Action::Edit(Box::new(edited)));
-    select(&mut harness, "Point light 0");
+    let mut view = harness.state().render_scene().camera;
+    view.position = [0.0, 0.0, 8.0];
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::SetView(Box::new(view)));
+    select(harness, "Point light 0");
+    let half = lightlab::app::viewport::helpers::reach(&attenuation).half;
+    assert!((half - (41.0_f64 / 20.0).sqrt()).abs() < 1e-5, "{half}");
+    half
+}
+
+#[test]
+fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots() {
+    let Some(mut harness) = editor() else { return };
+    let half = lamp_with_a_small_reach(&mut harness);
     let window = harness.render().expect("the window renders");
     let image = frame(&harness);
     let rect = viewport_rect(&harness);
     let ppp = harness.ctx.pixels_per_point();
     let camera = harness.state().render_scene().camera;
-    // The outline of the sphere of radius 0.5 around (0, 0, 1.2) seen from the eye.
-    let (centre, radius) = (DVec3::new(0.0, 0.0, 1.2), 0.5);
+    // The outline of the half-distance sphere around (0, 0, 1.2) seen from the eye.
+    let (centre, radius) = (DVec3::new(0.0, 0.0, 1.2), half);
     let eye = v3(camera.position);
     let to_eye = eye - centre;
     let d = to_eye.length();
