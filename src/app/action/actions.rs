@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::navigation::CameraMode;
+use super::navigation::{CameraMode, ViewFrom};
 use super::session::Session;
 use super::settings::ScreenshotSettings;
 use crate::app::document::{LightId, Selection};
@@ -94,6 +94,8 @@ pub enum Action {
     SetView(Box<Camera>),
     /// The orbit's target moved (a pan).
     SetOrbitTarget([f32; 3]),
+    /// A preset view: look at the pivot from a world axis (navigation, not an edit).
+    ViewFrom(ViewFrom),
     /// Fly or orbit.
     SetCameraMode(CameraMode),
     /// Render and save a screenshot (None: to the default folder, time-stamped).

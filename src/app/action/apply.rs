@@ -100,6 +100,10 @@ impl Editor {
             }
             Action::SetView(view) => self.nav.view = *view,
             Action::SetOrbitTarget(target) => self.nav.control.target = target,
+            Action::ViewFrom(from) => {
+                let scene = self.doc.scene().clone();
+                self.nav.view_from(from, &scene);
+            }
             Action::SetCameraMode(mode) => self.nav.control.set_mode(mode, &self.nav.view),
             Action::ExportScreenshot(path) => effects.push(Effect::ExportScreenshot(path)),
             Action::ExportScreenshotAs => effects.push(Effect::AskPath(

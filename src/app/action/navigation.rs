@@ -92,3 +92,99 @@ impl Navigation {
         self.control.follow(camera);
     }
 }
+
+/// A preset view: looking at the pivot from one world axis (Blender's numpad views, in
+/// lightlab's y-up world: the front view looks from +z, the default camera's side).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ViewFrom {
+    /// From +x (right view).
+    PosX,
+    /// From −x (left view).
+    NegX,
+    /// From +y (top view).
+    PosY,
+    /// From −y (bottom view).
+    NegY,
+    /// From +z (front view).
+    PosZ,
+    /// From −z (back view).
+    NegZ,
+}
+
+impl ViewFrom {
+    /// The unit vector from the pivot toward the eye.
+    #[must_use]
+    pub const fn axis(self) -> glam::DVec3 {
+        match self {
+            Self::PosX => glam::DVec3::X,
+            Self::NegX => glam::DVec3::NEG_X,
+            Self::PosY => glam::DVec3::Y,
+            Self::NegY => glam::DVec3::NEG_Y,
+            Self::PosZ => glam::DVec3::Z,
+            Self::NegZ => glam::DVec3::NEG_Z,
+        }
+    }
+
+    /// Its name in menus.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::PosX => "Right (from +x)",
+            Self::NegX => "Left (from −x)",
+            Self::PosY => "Top (from +y)",
+            Self::NegY => "Bottom (from −y)",
+            Self::PosZ => "Front (from +z)",
+            Self::NegZ => "Back (from −z)",
+        }
+    }
+
+    /// All six.
+    pub const ALL: [Self; 6] = [
+        Self::PosZ,
+        Self::NegZ,
+        Self::PosX,
+        Self::NegX,
+        Self::PosY,
+        Self::NegY,
+    ];
+}
+
+impl Navigation {
+    /// Turns the view to look at its pivot from `from`, at the distance it has now: the
+    /// orbit target in orbit mode, or in fly mode while the view still looks straight at it
+    /// (one preset view after another turns around the same point); else the surface in the
+    /// middle of the view (or a point 4 units ahead), which becomes the orbit target. Top
+    /// and bottom are tilted by the pitch limit's last degree.
+    pub fn view_from(&mut self, from: ViewFrom, scene: &crate::scene::Scene) {
+        let b = self.view.basis_f64();
+        let target = glam::DVec3::from(self.control.target.map(f64::from));
+        let looked_at = (target - b.eye)
+            .try_normalize()
+            .is_some_and(|d| d.dot(b.front) > 1.0 - 1e-6);
+        let pivot = match self.control.mode {
+            CameraMode::Orbit => target,
+            CameraMode::Fly if looked_at => target,
+            CameraMode::Fly => {
+                let t = crate::raycast::first_container_surface(scene, b.eye, b.front)
+                    .map_or(4.0, |(t, _)| t);
+                b.eye + b.front * t
+            }
+        };
+        let distance = (b.eye - pivot).length().max(0.5);
+        let Some((yaw, pitch)) = crate::scene::look_at(pivot + from.axis(), pivot) else {
+            return;
+        };
+        // Looking straight up or down has no yaw: keep facing -z (north up on screen).
+        let yaw = if matches!(from, ViewFrom::PosY | ViewFrom::NegY) {
+            -90.0
+        } else {
+            yaw
+        };
+        self.view.yaw_deg = yaw;
+        self.view.pitch_deg =
+            pitch.clamp(crate::scene::PITCH_DEG.ui.0, crate::scene::PITCH_DEG.ui.1);
+        let front = self.view.basis_f64().front;
+        self.view.position = (pivot - front * distance).as_vec3().to_array();
+        self.control.target = pivot.as_vec3().to_array();
+    }
+}

@@ -120,8 +120,8 @@ fn view_menu(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
     if ui
         .checkbox(&mut helpers, "Light helpers")
         .on_hover_text(
-            "The selected light's reach (a point light's rated-range sphere, a spotlight's \
-             cones) and its gizmo; never in screenshots",
+            "The selected light's reach (a point light's half and tenth spheres, a \
+             spotlight's cones) and its gizmo; never in screenshots",
         )
         .changed()
     {
@@ -134,12 +134,21 @@ fn view_menu(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
             egui::Checkbox::new(&mut all, "…of every light"),
         )
         .on_hover_text(
-            "Every point light's sphere and spotlight's cones, not only the selected one's",
+            "One compact ring for every other light too, not only the selected one's helpers",
         )
         .changed()
     {
         actions.push(Action::ShowAllHelpers(all));
     }
+    ui.menu_button("Look from", |ui| {
+        let keys = ["1", "Ctrl+1", "3", "Ctrl+3", "7", "Ctrl+7"];
+        for (from, key) in crate::app::action::ViewFrom::ALL.into_iter().zip(keys) {
+            let button = egui::Button::new(from.label()).shortcut_text(key);
+            if ui.add(button).clicked() {
+                actions.push(Action::ViewFrom(from));
+            }
+        }
+    });
     let mut watching = editor.watching();
     if ui
         .checkbox(&mut watching, "Watch files")

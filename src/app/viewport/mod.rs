@@ -4,7 +4,7 @@
 //! (`frame.rs`) renders the scene into its own target and composites it
 //! (`composite.rs`); the comparison (`compare.rs`, `ab.rs`) shows A beside it; over it the
 //! light helpers (`helpers.rs`), the gizmo (`gizmo.rs`) and the keyboard grab (`grab.rs`), the attenuation legend (`legend.rs`)
-//! and the overlay's figures (`overlay.rs`). Input comes first each frame ([`Panel::input`]):
+//! the orientation widget (`orientation.rs`) and the overlay's figures (`overlay.rs`). Input comes first each frame ([`Panel::input`]):
 //! a gizmo drag, the camera (`camera_control.rs`) and a click on a light (`picking.rs`)
 //! become actions, applied before [`Panel::paint`] draws the result. This layer reads the
 //! editor's state and pushes actions; it never changes the document itself.
@@ -18,6 +18,7 @@ pub mod gizmo;
 pub mod grab;
 pub mod helpers;
 pub mod legend;
+pub mod orientation;
 pub mod overlay;
 pub mod panel;
 pub mod picking;

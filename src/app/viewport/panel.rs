@@ -4,7 +4,7 @@
 use super::compare::Comparison;
 use super::frame::Viewport;
 use super::picking::View;
-use super::{camera_control, gizmo, grab, helpers, legend, overlay};
+use super::{camera_control, gizmo, grab, helpers, legend, orientation, overlay};
 use crate::app::action::{Action, CompareCommand, Editor};
 use crate::app::document::LightId;
 
@@ -82,6 +82,7 @@ impl Panel {
             ui.ctx().request_repaint();
         }
         if !grabbing {
+            orientation::input(ui, rect, &editor.navigation().view, &response, actions);
             pick(editor, rect, &response, actions);
         }
         Input {
@@ -165,6 +166,7 @@ impl Panel {
         {
             gizmo::paint(ui.painter(), &view, &t, self.drag.map(|d| d.axis));
         }
+        orientation::paint(ui.painter(), rect, &scene.camera);
         let Some(v) = &self.frame else { return };
         let info = overlay::info(v, v.renderer.supported_samples(scene.render.msaa));
         overlay::text_in(

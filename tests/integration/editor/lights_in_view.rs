@@ -879,3 +879,59 @@ fn g_x_a_typed_distance_and_enter_move_a_light_along_x() {
     assert_eq!(scene.point_lights[0].position, was, "the original stays");
     assert_ne!(scene.point_lights[1].position, was, "the copy moved");
 }
+
+/// The orientation widget: a click on its +x end looks from +x at the point the view looked
+/// at (the classic view looks straight at the origin, 3 units away); "7" over the viewport
+/// looks from the top; Ctrl+1 from the back.
+#[test]
+fn the_orientation_widget_and_the_number_keys_give_the_preset_views() {
+    let Some(mut harness) = editor() else { return };
+    let rect = viewport_rect(&harness);
+    let before = harness.state().render_scene().camera;
+    let b = before.basis_f64();
+    let (pivot, t) = (DVec3::ZERO, 3.0);
+    assert!((pivot - b.eye).normalize().dot(b.front) > 1.0 - 1e-9);
+    let ends = lightlab::app::viewport::orientation::ends(rect, &before);
+    let (_, plus_x, ..) = ends
+        .iter()
+        .find(|e| e.0 == lightlab::app::ViewFrom::PosX)
+        .copied()
+        .expect("an end for +x");
+    click(&mut harness, plus_x);
+    let after = harness.state().render_scene().camera.basis_f64();
+    assert!(
+        after.front.dot(-DVec3::X) > 0.9999,
+        "looks along -x: {}",
+        after.front
+    );
+    let to_pivot = pivot - after.eye;
+    assert!((to_pivot.length() - t).abs() < 1e-4, "the same distance");
+    assert!(
+        to_pivot.normalize().dot(after.front) > 0.9999,
+        "at the same point"
+    );
+    assert_eq!(
+        harness.state().scene().camera,
+        before,
+        "navigation, not an edit"
+    );
+
+    harness.hover_at(rect.center());
+    harness.run();
+    harness.key_press(egui::Key::Num7);
+    harness.run();
+    let top = harness.state().render_scene().camera.basis_f64();
+    assert!(
+        top.front.dot(-DVec3::Y) > 0.999,
+        "looks down: {}",
+        top.front
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Num1);
+    harness.run();
+    let back = harness.state().render_scene().camera.basis_f64();
+    assert!(
+        back.front.dot(DVec3::Z) > 0.9999,
+        "looks along +z: {}",
+        back.front
+    );
+}
