@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::navigation::{CameraMode, ViewFrom};
+use super::navigation::{CameraMode, MouseScheme, ViewFrom};
 use super::session::Session;
 use super::settings::ScreenshotSettings;
 use crate::app::document::{LightId, Selection};
@@ -98,6 +98,8 @@ pub enum Action {
     ViewFrom(ViewFrom),
     /// Fly or orbit.
     SetCameraMode(CameraMode),
+    /// Which mouse buttons move the view.
+    SetMouseScheme(MouseScheme),
     /// Render and save a screenshot (None: to the default folder, time-stamped).
     ExportScreenshot(Option<PathBuf>),
     /// Ask where to save a screenshot.

@@ -105,6 +105,7 @@ impl Editor {
                 self.nav.view_from(from, &scene);
             }
             Action::SetCameraMode(mode) => self.nav.control.set_mode(mode, &self.nav.view),
+            Action::SetMouseScheme(scheme) => self.nav.control.scheme = scheme,
             Action::ExportScreenshot(path) => effects.push(Effect::ExportScreenshot(path)),
             Action::ExportScreenshotAs => effects.push(Effect::AskPath(
                 Purpose::Screenshot,

@@ -28,6 +28,8 @@ pub use actions::{
 pub use editor::{Editor, Prompts, Windows};
 pub use effect::{CompareCommand, Effect};
 pub use messages::{Level, Message, Messages};
-pub use navigation::{CameraControl, CameraMode, Navigation, ViewFrom};
+pub use navigation::{
+    Button, CameraControl, CameraMode, MouseScheme, Navigation, ViewDrag, ViewFrom,
+};
 pub use session::Session;
 pub use settings::{ScreenshotSettings, ScreenshotSize};

@@ -21,6 +21,124 @@ pub enum CameraMode {
     Orbit,
 }
 
+/// A mouse button, as the navigation schemes name them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Button {
+    /// The primary button.
+    Left,
+    /// The wheel button.
+    Middle,
+    /// The secondary button.
+    Right,
+}
+
+/// A drag that moves the view: a button, with Shift held, not held, or either (None).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ViewDrag {
+    /// The button dragged.
+    pub button: Button,
+    /// Whether Shift must be held (None: either way).
+    pub shift: Option<bool>,
+}
+
+const fn drag(button: Button, shift: Option<bool>) -> ViewDrag {
+    ViewDrag { button, shift }
+}
+
+/// Which mouse buttons move the view, as in the editors people know. Whatever the scheme,
+/// a press on a gizmo handle moves the light, never the view.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MouseScheme {
+    /// The classic program's and lightlab's first: fly looks with the right button; orbit
+    /// turns with the left, pans with the middle or Shift+left.
+    #[default]
+    Classic,
+    /// Blender: the middle button turns (fly: looks), Shift+middle pans; the left button
+    /// only selects and drags handles.
+    Blender,
+    /// Godot: the middle button turns, Shift+middle pans; fly looks with the right button
+    /// (freelook).
+    Godot,
+    /// The three.js editor: the left button turns, the right pans; fly looks with the right.
+    ThreeJs,
+}
+
+impl MouseScheme {
+    /// All of them, in menu order.
+    pub const ALL: [Self; 4] = [Self::Classic, Self::Blender, Self::Godot, Self::ThreeJs];
+
+    /// Its name.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::Classic => "Classic",
+            Self::Blender => "Blender",
+            Self::Godot => "Godot",
+            Self::ThreeJs => "three.js editor",
+        }
+    }
+
+    /// The drags that turn the view around the target in orbit mode.
+    #[must_use]
+    pub const fn orbit(self) -> [ViewDrag; 2] {
+        match self {
+            Self::Classic => [drag(Button::Left, Some(false)), drag(Button::Right, None)],
+            Self::ThreeJs => [
+                drag(Button::Left, Some(false)),
+                drag(Button::Left, Some(false)),
+            ],
+            Self::Blender | Self::Godot => [
+                drag(Button::Middle, Some(false)),
+                drag(Button::Middle, Some(false)),
+            ],
+        }
+    }
+
+    /// The drags that pan the target in orbit mode (checked before the orbit's).
+    #[must_use]
+    pub const fn pan(self) -> [ViewDrag; 2] {
+        match self {
+            Self::Classic => [drag(Button::Middle, None), drag(Button::Left, Some(true))],
+            Self::Blender | Self::Godot => [
+                drag(Button::Middle, Some(true)),
+                drag(Button::Middle, Some(true)),
+            ],
+            Self::ThreeJs => [drag(Button::Right, None), drag(Button::Middle, None)],
+        }
+    }
+
+    /// The button that looks around in fly mode.
+    #[must_use]
+    pub const fn look(self) -> Button {
+        match self {
+            Self::Blender => Button::Middle,
+            Self::Classic | Self::Godot | Self::ThreeJs => Button::Right,
+        }
+    }
+
+    /// What the mouse does in `mode`, in a line (the viewport's hint).
+    #[must_use]
+    pub const fn hint(self, mode: CameraMode) -> &'static str {
+        match (self, mode) {
+            (Self::Blender, CameraMode::Fly) => {
+                "click, then W A S D Q E to fly · middle-drag to look · wheel zooms"
+            }
+            (Self::Classic | Self::Godot | Self::ThreeJs, CameraMode::Fly) => {
+                "click, then W A S D Q E to fly · right-drag to look · wheel zooms"
+            }
+            (Self::Classic, CameraMode::Orbit) => {
+                "drag to orbit · Shift+drag or middle-drag to pan · wheel dollies"
+            }
+            (Self::Blender | Self::Godot, CameraMode::Orbit) => {
+                "middle-drag to orbit · Shift+middle-drag to pan · wheel dollies"
+            }
+            (Self::ThreeJs, CameraMode::Orbit) => {
+                "drag to orbit · right-drag to pan · wheel dollies"
+            }
+        }
+    }
+}
+
 /// Camera navigation state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -29,6 +147,8 @@ pub struct CameraControl {
     pub mode: CameraMode,
     /// The point orbit mode turns around.
     pub target: [f32; 3],
+    /// Which buttons move the view (remembered in the session).
+    pub scheme: MouseScheme,
 }
 
 impl Default for CameraControl {
@@ -36,6 +156,7 @@ impl Default for CameraControl {
         Self {
             mode: CameraMode::Fly,
             target: [0.0; 3],
+            scheme: MouseScheme::Classic,
         }
     }
 }

@@ -5,14 +5,16 @@
 //! speed, while the viewport has keyboard focus (click it); right-drag looks around (mouse
 //! sensitivity in degrees per pixel, pitch within `scene::PITCH_DEG`); the wheel zooms the
 //! field of view within `scene::FOV_DEG`'s editor range. Orbit: left-drag turns around the
-//! target, middle-drag (or Shift+left-drag) pans it, the wheel dollies. Both act on the
+//! target, middle-drag (or Shift+left-drag) pans it, the wheel dollies. Those are the
+//! Classic scheme's buttons; the Blender, Godot and three.js editor schemes
+//! (`action::MouseScheme`) move the view with theirs. Both act on the
 //! *view* camera (`action::Navigation`), pushed as actions; the preset's camera changes only
 //! when the user says so.
 
 use egui::{Key, PointerButton};
 use glam::Vec3;
 
-use crate::app::action::{Action, CameraMode, Navigation};
+use crate::app::action::{Action, Button, CameraMode, Navigation, ViewDrag};
 use crate::scene::{Camera, FOV_DEG, PITCH_DEG};
 
 /// This frame's input on the viewport, as actions that move the view (none when nothing
@@ -41,7 +43,7 @@ pub fn navigate(nav: &Navigation, response: &egui::Response, actions: &mut Vec<A
             if response.has_focus() {
                 animating = fly_keys(&mut camera, response, dt);
             }
-            if response.dragged_by(PointerButton::Secondary) {
+            if response.dragged_by(button(nav.control.scheme.look())) {
                 let d = response.drag_delta();
                 look(&mut camera, d.x, d.y);
             }
@@ -52,11 +54,12 @@ pub fn navigate(nav: &Navigation, response: &egui::Response, actions: &mut Vec<A
         CameraMode::Orbit => {
             let centre = Vec3::from(target);
             let mut distance = (Vec3::from(camera.position) - centre).length().max(0.05);
-            let panning = response.dragged_by(PointerButton::Middle)
-                || (shift && response.dragged_by(PointerButton::Primary));
-            let turning = !panning
-                && (response.dragged_by(PointerButton::Primary)
-                    || response.dragged_by(PointerButton::Secondary));
+            let scheme = nav.control.scheme;
+            let held = |d: ViewDrag| {
+                response.dragged_by(button(d.button)) && d.shift.is_none_or(|s| s == shift)
+            };
+            let panning = scheme.pan().into_iter().any(held);
+            let turning = !panning && scheme.orbit().into_iter().any(held);
             if panning {
                 let d = response.drag_delta();
                 let f = camera.front();
@@ -85,6 +88,15 @@ pub fn navigate(nav: &Navigation, response: &egui::Response, actions: &mut Vec<A
         actions.push(Action::SetView(Box::new(camera)));
     }
     animating
+}
+
+/// The egui button of a scheme's button.
+const fn button(b: Button) -> PointerButton {
+    match b {
+        Button::Left => PointerButton::Primary,
+        Button::Middle => PointerButton::Middle,
+        Button::Right => PointerButton::Secondary,
+    }
 }
 
 /// WASD/QE movement; returns whether any key is held.

@@ -4,7 +4,6 @@
 //! background.
 
 use super::frame::Viewport;
-use crate::app::action::CameraMode;
 
 /// Text over the viewport on a dark backing.
 pub fn text(ui: &egui::Ui, pos: egui::Pos2, align: egui::Align2, text: &str, font: egui::FontId) {
@@ -71,15 +70,6 @@ pub fn info_colour(v: &Viewport) -> egui::Color32 {
         egui::Color32::from_gray(150)
     } else {
         egui::Color32::from_gray(235)
-    }
-}
-
-/// How the mouse moves the view in `mode`, in a line.
-#[must_use]
-pub const fn hint(mode: CameraMode) -> &'static str {
-    match mode {
-        CameraMode::Fly => "click, then W A S D Q E to fly · right-drag to look · wheel zooms",
-        CameraMode::Orbit => "drag to orbit · Shift+drag or middle-drag to pan · wheel dollies",
     }
 }
 

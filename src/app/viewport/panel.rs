@@ -182,7 +182,7 @@ impl Panel {
             rect.left_bottom() + egui::vec2(8.0, -6.0),
             egui::Align2::LEFT_BOTTOM,
             &self.grab.as_ref().map_or_else(
-                || overlay::hint(nav.control.mode).to_owned(),
+                || nav.control.scheme.hint(nav.control.mode).to_owned(),
                 grab::Grab::status,
             ),
             egui::FontId::proportional(13.0),

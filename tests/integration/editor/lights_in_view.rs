@@ -935,3 +935,89 @@ fn the_orientation_widget_and_the_number_keys_give_the_preset_views() {
         back.front
     );
 }
+
+/// In the Blender scheme (chosen in the Camera section) the left button never moves the
+/// view: a press beside a gizmo handle and a drag leave camera and light as they were; the
+/// middle button orbits. In the Classic scheme the same drag orbits.
+#[test]
+fn in_the_blender_scheme_a_press_beside_a_handle_does_not_move_the_camera() {
+    let Some(mut harness) = editor() else { return };
+    harness.get_by_label("Orbit").click();
+    harness.run();
+    harness
+        .get_by_role_and_label(egui::accesskit::Role::ComboBox, "Mouse")
+        .click();
+    harness.run();
+    harness.get_by_label("Blender").click();
+    harness.run();
+    assert_eq!(
+        harness.state().editor().navigation().control.scheme,
+        lightlab::app::MouseScheme::Blender
+    );
+    let (before, rect, scene) = lamp_ahead(&mut harness);
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let target =
+        lightlab::app::viewport::gizmo::target(&view, &scene, LightId::Point(0)).expect("a gizmo");
+    let handles = lightlab::app::viewport::gizmo::handles_for(&view, &target).expect("in front");
+    let (_, a, b) = handles[0];
+    let along = (b - a).normalized();
+    let beside = a + (b - a) * 0.7 + egui::vec2(-along.y, along.x) * 9.0;
+    let camera = harness.state().render_scene().camera;
+    for offset in [6.0, 9.0] {
+        let from = a + (b - a) * 0.7 + egui::vec2(-along.y, along.x) * offset;
+        drag(
+            &mut harness,
+            from,
+            egui::vec2(30.0, 25.0),
+            egui::Modifiers::NONE,
+        );
+        assert_eq!(
+            harness.state().render_scene().camera,
+            camera,
+            "{offset} px beside"
+        );
+    }
+    // 6 px is on the handle (it moved the light along x); 9 px beside it is nothing.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().point_lights[0].position, before);
+    // The middle button orbits.
+    let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Middle, pressed);
+    harness.hover_at(beside);
+    harness.step();
+    harness.event(button(beside, true));
+    harness.step();
+    for i in 1..=5 {
+        harness.hover_at(beside + egui::vec2(8.0 * i as f32, 0.0));
+        harness.step();
+    }
+    harness.event(button(beside + egui::vec2(40.0, 0.0), false));
+    harness.run();
+    assert_ne!(
+        harness.state().render_scene().camera,
+        camera,
+        "the middle button orbits"
+    );
+    // Back to Classic: the same left drag beside the handle orbits.
+    let camera = harness.state().render_scene().camera;
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::SetMouseScheme(
+            lightlab::app::MouseScheme::Classic,
+        ));
+    harness.run();
+    drag(
+        &mut harness,
+        beside,
+        egui::vec2(30.0, 25.0),
+        egui::Modifiers::NONE,
+    );
+    assert_ne!(
+        harness.state().render_scene().camera,
+        camera,
+        "Classic orbits with the left"
+    );
+}

@@ -3,7 +3,7 @@
 
 use egui::{ComboBox, Ui};
 
-use crate::app::action::{Action, CameraControl, CameraMode};
+use crate::app::action::{Action, CameraControl, CameraMode, MouseScheme};
 use crate::app::document::Document;
 use crate::app::ui::widgets::{color_row, grid, note, push_edit, row, slider, wide_slider};
 use crate::scene::{
@@ -115,13 +115,30 @@ pub fn camera_ui(ui: &mut Ui, view: &Camera, control: &CameraControl, actions: &
         ui.horizontal(|ui| {
             let mut mode = control.mode;
             ui.radio_value(&mut mode, CameraMode::Fly, "Fly")
-                .on_hover_text("W A S D Q E to move, right-drag to look, as the classic program");
+                .on_hover_text("W A S D Q E to move and a drag to look, as the classic program");
             ui.radio_value(&mut mode, CameraMode::Orbit, "Orbit")
-                .on_hover_text("Drag to turn around a point, Shift+drag to pan, wheel to dolly");
+                .on_hover_text("Turn around a point, pan it, wheel to dolly (buttons: Mouse)");
             if mode != control.mode {
                 actions.push(Action::SetCameraMode(mode));
             }
         });
+        ui.end_row();
+        let label = ui.label("Mouse");
+        let mut scheme = control.scheme;
+        ComboBox::from_id_salt("mouse scheme")
+            .selected_text(scheme.label())
+            .show_ui(ui, |ui| {
+                for s in MouseScheme::ALL {
+                    ui.selectable_value(&mut scheme, s, s.label())
+                        .on_hover_text(s.hint(control.mode));
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .on_hover_text("Which mouse buttons move the view, as in the editors you know");
+        if scheme != control.scheme {
+            actions.push(Action::SetMouseScheme(scheme));
+        }
         ui.end_row();
         row(ui, "Field of view", |ui| {
             wide_slider(
