@@ -27,6 +27,12 @@ pub fn centre(rect: egui::Rect) -> egui::Pos2 {
     rect.right_top() + egui::vec2(-(RADIUS + END + MARGIN), RADIUS + END + MARGIN + 24.0)
 }
 
+/// The part of the viewport `rect` the widget covers.
+#[must_use]
+pub fn area(rect: egui::Rect) -> egui::Rect {
+    egui::Rect::from_center_size(centre(rect), egui::Vec2::splat(2.0 * (RADIUS + END + 3.0)))
+}
+
 /// The six ends: (the view it gives, where it is on screen, its axis, positive, its depth
 /// toward the eye), the nearest last (drawn on top, hit first).
 #[must_use]
@@ -86,6 +92,7 @@ pub fn input(
 /// Paints the widget.
 pub fn paint(painter: &egui::Painter, rect: egui::Rect, camera: &Camera) {
     let c = centre(rect);
+    let painter = painter.with_clip_rect(area(rect));
     painter.circle_filled(c, RADIUS + END + 2.0, egui::Color32::from_black_alpha(90));
     for (_, at, k, positive, _) in ends(rect, camera) {
         let colour = COLOURS[k];

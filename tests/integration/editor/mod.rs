@@ -842,19 +842,31 @@ fn the_window_shows_the_viewport_frame_byte_for_byte() {
         )
     );
     // The composite copies texels: every pixel of the viewport's rectangle in the window is
-    // the renderer's, except where the overlay text lies on it (its top and bottom rows).
+    // the renderer's, except where the overlay text lies on it (its top and bottom rows) and
+    // under the orientation widget.
+    let widget = lightlab::app::viewport::orientation::area(rect);
     let mut same = 0_u64;
     let mut lit = 0_u64;
+    let mut covered = 0_u64;
     let rows = frame.height() / 8..frame.height() * 7 / 8;
     for y in rows.clone() {
         for x in 0..frame.width() {
+            let at = rect.min + egui::vec2(x as f32, y as f32) / ppp;
+            if widget.expand(1.0).contains(at) {
+                covered += 1;
+                continue;
+            }
             let f = frame.get_pixel(x, y);
             let w = window.get_pixel(x0 + x, y0 + y);
             same += u64::from(f.0[..3] == w.0[..3]);
             lit += u64::from(f.0[..3].iter().map(|&c| u32::from(c)).sum::<u32>() > 150);
         }
     }
-    let total = u64::from(frame.width()) * u64::from(rows.len() as u32);
+    let total = u64::from(frame.width()) * u64::from(rows.len() as u32) - covered;
+    assert!(
+        covered * 50 < total,
+        "the widget covers a corner, {covered} pixels"
+    );
     assert_eq!(same, total, "{same} of {total} pixels equal the frame");
     assert!(
         lit * 5 > total,

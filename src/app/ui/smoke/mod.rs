@@ -4,7 +4,8 @@
 //! `smoke-json: {…}` line, captures the window's own framebuffer into the PNG (eframe's
 //! screenshot command: exactly what a user sees) and quits, with the scene as it was before
 //! (and, with `LIGHTLAB_SMOKE_SELECT_POINT=i`, point light i selected and framed: its editor,
-//! helpers and gizmo). `LIGHTLAB_SMOKE_FRAMES` sets the steady frames (default 30),
+//! helpers and gizmo; with `LIGHTLAB_SMOKE_ADD=point|spot|duplicate`, that light added by
+//! the button's action, selected, with its helpers). `LIGHTLAB_SMOKE_FRAMES` sets the steady frames (default 30),
 //! `LIGHTLAB_SMOKE_WINDOW=WxH` the window size, `LIGHTLAB_SMOKE_ACTIONS=0` leaves the actions
 //! out (frames and drags only), `LIGHTLAB_SMOKE_TRACE=1` prints every frame after each
 //! action, and `LIGHTLAB_SMOKE_QUIT_MS` makes it the
@@ -79,6 +80,8 @@ pub struct Smoke {
     original: Option<(crate::scene::Scene, crate::scene::Camera)>,
     /// The point light to select before the capture (`LIGHTLAB_SMOKE_SELECT_POINT`).
     select: Option<usize>,
+    /// The light to add before the capture (`LIGHTLAB_SMOKE_ADD`), with the button's action.
+    add: Option<Action>,
     /// Figures: frame medians, updates per second, longest frames.
     frames_ms: BTreeMap<&'static str, f64>,
     steady_scene_ms: f64,
@@ -113,6 +116,14 @@ impl Smoke {
             select: std::env::var("LIGHTLAB_SMOKE_SELECT_POINT")
                 .ok()
                 .and_then(|i| i.parse().ok()),
+            add: std::env::var("LIGHTLAB_SMOKE_ADD")
+                .ok()
+                .and_then(|what| match what.as_str() {
+                    "point" => Some(Action::AddPointLight),
+                    "spot" => Some(Action::AddSpotLight),
+                    "duplicate" => Some(Action::DuplicateLight),
+                    _ => None,
+                }),
             frames_ms: BTreeMap::new(),
             steady_scene_ms: 0.0,
             drag_updates: BTreeMap::new(),
@@ -259,6 +270,17 @@ impl Smoke {
                 crate::app::document::LightId::Point(i).into(),
             ));
             actions.push(Action::FrameSelected);
+        }
+        if let Some(add) = &self.add {
+            // As the button does: the new light (a duplicate: of the first point light, or
+            // of the selected one) is selected, its helpers and gizmo shown.
+            if *add == Action::DuplicateLight && self.select.is_none() {
+                actions.push(Action::Select(
+                    crate::app::document::LightId::Point(0).into(),
+                ));
+            }
+            actions.push(add.clone());
+            actions.push(Action::ShowHelpers(true));
         }
         actions
     }
