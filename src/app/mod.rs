@@ -448,7 +448,7 @@ impl LightlabApp {
                 readings: v.readings,
                 last: v.last_frame_time,
                 size: v.size(),
-                idle: v.renderer.background_idle() && !v.priming.busy,
+                idle: v.renderer.background_idle() && !v.priming.busy && !v.priming.waiting,
             };
             let step = smoke.step(ctx, stats, &self.editor);
             if step.render {

@@ -181,6 +181,8 @@ pub struct Priming {
     done: std::collections::HashSet<crate::render::pipeline::PipelineKey>,
     /// This frame drew one of them (more may follow).
     pub busy: bool,
+    /// The warmer is making a gesture's pipelines ready.
+    pub waiting: bool,
 }
 
 impl std::fmt::Debug for Viewport {
@@ -479,8 +481,9 @@ impl Viewport {
                 || self.renderer.prime_textures(scene));
         if idle && samples > 1 {
             // A gesture's reduced frames have one sample: their pipelines, the re-shading
-            // ones too, made ready before the hand moves (the warmer's own thread does it).
-            self.renderer.ready_to_draw(scene, 1);
+            // ones too, made ready before the hand moves (the warmer's own thread does it,
+            // and wakes the window when done).
+            p.waiting = !self.renderer.ready_to_draw(scene, 1);
         }
         if p.busy {
             // One a frame, until every fallback is drawn once.
