@@ -117,7 +117,13 @@ pub fn on_view_plane(view: &View<'_>, p: DVec3, pos: egui::Pos2) -> Option<DVec3
 /// attached to the camera).
 #[must_use]
 pub fn movable(scene: &Scene, light: LightId) -> Option<DVec3> {
-    let p = match light {
+    movable_position(scene, light).map(|p| DVec3::from(p.map(f64::from)))
+}
+
+/// [`movable`], exactly as the scene holds it.
+#[must_use]
+pub fn movable_position(scene: &Scene, light: LightId) -> Option<[f32; 3]> {
+    match light {
         LightId::Point(i) => scene.point_lights.get(i).map(|l| l.position),
         LightId::Spot(i) => scene
             .spot_lights
@@ -125,8 +131,7 @@ pub fn movable(scene: &Scene, light: LightId) -> Option<DVec3> {
             .filter(|l| !l.attach_to_camera)
             .map(|l| l.position),
         LightId::Sun => None,
-    }?;
-    Some(DVec3::from(p.map(f64::from)))
+    }
 }
 
 /// The selected spotlight's direction (unit), if it has an aim handle.

@@ -10,7 +10,7 @@
 
 use glam::DVec3;
 
-use super::gizmo::{movable, on_axis_plane, on_view_plane};
+use super::gizmo::{movable, movable_position, on_axis_plane, on_view_plane};
 use super::picking::View;
 use crate::app::action::{Action, Editor};
 use crate::app::document::LightId;
@@ -58,18 +58,9 @@ impl Grab {
     pub fn start(editor: &Editor, anchor: egui::Pos2) -> Option<Self> {
         let scene = editor.scene();
         let selection = editor.document().selection();
-        let position = |l: LightId| match l {
-            LightId::Point(i) => scene.point_lights.get(i).map(|p| p.position),
-            LightId::Spot(i) => scene
-                .spot_lights
-                .get(i)
-                .filter(|s| !s.attach_to_camera)
-                .map(|s| s.position),
-            LightId::Sun => None,
-        };
         let lights: Vec<_> = selection
             .iter()
-            .filter_map(|l| position(l).map(|p| (l, p)))
+            .filter_map(|l| movable_position(scene, l).map(|p| (l, p)))
             .collect();
         let active = selection.active().and_then(|l| movable(scene, l));
         let pivot =
