@@ -23,6 +23,8 @@ pub enum Action {
     EndGesture,
     /// Select exactly these lights (none to clear the selection).
     Select(Selection),
+    /// Select every light of the scene (the active one stays active when there is one).
+    SelectAllLights,
     /// Add a light to the selection, or take it out (Ctrl or Shift+click).
     ToggleSelected(LightId),
     /// Add a point light and select it.

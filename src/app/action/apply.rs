@@ -11,7 +11,7 @@ use super::actions::{
 use super::editor::Editor;
 use super::effect::{CompareCommand, Effect};
 use super::session::Session;
-use crate::app::document::{Document, LightId, Origin, lights};
+use crate::app::document::{Document, LightId, Origin, Selection, lights};
 use crate::scene::preset;
 use crate::scene::{Map, MapSlot, Scene};
 
@@ -36,6 +36,18 @@ impl Editor {
             Action::Edit(scene) => self.doc.edit(*scene),
             Action::EndGesture => self.doc.settle(),
             Action::Select(selection) => self.doc.select(selection.within(self.doc.scene())),
+            Action::SelectAllLights => {
+                let active = self.doc.selection().active();
+                let mut all = Selection::none();
+                // The active light is toggled in last, so it stays the one the editor shows.
+                for light in LightId::all(self.doc.scene()).filter(|l| Some(*l) != active) {
+                    all.toggle(light);
+                }
+                if let Some(a) = active {
+                    all.toggle(a);
+                }
+                self.doc.select(all);
+            }
             Action::ToggleSelected(light) => {
                 let mut selection = self.doc.selection().clone();
                 selection.toggle(light);
@@ -671,6 +683,16 @@ mod tests {
             m.text
         );
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn select_all_lights_keeps_the_active_one_shown() {
+        let mut e = editor();
+        apply(&mut e, Action::Select(point(2)));
+        apply(&mut e, Action::SelectAllLights);
+        let s = e.document().selection();
+        assert_eq!(s.len(), LightId::all(e.scene()).count());
+        assert_eq!(s.active(), Some(LightId::Point(2)));
     }
 
     #[test]

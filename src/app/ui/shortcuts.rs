@@ -32,6 +32,8 @@ pub const SCREENSHOT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, 
 pub const RELOAD_SHADERS: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::R);
 /// Frame the selected light.
 pub const FRAME_SELECTED: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F);
+/// Select every light.
+pub const SELECT_ALL: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::A);
 /// Show A or B, in the comparison's toggle mode.
 pub const TOGGLE_AB: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::T);
 
@@ -40,7 +42,7 @@ pub type Binding = (KeyboardShortcut, fn() -> Action, &'static str);
 
 /// Every shortcut with what it does, in the order they are matched: a shortcut with Shift
 /// comes before the same one without, since egui's matching ignores an extra Shift.
-pub const ALL: [Binding; 12] = [
+pub const ALL: [Binding; 13] = [
     (REDO, || Action::Redo, "redo"),
     (REDO_ALT, || Action::Redo, "redo"),
     (
@@ -77,6 +79,11 @@ pub const ALL: [Binding; 12] = [
         "frame the selected light (turn to it, move to see it and its reach)",
     ),
     (
+        SELECT_ALL,
+        || Action::SelectAllLights,
+        "select every light (in a text field: all its text)",
+    ),
+    (
         TOGGLE_AB,
         || Action::ToggleAB,
         "show A or B of the comparison (switches to toggle mode)",
@@ -88,8 +95,8 @@ pub const ALL: [Binding; 12] = [
 pub fn pressed(ctx: &egui::Context, actions: &mut Vec<Action>) {
     let typing = ctx.text_edit_focused();
     for (shortcut, action, _) in ALL {
-        let text_owns_it =
-            typing && [UNDO, REDO, REDO_ALT, FRAME_SELECTED, TOGGLE_AB].contains(&shortcut);
+        let text_owns_it = typing
+            && [UNDO, REDO, REDO_ALT, FRAME_SELECTED, SELECT_ALL, TOGGLE_AB].contains(&shortcut);
         if !text_owns_it && ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
             actions.push(action());
         }

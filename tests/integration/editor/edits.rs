@@ -519,3 +519,16 @@ fn a_colour_edit_with_three_lights_selected_changes_all_three_as_one_step() {
     harness.run();
     assert_eq!(harness.state().scene(), &before, "one undo step");
 }
+
+/// Ctrl+A selects every light (the one shown stays); in a text field it is the field's.
+#[test]
+fn ctrl_a_selects_every_light() {
+    let Some(mut harness) = editor() else { return };
+    select(&mut harness, "Point light 2");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness.run();
+    let scene = harness.state().scene().clone();
+    let selection = harness.state().document().selection().clone();
+    assert_eq!(selection.len(), LightId::all(&scene).count());
+    assert_eq!(selection.active(), Some(LightId::Point(2)));
+}
