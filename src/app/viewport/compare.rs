@@ -259,7 +259,9 @@ pub mod legend {
     /// The bar's rectangle in a viewport of `rect` (points).
     #[must_use]
     pub fn bar_rect(rect: egui::Rect) -> egui::Rect {
-        crate::app::viewport::legend::bar_rect(rect)
+        // Inside the frame, over the difference picture it explains (the attenuation
+        // view's bar stands beside the frame instead).
+        crate::app::viewport::legend::bar_rect(rect).translate(egui::vec2(-90.0, 0.0))
     }
 
     /// The difference in steps the bar shows at height `t` (0 bottom, 1 top).

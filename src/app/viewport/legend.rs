@@ -1,5 +1,6 @@
-//! The attenuation view's legend: a colour bar beside the viewport's right edge with the
-//! Σ F_att each colour stands for. The colours come from the reference's `false_color` and
+//! The attenuation view's legend: a colour bar in a strip of its own beside the viewport's
+//! right edge (the frame narrows by [`STRIP`] while it shows), with the Σ F_att each colour
+//! stands for. The colours come from the reference's `false_color` and
 //! the shader's mapping (log10(Σ F_att) / 2 + 0.5: 0.1 and less is blue, 10 and more is red), encoded
 //! as the frame is (sRGB in gamma-correct output), so the bar shows the frame's own colours.
 
@@ -9,12 +10,21 @@ use crate::scene::{DebugView, OutputEncoding, Scene};
 /// The values the bar labels, from the top.
 pub const TICKS: [f64; 5] = [10.0, 3.0, 1.0, 0.3, 0.1];
 
-/// The bar's rectangle in a viewport of `rect` (points).
+/// The width of the legend's strip beside the viewport (points).
+pub const STRIP: f32 = 84.0;
+
+/// Whether `scene` shows the legend (and the viewport leaves it its strip).
+#[must_use]
+pub fn shown(scene: &Scene) -> bool {
+    scene.render.debug_view == DebugView::Attenuation
+}
+
+/// The bar's rectangle beside a viewport of `rect` (points): in the strip at its right.
 #[must_use]
 pub fn bar_rect(rect: egui::Rect) -> egui::Rect {
     let height = (rect.height() * 0.5).clamp(80.0, 320.0);
     egui::Rect::from_min_size(
-        egui::pos2(rect.right() - 70.0, rect.center().y - height / 2.0),
+        egui::pos2(rect.right() + 20.0, rect.center().y - height / 2.0),
         egui::vec2(14.0, height),
     )
 }
@@ -42,7 +52,7 @@ pub fn colour_at(scene: &Scene, t: f64) -> egui::Color32 {
 
 /// Paints the legend when `scene` shows the attenuation view.
 pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
-    if scene.render.debug_view != DebugView::Attenuation {
+    if !shown(scene) {
         return;
     }
     // The ends stand for everything beyond them.

@@ -63,8 +63,12 @@ impl Panel {
         editor: &Editor,
         actions: &mut Vec<Action>,
     ) -> Input {
-        let (rect, response) =
-            ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        // The attenuation legend stands beside the frame, in a strip of its own.
+        let mut size = ui.available_size();
+        if legend::shown(&editor.render_scene()) {
+            size.x = (size.x - legend::STRIP).max(1.0);
+        }
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         // A keyboard grab or a drag on a gizmo handle moves lights, not the camera.
         let grabbing = grab::input(
             &mut self.grab,

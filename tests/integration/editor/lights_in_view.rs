@@ -566,6 +566,7 @@ fn the_attenuation_views_legend_shows_the_frames_colours() {
     // The bar shows that colour at the 0.3 tick, and blue and red at its ends.
     let ppp = harness.ctx.pixels_per_point();
     let bar = lightlab::app::viewport::legend::bar_rect(rect);
+    assert!(bar.left() >= rect.right(), "beside the frame, not over it");
     let at = |t: f64| {
         let y = bar.bottom() - t as f32 * bar.height();
         let p = egui::pos2(bar.center().x, y.clamp(bar.top() + 1.0, bar.bottom() - 1.0)) * ppp;
