@@ -390,8 +390,10 @@ pub fn render_frame_refined_until(
         })
         .collect();
     let first_pass = pixels.iter().map(|p| p.0.display).collect();
-    let redo = |i: usize| refine.is_some() && (edge[i] || !pixels[i].2);
-    let refined = (0..w * h).filter(|&i| redo(i)).count();
+    let redo: Vec<bool> = (0..w * h)
+        .map(|i| refine.is_some() && (edge[i] || !pixels[i].2))
+        .collect();
+    let refined = redo.iter().filter(|&&r| r).count();
     // Second pass: the pixels that did not settle, or lie on an edge, with more rays.
     if let Some(r) = refine {
         pixels.par_chunks_mut(w).enumerate().for_each(|(py, row)| {
@@ -399,7 +401,7 @@ pub fn render_frame_refined_until(
                 return;
             }
             for (px, p) in row.iter_mut().enumerate() {
-                if edge[py * w + px] || !p.2 {
+                if redo[py * w + px] {
                     p.0 = tracer.pixel(px as u32, py as u32, r.samples, p.1);
                 }
             }

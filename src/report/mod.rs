@@ -40,7 +40,8 @@ impl ReportOptions {
         if self.quick { 8 } else { 40 }
     }
 
-    /// Rays per pixel along each axis of the reference, and of its convergence check.
+    /// Rays per pixel along each axis of the reference's first pass, and where a pixel has
+    /// not settled ([`reference::Refine`]).
     #[must_use]
     pub const fn reference_samples(&self) -> (u32, u32) {
         (8, 16)
@@ -79,7 +80,7 @@ pub struct ReferenceInfo {
     pub output: String,
     /// Rays per pixel along each axis.
     pub samples: u32,
-    /// Rays per pixel along each axis of the check.
+    /// Rays per pixel along each axis where a pixel had not settled.
     pub check_samples: u32,
     /// The share of pixels shaded again with `check_samples` (not settled, or on an edge).
     pub refined_share: f64,

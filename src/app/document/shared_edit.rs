@@ -111,37 +111,30 @@ pub fn to_selection(before: &Scene, after: &mut Scene, selection: &Selection) {
     }
 }
 
-/// One field of [`Shared`], as text to compare (None: the light has none).
-type FieldOf = dyn Fn(&Shared) -> Option<String>;
+/// Whether the values are not all the same.
+fn differ<T: PartialEq>(mut values: impl Iterator<Item = T>) -> bool {
+    values
+        .next()
+        .is_some_and(|first| values.any(|v| v != first))
+}
 
 /// The names of the shared fields whose values differ among the selected lights that have
 /// them ("Ambient", "Diffuse", "Specular", "Attenuation", "Cutoffs", "Enabled").
 #[must_use]
 pub fn mixed(scene: &Scene, selection: &Selection) -> Vec<&'static str> {
     let all: Vec<Shared> = selection.iter().filter_map(|l| shared(scene, l)).collect();
-    let differs = |f: &FieldOf| {
-        let mut values = all.iter().filter_map(f);
-        values
-            .next()
-            .is_some_and(|first| values.any(|v| v != first))
-    };
-    let mut out = Vec::new();
-    let fields: [(&'static str, &FieldOf); 6] = [
-        ("Enabled", &|s| Some(s.enabled.to_string())),
-        ("Ambient", &|s| Some(format!("{:?}", s.colors.ambient))),
-        ("Diffuse", &|s| Some(format!("{:?}", s.colors.diffuse))),
-        ("Specular", &|s| Some(format!("{:?}", s.colors.specular))),
-        ("Attenuation", &|s| {
-            s.attenuation.as_ref().map(|a| format!("{a:?}"))
-        }),
-        ("Cutoffs", &|s| s.cutoffs.map(|c| format!("{c:?}"))),
-    ];
-    for (name, f) in fields {
-        if differs(f) {
-            out.push(name);
-        }
-    }
-    out
+    let each = || all.iter();
+    [
+        ("Enabled", differ(each().map(|s| s.enabled))),
+        ("Ambient", differ(each().map(|s| s.colors.ambient))),
+        ("Diffuse", differ(each().map(|s| s.colors.diffuse))),
+        ("Specular", differ(each().map(|s| s.colors.specular))),
+        ("Attenuation", differ(each().filter_map(|s| s.attenuation))),
+        ("Cutoffs", differ(each().filter_map(|s| s.cutoffs))),
+    ]
+    .into_iter()
+    .filter_map(|(name, d)| d.then_some(name))
+    .collect()
 }
 
 #[cfg(test)]

@@ -65,7 +65,7 @@ impl Panel {
     ) -> Input {
         // The attenuation legend stands beside the frame, in a strip of its own.
         let mut size = ui.available_size();
-        if legend::shown(&editor.render_scene()) {
+        if legend::shown(editor.scene()) {
             size.x = (size.x - legend::STRIP).max(1.0);
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
