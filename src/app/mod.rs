@@ -26,7 +26,9 @@ use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-pub use action::{Action, Decision, Editor, Effect, MouseScheme, Session, ViewFrom, Window};
+pub use action::{
+    Action, CameraMode, Decision, Editor, Effect, MouseScheme, Session, ViewFrom, Window,
+};
 pub use document::{Document, LightId, Origin, Selection};
 use viewport::Viewport;
 

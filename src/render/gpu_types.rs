@@ -117,7 +117,7 @@ pub struct ContainerInstance {
 
 /// One light cube instance: `VertexIn` locations 3..=7 of `shaders/light_cube.wgsl`.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct CubeInstance {
     /// `rel_from_model` by columns.
     pub rel_from_model: [[f32; 4]; 4],
@@ -337,17 +337,30 @@ pub fn container_instances(scene: &Scene, order: &[usize]) -> Vec<ContainerInsta
         .collect()
 }
 
-/// The light cube instances of a sanitized scene, eye-relative.
+/// The most of the frame's height a light cube may fill in the editor's viewport (a quarter:
+/// the classic scene's nearest cube fills a fifth at its own camera, and stays as it is).
+pub const NEAR_CUBE_SHARE: f64 = 0.25;
+
+/// The light cube instances of a sanitized scene, eye-relative. `near_share`: a cube whose
+/// height on screen would pass that share of the frame's is drawn smaller, so it fills
+/// exactly that share (the editor's viewport: a light near the eye is not a wall); None:
+/// every cube at the lecture's size (exports, tests).
 #[must_use]
-pub fn cube_instances(scene: &Scene) -> Vec<CubeInstance> {
+pub fn cube_instances(scene: &Scene, near_share: Option<f64>) -> Vec<CubeInstance> {
     let eye = scene.camera.basis_f64().eye;
+    let tan_half = (f64::from(scene.camera.fov_deg).to_radians() / 2.0).tan();
     scene
         .light_cubes()
         .into_iter()
         .map(|(pos, color)| {
             let rel = DVec3::from(pos.map(f64::from)) - eye;
+            let mut size = f64::from(LIGHT_CUBE_SCALE);
+            if let Some(share) = near_share {
+                // The frame's height at the cube's distance, times the share it may fill.
+                size = size.min(rel.length() * 2.0 * tan_half * share);
+            }
             let m = DMat4::from_scale_rotation_translation(
-                DVec3::splat(f64::from(LIGHT_CUBE_SCALE)),
+                DVec3::splat(size.max(1e-6)),
                 glam::DQuat::IDENTITY,
                 rel,
             );
@@ -376,6 +389,24 @@ pub fn cube_vertices() -> Vec<Vertex> {
 mod tests {
     use super::*;
     use crate::render::ShaderMode;
+
+    #[test]
+    fn only_a_cube_near_the_eye_is_drawn_smaller() {
+        let mut scene = Scene::classic();
+        let size = |c: &CubeInstance| c.rel_from_model[0][0];
+        // The classic scene's cubes are the lecture's, shrinking or not.
+        let lecture = cube_instances(&scene, None);
+        assert_eq!(cube_instances(&scene, Some(NEAR_CUBE_SHARE)), lecture);
+        assert!(lecture.iter().all(|c| size(c) == LIGHT_CUBE_SCALE));
+        // A light 0.3 units ahead of the eye would fill 80% of the frame: a quarter now.
+        scene.point_lights[0].position = [0.0, 0.0, 2.7];
+        let near = cube_instances(&scene, Some(NEAR_CUBE_SHARE));
+        let tan_half = (f64::from(scene.camera.fov_deg).to_radians() / 2.0).tan();
+        let share = f64::from(size(&near[0])) / (0.3 * 2.0 * tan_half);
+        assert!((share - NEAR_CUBE_SHARE).abs() < 1e-4, "{share}");
+        assert_eq!(size(&cube_instances(&scene, None)[0]), LIGHT_CUBE_SCALE);
+        assert_eq!(near[1..], lecture[1..]);
+    }
 
     #[test]
     fn sizes_match_the_wgsl_layout() {

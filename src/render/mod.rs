@@ -129,6 +129,10 @@ pub struct Renderer {
     pub reshade_edits: bool,
     /// The re-shading cache.
     pub reshade: reshade::Reshade,
+    /// The most of the frame's height a light cube near the eye may fill: it is drawn
+    /// smaller (default None: the lecture's cubes, as exports draw them; the editor's
+    /// viewport sets [`gpu_types::NEAR_CUBE_SHARE`]).
+    pub near_cube_share: Option<f64>,
     /// Build missing pipelines on a worker and draw with the general shader meanwhile
     /// (default false; the editor's viewport turns it on, see `background`).
     pub background_builds: bool,
@@ -269,6 +273,7 @@ impl Renderer {
             image_budget_bytes: 2 << 30,
             cull_and_sort: true,
             reshade_edits: false,
+            near_cube_share: None,
             reshade: reshade::Reshade::default(),
             background_builds: false,
             fallback_passes: 0,
@@ -592,7 +597,7 @@ impl Renderer {
             &self.res.queue,
             bytemuck::cast_slice(&containers),
         );
-        let cubes = gpu_types::cube_instances(scene);
+        let cubes = gpu_types::cube_instances(scene, self.near_cube_share);
         self.frame.cubes.write(
             &self.res.device,
             &self.res.queue,

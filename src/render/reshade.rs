@@ -396,7 +396,7 @@ impl Renderer {
         )?;
         // The light cubes of the whole scene, far to near: drawn without writing depth, so
         // the base's depth stays as it is.
-        let mut cubes = super::gpu_types::cube_instances(s);
+        let mut cubes = super::gpu_types::cube_instances(s, self.near_cube_share);
         let distance = |c: &super::gpu_types::CubeInstance| {
             let t = c.rel_from_model[3];
             DVec3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2])).length_squared()

@@ -116,21 +116,38 @@ impl MouseScheme {
         }
     }
 
+    /// Whether a left-drag on empty space is free in `mode` (it then selects in a box): no
+    /// drag of the view uses the left button.
+    #[must_use]
+    pub fn left_drag_free(self, mode: CameraMode) -> bool {
+        match mode {
+            CameraMode::Fly => !matches!(self.look(), Button::Left),
+            CameraMode::Orbit => !self
+                .orbit()
+                .into_iter()
+                .chain(self.pan())
+                .any(|d| matches!(d.button, Button::Left)),
+        }
+    }
+
     /// What the mouse does in `mode`, in a line (the viewport's hint).
     #[must_use]
     pub const fn hint(self, mode: CameraMode) -> &'static str {
         match (self, mode) {
             (Self::Blender, CameraMode::Fly) => {
-                "click, then W A S D Q E to fly · middle-drag to look · wheel zooms"
+                "click, then W A S D Q E to fly · middle-drag to look · wheel zooms · drag \
+                 selects in a box"
             }
             (Self::Classic | Self::Godot | Self::ThreeJs, CameraMode::Fly) => {
-                "click, then W A S D Q E to fly · right-drag to look · wheel zooms"
+                "click, then W A S D Q E to fly · right-drag to look · wheel zooms · drag \
+                 selects in a box"
             }
             (Self::Classic, CameraMode::Orbit) => {
                 "drag to orbit · Shift+drag or middle-drag to pan · wheel dollies"
             }
             (Self::Blender | Self::Godot, CameraMode::Orbit) => {
-                "middle-drag to orbit · Shift+middle-drag to pan · wheel dollies"
+                "middle-drag to orbit · Shift+middle-drag to pan · wheel dollies · drag \
+                 selects in a box"
             }
             (Self::ThreeJs, CameraMode::Orbit) => {
                 "drag to orbit · right-drag to pan · wheel dollies"

@@ -84,6 +84,18 @@ impl Selection {
         }
     }
 
+    /// `lights`, in that order (the last one active), each once.
+    #[must_use]
+    pub fn of(lights: impl IntoIterator<Item = LightId>) -> Self {
+        let mut s = Self::none();
+        for l in lights {
+            if !s.contains(l) {
+                s.lights.push(l);
+            }
+        }
+        s
+    }
+
     /// What a document opens with: its sun, else its first light, else nothing.
     #[must_use]
     pub fn first(scene: &Scene) -> Self {

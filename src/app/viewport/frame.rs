@@ -220,6 +220,7 @@ impl Viewport {
         );
         // A slider on one light re-shades only that light.
         renderer.reshade_edits = true;
+        renderer.near_cube_share = Some(crate::render::gpu_types::NEAR_CUBE_SHARE);
         // A structural edit draws with the general shader while its pipeline builds.
         let wake = ctx.clone();
         let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(move || wake.request_repaint());

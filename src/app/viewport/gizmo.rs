@@ -415,13 +415,17 @@ fn start(
 
 /// Starts, continues or ends a drag of the active light's gizmo (`drag` is the one in
 /// progress), and carries out an Alt+click aim; true while a drag is on (the camera then
-/// stays put). Each frame of a drag pushes the moved light as an edit; Esc or a right click
-/// during it puts the light back as it was (no undo step) and ends it.
+/// stays put). `icon`: the light whose icon is under the press, when a drag starts there and
+/// on no handle: it is selected and moves in the plane facing the view (the sun, which has
+/// no position, is only selected); either way the view stays. Each frame of a drag pushes
+/// the moved light as an edit; Esc or a right click during it puts the light back as it was
+/// (no undo step) and ends it.
 pub fn input(
     drag: &mut Option<Drag>,
     editor: &Editor,
     rect: egui::Rect,
     response: &egui::Response,
+    icon: Option<LightId>,
     actions: &mut Vec<Action>,
 ) -> bool {
     if !editor.navigation().show_helpers {
@@ -433,10 +437,8 @@ pub fn input(
     if drag.is_none() && !response.drag_started() && !response.clicked() {
         return false;
     }
-    let Some(selection) = editor.document().selection().active() else {
-        *drag = None;
-        return false;
-    };
+    let selected = editor.document().selection();
+    let active = selected.active();
     let scene = editor.render_scene();
     let view = View {
         camera: &scene.camera,
@@ -457,34 +459,43 @@ pub fn input(
             i.modifiers.alt,
         )
     });
-    let target = target(&view, &scene, selection);
+    let target = active.and_then(|l| target(&view, &scene, l));
     if alt && response.clicked() {
-        alt_click_aim(
-            &view,
-            &scene,
-            selection,
-            target,
-            response,
-            &edit_light,
-            actions,
-        );
+        if let Some(light) = active {
+            alt_click_aim(&view, &scene, light, target, response, &edit_light, actions);
+        }
         return false;
     }
+    let mut started_now = false;
     if response.drag_started_by(egui::PointerButton::Primary)
-        && let (Some(t), Some(origin)) = (target, origin)
-        && let Some(started) = start(&view, editor.scene(), &t, selection, origin)
+        && let Some(origin) = origin
     {
-        *drag = Some(started);
+        let on_handle = target
+            .zip(active)
+            .and_then(|(t, light)| start(&view, editor.scene(), &t, light, origin));
+        let on_icon = || {
+            let light = icon?;
+            if !selected.contains(light) {
+                actions.push(Action::Select(light.into()));
+            }
+            Some(start_on_icon(&view, editor.scene(), light, origin))
+        };
+        if let Some(started) = on_handle.or_else(on_icon) {
+            *drag = Some(started);
+            started_now = true;
+        }
     }
     let Some(drag_now) = *drag else {
         return false;
     };
+    // The dragged light stays selected (on the first frame, its selection is on its way).
+    let still_selected = started_now || selected.contains(drag_now.light);
     // Esc (egui ends the drag itself on Esc) or a right click: back exactly as it was; the
     // gesture then changed nothing and leaves no undo step.
     let cancel = response.ctx.input(|i| {
         i.key_pressed(egui::Key::Escape) || i.pointer.button_pressed(egui::PointerButton::Secondary)
     });
-    if cancel && !drag_now.cancelled && drag_now.light == selection {
+    if cancel && !drag_now.cancelled && still_selected {
         edit_light(actions, &|s| {
             set_value(s, drag_now.light, drag_now.axis, drag_now.before);
         });
@@ -494,7 +505,7 @@ pub fn input(
         });
         return true;
     }
-    if !response.dragged_by(egui::PointerButton::Primary) || drag_now.light != selection {
+    if !response.dragged_by(egui::PointerButton::Primary) || !still_selected {
         *drag = None;
         return false;
     }
@@ -517,6 +528,34 @@ pub fn input(
         edit_light(actions, &|s| set_value(s, drag.light, drag.axis, v));
     }
     true
+}
+
+/// The drag a press on `light`'s icon at `origin` starts: a free move in the plane facing the
+/// view, or (the sun, which has no position) one that moves nothing.
+fn start_on_icon(view: &View<'_>, scene: &Scene, light: LightId, origin: egui::Pos2) -> Drag {
+    let at = movable(scene, light);
+    let grip = at.and_then(|p| on_view_plane(view, p, origin));
+    let before = movable_position(scene, light);
+    match (at, grip, before) {
+        (Some(start), Some(grip), Some(before)) => Drag {
+            light,
+            axis: FREE,
+            start,
+            t0: 0.0,
+            grip,
+            before,
+            cancelled: false,
+        },
+        _ => Drag {
+            light,
+            axis: FREE,
+            start: DVec3::ZERO,
+            t0: 0.0,
+            grip: DVec3::ZERO,
+            before: [0.0; 3],
+            cancelled: true,
+        },
+    }
 }
 
 /// Pushes the edit a change of the scene makes, if it changes anything.

@@ -7,8 +7,14 @@
 //! **Enter** or a left click confirms: the whole grab is one undo step. **Esc** or a right
 //! click puts every light back exactly, and leaves no undo step. **Shift+D** duplicates the
 //! selection and grabs the copies.
+//!
+//! **R** rotates the direction of the selected spotlights (not attached to the camera) and
+//! the sun, with the same grammar: about the axis facing the viewer by the pointer's turn
+//! around the active light's point on screen (the sun's: its icon), or about a locked world
+//! axis; a typed number turns by exactly that many degrees (counter-clockwise seen from the
+//! axis's tip).
 
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
 use super::gizmo::{movable, movable_position, on_axis_plane, on_view_plane};
 use super::picking::View;
@@ -19,6 +25,20 @@ use crate::scene::Scene;
 const AXES: [DVec3; 3] = [DVec3::X, DVec3::Y, DVec3::Z];
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 
+/// The direction of `light` a rotation turns, as the scene holds it: a spotlight's not
+/// attached to the camera, the sun's.
+fn direction_of(scene: &Scene, light: LightId) -> Option<[f32; 3]> {
+    match light {
+        LightId::Sun => scene.directional_light.as_ref().map(|s| s.direction),
+        LightId::Spot(i) => scene
+            .spot_lights
+            .get(i)
+            .filter(|l| !l.attach_to_camera)
+            .map(|l| l.direction),
+        LightId::Point(_) => None,
+    }
+}
+
 /// What a grab is locked to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lock {
@@ -28,12 +48,25 @@ pub enum Lock {
     Plane(usize),
 }
 
+/// What a keyboard transform changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// G: the lights' positions.
+    Move,
+    /// R: the lights' directions.
+    Rotate,
+}
+
 /// A keyboard grab in progress.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grab {
-    /// The grabbed lights and their positions when it began, exactly as the scene held them.
+    /// Moving or rotating.
+    pub mode: Mode,
+    /// The grabbed lights and their positions (rotating: directions) when it began, exactly
+    /// as the scene held them.
     lights: Vec<(LightId, [f32; 3])>,
-    /// Where the active light was when it began (the plane and axes go through it).
+    /// Where the active light was when it began (the plane and axes go through it; a
+    /// rotation turns around it on screen).
     pivot: DVec3,
     /// Where the pointer was when it began.
     anchor: egui::Pos2,
@@ -66,12 +99,67 @@ impl Grab {
         let pivot =
             active.or_else(|| lights.first().map(|(_, p)| DVec3::from(p.map(f64::from))))?;
         Some(Self {
+            mode: Mode::Move,
             lights,
             pivot,
             anchor,
             lock: None,
             typed: String::new(),
         })
+    }
+
+    /// A rotation of the selection's directed lights (detached spotlights, the sun) with the
+    /// pointer at `anchor`; None when nothing selected has a direction to turn.
+    #[must_use]
+    pub fn rotate(editor: &Editor, view: &View<'_>, anchor: egui::Pos2) -> Option<Self> {
+        let scene = editor.scene();
+        let selection = editor.document().selection();
+        let lights: Vec<_> = selection
+            .iter()
+            .filter_map(|l| direction_of(scene, l).map(|d| (l, d)))
+            .collect();
+        let first = *lights.first()?;
+        let active = selection
+            .active()
+            .filter(|a| lights.iter().any(|(l, _)| l == a))
+            .unwrap_or(first.0);
+        let pivot = match active {
+            LightId::Sun => super::gizmo::target(view, &editor.render_scene(), active)?.at,
+            _ => movable(scene, active)?,
+        };
+        Some(Self {
+            mode: Mode::Rotate,
+            lights,
+            pivot,
+            anchor,
+            lock: None,
+            typed: String::new(),
+        })
+    }
+
+    /// The turn so far for the pointer at `pos` (rotating).
+    fn turn(&self, view: &View<'_>, pos: egui::Pos2) -> Option<DQuat> {
+        let b = view.camera.basis_f64();
+        let axis = match self.lock {
+            Some(Lock::Axis(k) | Lock::Plane(k)) => AXES[k],
+            None => -b.front,
+        };
+        if let Ok(deg) = self.typed.parse::<f64>() {
+            return Some(DQuat::from_axis_angle(axis, deg.to_radians()));
+        }
+        // The pointer's turn around the pivot on screen, counter-clockwise positive.
+        let c = view.project(self.pivot)?;
+        let angle = |p: egui::Pos2| f64::from(-(p.y - c.y)).atan2(f64::from(p.x - c.x));
+        let (a, p) = (self.anchor - c, pos - c);
+        if a.length() < 2.0 || p.length() < 2.0 {
+            return Some(DQuat::IDENTITY);
+        }
+        let mut turn = angle(pos) - angle(self.anchor);
+        // Seen from behind the axis, the screen's turn is the other way round it.
+        if axis.dot(-b.front) < 0.0 {
+            turn = -turn;
+        }
+        Some(DQuat::from_axis_angle(axis, turn))
     }
 
     /// The move so far for the pointer at `pos`, in world units.
@@ -107,21 +195,27 @@ impl Grab {
         }
     }
 
-    /// `scene` with every grabbed light moved by `offset` from where it began.
-    fn moved(&self, scene: &Scene, offset: DVec3) -> Scene {
+    /// `scene` with every grabbed light moved by `offset` from where it began (rotating:
+    /// turned by `turn`); None of either: put back exactly.
+    fn moved(&self, scene: &Scene, offset: Option<DVec3>, turn: Option<DQuat>) -> Scene {
         let mut s = scene.clone();
         for &(light, start) in &self.lights {
-            let p = if offset == DVec3::ZERO {
-                start
-            } else {
-                (DVec3::from(start.map(f64::from)) + offset)
-                    .as_vec3()
-                    .to_array()
+            let v = DVec3::from(start.map(f64::from));
+            let changed = match self.mode {
+                Mode::Move => offset.map(|o| v + o),
+                Mode::Rotate => turn.map(|q| q * v),
             };
-            match light {
-                LightId::Point(i) => s.point_lights[i].position = p,
-                LightId::Spot(i) => s.spot_lights[i].position = p,
-                LightId::Sun => {}
+            let value = changed.map_or(start, |p| p.as_vec3().to_array());
+            match (self.mode, light) {
+                (Mode::Move, LightId::Point(i)) => s.point_lights[i].position = value,
+                (Mode::Move, LightId::Spot(i)) => s.spot_lights[i].position = value,
+                (Mode::Rotate, LightId::Spot(i)) => s.spot_lights[i].direction = value,
+                (Mode::Rotate, LightId::Sun) => {
+                    if let Some(sun) = &mut s.directional_light {
+                        sun.direction = value;
+                    }
+                }
+                _ => {}
             }
         }
         s
@@ -192,26 +286,34 @@ impl Grab {
     /// The line the overlay shows while grabbing.
     #[must_use]
     pub fn status(&self) -> String {
-        let lock = match self.lock {
-            None => "in the view plane".to_owned(),
-            Some(Lock::Axis(k)) => format!("along {}", AXIS_NAMES[k]),
-            Some(Lock::Plane(k)) => format!("in the plane normal to {}", AXIS_NAMES[k]),
+        let rotating = self.mode == Mode::Rotate;
+        let lock = match (self.lock, rotating) {
+            (None, false) => "in the view plane".to_owned(),
+            (None, true) => "about the view axis".to_owned(),
+            (Some(Lock::Axis(k) | Lock::Plane(k)), true) => format!("about {}", AXIS_NAMES[k]),
+            (Some(Lock::Axis(k)), false) => format!("along {}", AXIS_NAMES[k]),
+            (Some(Lock::Plane(k)), false) => format!("in the plane normal to {}", AXIS_NAMES[k]),
         };
-        let typed = if self.typed.is_empty() {
-            String::new()
+        let typed = match (self.typed.is_empty(), rotating) {
+            (true, _) => String::new(),
+            (false, false) => format!(" by {}", self.typed),
+            (false, true) => format!(" by {}°", self.typed),
+        };
+        let (verb, keys) = if rotating {
+            ("Rotate", "X Y Z: about an axis · type degrees")
         } else {
-            format!(" by {}", self.typed)
+            ("Grab", "X Y Z: an axis (Shift: a plane) · type a distance")
         };
         format!(
-            "Grab {} light{} {lock}{typed} · X Y Z lock an axis (Shift: a plane) · type a \
-             distance · Enter or click confirms · Esc or right click cancels",
+            "{verb} {} light{} {lock}{typed} · {keys} · Enter/click confirms · Esc/right click \
+             cancels",
             self.lights.len(),
             if self.lights.len() == 1 { "" } else { "s" }
         )
     }
 }
 
-/// Starts (G, Shift+D), continues and ends a keyboard grab (`grab`, the one in progress;
+/// Starts (G, R, Shift+D), continues and ends a keyboard grab (`grab`, the one in progress;
 /// `pending`: a duplicate asked for last frame, whose copies are grabbed now); true while
 /// one is on (the camera then stays put).
 pub fn input(
@@ -237,6 +339,13 @@ pub fn input(
             return true;
         } else if free && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::G)) {
             *grab = Grab::start(editor, pointer);
+        } else if free && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::R)) {
+            let scene = editor.render_scene();
+            let view = View {
+                camera: &scene.camera,
+                rect,
+            };
+            *grab = Grab::rotate(editor, &view, pointer);
         }
     }
     let Some(g) = grab else { return false };
@@ -246,12 +355,16 @@ pub fn input(
         camera: &scene.camera,
         rect,
     };
-    let target = match step {
-        Step::Cancel => Some(g.moved(editor.scene(), DVec3::ZERO)),
-        _ => g
+    let target = match (step, g.mode) {
+        (Step::Cancel, _) => Some(g.moved(editor.scene(), None, None)),
+        (_, Mode::Move) => g
             .offset(&view, pointer)
             .filter(|o| o.is_finite())
-            .map(|o| g.moved(editor.scene(), o)),
+            .map(|o| g.moved(editor.scene(), Some(o), None)),
+        (_, Mode::Rotate) => g
+            .turn(&view, pointer)
+            .filter(|q| q.is_finite())
+            .map(|q| g.moved(editor.scene(), None, Some(q))),
     };
     if let Some(s) = target
         && &s != editor.scene()

@@ -5,11 +5,13 @@
 //! (`composite.rs`); the comparison (`compare.rs`, `ab.rs`) shows A beside it; over it the
 //! light helpers (`helpers.rs`), the gizmo (`gizmo.rs`) and the keyboard grab (`grab.rs`), the attenuation legend (`legend.rs`)
 //! the orientation widget (`orientation.rs`) and the overlay's figures (`overlay.rs`). Input comes first each frame ([`Panel::input`]):
-//! a gizmo drag, the camera (`camera_control.rs`) and a click on a light (`picking.rs`)
+//! a keyboard grab, a gizmo or icon drag, a box select (`box_select.rs`), the camera
+//! (`camera_control.rs`) and a click on a light's icon
 //! become actions, applied before [`Panel::paint`] draws the result. This layer reads the
 //! editor's state and pushes actions; it never changes the document itself.
 
 pub mod ab;
+pub mod box_select;
 pub mod camera_control;
 pub mod compare;
 pub mod composite;
@@ -17,6 +19,7 @@ pub mod frame;
 pub mod gizmo;
 pub mod grab;
 pub mod helpers;
+pub mod icons;
 pub mod legend;
 pub mod orientation;
 pub mod overlay;

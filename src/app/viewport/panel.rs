@@ -4,7 +4,9 @@
 use super::compare::Comparison;
 use super::frame::Viewport;
 use super::picking::View;
-use super::{camera_control, gizmo, grab, helpers, legend, orientation, overlay};
+use super::{
+    box_select, camera_control, gizmo, grab, helpers, icons, legend, orientation, overlay,
+};
 use crate::app::action::{Action, CompareCommand, Editor};
 use crate::app::document::LightId;
 
@@ -21,6 +23,8 @@ pub struct Panel {
     grab: Option<grab::Grab>,
     /// Shift+D duplicated last frame: the copies are grabbed this one.
     pending_grab: bool,
+    /// The box select being drawn.
+    boxing: Option<box_select::BoxSelect>,
 }
 
 /// This frame's input on the viewport: where it is and what the pointer did there.
@@ -45,6 +49,7 @@ impl Panel {
             drag: None,
             grab: None,
             pending_grab: false,
+            boxing: None,
         }
     }
 
@@ -78,10 +83,26 @@ impl Panel {
             &response,
             actions,
         );
+        // A press on a light's icon selects and moves it, never the view.
+        let icon = response
+            .drag_started()
+            .then(|| response.ctx.input(|i| i.pointer.press_origin()))
+            .flatten()
+            .and_then(|origin| {
+                let scene = editor.render_scene();
+                let view = View {
+                    camera: &scene.camera,
+                    rect,
+                };
+                icons::light_at(&view, &scene, origin)
+            });
         let moving_light =
-            grabbing || gizmo::input(&mut self.drag, editor, rect, &response, actions);
-        let animating =
-            !moving_light && camera_control::navigate(editor.navigation(), &response, actions);
+            grabbing || gizmo::input(&mut self.drag, editor, rect, &response, icon, actions);
+        let boxing =
+            !moving_light && box_select::input(&mut self.boxing, editor, rect, &response, actions);
+        let animating = !moving_light
+            && !boxing
+            && camera_control::navigate(editor.navigation(), &response, actions);
         if animating {
             ui.ctx().request_repaint();
         }
@@ -163,6 +184,15 @@ impl Panel {
             }
         }
         legend::paint(ui.painter(), rect, &scene);
+        if nav.show_helpers {
+            let hovered = input
+                .response
+                .hover_pos()
+                .and_then(|p| icons::light_at(&view, &scene, p));
+            let all = icons::icons(&view, &scene);
+            icons::paint(ui.painter(), rect, &all, selection, hovered);
+        }
+        box_select::paint(ui.painter(), rect, self.boxing.as_ref());
         if nav.show_helpers
             && let Some(t) = selection
                 .active()
@@ -216,7 +246,7 @@ fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &
     };
     if clicked
         && let Some(pos) = response.interact_pointer_pos()
-        && let Some(light) = view.light_at(&scene, pos)
+        && let Some(light) = icons::light_at(&view, &scene, pos)
     {
         let adding = response
             .ctx
@@ -228,7 +258,7 @@ fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &
         });
     }
     if let Some(pos) = hovering
-        && let Some(name) = view.light_at(&scene, pos).and_then(|l| l.name(&scene))
+        && let Some(name) = icons::light_at(&view, &scene, pos).and_then(|l| l.name(&scene))
     {
         response.clone().on_hover_text_at_pointer(name);
     }

@@ -1,15 +1,10 @@
-//! The viewport's geometry on the CPU, in f64: where a light's cube appears on screen, the
-//! ray under a pointer, and the surface it meets (the scene's ray caster,
-//! [`crate::raycast`]). Clicking a light's cube selects it.
+//! The viewport's geometry on the CPU, in f64: where a point appears on screen, the ray
+//! under a pointer, the surface it meets (the scene's ray caster, [`crate::raycast`]) and a
+//! light cube's size on screen. What a click picks is the icons' (`icons.rs`).
 
 use glam::DVec3;
 
-use crate::app::document::LightId;
 use crate::scene::{Camera, Scene};
-
-/// How near (in points) a click must land to a light's cube centre to pick it, beyond the
-/// cube's own size on screen.
-pub const PICK_RADIUS: f32 = 12.0;
 
 /// The view of `camera` in `rect` (points).
 #[derive(Clone, Copy, Debug)]
@@ -67,38 +62,9 @@ impl View<'_> {
         crate::raycast::first_container_hit(scene, eye, d).map(|(t, _)| eye + d * t)
     }
 
-    /// The light whose cube is under `pos` (the nearest to the eye where cubes overlap),
-    /// unless a container hides it.
-    #[must_use]
-    pub fn light_at(&self, scene: &Scene, pos: egui::Pos2) -> Option<LightId> {
-        let eye = self.camera.basis_f64().eye;
-        let wall = self.surface_under(scene, pos).map(|p| (p - eye).length());
-        let points = scene
-            .point_lights
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (LightId::Point(i), l.position));
-        let spots = scene
-            .spot_lights
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (LightId::Spot(i), l.position));
-        points
-            .chain(spots)
-            .filter_map(|(sel, p)| {
-                let p = DVec3::from(p.map(f64::from));
-                let distance = (p - eye).length();
-                let on_screen = self.project(p)?;
-                let near = on_screen.distance(pos) <= PICK_RADIUS + self.cube_radius(distance);
-                let hidden = wall.is_some_and(|w| w + 0.2 < distance);
-                (near && !hidden).then_some((distance, sel))
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, sel)| sel)
-    }
-
     /// Half a light cube's size on screen at `distance`, in points.
-    fn cube_radius(&self, distance: f64) -> f32 {
+    #[must_use]
+    pub fn cube_radius(&self, distance: f64) -> f32 {
         let half = f64::from(crate::scene::LIGHT_CUBE_SCALE) / 2.0;
         (half / (distance.max(1e-6) * self.tan_half_y()) * f64::from(self.rect.height()) / 2.0)
             as f32

@@ -10,7 +10,7 @@ use lightlab::app::viewport::picking::View;
 
 use super::{editor, frame, pointer_button, select};
 
-fn viewport_rect(harness: &Harness<'_, LightlabApp>) -> egui::Rect {
+pub(super) fn viewport_rect(harness: &Harness<'_, LightlabApp>) -> egui::Rect {
     harness
         .state()
         .viewport()
@@ -18,7 +18,7 @@ fn viewport_rect(harness: &Harness<'_, LightlabApp>) -> egui::Rect {
         .expect("the viewport was shown")
 }
 
-fn click(harness: &mut Harness<'_, LightlabApp>, pos: egui::Pos2) {
+pub(super) fn click(harness: &mut Harness<'_, LightlabApp>, pos: egui::Pos2) {
     harness.hover_at(pos);
     harness.step();
     harness.event(pointer_button(pos, egui::PointerButton::Primary, true));
@@ -27,7 +27,7 @@ fn click(harness: &mut Harness<'_, LightlabApp>, pos: egui::Pos2) {
     harness.run();
 }
 
-fn v3(p: [f32; 3]) -> DVec3 {
+pub(super) fn v3(p: [f32; 3]) -> DVec3 {
     DVec3::from(p.map(f64::from))
 }
 
@@ -81,13 +81,13 @@ fn clicking_a_lights_cube_selects_it() {
         picked += 1;
     }
     assert_eq!(picked, 2, "the two lamps in front were clicked");
-    // A lamp behind a container is not picked through it: point light 3 sits behind the
-    // first container, right at the view's centre.
+    // A lamp behind a container is picked by its icon (drawn faint over the container):
+    // point light 3 sits behind the first container, right at the view's centre.
     select(&mut harness, "Point light 0");
     click(&mut harness, rect.center());
     assert_eq!(
         harness.state().document().selection().active(),
-        Some(LightId::Point(0))
+        Some(LightId::Point(3))
     );
     // Empty space selects nothing new.
     let before = harness.state().document().selection().clone();
@@ -97,7 +97,7 @@ fn clicking_a_lights_cube_selects_it() {
 
 /// The share of the viewport's pixels that show a light cube's flat white in `after` and
 /// did not in `before`: what a new light's cube hides.
-fn newly_white(before: &image::RgbaImage, after: &image::RgbaImage) -> f64 {
+pub(super) fn newly_white(before: &image::RgbaImage, after: &image::RgbaImage) -> f64 {
     let white = |p: &image::Rgba<u8>| p.0[..3].iter().all(|&c| c >= 252);
     let covered = before
         .pixels()
@@ -352,7 +352,7 @@ fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots(
 }
 
 /// Presses at `from`, moves by `by` in five steps (with `modifiers`), releases.
-fn drag(
+pub(super) fn drag(
     harness: &mut Harness<'_, LightlabApp>,
     from: egui::Pos2,
     by: egui::Vec2,
@@ -965,10 +965,14 @@ fn in_the_blender_scheme_a_press_beside_a_handle_does_not_move_the_camera() {
     let handles = lightlab::app::viewport::gizmo::handles_for(&view, &target).expect("in front");
     let (_, a, b) = handles[0];
     let along = (b - a).normalized();
-    let beside = a + (b - a) * 0.7 + egui::vec2(-along.y, along.x) * 9.0;
+    // Beyond the light's cube (a press on the cube takes the light), short of the tip.
+    let eye = scene.camera.basis_f64().eye;
+    let cube = view.cube_radius((v3(before) - eye).length());
+    let f = ((cube + 6.0) / (b - a).length()).clamp(0.7, 0.85);
+    let beside = a + (b - a) * f + egui::vec2(-along.y, along.x) * 9.0;
     let camera = harness.state().render_scene().camera;
     for offset in [6.0, 9.0] {
-        let from = a + (b - a) * 0.7 + egui::vec2(-along.y, along.x) * offset;
+        let from = a + (b - a) * f + egui::vec2(-along.y, along.x) * offset;
         drag(
             &mut harness,
             from,
@@ -980,11 +984,17 @@ fn in_the_blender_scheme_a_press_beside_a_handle_does_not_move_the_camera() {
             camera,
             "{offset} px beside"
         );
+        let now = harness.state().scene().point_lights[0].position;
+        if offset < 7.0 {
+            // 6 px is on the handle: it moved the light along x.
+            assert!(now[0] != before[0] && now[1..] == before[1..], "{now:?}");
+            harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+            harness.run();
+        } else {
+            // 9 px beside it is nothing.
+            assert_eq!(now, before);
+        }
     }
-    // 6 px is on the handle (it moved the light along x); 9 px beside it is nothing.
-    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
-    harness.run();
-    assert_eq!(harness.state().scene().point_lights[0].position, before);
     // The middle button orbits.
     let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Middle, pressed);
     harness.hover_at(beside);
@@ -1002,7 +1012,8 @@ fn in_the_blender_scheme_a_press_beside_a_handle_does_not_move_the_camera() {
         camera,
         "the middle button orbits"
     );
-    // Back to Classic: the same left drag beside the handle orbits.
+    // Back to Classic: the same left drag beside the handle (where the orbit took it)
+    // orbits.
     let camera = harness.state().render_scene().camera;
     harness
         .state_mut()
@@ -1010,9 +1021,19 @@ fn in_the_blender_scheme_a_press_beside_a_handle_does_not_move_the_camera() {
             lightlab::app::MouseScheme::Classic,
         ));
     harness.run();
+    let scene = harness.state().render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let target =
+        lightlab::app::viewport::gizmo::target(&view, &scene, LightId::Point(0)).expect("a gizmo");
+    let (_, a, b) =
+        lightlab::app::viewport::gizmo::handles_for(&view, &target).expect("in front")[0];
+    let along = (b - a).normalized();
     drag(
         &mut harness,
-        beside,
+        a + (b - a) * f + egui::vec2(-along.y, along.x) * 9.0,
         egui::vec2(30.0, 25.0),
         egui::Modifiers::NONE,
     );

@@ -12,6 +12,7 @@ mod lights_in_view;
 mod look_dev;
 mod quit;
 mod viewport;
+mod viewport_tools;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
@@ -40,8 +41,9 @@ fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, 
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         // After an edit the editor repaints a few more times on its own: when the frame's
-        // timing arrives and when a pipeline built in the background is ready.
-        .with_max_steps(32)
+        // timing arrives and when a pipeline built in the background is ready (on lavapipe,
+        // with the rest of the suite running beside it, the timing took 44 steps once).
+        .with_max_steps(96)
         .wgpu()
         .build_eframe(move |cc| {
             LightlabApp::with_options(
