@@ -143,15 +143,51 @@ pub fn first_container_surface(scene: &Scene, origin: DVec3, dir: DVec3) -> Opti
 /// (in units of `dir`) and index (picking and placing lights in the editor).
 #[must_use]
 pub fn first_container_hit(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<(f64, usize)> {
-    scene
-        .objects
-        .iter()
-        .enumerate()
-        .filter_map(|(i, o)| {
-            let model_from_world = o.world_from_model_f64().inverse();
-            let mo = model_from_world.transform_point3(origin);
-            let md = model_from_world.transform_vector3(dir);
-            intersect_box(mo, md, 0.0, true).map(|(t, _)| (t, i))
+    Containers::of(scene).first_hit(origin, dir)
+}
+
+/// A scene's containers made ready for many rays (each box's inverse transform once): the
+/// editor's helpers ask hundreds of rays a frame whether a container hides a point.
+#[derive(Clone, Debug)]
+pub struct Containers {
+    model_from_world: Vec<DMat4>,
+}
+
+impl Containers {
+    /// The containers of `scene`.
+    #[must_use]
+    pub fn of(scene: &Scene) -> Self {
+        Self {
+            model_from_world: scene
+                .objects
+                .iter()
+                .map(|o| o.world_from_model_f64().inverse())
+                .collect(),
+        }
+    }
+
+    /// [`first_container_hit`] of these containers.
+    #[must_use]
+    pub fn first_hit(&self, origin: DVec3, dir: DVec3) -> Option<(f64, usize)> {
+        self.model_from_world
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| {
+                let mo = m.transform_point3(origin);
+                let md = m.transform_vector3(dir);
+                intersect_box(mo, md, 0.0, true).map(|(t, _)| (t, i))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+    }
+
+    /// Whether a container stands between `eye` and `p` (short of it by `margin` units).
+    #[must_use]
+    pub fn hides(&self, eye: DVec3, p: DVec3, margin: f64) -> bool {
+        let to = p - eye;
+        let distance = to.length();
+        to.try_normalize().is_some_and(|d| {
+            self.first_hit(eye, d)
+                .is_some_and(|(t, _)| t + margin < distance)
         })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
+    }
 }

@@ -50,6 +50,8 @@ pub enum Action {
     ShowHelpers(bool),
     /// Draw every light's helpers, or only the selected one's.
     ShowAllHelpers(bool),
+    /// Draw the ground grid and the world axes, or not.
+    ShowGrid(bool),
     /// Attach a spotlight to the camera, or detach it where the camera puts it now.
     AttachToCamera {
         /// Which spotlight.

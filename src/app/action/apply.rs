@@ -64,6 +64,7 @@ impl Editor {
             Action::FrameSelected => self.frame_selected(),
             Action::ShowHelpers(on) => self.nav.show_helpers = on,
             Action::ShowAllHelpers(on) => self.nav.all_helpers = on,
+            Action::ShowGrid(on) => self.nav.show_grid = on,
             Action::AttachToCamera { spot, attached } => self.attach_to_camera(spot, attached),
             Action::SetMapFile(slot, path) => self.set_map_file(slot, &path, effects),
             Action::PickMap(slot) => {

@@ -209,6 +209,8 @@ pub struct Navigation {
     pub show_helpers: bool,
     /// Draw every light's helpers, not only the selected one's (View menu; default off).
     pub all_helpers: bool,
+    /// Draw the ground grid and the world axes (View menu; default on).
+    pub show_grid: bool,
 }
 
 impl Navigation {
@@ -220,6 +222,7 @@ impl Navigation {
             control,
             show_helpers: true,
             all_helpers: false,
+            show_grid: true,
         }
     }
 

@@ -140,6 +140,18 @@ fn view_menu(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
     {
         actions.push(Action::ShowAllHelpers(all));
     }
+    let mut grid = nav.show_grid;
+    if ui
+        .checkbox(&mut grid, "Ground grid")
+        .on_hover_text(
+            "A grid on the floor under the scene and the world axes, with a drop line from \
+             the selected light to the floor; its spacing is in the viewport's corner; never \
+             in screenshots",
+        )
+        .changed()
+    {
+        actions.push(Action::ShowGrid(grid));
+    }
     ui.menu_button("Look from", |ui| {
         let keys = ["1", "Ctrl+1", "3", "Ctrl+3", "7", "Ctrl+7"];
         for (from, key) in crate::app::action::ViewFrom::ALL.into_iter().zip(keys) {

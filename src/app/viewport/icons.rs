@@ -59,6 +59,7 @@ pub fn icons(view: &View<'_>, scene: &Scene) -> Vec<Icon> {
         let [r, g, b] = light_cube_color(c).map(|v| (v * 255.0).round() as u8);
         egui::Color32::from_rgb(r, g, b)
     };
+    let containers = crate::raycast::Containers::of(scene);
     let mut out: Vec<Icon> = LightId::all(scene)
         .filter_map(|light| {
             let (p, kind, diffuse) = match light {
@@ -83,11 +84,7 @@ pub fn icons(view: &View<'_>, scene: &Scene) -> Vec<Icon> {
             };
             let at = view.project(p)?;
             let distance = (p - eye).length();
-            let hidden = light != LightId::Sun
-                && (p - eye).try_normalize().is_some_and(|d| {
-                    crate::raycast::first_container_hit(scene, eye, d)
-                        .is_some_and(|(t, _)| t + 0.05 < distance)
-                });
+            let hidden = light != LightId::Sun && containers.hides(eye, p, 0.05);
             Some(Icon {
                 light,
                 at,

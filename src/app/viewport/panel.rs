@@ -5,7 +5,7 @@ use super::compare::Comparison;
 use super::frame::Viewport;
 use super::picking::View;
 use super::{
-    box_select, camera_control, gizmo, grab, helpers, icons, legend, orientation, overlay,
+    box_select, camera_control, gizmo, grab, grid, helpers, icons, legend, orientation, overlay,
 };
 use crate::app::action::{Action, CompareCommand, Editor};
 use crate::app::document::LightId;
@@ -173,6 +173,16 @@ impl Panel {
         };
         let nav = editor.navigation();
         let selection = editor.document().selection();
+        if nav.show_grid {
+            grid::paint(ui.painter(), &view, &scene, selection);
+            overlay::text(
+                ui,
+                rect.right_bottom() + egui::vec2(-8.0, -6.0),
+                egui::Align2::RIGHT_BOTTOM,
+                &grid::label(&scene),
+                egui::FontId::proportional(13.0),
+            );
+        }
         if nav.show_helpers {
             let others = LightId::all(&scene)
                 .filter(|l| nav.all_helpers && !selection.contains(*l) && l.enabled(&scene));

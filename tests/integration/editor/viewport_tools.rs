@@ -280,3 +280,84 @@ fn a_light_near_the_eye_is_not_a_wall() {
         "the cube covers {covered:.4} of the view, its face {bound:.4}"
     );
 }
+
+/// The ground grid: seen from beside and above, the world's x axis lies on the floor under
+/// the scene (red, where no container hides it), in the window but never in the frame a
+/// screenshot saves; View → Ground grid takes it away.
+#[test]
+fn the_ground_grid_lies_on_the_floor_and_not_in_screenshots() {
+    let Some(mut harness) = editor() else { return };
+    super::select(&mut harness, "Sun");
+    let mut camera = harness.state().render_scene().camera;
+    camera.position = [7.0, 1.0, 7.0];
+    camera.yaw_deg = -135.0;
+    camera.pitch_deg = -12.0;
+    harness.state_mut().apply(Action::SetView(Box::new(camera)));
+    harness.run();
+    let scene = harness.state().render_scene();
+    let rect = viewport_rect(&harness);
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let g = lightlab::app::viewport::grid::grid(&scene);
+    let floor = lightlab::app::viewport::grid::floor(&scene);
+    assert_eq!(g.floor, floor);
+    let containers = lightlab::raycast::Containers::of(&scene);
+    let eye = scene.camera.basis_f64().eye;
+    let half = f64::from(lightlab::app::viewport::grid::HALF_LINES) * g.spacing;
+    let points: Vec<egui::Pos2> = (0..=40)
+        .map(|k| g.centre[0] - half + 2.0 * half * f64::from(k) / 40.0)
+        .map(|x| DVec3::new(x, floor, 0.0))
+        .filter(|p| !containers.hides(eye, *p, 0.05))
+        .filter_map(|p| view.project(p))
+        .filter(|at| rect.shrink(20.0).contains(*at))
+        .collect();
+    assert!(
+        points.len() >= 8,
+        "{} points of the x axis in view",
+        points.len()
+    );
+    let ppp = harness.ctx.pixels_per_point();
+    let red = |p: &image::Rgba<u8>| p.0[0] > 140 && p.0[1] < 110 && p.0[2] < 100;
+    let shown = |img: &image::RgbaImage, at: egui::Pos2, origin: egui::Pos2| {
+        let c = ((at - origin.to_vec2()) * ppp).to_vec2();
+        (-2..=2).any(|dy| {
+            (-2..=2).any(|dx| {
+                let (x, y) = (c.x.round() as i32 + dx, c.y.round() as i32 + dy);
+                x >= 0
+                    && y >= 0
+                    && (x as u32) < img.width()
+                    && (y as u32) < img.height()
+                    && red(img.get_pixel(x as u32, y as u32))
+            })
+        })
+    };
+    let window = harness.render().expect("the window renders");
+    let frame = super::frame(&harness);
+    let in_window = points
+        .iter()
+        .filter(|at| shown(&window, **at, egui::Pos2::ZERO))
+        .count();
+    let in_frame = points
+        .iter()
+        .filter(|at| shown(&frame, **at, rect.min))
+        .count();
+    assert!(
+        in_window * 10 >= points.len() * 9,
+        "{in_window} of {} on the axis",
+        points.len()
+    );
+    assert_eq!(in_frame, 0, "the frame has no grid");
+    harness.get_by_label("View").click();
+    harness.run();
+    harness.get_by_label("Ground grid").click();
+    harness.run();
+    assert!(!harness.state().editor().navigation().show_grid);
+    let window = harness.render().expect("the window renders");
+    let left = points
+        .iter()
+        .filter(|at| shown(&window, **at, egui::Pos2::ZERO))
+        .count();
+    assert_eq!(left, 0, "the grid is off");
+}
