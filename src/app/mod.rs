@@ -179,6 +179,14 @@ impl LightlabApp {
             app.apply(a);
         }
         app.ui.smoke = ui::smoke::Smoke::from_env();
+        // The tools where the last session left them (a smoke run starts from the viewport
+        // alone).
+        if app.ui.smoke.is_none() {
+            app.ui.layout = ui::dock::Layout::load(cc.storage);
+            for a in app.ui.layout.opening() {
+                app.apply(a);
+            }
+        }
         // A smoke run can show a point light's editor (for the README's screenshot).
         if let Ok(i) = std::env::var("LIGHTLAB_SMOKE_SELECT_POINT")
             && let Ok(i) = i.parse::<usize>()
@@ -442,6 +450,29 @@ impl LightlabApp {
         self.apply_effect_now(Effect::AssetDirChanged);
     }
 
+    /// The viewport's tab: its input (applied at once: the view or light the pointer moved
+    /// is drawn in this very frame), then the frame and what goes over it (`overlays`);
+    /// what the drawing asks for goes to `later`.
+    fn viewport_tab(&mut self, ui: &mut egui::Ui, overlays: bool, later: &mut Vec<Action>) {
+        let mut moved = Vec::new();
+        let input = self.viewport.input(ui, &self.editor, &mut moved);
+        self.apply_all(moved);
+        let in_gesture = self
+            .ui
+            .smoke
+            .as_ref()
+            .is_some_and(ui::smoke::Smoke::in_gesture);
+        let banner = self.files.live.shader_error.clone();
+        self.viewport.paint(
+            ui,
+            &input,
+            &mut self.editor,
+            (banner.as_deref(), overlays),
+            in_gesture,
+            later,
+        );
+    }
+
     /// A smoke run's step: its edit is made before the viewport renders, as a slider's is.
     fn smoke_step(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
         if let (Some(smoke), Some(v)) = (&mut self.ui.smoke, &mut self.viewport.frame) {
@@ -458,6 +489,63 @@ impl LightlabApp {
             }
             actions.extend(step.actions);
         }
+    }
+}
+
+/// The dock's tabs: the viewport, and each tool's body.
+struct Tabs<'a> {
+    app: &'a mut LightlabApp,
+    /// Draw the overlays over the viewport (a smoke run may measure without).
+    overlays: bool,
+    /// What the tabs ask for, applied after the frame.
+    later: &'a mut Vec<Action>,
+}
+
+impl egui_dock::TabViewer for Tabs<'_> {
+    type Tab = ui::dock::Tab;
+
+    fn id(&mut self, tab: &mut Self::Tab) -> egui::Id {
+        egui::Id::unique(("tab", *tab))
+    }
+
+    fn title(&mut self, tab: &mut Self::Tab) -> egui::WidgetText {
+        ui::dock::tab_title(*tab).into()
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, tab: &mut Self::Tab) {
+        let app = &mut *self.app;
+        match *tab {
+            ui::dock::Tab::Viewport => app.viewport_tab(ui, self.overlays, self.later),
+            ui::dock::Tab::Tool(tool) => {
+                app.ui
+                    .tool(ui, tool, &app.editor, &app.viewport, self.later);
+            }
+        }
+    }
+
+    fn is_closeable(&self, tab: &Self::Tab) -> bool {
+        *tab != ui::dock::Tab::Viewport
+    }
+
+    fn on_close(&mut self, tab: &mut Self::Tab) -> egui_dock::tab_viewer::OnCloseResponse {
+        if let ui::dock::Tab::Tool(tool) = *tab {
+            // Closing the Compare tab ends the comparison, as the menu's close does.
+            self.later.push(Action::Show(tool, false));
+        }
+        egui_dock::tab_viewer::OnCloseResponse::Close
+    }
+
+    fn allowed_in_windows(&self, tab: &mut Self::Tab) -> bool {
+        *tab != ui::dock::Tab::Viewport
+    }
+
+    fn clear_background(&self, tab: &Self::Tab) -> bool {
+        // The viewport paints all of its area (the window is cleared to the panel colour).
+        *tab != ui::dock::Tab::Viewport
+    }
+
+    fn scroll_bars(&self, tab: &Self::Tab) -> [bool; 2] {
+        [false, *tab != ui::dock::Tab::Viewport]
     }
 }
 
@@ -496,29 +584,20 @@ impl eframe::App for LightlabApp {
         self.device_loss();
 
         let mut later = Vec::new();
+        // The dock changes its arrangement while it shows; the viewport tab changes the rest.
+        let mut layout = std::mem::take(&mut self.ui.layout);
+        layout.sync(self.editor.windows());
         egui::CentralPanel::no_frame().show(ui, |ui| {
-            if !parts.viewport {
-                return;
+            if parts.viewport {
+                let mut tabs = Tabs {
+                    app: self,
+                    overlays: parts.overlays,
+                    later: &mut later,
+                };
+                ui::dock::show(ui, &mut layout, &mut tabs);
             }
-            let mut moved = Vec::new();
-            let input = self.viewport.input(ui, &self.editor, &mut moved);
-            // The view or light the pointer moved is drawn in this very frame.
-            self.apply_all(moved);
-            let in_gesture = self
-                .ui
-                .smoke
-                .as_ref()
-                .is_some_and(ui::smoke::Smoke::in_gesture);
-            let banner = self.files.live.shader_error.clone();
-            self.viewport.paint(
-                ui,
-                &input,
-                &mut self.editor,
-                (banner.as_deref(), parts.overlays),
-                in_gesture,
-                &mut later,
-            );
         });
+        self.ui.layout = layout;
         self.files
             .live
             .note_latency(self.viewport.frame.as_ref(), &mut self.editor);
@@ -535,10 +614,12 @@ impl eframe::App for LightlabApp {
         self.ui.title(&ctx, &self.editor);
     }
 
-    fn save(&mut self, _storage: &mut dyn eframe::Storage) {
-        // eframe's storage keeps the UI layout; the session goes to our own atomic file, and
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        // eframe's storage keeps the UI layout (the panels', the dock's); the session goes to
+        // our own atomic file, and
         // unsaved work not yet in the recovery file goes there: a crash loses at most the
         // last autosave interval.
+        self.ui.layout.save(storage);
         self.files.save_session(&mut self.editor);
         self.files.autosave(&mut self.editor, true);
     }

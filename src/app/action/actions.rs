@@ -186,7 +186,7 @@ pub enum Replace {
 }
 
 /// One of the editor's windows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Window {
     /// Export screenshot.
     Screenshot,

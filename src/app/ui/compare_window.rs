@@ -1,18 +1,14 @@
-//! The Compare window: where A comes from, how A and B show, and their figures (RMSE, p99
-//! and max in 8-bit steps, each side's cost, the parameters that differ). It reads the
+//! The Compare tool (a tab of the dock): where A comes from, how A and B show, and their
+//! figures (RMSE, p99 and max in 8-bit steps, each side's cost, the parameters that differ). It reads the
 //! comparison and pushes actions; the viewport (`viewport::ab`) carries them out.
 
-use crate::app::action::{Action, Editor, Mode, Source, Window};
+use crate::app::action::{Action, Mode, Source};
 use crate::app::viewport::Panel;
 use crate::app::viewport::compare::{Comparison, HeldA, Kind};
 use crate::scene::preset;
 
-/// The Compare window, when open: where A comes from, how A and B show, and their figures.
-pub fn ui(ctx: &egui::Context, editor: &Editor, viewport: &Panel, actions: &mut Vec<Action>) {
-    if !editor.windows().compare {
-        return;
-    }
-    let mut open = true;
+/// The Compare tool: where A comes from, how A and B show, and their figures.
+pub fn ui(ui: &mut egui::Ui, viewport: &Panel, actions: &mut Vec<Action>) {
     let c = &viewport.compare;
     // B's cost: the live frame's last reading (a frame's time arrives a frame later).
     let b_cost = viewport.frame.as_ref().map_or_else(String::new, |v| {
@@ -21,74 +17,65 @@ pub fn ui(ctx: &egui::Context, editor: &Editor, viewport: &Panel, actions: &mut 
             |t| crate::app::viewport::ab::ms(t, v.has_timestamps()),
         )
     });
-    egui::Window::new("Compare")
-        .open(&mut open)
-        // Its top-left corner is fixed (a bottom anchor would move the buttons whenever
-        // the contents grow). It opens low over the right panel, below the camera
-        // section: the light sliders on the left and the viewport stay free.
-        .default_pos(ctx.content_rect().right_bottom() + egui::vec2(-336.0, -400.0))
-        // Never moved to keep it on screen either: its buttons stay under the pointer
-        // (drag it by the title to see a long parameter list).
-        .constrain(false)
-        // A fixed width: a long line wraps instead of widening the window, which at the
-        // screen's edge would push it sideways under the pointer.
-        .default_width(330.0)
-        .min_width(330.0)
-        .max_width(330.0)
-        .show(ctx, |ui| {
-            sources_ui(ui, c, actions);
-            if let Some(p) = c.progress() {
-                ui.horizontal(|ui| {
-                    if ui.button("Cancel").clicked() {
-                        actions.push(Action::CancelReference);
-                    }
-                    ui.add(egui::ProgressBar::new(p).text("computing the f64 reference"));
-                });
+    sources_ui(ui, c, actions);
+    // The row stays whether a reference is computed or not: nothing below it moves when
+    // one finishes, so a click meant for Cancel never lands on another control.
+    ui.horizontal(|ui| {
+        let running = c.progress();
+        if ui
+            .add_enabled(running.is_some(), egui::Button::new("Cancel"))
+            .on_hover_text("Stop computing the f64 reference; A stays as it is")
+            .clicked()
+        {
+            actions.push(Action::CancelReference);
+        }
+        ui.add(
+            egui::ProgressBar::new(running.unwrap_or(0.0)).text(if running.is_some() {
+                "computing the f64 reference"
+            } else {
+                "no reference being computed"
+            }),
+        );
+    });
+    let Some(a) = &c.a else {
+        super::widgets::note(
+            ui,
+            "Hold a frame, pick a preset, or compute the reference to compare with.",
+        );
+        return;
+    };
+    ui.horizontal(|ui| {
+        for (mode, text) in [
+            (Mode::Split, "Split"),
+            (Mode::Toggle, "Toggle (T)"),
+            (Mode::Difference, "Difference"),
+        ] {
+            if ui.selectable_label(c.mode == mode, text).clicked() {
+                actions.push(Action::CompareMode(mode));
             }
-            let Some(a) = &c.a else {
-                super::widgets::note(
-                    ui,
-                    "Hold a frame, pick a preset, or compute the reference to compare with.",
-                );
-                return;
-            };
-            ui.horizontal(|ui| {
-                for (mode, text) in [
-                    (Mode::Split, "Split"),
-                    (Mode::Toggle, "Toggle (T)"),
-                    (Mode::Difference, "Difference"),
-                ] {
-                    if ui.selectable_label(c.mode == mode, text).clicked() {
-                        actions.push(Action::CompareMode(mode));
-                    }
-                }
-            });
-            if let Some((path, _)) = &c.from_disk {
-                let name = path
-                    .file_name()
-                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-                if ui
-                    .button(format!("Take A: reload {name}"))
-                    .on_hover_text("Your edits are replaced by the file (Undo brings them back)")
-                    .clicked()
-                {
-                    actions.push(Action::TakeDiskA);
-                }
-            }
-            if a.stale {
-                ui.label(if c.progress().is_some() {
-                    "The reference is of an earlier view or scene; recomputing it."
-                } else {
-                    "The reference is of an earlier view or scene; it is recomputed \
-                     when the drag ends."
-                });
-            }
-            figures_ui(ui, c, a, &b_cost);
-        });
-    if !open {
-        // Closing the window ends the comparison (see `Action::Show`).
-        actions.push(Action::Show(Window::Compare, false));
+        }
+    });
+    if let Some((path, _)) = &c.from_disk {
+        let name = path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        if ui
+            .button(format!("Take A: reload {name}"))
+            .on_hover_text("Your edits are replaced by the file (Undo brings them back)")
+            .clicked()
+        {
+            actions.push(Action::TakeDiskA);
+        }
     }
+    if a.stale {
+        ui.label(if c.progress().is_some() {
+            "The reference is of an earlier view or scene; recomputing it."
+        } else {
+            "The reference is of an earlier view or scene; it is recomputed \
+             when the drag ends."
+        });
+    }
+    figures_ui(ui, c, a, &b_cost);
 }
 
 /// Where A comes from: the buttons along the window's top.

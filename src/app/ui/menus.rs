@@ -187,7 +187,7 @@ pub fn status_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) 
             .button(format!("Messages ({})", messages.all().len()))
             .clicked()
         {
-            let open = editor.windows().messages;
+            let open = editor.windows().is_open(Window::Messages);
             actions.push(Action::Show(Window::Messages, !open));
         }
         if let Some(m) = messages.latest() {

@@ -9,6 +9,7 @@
 //! text).
 
 pub mod compare_window;
+pub mod dock;
 pub mod menus;
 pub mod panels;
 pub mod quality;
@@ -18,7 +19,7 @@ pub mod smoke;
 pub mod widgets;
 pub mod windows;
 
-use crate::app::action::{Action, Editor};
+use crate::app::action::{Action, Editor, Window};
 use crate::app::viewport::Panel;
 use panels::material::Thumbnails;
 
@@ -36,6 +37,8 @@ pub struct Ui {
     pub shader_view: shader_view::ShaderView,
     /// The smoke run in progress, if any.
     pub smoke: Option<smoke::Smoke>,
+    /// Where the viewport and the open tools stand.
+    pub layout: dock::Layout,
     /// The window title last sent.
     title: String,
 }
@@ -98,8 +101,21 @@ impl Ui {
         viewport: &Panel,
         actions: &mut Vec<Action>,
     ) {
-        windows::windows(
-            ctx,
+        windows::windows(ctx, &mut self.quality, editor, viewport, actions);
+    }
+
+    /// The body of a docked tool's tab (see [`windows::tool`]).
+    pub fn tool(
+        &mut self,
+        ui: &mut egui::Ui,
+        tool: Window,
+        editor: &Editor,
+        viewport: &Panel,
+        actions: &mut Vec<Action>,
+    ) {
+        windows::tool(
+            ui,
+            tool,
             (&mut self.quality, &mut self.shader_view),
             editor,
             viewport,

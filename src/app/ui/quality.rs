@@ -58,8 +58,6 @@ pub struct QualityAsks {
     pub start: bool,
     /// Stop the running one.
     pub cancel: bool,
-    /// The window stays open.
-    pub open: bool,
 }
 
 /// The report's state: the one running, and the last result.
@@ -159,51 +157,38 @@ impl Quality {
         error
     }
 
-    /// The window, when `open`. Returns what the user asked for: a new report, to cancel
-    /// the running one, to keep the window open.
-    pub fn ui(&mut self, ctx: &egui::Context, open: bool) -> QualityAsks {
+    /// The tool's tab. Returns what the user asked for: a new report, or to cancel the
+    /// running one.
+    pub fn ui(&mut self, ui: &mut egui::Ui) -> QualityAsks {
         let (mut start, mut cancel) = (false, false);
-        let mut open = open;
-        egui::Window::new("Quality")
-            .open(&mut open)
-            .default_pos(super::widgets::below_menu(ctx))
-            .pivot(egui::Align2::CENTER_TOP)
-            .default_width(640.0)
-            .show(ctx, |ui| {
-                ui.label(format!(
-                    "Every rendering configuration of the current scene against a converged f64 \
-                     reference, at {}×{}: what each costs on the GPU and what it buys.",
-                    SIZE.0, SIZE.1
-                ));
-                if let Some(job) = &self.job {
-                    let (fraction, stage) =
-                        job.progress.lock().map(|p| p.clone()).unwrap_or_default();
-                    ui.horizontal(|ui| {
-                        if ui.button("Cancel").clicked() {
-                            cancel = true;
-                        }
-                        ui.add(
-                            egui::ProgressBar::new(fraction)
-                                .show_percentage()
-                                .text(stage),
-                        );
-                    });
-                } else if ui.button("Run the quick report").clicked() {
-                    start = true;
+        ui.label(format!(
+            "Every rendering configuration of the current scene against a converged f64 \
+             reference, at {}×{}: what each costs on the GPU and what it buys.",
+            SIZE.0, SIZE.1
+        ));
+        if let Some(job) = &self.job {
+            let (fraction, stage) = job.progress.lock().map(|p| p.clone()).unwrap_or_default();
+            ui.horizontal(|ui| {
+                if ui.button("Cancel").clicked() {
+                    cancel = true;
                 }
-                match &self.result {
-                    Some(Ok(report)) => report_ui(ui, report),
-                    Some(Err(e)) => {
-                        ui.colored_label(egui::Color32::from_rgb(240, 90, 80), e.to_string());
-                    }
-                    None => {}
-                }
+                ui.add(
+                    egui::ProgressBar::new(fraction)
+                        .show_percentage()
+                        .text(stage),
+                );
             });
-        QualityAsks {
-            start,
-            cancel,
-            open,
+        } else if ui.button("Run the quick report").clicked() {
+            start = true;
         }
+        match &self.result {
+            Some(Ok(report)) => report_ui(ui, report),
+            Some(Err(e)) => {
+                ui.colored_label(egui::Color32::from_rgb(240, 90, 80), e.to_string());
+            }
+            None => {}
+        }
+        QualityAsks { start, cancel }
     }
 }
 

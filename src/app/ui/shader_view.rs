@@ -95,38 +95,22 @@ impl ShaderView {
         &self.cached.as_ref().expect("just filled").shown
     }
 
-    /// The window: `key` is the scene's key, `target` its format and samples. Returns
-    /// whether it stays open.
-    pub fn ui(
-        &mut self,
-        ctx: &egui::Context,
-        key: ShaderKey,
-        sources: &ShaderSources,
-        target: &str,
-    ) -> bool {
-        let mut open = true;
+    /// The tool's tab: `key` is the scene's key, `target` its format and samples.
+    pub fn ui(&mut self, ui: &mut egui::Ui, key: ShaderKey, sources: &ShaderSources, target: &str) {
         let words = describe(&key);
-        let mut wrap_now = self.wrap;
-        let wrap = &mut wrap_now;
+        let mut wrap = self.wrap;
         let shown = self.shown(key, sources);
-        egui::Window::new("Shader")
-            .open(&mut open)
-            .default_pos(super::widgets::below_menu(ctx))
-            .default_size([620.0, 560.0])
-            .show(ctx, |ui| {
-                ui.label(format!("Pipeline key: {}", words.join(" · ")));
-                ui.label(format!("Target: {target}"));
-                ui.checkbox(wrap, "Wrap long lines")
-                    .on_hover_text("Off: lines run on, and the code scrolls sideways");
-                match shown {
-                    Err(e) => {
-                        ui.colored_label(egui::Color32::from_rgb(240, 90, 80), e.to_string());
-                    }
-                    Ok(s) => code_ui(ui, s, key.mode, *wrap),
-                }
-            });
-        self.wrap = wrap_now;
-        open
+        ui.label(format!("Pipeline key: {}", words.join(" · ")));
+        ui.label(format!("Target: {target}"));
+        ui.checkbox(&mut wrap, "Wrap long lines")
+            .on_hover_text("Off: lines run on, and the code scrolls sideways");
+        match shown {
+            Err(e) => {
+                ui.colored_label(egui::Color32::from_rgb(240, 90, 80), e.to_string());
+            }
+            Ok(s) => code_ui(ui, s, key.mode, wrap),
+        }
+        self.wrap = wrap;
     }
 }
 

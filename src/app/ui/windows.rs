@@ -12,10 +12,11 @@ use crate::app::action::{
 };
 use crate::app::viewport::{Panel, Viewport};
 
-/// Every open window and prompt (`quality` and `shader_view`: what those windows keep).
+/// Every open window and prompt (the docked tools are tabs: see [`tool`]); `quality`: the
+/// report, which runs whether its tab shows or not.
 pub fn windows(
     ctx: &egui::Context,
-    (quality, shader_view): (&mut Quality, &mut ShaderView),
+    quality: &mut Quality,
     editor: &mut Editor,
     viewport: &Panel,
     actions: &mut Vec<Action>,
@@ -24,35 +25,48 @@ pub fn windows(
     if let Some(e) = quality.poll(ctx) {
         editor.messages.error(e);
     }
-    if editor.windows().quality {
-        let asks = quality.ui(ctx, true);
-        if asks.start {
-            actions.push(Action::RunQualityReport);
-        }
-        if asks.cancel {
-            actions.push(Action::CancelQualityReport);
-        }
-        if !asks.open {
-            actions.push(Action::Show(Window::Quality, false));
-        }
-    }
-    messages_window(ctx, editor, actions);
-    if editor.windows().shader
-        && let Some(v) = &viewport.frame
-    {
-        // The key does not depend on the camera: the document's scene, uncopied.
-        let scene = editor.scene();
-        let key = v.renderer.shader_key(scene);
-        let samples = v.renderer.supported_samples(scene.render.msaa);
-        let target = format!("{:?} output, MSAA {samples}", scene.render.output);
-        if !shader_view.ui(ctx, key, &v.renderer.shader_sources(), &target) {
-            actions.push(Action::Show(Window::Shader, false));
-        }
-    }
-    super::compare_window::ui(ctx, editor, viewport, actions);
     confirm_window(ctx, editor, actions);
     disk_prompt(ctx, editor, actions);
     recovery_window(ctx, editor, actions);
+}
+
+/// The body of a docked tool's tab: Compare, Quality, Shader or Messages (`quality` and
+/// `shader_view`: what those keep).
+pub fn tool(
+    ui: &mut egui::Ui,
+    tool: Window,
+    (quality, shader_view): (&mut Quality, &mut ShaderView),
+    editor: &Editor,
+    viewport: &Panel,
+    actions: &mut Vec<Action>,
+) {
+    match tool {
+        Window::Compare => super::compare_window::ui(ui, viewport, actions),
+        Window::Quality => {
+            let asks = quality.ui(ui);
+            if asks.start {
+                actions.push(Action::RunQualityReport);
+            }
+            if asks.cancel {
+                actions.push(Action::CancelQualityReport);
+            }
+        }
+        Window::Shader => match &viewport.frame {
+            Some(v) => {
+                // The key does not depend on the camera: the document's scene, uncopied.
+                let scene = editor.scene();
+                let key = v.renderer.shader_key(scene);
+                let samples = v.renderer.supported_samples(scene.render.msaa);
+                let target = format!("{:?} output, MSAA {samples}", scene.render.output);
+                shader_view.ui(ui, key, &v.renderer.shader_sources(), &target);
+            }
+            None => {
+                ui.label("no wgpu renderer: no shader to show");
+            }
+        },
+        Window::Messages => messages_ui(ui, editor),
+        Window::Screenshot => {}
+    }
 }
 
 fn recovery_window(ctx: &egui::Context, editor: &Editor, actions: &mut Vec<Action>) {
@@ -79,40 +93,22 @@ fn recovery_window(ctx: &egui::Context, editor: &Editor, actions: &mut Vec<Actio
     });
 }
 
-fn messages_window(ctx: &egui::Context, editor: &Editor, actions: &mut Vec<Action>) {
-    if !editor.windows().messages {
-        return;
-    }
-    let mut open = true;
-    egui::Window::new("Messages")
-        .open(&mut open)
-        .default_pos(below_menu(ctx))
-        .pivot(egui::Align2::CENTER_TOP)
-        .default_width(560.0)
-        .show(ctx, |ui| {
-            egui::ScrollArea::vertical()
-                .max_height(320.0)
-                .show(ui, |ui| {
-                    egui::Grid::new("messages")
-                        .num_columns(2)
-                        .striped(true)
-                        .show(ui, |ui| {
-                            for m in editor.messages.all().iter().rev() {
-                                let word = match m.level {
-                                    Level::Info => "info",
-                                    Level::Warning => "warning",
-                                    Level::Error => "error",
-                                };
-                                ui.colored_label(level_colour(ui, m.level), word);
-                                ui.add(egui::Label::new(&m.text).wrap());
-                                ui.end_row();
-                            }
-                        });
-                });
+fn messages_ui(ui: &mut egui::Ui, editor: &Editor) {
+    egui::Grid::new("messages")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            for m in editor.messages.all().iter().rev() {
+                let word = match m.level {
+                    Level::Info => "info",
+                    Level::Warning => "warning",
+                    Level::Error => "error",
+                };
+                ui.colored_label(level_colour(ui, m.level), word);
+                ui.add(egui::Label::new(&m.text).wrap());
+                ui.end_row();
+            }
         });
-    if !open {
-        actions.push(Action::Show(Window::Messages, false));
-    }
 }
 
 fn confirm_window(ctx: &egui::Context, editor: &Editor, actions: &mut Vec<Action>) {

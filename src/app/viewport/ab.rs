@@ -10,6 +10,9 @@ use super::frame::Viewport;
 use crate::app::action::{Action, CompareCommand, Editor, Mode, Source};
 use crate::scene::{Scene, preset};
 
+/// The split line's handle on screen (width, height in points).
+pub const SPLIT_HANDLE: (f32, f32) = (18.0, 44.0);
+
 /// A frame time as the Compare window shows it: "12.3 ms GPU".
 #[must_use]
 pub fn ms(d: std::time::Duration, gpu: bool) -> String {
@@ -267,13 +270,22 @@ impl Comparison {
         if let Some((scene, result, seconds)) = self.poll_reference() {
             self.reference_done(scene, result, seconds, frame, editor);
         }
-        if !self.active() {
-            // Nothing to redraw or measure (and no scene to copy on every frame).
-            return;
-        }
         let Some(v) = frame.as_ref() else { return };
         let Some(size) = v.size() else { return };
         if gesture || v.showing_reduced() {
+            return;
+        }
+        // The viewport changed size under a reference being computed (the Compare tab that
+        // opened with it took part of the height, or the window was resized): it starts
+        // again at the size it will be shown at.
+        if let Some((computing, scene)) = self.computing_size()
+            && computing != size
+        {
+            let scene = scene.clone();
+            self.start_reference(scene, editor.document().asset_dir(), size);
+        }
+        if !self.active() {
+            // Nothing to redraw or measure (and no scene to copy on every frame).
             return;
         }
         let live = editor.render_scene();
@@ -389,7 +401,66 @@ impl Comparison {
         self.measured_frame = Some(v.frames_rendered);
     }
 
-    /// Over the viewport: A, the split line and labels, or the difference and its legend.
+    /// The split line at `x` with its handle: dragging either moves it by the pointer's
+    /// motion.
+    fn split_line(&self, ui: &egui::Ui, rect: egui::Rect, x: f32, actions: &mut Vec<Action>) {
+        let painter = ui.painter();
+        // The line grabs 12 points wide along its length, and its handle (a pill
+        // at mid-height) more; the id is the same every frame, so a drag stays on
+        // the line however far it moves.
+        let line = egui::Rect::from_center_size(
+            egui::pos2(x, rect.center().y),
+            egui::vec2(12.0, rect.height()),
+        );
+        let pill = egui::Rect::from_center_size(
+            egui::pos2(x, rect.center().y),
+            egui::vec2(SPLIT_HANDLE.0, SPLIT_HANDLE.1),
+        );
+        let response = ui
+            .interact(
+                line.union(pill),
+                egui::Id::unique("ab split"),
+                egui::Sense::drag(),
+            )
+            .on_hover_cursor(egui::CursorIcon::ResizeHorizontal);
+        response.widget_info(|| {
+            egui::WidgetInfo::labeled(egui::accesskit::Role::Splitter, true, "A | B split")
+        });
+        // By the pointer's motion (a press beside the line's centre does not make
+        // it jump).
+        if response.dragged() && response.drag_delta().x != 0.0 {
+            actions.push(Action::SetSplit(
+                (self.split + response.drag_delta().x / rect.width().max(1.0)).clamp(0.0, 1.0),
+            ));
+        }
+        let hot = response.hovered() || response.dragged();
+        painter.line_segment(
+            [egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())],
+            egui::Stroke::new(if hot { 3.0 } else { 2.0 }, egui::Color32::from_gray(240)),
+        );
+        painter.rect_filled(
+            pill,
+            7.0,
+            egui::Color32::from_gray(if hot { 250 } else { 225 }),
+        );
+        for side in [-1.0_f32, 1.0] {
+            // Two small arrows: it moves sideways.
+            let tip = pill.center() + egui::vec2(side * 5.0, 0.0);
+            let back = tip - egui::vec2(side * 4.0, 0.0);
+            painter.add(egui::Shape::convex_polygon(
+                vec![
+                    tip,
+                    back + egui::vec2(0.0, -4.0),
+                    back + egui::vec2(0.0, 4.0),
+                ],
+                egui::Color32::from_gray(40),
+                egui::Stroke::NONE,
+            ));
+        }
+    }
+
+    /// Over the viewport: A, the split line (with its handle) and labels, or the difference
+    /// and its legend.
     pub fn paint(&self, ui: &egui::Ui, v: &Viewport, rect: egui::Rect, actions: &mut Vec<Action>) {
         let Some(a) = &self.a else {
             return;
@@ -405,29 +476,7 @@ impl Comparison {
                 let x = rect.left() + self.split * rect.width();
                 let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.bottom()));
                 v.show_still(painter, rect, left, &a.still);
-                let handle = egui::Rect::from_center_size(
-                    egui::pos2(x, rect.center().y),
-                    egui::vec2(12.0, rect.height()),
-                );
-                let response = ui
-                    .interact(handle, ui.scope_id().with("ab split"), egui::Sense::drag())
-                    .on_hover_cursor(egui::CursorIcon::ResizeHorizontal);
-                if response.dragged()
-                    && let Some(p) = response.interact_pointer_pos()
-                {
-                    actions.push(Action::SetSplit(
-                        ((p.x - rect.left()) / rect.width()).clamp(0.0, 1.0),
-                    ));
-                }
-                let stroke = if response.hovered() || response.dragged() {
-                    3.0
-                } else {
-                    2.0
-                };
-                painter.line_segment(
-                    [egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())],
-                    egui::Stroke::new(stroke, egui::Color32::from_gray(240)),
-                );
+                self.split_line(ui, rect, x, actions);
                 // Each label on its side of the line, or inside the viewport where its side
                 // is too narrow for it (then a row lower, so the two never overlap).
                 let a_text = format!("A · {}{stale}", a.label);

@@ -76,6 +76,8 @@ struct Job {
     /// Set to stop the helper thread (it checks before each row).
     cancel: Arc<AtomicBool>,
     height: u32,
+    /// The frame's size (the viewport's when it started).
+    size: (u32, u32),
     scene: Scene,
     started: Instant,
     answer: Receiver<Result<ReferenceImage, TextureError>>,
@@ -199,6 +201,7 @@ impl Comparison {
             cancel,
             thread: Some(thread),
             height: size.1,
+            size,
             scene,
             started: Instant::now(),
             answer,
@@ -218,6 +221,12 @@ impl Comparison {
         let mut job = self.job.take()?;
         let scene = std::mem::take(&mut job.scene);
         Some((scene, result, job.started.elapsed().as_secs_f64()))
+    }
+
+    /// The size of the reference being computed, if one is.
+    #[must_use]
+    pub fn computing_size(&self) -> Option<((u32, u32), &Scene)> {
+        self.job.as_ref().map(|j| (j.size, &j.scene))
     }
 
     /// Stops computing the reference: what is shown (an earlier A, stale or not) stays, and

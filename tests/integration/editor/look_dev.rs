@@ -325,6 +325,7 @@ fn fresh(harness: &mut Harness<'_, LightlabApp>, scene: &Scene) -> image::RgbaIm
 fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
     let Some(mut harness) = editor() else { return };
     harness.state_mut().apply(Action::ShowHelpers(false));
+    harness.state_mut().apply(Action::ShowGrid(false));
     harness.run();
     harness.get_by_label("Compare…").click();
     harness.run();
@@ -350,13 +351,29 @@ fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
         hold.left_top() - egui::vec2(32.0, 56.0),
         egui::pos2(hold.left() + 440.0, f32::INFINITY),
     );
+    // ...and not under the orientation widget in the viewport's corner.
+    let widget = lightlab::app::viewport::orientation::area(
+        harness
+            .state()
+            .viewport()
+            .and_then(|v| v.shown_rect)
+            .expect("shown"),
+    )
+    .expand(1.0);
     let visible = |x: u32, y: u32| {
-        !covered.contains(egui::pos2((x0 + x) as f32 / ppp, (y0 + y) as f32 / ppp))
+        let at = egui::pos2((x0 + x) as f32 / ppp, (y0 + y) as f32 / ppp);
+        !covered.contains(at) && !widget.contains(at)
     };
     let (mut left, mut right, mut total) = (0_u64, 0_u64, 0_u64);
     // Away from the overlay text (top and bottom) and the split line.
     for y in h / 6..h * 5 / 6 {
-        for x in (0..w).filter(|x| x.abs_diff(split) > 4 && visible(*x, y)) {
+        // ...and its handle at mid-height.
+        let (hw, hh) = lightlab::app::viewport::ab::SPLIT_HANDLE;
+        let on_handle = |x: u32| {
+            f64::from(x.abs_diff(split)) <= f64::from(hw * ppp) / 2.0 + 1.0
+                && f64::from(y.abs_diff(h / 2)) <= f64::from(hh * ppp) / 2.0 + 1.0
+        };
+        for x in (0..w).filter(|x| x.abs_diff(split) > 4 && !on_handle(*x) && visible(*x, y)) {
             let win = &window.get_pixel(x0 + x, y0 + y).0[..3];
             total += 1;
             if x < split {
@@ -381,6 +398,7 @@ fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
 fn the_difference_views_legend_matches_its_numbers() {
     let Some(mut harness) = editor() else { return };
     harness.state_mut().apply(Action::ShowHelpers(false));
+    harness.state_mut().apply(Action::ShowGrid(false));
     harness.state_mut().apply(Action::HoldAsA(Source::Held));
     harness.run();
     let held = frame(&harness);
@@ -528,14 +546,13 @@ fn the_shader_windows_long_lines_wrap_inside_it_or_scroll() {
     let Some(mut harness) = editor() else { return };
     harness.get_by_label("Shader…").click();
     harness.run();
-    // The window's left edge and width: where its first line starts, and its default size.
-    let left = harness.get_by_label_contains("Pipeline key:").rect().left();
-    let right = left + 620.0;
+    // The tab's right edge: its title fills the tab bar, as wide as the tab.
+    let right = harness.get_by_label("Shader").rect().right();
     let long_line = "Keep in sync with src/reference/shading.rs";
     let wrapped = harness.get_by_label_contains(long_line).rect();
     assert!(
         wrapped.right() <= right,
-        "the code ends at {} inside a window ending at {right}",
+        "the code ends at {} inside a tab ending at {right}",
         wrapped.right()
     );
     harness.get_by_label("Wrap long lines").click();
@@ -660,7 +677,15 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_follows_the_scene_and_vie
     );
     harness.run();
     let start = Instant::now();
-    while harness.state().comparison().a.is_none() {
+    // The Compare tab that opened with it took part of the viewport's height: the
+    // reference of the first size is stale, and one of the size shown follows.
+    while harness
+        .state()
+        .comparison()
+        .a
+        .as_ref()
+        .is_none_or(|a| a.stale)
+    {
         assert!(start.elapsed() < Duration::from_mins(5), "no reference");
         std::thread::sleep(Duration::from_millis(100));
         harness.run();

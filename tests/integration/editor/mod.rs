@@ -7,6 +7,7 @@ use lightlab::app::{AppOptions, LightlabApp};
 use lightlab::attenuation::{DEFAULT_THRESHOLD, coefficients_reaching, rated_range};
 use lightlab::scene::MapSlot;
 
+mod docking;
 mod edits;
 mod lights_in_view;
 mod look_dev;
@@ -823,6 +824,9 @@ fn the_window_shows_the_viewport_frame_byte_for_byte() {
     harness
         .state_mut()
         .apply(lightlab::app::Action::ShowHelpers(false));
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::ShowGrid(false));
     harness.run();
     let window = harness.render().expect("the window renders");
     let frame = frame(&harness);

@@ -99,7 +99,8 @@ fn quitting_while_every_helper_runs_stops_them_all() {
 /// The editor in a small window (the quits make many).
 fn small_editor() -> Harness<'static, LightlabApp> {
     let mut harness = Harness::builder()
-        .with_size(egui::vec2(640.0, 400.0))
+        // Wide enough for the side panels and a viewport between them.
+        .with_size(egui::vec2(1000.0, 400.0))
         .with_max_steps(8)
         .wgpu()
         .build_eframe(|cc| {

@@ -1,0 +1,182 @@
+//! The tools dock: Compare, Quality, Shader and Messages open as tabs below the viewport
+//! (not over the panels), close with their tab, and the Compare split line and its Cancel
+//! do what a user presses them for.
+
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use lightlab::app::{Action, CameraMode, LightlabApp};
+
+use super::editor;
+use super::lights_in_view::{drag, viewport_rect};
+
+/// A tab's title, the widget a user grabs or clicks.
+fn tab(harness: &Harness<'_, LightlabApp>, title: &str) -> egui::Rect {
+    harness.get_by_label(title).rect()
+}
+
+#[test]
+fn tools_open_as_tabs_below_the_viewport_and_close_with_their_tab() {
+    let Some(mut harness) = editor() else { return };
+    let full = viewport_rect(&harness);
+    let panels = harness.get_by_label("Material").rect();
+    harness.get_by_label("Quality…").click();
+    harness.run();
+    let quality = tab(&harness, "Quality");
+    let viewport = viewport_rect(&harness);
+    assert!(
+        quality.top() >= viewport.bottom() - 1.0,
+        "the tab {quality:?} is below the viewport {viewport:?}"
+    );
+    assert!(viewport.height() < full.height() && viewport.width() == full.width());
+    assert!(
+        quality.right() <= panels.left(),
+        "nothing over the right panel"
+    );
+    harness.get_by_label("Run the quick report");
+    // A second tool joins the first's group.
+    harness.get_by_label("Compare…").click();
+    harness.run();
+    let compare = tab(&harness, "Compare");
+    assert!((compare.top() - tab(&harness, "Quality").top()).abs() < 1.0);
+    harness.get_by_label("Hold as A");
+    // Its tab's close button (the cross at the tab's right end) closes the tool.
+    let cross = egui::pos2(compare.right() - 10.0, compare.center().y);
+    harness.hover_at(cross);
+    harness.run();
+    harness.event(super::pointer_button(
+        cross,
+        egui::PointerButton::Primary,
+        true,
+    ));
+    harness.step();
+    harness.event(super::pointer_button(
+        cross,
+        egui::PointerButton::Primary,
+        false,
+    ));
+    harness.run();
+    assert!(
+        !harness.state().editor().windows().compare,
+        "Compare closed"
+    );
+    assert!(harness.query_by_label("Hold as A").is_none());
+    assert!(harness.state().editor().windows().quality);
+    // The menu closes what it opened: the viewport has its height back.
+    harness
+        .state_mut()
+        .apply(Action::Show(lightlab::app::Window::Quality, false));
+    harness.run();
+    harness.run();
+    assert_eq!(viewport_rect(&harness), full);
+}
+
+/// Split mode: pressing on the split line (not its handle) and moving 160 points moves it
+/// 160 points, and the view stays, in orbit mode where a left-drag elsewhere orbits.
+#[test]
+fn the_split_line_follows_a_160_point_drag() {
+    let Some(mut harness) = editor() else { return };
+    harness
+        .state_mut()
+        .apply(Action::SetCameraMode(CameraMode::Orbit));
+    harness.get_by_label("Compare…").click();
+    harness.run();
+    harness.get_by_label("Hold as A").click();
+    harness.run();
+    let rect = viewport_rect(&harness);
+    let camera = harness.state().render_scene().camera;
+    let x =
+        |h: &Harness<'_, LightlabApp>| rect.left() + h.state().comparison().split * rect.width();
+    let before = x(&harness);
+    let from = egui::pos2(before, rect.center().y + 80.0);
+    drag(
+        &mut harness,
+        from,
+        egui::vec2(160.0, 0.0),
+        egui::Modifiers::NONE,
+    );
+    let after = x(&harness);
+    assert!(
+        (after - before - 160.0).abs() <= 2.0,
+        "the line moved {} points",
+        after - before
+    );
+    assert_eq!(
+        harness.state().render_scene().camera,
+        camera,
+        "the view stays"
+    );
+    // Its handle at mid-height grabs it too.
+    drag(
+        &mut harness,
+        egui::pos2(after + 6.0, rect.center().y),
+        egui::vec2(-100.0, 0.0),
+        egui::Modifiers::NONE,
+    );
+    assert!((x(&harness) - (after - 100.0)).abs() <= 2.0);
+    assert_eq!(harness.state().render_scene().camera, camera);
+}
+
+/// A finished reference as A, "A = f64 reference" again, Cancel at once: the new job stops,
+/// the finished reference and its figures stay, the tool stays open. With nothing running,
+/// Cancel is there (nothing below it moves) but does nothing.
+#[test]
+fn cancel_stops_the_running_reference_and_nothing_else() {
+    let Some(mut harness) = editor() else { return };
+    harness.get_by_label("Compare…").click();
+    harness.run();
+    harness.get_by_label("A = f64 reference").click();
+    harness.run();
+    let start = Instant::now();
+    while harness
+        .state()
+        .comparison()
+        .a
+        .as_ref()
+        .is_none_or(|a| a.stale)
+        || harness.state().comparison().progress().is_some()
+    {
+        assert!(start.elapsed() < Duration::from_mins(5), "no reference");
+        std::thread::sleep(Duration::from_millis(100));
+        harness.run();
+    }
+    harness.run();
+    let image = harness
+        .state()
+        .comparison()
+        .a
+        .as_ref()
+        .expect("A")
+        .image
+        .clone();
+    assert!(harness.state().comparison().figures.is_some());
+    let cancel = harness.get_by_label("Cancel").rect();
+    harness.get_by_label("A = f64 reference").click();
+    harness.run();
+    assert!(
+        harness.state().comparison().progress().is_some(),
+        "a new job"
+    );
+    assert_eq!(
+        harness.get_by_label("Cancel").rect(),
+        cancel,
+        "Cancel stayed put"
+    );
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    let c = harness.state().comparison();
+    assert!(c.progress().is_none(), "the job stopped");
+    assert_eq!(c.a.as_ref().map(|a| &a.image), Some(&image), "A stays");
+    assert!(c.figures.is_some(), "its figures stay");
+    assert!(
+        harness.state().editor().windows().compare,
+        "the tool stays open"
+    );
+    // Nothing running: a click on Cancel changes nothing.
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    let c = harness.state().comparison();
+    assert_eq!(c.a.as_ref().map(|a| &a.image), Some(&image));
+    assert!(harness.state().editor().windows().compare);
+}
