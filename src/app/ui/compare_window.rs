@@ -29,13 +29,14 @@ pub fn ui(ui: &mut egui::Ui, viewport: &Panel, actions: &mut Vec<Action>) {
         {
             actions.push(Action::CancelReference);
         }
-        ui.add(
-            egui::ProgressBar::new(running.unwrap_or(0.0)).text(if running.is_some() {
-                "computing the f64 reference"
-            } else {
-                "no reference being computed"
-            }),
-        );
+        let bar = egui::ProgressBar::new(running.unwrap_or(0.0));
+        ui.add(match running {
+            Some(_) => bar.text("computing the f64 reference"),
+            // An empty bar, no dot of fill at its start.
+            None => bar
+                .fill(egui::Color32::TRANSPARENT)
+                .text("no reference being computed"),
+        });
     });
     let Some(a) = &c.a else {
         super::widgets::note(

@@ -426,12 +426,22 @@ impl Comparison {
         response.widget_info(|| {
             egui::WidgetInfo::labeled(egui::accesskit::Role::Splitter, true, "A | B split")
         });
-        // By the pointer's motion (a press beside the line's centre does not make
-        // it jump).
-        if response.dragged() && response.drag_delta().x != 0.0 {
-            actions.push(Action::SetSplit(
-                (self.split + response.drag_delta().x / rect.width().max(1.0)).clamp(0.0, 1.0),
-            ));
+        // Where the pointer is, less where on the line it pressed (a press beside the
+        // line's centre does not make it jump); the same for every pass of a frame.
+        let grip = response.id.with("grip");
+        if response.drag_started()
+            && let Some(p) = ui.input(|i| i.pointer.press_origin())
+        {
+            ui.ctx().data_mut(|d| d.insert_temp(grip, p.x - x));
+        }
+        if response.dragged()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let offset = ui.ctx().data(|d| d.get_temp::<f32>(grip)).unwrap_or(0.0);
+            let split = ((p.x - offset - rect.left()) / rect.width().max(1.0)).clamp(0.0, 1.0);
+            if split != self.split {
+                actions.push(Action::SetSplit(split));
+            }
         }
         let hot = response.hovered() || response.dragged();
         painter.line_segment(

@@ -66,10 +66,18 @@ pub fn grid(scene: &Scene) -> Grid {
     } else {
         under_eye + DVec3::new(b.front.x, 0.0, b.front.z).normalize_or_zero() * height
     };
-    let distance = (look - b.eye).length().max(1e-3);
+    // Lines a power of ten apart that suit the eye's height over the floor (a view along
+    // the floor would pick the far point's, too coarse for what is near), the grid centred
+    // toward where the view looks but always reaching the ground under the eye.
     let spacing = 10f64
-        .powf((distance / 2.0).log10().floor())
+        .powf(
+            (height.max(look.distance(b.eye) / 8.0) / 2.0)
+                .log10()
+                .floor(),
+        )
         .clamp(1e-3, 1e4);
+    let reach = 0.5 * f64::from(HALF_LINES) * spacing;
+    let look = under_eye + (look - under_eye).clamp_length_max(reach);
     let snap = |v: f64| (v / spacing).round() * spacing;
     Grid {
         floor,
@@ -78,7 +86,7 @@ pub fn grid(scene: &Scene) -> Grid {
     }
 }
 
-const MINOR: egui::Color32 = egui::Color32::from_rgba_premultiplied(38, 38, 38, 38);
+const MINOR: egui::Color32 = egui::Color32::from_rgba_premultiplied(64, 64, 64, 64);
 const X_AXIS: egui::Color32 = egui::Color32::from_rgb(200, 70, 60);
 const Y_AXIS: egui::Color32 = egui::Color32::from_rgb(90, 190, 80);
 const Z_AXIS: egui::Color32 = egui::Color32::from_rgb(70, 120, 220);

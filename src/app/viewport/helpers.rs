@@ -119,12 +119,6 @@ pub fn sphere_silhouette(eye: DVec3, centre: DVec3, radius: f64) -> Option<Vec<D
     ))
 }
 
-/// A sphere of `radius` around `centre` as one ring: its outline seen from `eye`, or from
-/// inside it the horizontal great circle.
-fn ring(eye: DVec3, centre: DVec3, radius: f64) -> Vec<DVec3> {
-    sphere_silhouette(eye, centre, radius).unwrap_or_else(|| circle(centre, DVec3::Y, radius))
-}
-
 /// The label of a distance: "half at 4.90" and the like.
 fn label(what: &str, d: f64) -> String {
     if d >= 100.0 {
@@ -156,20 +150,34 @@ pub fn lines(view: &View<'_>, scene: &Scene, light: LightId, compact: bool) -> V
             };
             let (c, r) = (v3(l.position), reach(&l.attenuation));
             let mut out = Vec::new();
-            if usable(r.half) {
-                let text = (!compact).then(|| label("half", r.half));
-                out.push(Line::new(ring(eye, c, r.half), Weight::Full, text));
+            // From inside a sphere every circle of it runs across the whole view: the
+            // light's point says "inside" instead.
+            let mut inside = Vec::new();
+            let spheres: &[(&str, f64)] = if compact {
+                &[("half", r.half)]
+            } else {
+                &[("half", r.half), ("tenth", r.tenth)]
+            };
+            for &(what, d) in spheres.iter().filter(|(_, d)| usable(*d)) {
+                match sphere_silhouette(eye, c, d) {
+                    Some(ring) => {
+                        let text = (!compact).then(|| label(what, d));
+                        out.push(Line::new(ring, Weight::Full, text));
+                    }
+                    None => inside.push(label(what, d)),
+                }
             }
-            if compact {
-                return out;
+            if !inside.is_empty() && !compact {
+                let text = format!("the eye is inside: {}", inside.join(", "));
+                out.push(Line::new(vec![c], Weight::Full, Some(text)));
             }
-            if usable(r.tenth) {
-                let text = Some(label("tenth", r.tenth));
-                out.push(Line::new(ring(eye, c, r.tenth), Weight::Full, text));
-            }
-            if usable(r.rated) && fits(view, eye, c, r.rated) {
+            if !compact
+                && usable(r.rated)
+                && let Some(ring) =
+                    sphere_silhouette(eye, c, r.rated).filter(|_| fits(view, eye, c, r.rated))
+            {
                 let text = Some(label("rated", r.rated));
-                out.push(Line::new(ring(eye, c, r.rated), Weight::Faint, text));
+                out.push(Line::new(ring, Weight::Faint, text));
             }
             out
         }
@@ -288,5 +296,58 @@ pub fn paint(
                 shown,
             );
         }
+        // A point's label (the eye inside its spheres) goes below its icon.
+        if let ([p], Some(text)) = (line.points.as_slice(), &line.label)
+            && let Some(at) = view.project(*p)
+        {
+            painter.text(
+                at + egui::vec2(0.0, super::icons::RADIUS + 4.0),
+                egui::Align2::CENTER_TOP,
+                text,
+                egui::FontId::proportional(12.0),
+                shown,
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn view(scene: &Scene) -> View<'_> {
+        View {
+            camera: &scene.camera,
+            rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
+        }
+    }
+
+    #[test]
+    fn from_inside_its_spheres_a_light_draws_no_circle_across_the_view_but_says_so() {
+        let scene = Scene::classic();
+        // Point light 0 is 1.24 units from the classic eye, inside its half sphere (4.99).
+        let lines = lines(&view(&scene), &scene, LightId::Point(0), false);
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.points.len() == 1 || l.label.as_deref() != Some("half at 4.99"))
+        );
+        let inside: Vec<_> = lines.iter().filter(|l| l.points.len() == 1).collect();
+        assert_eq!(inside.len(), 1);
+        let text = inside[0].label.as_deref().unwrap_or_default();
+        assert!(
+            text.contains("inside") && text.contains("half at 4.99"),
+            "{text}"
+        );
+        // Seen from far away, the same light has its two rings and no such label.
+        let mut far = Scene::classic();
+        far.camera.position = [0.0, 0.0, 60.0];
+        let lines = super::lines(&view(&far), &far, LightId::Point(0), false);
+        assert!(lines.iter().all(|l| l.points.len() > 1));
+        assert!(
+            lines
+                .iter()
+                .any(|l| l.label.as_deref() == Some("half at 4.99"))
+        );
     }
 }

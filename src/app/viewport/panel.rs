@@ -175,12 +175,13 @@ impl Panel {
         let selection = editor.document().selection();
         if nav.show_grid {
             grid::paint(ui.painter(), &view, &scene, selection);
+            // Under the orientation widget, clear of the hint along the bottom.
             overlay::text(
                 ui,
-                rect.right_bottom() + egui::vec2(-8.0, -6.0),
-                egui::Align2::RIGHT_BOTTOM,
+                egui::pos2(rect.right() - 8.0, orientation::area(rect).bottom() + 6.0),
+                egui::Align2::RIGHT_TOP,
                 &grid::label(&scene),
-                egui::FontId::proportional(13.0),
+                egui::FontId::proportional(12.0),
             );
         }
         if nav.show_helpers {
