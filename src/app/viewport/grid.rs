@@ -91,25 +91,35 @@ const X_AXIS: egui::Color32 = egui::Color32::from_rgb(200, 70, 60);
 const Y_AXIS: egui::Color32 = egui::Color32::from_rgb(90, 190, 80);
 const Z_AXIS: egui::Color32 = egui::Color32::from_rgb(70, 120, 220);
 
-/// The segments of the line from `a` to `b` a container does not hide, on screen.
+/// The stretches of the line from `a` to `b` a container does not hide, on screen: each a
+/// polyline of the visible pieces in a row (one shape to draw, not one per piece).
 fn visible(
     view: &View<'_>,
     containers: &Containers,
     a: DVec3,
     b: DVec3,
     parts: i32,
-) -> Vec<[egui::Pos2; 2]> {
+) -> Vec<Vec<egui::Pos2>> {
     let eye = view.camera.basis_f64().eye;
-    (0..parts)
-        .filter_map(|k| {
-            let p0 = a.lerp(b, f64::from(k) / f64::from(parts));
-            let p1 = a.lerp(b, f64::from(k + 1) / f64::from(parts));
-            if containers.hides(eye, (p0 + p1) / 2.0, 1e-3) {
-                return None;
+    let mut out: Vec<Vec<egui::Pos2>> = Vec::new();
+    let mut open = false;
+    for k in 0..parts {
+        let p0 = a.lerp(b, f64::from(k) / f64::from(parts));
+        let p1 = a.lerp(b, f64::from(k + 1) / f64::from(parts));
+        let seen = !containers.hides(eye, (p0 + p1) / 2.0, 1e-3);
+        match (seen, view.project(p0), view.project(p1)) {
+            (true, Some(q0), Some(q1)) => {
+                if open && let Some(run) = out.last_mut() {
+                    run.push(q1);
+                } else {
+                    out.push(vec![q0, q1]);
+                }
+                open = true;
             }
-            Some([view.project(p0)?, view.project(p1)?])
-        })
-        .collect()
+            _ => open = false,
+        }
+    }
+    out
 }
 
 /// Paints the grid, the world axes, and the drop lines of the `selection`'s lights.
@@ -121,8 +131,8 @@ pub fn paint(painter: &egui::Painter, view: &View<'_>, scene: &Scene, selection:
     let [cx, cz] = g.centre;
     let y = g.floor;
     let line = |a: DVec3, b: DVec3, colour: egui::Color32, width: f32| {
-        for [p, q] in visible(view, &containers, a, b, SEGMENTS) {
-            painter.line_segment([p, q], egui::Stroke::new(width, colour));
+        for run in visible(view, &containers, a, b, SEGMENTS) {
+            painter.add(egui::Shape::line(run, egui::Stroke::new(width, colour)));
         }
     };
     for k in -HALF_LINES..=HALF_LINES {
