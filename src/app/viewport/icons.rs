@@ -240,10 +240,7 @@ mod tests {
     use super::*;
 
     fn view(scene: &Scene) -> View<'_> {
-        View {
-            camera: &scene.camera,
-            rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
-        }
+        View::test_800x600(&scene.camera)
     }
 
     #[test]

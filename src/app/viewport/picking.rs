@@ -15,6 +15,18 @@ pub struct View<'a> {
     pub rect: egui::Rect,
 }
 
+#[cfg(test)]
+impl<'a> View<'a> {
+    /// The view of `camera` in an 800×600 viewport at the origin (the unit tests' view).
+    #[must_use]
+    pub fn test_800x600(camera: &'a Camera) -> Self {
+        Self {
+            camera,
+            rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
+        }
+    }
+}
+
 impl View<'_> {
     fn tan_half_y(&self) -> f64 {
         (f64::from(self.camera.fov_deg).to_radians() / 2.0).tan()

@@ -2,8 +2,6 @@
 //! (not over the panels), close with their tab, and the Compare split line and its Cancel
 //! do what a user presses them for.
 
-use std::time::{Duration, Instant};
-
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lightlab::app::{Action, CameraMode, LightlabApp};
@@ -128,20 +126,7 @@ fn cancel_stops_the_running_reference_and_nothing_else() {
     harness.run();
     harness.get_by_label("A = f64 reference").click();
     harness.run();
-    let start = Instant::now();
-    while harness
-        .state()
-        .comparison()
-        .a
-        .as_ref()
-        .is_none_or(|a| a.stale)
-        || harness.state().comparison().progress().is_some()
-    {
-        assert!(start.elapsed() < Duration::from_mins(5), "no reference");
-        std::thread::sleep(Duration::from_millis(100));
-        harness.run();
-    }
-    harness.run();
+    super::wait_for_reference(&mut harness, true);
     let image = harness
         .state()
         .comparison()

@@ -272,17 +272,7 @@ fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots(
     let ring_radius = radius * (1.0 - (radius / d).powi(2)).sqrt();
     let helper = |p: &image::Rgba<u8>| p.0[0] > 180 && p.0[1] > 120 && p.0[1] < 230 && p.0[2] < 110;
     let near = |img: &image::RgbaImage, at: egui::Pos2, origin: egui::Pos2| {
-        let c = ((at - origin.to_vec2()) * ppp).to_vec2();
-        (-2..=2).any(|dy| {
-            (-2..=2).any(|dx| {
-                let (x, y) = (c.x.round() as i32 + dx, c.y.round() as i32 + dy);
-                x >= 0
-                    && y >= 0
-                    && (x as u32) < img.width()
-                    && (y as u32) < img.height()
-                    && helper(img.get_pixel(x as u32, y as u32))
-            })
-        })
+        super::shows_near(img, at, origin, ppp, helper)
     };
     let (mut in_window, mut in_frame, mut samples) = (0, 0, 0);
     for k in 0..24 {

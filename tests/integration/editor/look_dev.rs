@@ -676,21 +676,9 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_follows_the_scene_and_vie
         "a job runs"
     );
     harness.run();
-    let start = Instant::now();
     // The Compare tab that opened with it took part of the viewport's height: the
     // reference of the first size is stale, and one of the size shown follows.
-    while harness
-        .state()
-        .comparison()
-        .a
-        .as_ref()
-        .is_none_or(|a| a.stale)
-    {
-        assert!(start.elapsed() < Duration::from_mins(5), "no reference");
-        std::thread::sleep(Duration::from_millis(100));
-        harness.run();
-    }
-    harness.run();
+    super::wait_for_reference(&mut harness, false);
     let c = harness.state().comparison();
     let f = c.figures.as_ref().expect("figures");
     let interior = f.interior.expect("the interior figures");

@@ -94,6 +94,48 @@ fn slide(harness: &mut Harness<'_, LightlabApp>, label: &str, value: f64) {
     harness.run();
 }
 
+/// Whether a pixel within 2 of the one under point `at` (an image whose top left lies at
+/// point `origin`, `ppp` pixels per point) passes `test`: a line drawn there shows.
+fn shows_near(
+    img: &image::RgbaImage,
+    at: egui::Pos2,
+    origin: egui::Pos2,
+    ppp: f32,
+    test: impl Fn(&image::Rgba<u8>) -> bool,
+) -> bool {
+    let c = ((at - origin.to_vec2()) * ppp).to_vec2();
+    (-2..=2).any(|dy| {
+        (-2..=2).any(|dx| {
+            let (x, y) = (c.x.round() as i32 + dx, c.y.round() as i32 + dy);
+            x >= 0
+                && y >= 0
+                && (x as u32) < img.width()
+                && (y as u32) < img.height()
+                && test(img.get_pixel(x as u32, y as u32))
+        })
+    })
+}
+
+/// Runs the editor until A is a reference of the scene and size shown, and (`idle`) no
+/// other is being computed; five minutes at most.
+fn wait_for_reference(harness: &mut Harness<'_, LightlabApp>, idle: bool) {
+    let start = std::time::Instant::now();
+    loop {
+        let c = harness.state().comparison();
+        let done = c.a.as_ref().is_some_and(|a| !a.stale);
+        if done && (!idle || c.progress().is_none()) {
+            break;
+        }
+        assert!(
+            start.elapsed() < std::time::Duration::from_mins(5),
+            "no reference"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        harness.run();
+    }
+    harness.run();
+}
+
 fn frame(harness: &Harness<'_, LightlabApp>) -> image::RgbaImage {
     harness
         .state()

@@ -321,17 +321,7 @@ fn the_ground_grid_lies_on_the_floor_and_not_in_screenshots() {
     let ppp = harness.ctx.pixels_per_point();
     let red = |p: &image::Rgba<u8>| p.0[0] > 140 && p.0[1] < 110 && p.0[2] < 100;
     let shown = |img: &image::RgbaImage, at: egui::Pos2, origin: egui::Pos2| {
-        let c = ((at - origin.to_vec2()) * ppp).to_vec2();
-        (-2..=2).any(|dy| {
-            (-2..=2).any(|dx| {
-                let (x, y) = (c.x.round() as i32 + dx, c.y.round() as i32 + dy);
-                x >= 0
-                    && y >= 0
-                    && (x as u32) < img.width()
-                    && (y as u32) < img.height()
-                    && red(img.get_pixel(x as u32, y as u32))
-            })
-        })
+        super::shows_near(img, at, origin, ppp, red)
     };
     let window = harness.render().expect("the window renders");
     let frame = super::frame(&harness);
