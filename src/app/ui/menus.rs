@@ -120,8 +120,8 @@ fn view_menu(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
     if ui
         .checkbox(&mut helpers, "Light helpers")
         .on_hover_text(
-            "The selected light's reach (a point light's half and tenth spheres, a \
-             spotlight's cones) and its gizmo; never in screenshots",
+            "The lights' icons, the selected light's reach (a point light's half and tenth \
+             spheres, a spotlight's cones) and its gizmo; never in screenshots",
         )
         .changed()
     {
