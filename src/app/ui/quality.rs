@@ -154,6 +154,8 @@ impl Quality {
         self.job = None;
         let error = result.as_ref().err().map(ToString::to_string);
         self.result = Some(result);
+        // Its tab was drawn earlier this frame, with the bar: once more, with the table.
+        ctx.request_repaint();
         error
     }
 

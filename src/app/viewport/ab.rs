@@ -152,7 +152,7 @@ impl Comparison {
             Ok(f) => ms(f.median, f.gpu),
             Err(_) => "not measured".to_owned(),
         };
-        self.clear();
+        self.make_way_for_a();
         self.a = Some(HeldA {
             label: "held frame".into(),
             scene,
@@ -180,7 +180,7 @@ impl Comparison {
             camera: editor.navigation().view.clone(),
             ..scene
         };
-        self.clear();
+        self.make_way_for_a();
         if let Some(a) = Self::draw_a(label, scene, dir, frame, editor) {
             // B's cost is then a frame drawn now, not whatever the last one was.
             if let Some(v) = frame {
@@ -269,6 +269,8 @@ impl Comparison {
         }
         if let Some((scene, result, seconds)) = self.poll_reference() {
             self.reference_done(scene, result, seconds, frame, editor);
+            // The Compare tab may have been drawn before this, this frame.
+            ctx.request_repaint();
         }
         let Some(v) = frame.as_ref() else { return };
         let Some(size) = v.size() else { return };
@@ -344,7 +346,7 @@ impl Comparison {
             self.figures = None;
             self.measured_frame = None;
         } else {
-            self.clear();
+            self.make_way_for_a();
         }
         self.a = Some(HeldA {
             label: format!("f64 reference ({n}×{n} rays per pixel)"),

@@ -1,8 +1,9 @@
 //! Box select: where the mouse scheme leaves a left-drag free (Blender's and Godot's, and
 //! every scheme in fly mode), a left-drag that starts on empty space draws a rectangle, and
 //! releasing it selects the lights whose icons lie inside (Shift or Ctrl: added to the
-//! selection); a box around nothing clears it, as in Blender. Esc or a right click during
-//! the drag drops the box and changes nothing.
+//! selection). A box around nothing changes nothing, as a click on empty space does not (a
+//! click there gives the viewport the keys). Esc or a right click during the drag drops the
+//! box and changes nothing.
 
 use super::icons;
 use super::picking::View;
@@ -79,11 +80,15 @@ pub fn input(
     let adding = response
         .ctx
         .input(|i| i.modifiers.shift || i.modifiers.command);
+    let boxed: Vec<_> = boxed.collect();
+    if boxed.is_empty() {
+        return true;
+    }
     let selection = if adding {
         Selection::of(editor.document().selection().iter().chain(boxed))
     } else {
         // The list's order, so the last light boxed is the active one.
-        let mut boxed: Vec<_> = boxed.collect();
+        let mut boxed = boxed;
         boxed.sort_by_key(|l| {
             crate::app::document::LightId::all(&scene)
                 .position(|x| x == *l)

@@ -237,9 +237,24 @@ impl Comparison {
         }
     }
 
-    /// Forgets A and its figures.
+    /// Forgets A and its figures, and puts the split back in the middle.
     pub fn clear(&mut self) {
+        self.forget_a();
         self.split = 0.5;
+    }
+
+    /// Makes way for a new A: one that replaces a shown A keeps the split where the user
+    /// put it; the first starts in the middle.
+    pub fn make_way_for_a(&mut self) {
+        if self.a.is_some() {
+            self.forget_a();
+        } else {
+            self.clear();
+        }
+    }
+
+    /// Forgets A and its figures; the split and the mode stay.
+    fn forget_a(&mut self) {
         self.a = None;
         self.from_disk = None;
         self.figures = None;

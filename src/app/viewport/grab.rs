@@ -329,7 +329,11 @@ pub fn input(
         .input(|i| i.pointer.hover_pos())
         .unwrap_or(rect.center());
     if grab.is_none() {
-        let here = response.hovered() || response.has_focus();
+        // Over the viewport, whatever is drawn there (the split line's handle too).
+        let here = ctx
+            .input(|i| i.pointer.hover_pos())
+            .is_some_and(|p| rect.contains(p))
+            || response.has_focus();
         let free = !ctx.text_edit_focused() && here;
         if std::mem::take(pending) {
             *grab = Grab::start(editor, pointer);

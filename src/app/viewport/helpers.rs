@@ -288,6 +288,8 @@ pub fn paint(
             painter.line_segment([pa, pb], stroke);
         }
         if let (Some(text), Some(at)) = (&line.label, top) {
+            // Never under the overlay's line of figures along the top.
+            let at = egui::pos2(at.x, at.y.max(view.rect.top() + 44.0));
             painter.text(
                 at - egui::vec2(0.0, 3.0),
                 egui::Align2::CENTER_BOTTOM,

@@ -114,6 +114,24 @@ fn the_split_line_follows_a_160_point_drag() {
     );
     assert!((x(&harness) - (after - 100.0)).abs() <= 2.0);
     assert_eq!(harness.state().render_scene().camera, camera);
+    // A new A in the place of the old one keeps the line where the user put it.
+    let split = harness.state().comparison().split;
+    harness.get_by_label("Hold as A").click();
+    harness.run();
+    assert_eq!(harness.state().comparison().split, split);
+    // G with the pointer resting on the line's handle still grabs the selected light.
+    super::select(&mut harness, "Point light 0");
+    let before = harness.state().scene().point_lights[0].position;
+    let handle = egui::pos2(x(&harness), rect.center().y);
+    harness.hover_at(handle);
+    harness.run();
+    harness.key_press(egui::Key::G);
+    harness.run();
+    harness.hover_at(handle + egui::vec2(30.0, 0.0));
+    harness.run();
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    assert_ne!(harness.state().scene().point_lights[0].position, before);
 }
 
 /// A finished reference as A, "A = f64 reference" again, Cancel at once: the new job stops,

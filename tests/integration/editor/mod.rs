@@ -448,6 +448,9 @@ fn the_quality_window_runs_the_quick_report_without_freezing() {
         harness.step();
         frames_while_running += 1;
     }
+    // The frame that collected it drew the tab before (with the bar): it asks for the next,
+    // which shows the table, without waiting for the pointer to move.
+    assert!(harness.ctx.has_requested_repaint());
     harness.run();
     // The UI kept answering while the report ran on its helper thread.
     assert!(frames_while_running > 5, "{frames_while_running}");

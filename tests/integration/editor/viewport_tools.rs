@@ -98,8 +98,8 @@ fn a_press_on_a_lights_icon_selects_and_moves_it_not_the_view() {
 }
 
 /// In the Blender scheme a left-drag on empty space draws a box: releasing selects the
-/// lights whose icons are inside; Shift adds to the selection; a box around nothing clears
-/// it; Esc during the drag changes nothing. The view never moves.
+/// lights whose icons are inside; Shift adds to the selection; a box around nothing and Esc
+/// during the drag change nothing. The view never moves.
 #[test]
 fn box_select_in_the_blender_scheme() {
     let Some(mut harness) = editor() else { return };
@@ -182,14 +182,14 @@ fn box_select_in_the_blender_scheme() {
     ));
     harness.run();
     assert_eq!(harness.state().document().selection(), &before);
-    // A box around nothing clears the selection.
+    // A box around nothing changes nothing (as a click on empty space does not).
     drag(
         &mut harness,
         from,
         egui::vec2(30.0, 20.0),
         egui::Modifiers::NONE,
     );
-    assert!(harness.state().document().selection().is_empty());
+    assert_eq!(harness.state().document().selection(), &before);
     assert_eq!(harness.state().render_scene().camera, camera);
 }
 

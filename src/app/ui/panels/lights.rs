@@ -68,7 +68,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
         }
         None => note(
             ui,
-            "No light selected: click one in the list or its cube in the viewport.",
+            "No light selected: click one in the list or its icon in the viewport.",
         ),
     }
     shared_edit::to_selection(original, &mut scene, selection);
