@@ -78,6 +78,7 @@ fn main() -> anyhow::Result<()> {
         mode: ShaderMode::Specialized,
         cull_and_sort: true,
         edit_light: false,
+        target: TargetKind::Display,
     };
     // Two renderers, one per template, alternating frame by frame: the machine's drift
     // (other tenants, clocks) hits both alike.

@@ -32,6 +32,8 @@ pub struct BenchConfig {
     /// Each frame changes one light (its diffuse colour), as a slider drag does, and the
     /// renderer re-shades only that light (timed from submit to completion).
     pub edit_light: bool,
+    /// What the frame is drawn into (default the 8-bit display target).
+    pub target: TargetKind,
 }
 
 /// Per-frame times of one configuration, in milliseconds.
@@ -94,6 +96,7 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             mode,
             cull_and_sort: true,
             edit_light: false,
+            target: TargetKind::Display,
         };
     let mut out: Vec<BenchConfig> = sizes
         .iter()
@@ -118,6 +121,19 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             ShaderMode::Specialized,
         )
     });
+    // The targets a scene-linear frame could use, against the 8-bit one (1 sample: the float
+    // targets are single-sampled).
+    for (kind, label) in [
+        (TargetKind::Half, "scene into Rgba16Float"),
+        (TargetKind::Float, "scene into Rgba32Float"),
+    ] {
+        for &sz in &sizes {
+            out.push(BenchConfig {
+                target: kind,
+                ..config(label.into(), scene.clone(), sz, 1, ShaderMode::Specialized)
+            });
+        }
+    }
     for mode in ShaderMode::ALL {
         out.push(config(
             format!("shader: {}", mode.label()),
@@ -182,6 +198,7 @@ fn edit_configs(scene: &Scene, sizes: &[(u32, u32)]) -> Vec<BenchConfig> {
                 mode: ShaderMode::Specialized,
                 cull_and_sort: true,
                 edit_light: true,
+                target: TargetKind::Display,
             })
         })
         .collect()
@@ -215,6 +232,7 @@ fn many_light_configs((width, height): (u32, u32)) -> Vec<BenchConfig> {
         mode: ShaderMode::Specialized,
         cull_and_sort: true,
         edit_light: false,
+        target: TargetKind::Display,
     })
     .collect()
 }
@@ -268,7 +286,7 @@ pub fn run(
         config.width,
         config.height,
         samples,
-        TargetKind::Display,
+        config.target,
     );
     let old = (renderer.mode, renderer.cull_and_sort);
     renderer.mode = config.mode;

@@ -19,6 +19,9 @@ pub enum TargetKind {
     Display,
     /// 32-bit float RGBA, unclamped (single-sampled only).
     Float,
+    /// 16-bit float RGBA, unclamped (single-sampled only): the half-float target a
+    /// scene-linear frame would use, measured by `bench` against the others.
+    Half,
 }
 
 impl TargetKind {
@@ -28,6 +31,7 @@ impl TargetKind {
     pub const fn format(self, srgb: bool) -> wgpu::TextureFormat {
         match (self, srgb) {
             (Self::Float, _) => wgpu::TextureFormat::Rgba32Float,
+            (Self::Half, _) => wgpu::TextureFormat::Rgba16Float,
             (Self::Display, false) => wgpu::TextureFormat::Rgba8Unorm,
             (Self::Display, true) => wgpu::TextureFormat::Rgba8UnormSrgb,
         }
@@ -99,11 +103,13 @@ impl RenderTarget {
                 &[wgpu::TextureFormat::Rgba8UnormSrgb],
             ),
             TargetKind::Float => (wgpu::TextureFormat::Rgba32Float, &[]),
+            TargetKind::Half => (wgpu::TextureFormat::Rgba16Float, &[]),
         };
-        let samples = if kind == TargetKind::Float {
-            1
-        } else {
+        // The float targets are single-sampled.
+        let samples = if kind == TargetKind::Display {
             samples.max(1)
+        } else {
+            1
         };
         let size = wgpu::Extent3d {
             width: width.max(1),

@@ -165,6 +165,8 @@ fn bench_prints_a_table() {
         "shader: general",
         "64 point lights",
         "MSAA 4",
+        "scene into Rgba16Float",
+        "scene into Rgba32Float",
         "median ms",
     ] {
         assert!(stdout.contains(needle), "{needle} missing in\n{stdout}");
