@@ -122,10 +122,16 @@ fn visible(
     out
 }
 
-/// Paints the grid, the world axes, and the drop lines of the `selection`'s lights.
-pub fn paint(painter: &egui::Painter, view: &View<'_>, scene: &Scene, selection: &Selection) {
+/// Paints the grid `g` (the scene's, see [`grid`]), the world axes, and the drop lines of
+/// the `selection`'s lights.
+pub fn paint(
+    painter: &egui::Painter,
+    view: &View<'_>,
+    scene: &Scene,
+    g: &Grid,
+    selection: &Selection,
+) {
     let painter = painter.with_clip_rect(view.rect);
-    let g = grid(scene);
     let containers = Containers::of(scene);
     let half = f64::from(HALF_LINES) * g.spacing;
     let [cx, cz] = g.centre;
@@ -196,8 +202,7 @@ pub fn paint(painter: &egui::Painter, view: &View<'_>, scene: &Scene, selection:
 
 /// The grid's label: its spacing and the floor's height.
 #[must_use]
-pub fn label(scene: &Scene) -> String {
-    let g = grid(scene);
+pub fn label(g: &Grid) -> String {
     let unit = if (g.spacing - 1.0).abs() < 1e-9 {
         "1 unit".to_owned()
     } else {

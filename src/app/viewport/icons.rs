@@ -136,11 +136,21 @@ pub fn at(icons: &[Icon], pos: egui::Pos2) -> Option<LightId> {
 /// cube, larger on screen than its icon, is under it and not hidden.
 #[must_use]
 pub fn light_at(view: &View<'_>, scene: &Scene, pos: egui::Pos2) -> Option<LightId> {
-    let icons = icons(view, scene);
+    light_among(&icons(view, scene), view, scene, pos)
+}
+
+/// [`light_at`] among `icons`, the scene's icons in `view` worked out already.
+#[must_use]
+pub fn light_among(
+    icons: &[Icon],
+    view: &View<'_>,
+    scene: &Scene,
+    pos: egui::Pos2,
+) -> Option<LightId> {
     // The viewport draws no cube higher than a share of the frame.
     let largest = view.rect.height() * crate::render::gpu_types::NEAR_CUBE_SHARE as f32 / 2.0;
     let cubes = scene.render.show_light_cubes;
-    at(&icons, pos).or_else(|| {
+    at(icons, pos).or_else(|| {
         icons
             .iter()
             .filter(|i| {

@@ -174,15 +174,7 @@ impl Panel {
         let nav = editor.navigation();
         let selection = editor.document().selection();
         if nav.show_grid {
-            grid::paint(ui.painter(), &view, &scene, selection);
-            // Under the orientation widget, clear of the hint along the bottom.
-            overlay::text(
-                ui,
-                egui::pos2(rect.right() - 8.0, orientation::area(rect).bottom() + 6.0),
-                egui::Align2::RIGHT_TOP,
-                &grid::label(&scene),
-                egui::FontId::proportional(12.0),
-            );
+            paint_grid(ui, &view, &scene, selection);
         }
         if nav.show_helpers {
             let others = LightId::all(&scene)
@@ -196,11 +188,11 @@ impl Panel {
         }
         legend::paint(ui.painter(), rect, &scene);
         if nav.show_helpers {
+            let all = icons::icons(&view, &scene);
             let hovered = input
                 .response
                 .hover_pos()
-                .and_then(|p| icons::light_at(&view, &scene, p));
-            let all = icons::icons(&view, &scene);
+                .and_then(|p| icons::light_among(&all, &view, &scene, p));
             icons::paint(ui.painter(), rect, &all, selection, hovered);
         }
         box_select::paint(ui.painter(), rect, self.boxing.as_ref());
@@ -240,6 +232,28 @@ impl Panel {
     pub fn compare_command(&mut self, command: CompareCommand, editor: &mut Editor) -> Vec<Action> {
         self.compare.command(command, &mut self.frame, editor)
     }
+}
+
+/// The ground grid and its label, under the orientation widget (clear of the hint along the
+/// bottom).
+fn paint_grid(
+    ui: &egui::Ui,
+    view: &View<'_>,
+    scene: &crate::scene::Scene,
+    selection: &crate::app::document::Selection,
+) {
+    let g = grid::grid(scene);
+    grid::paint(ui.painter(), view, scene, &g, selection);
+    overlay::text(
+        ui,
+        egui::pos2(
+            view.rect.right() - 8.0,
+            orientation::area(view.rect).bottom() + 6.0,
+        ),
+        egui::Align2::RIGHT_TOP,
+        &grid::label(&g),
+        egui::FontId::proportional(12.0),
+    );
 }
 
 /// A click on a light's cube selects it (Ctrl or Shift+click adds it to the selection or
