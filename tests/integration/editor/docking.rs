@@ -7,7 +7,7 @@ use egui_kittest::kittest::Queryable;
 use lightlab::app::{Action, CameraMode, LightlabApp};
 
 use super::editor;
-use super::lights_in_view::{drag, viewport_rect};
+use super::lights_in_view::{click, drag, viewport_rect};
 
 /// A tab's title, the widget a user grabs or clicks.
 fn tab(harness: &Harness<'_, LightlabApp>, title: &str) -> egui::Rect {
@@ -41,20 +41,7 @@ fn tools_open_as_tabs_below_the_viewport_and_close_with_their_tab() {
     harness.get_by_label("Hold as A");
     // Its tab's close button (the cross at the tab's right end) closes the tool.
     let cross = egui::pos2(compare.right() - 10.0, compare.center().y);
-    harness.hover_at(cross);
-    harness.run();
-    harness.event(super::pointer_button(
-        cross,
-        egui::PointerButton::Primary,
-        true,
-    ));
-    harness.step();
-    harness.event(super::pointer_button(
-        cross,
-        egui::PointerButton::Primary,
-        false,
-    ));
-    harness.run();
+    click(&mut harness, cross);
     assert!(
         !harness.state().editor().windows().compare,
         "Compare closed"
