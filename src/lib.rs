@@ -25,6 +25,8 @@ pub mod atomic_write;
 pub mod attenuation;
 pub mod check;
 pub mod cube;
+pub mod export;
+pub mod exr;
 pub mod fuzz;
 pub mod guards;
 pub mod lights;

@@ -5,8 +5,9 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use lightlab::render::headless::{Gpu, describe, render_image};
-use lightlab::scene::{Scene, preset};
+use lightlab::export::PictureKind;
+use lightlab::render::headless::{Gpu, describe};
+use lightlab::scene::{EXPOSURE_EV, Scene, ViewTransform, preset};
 
 #[derive(Parser)]
 #[command(
@@ -27,31 +28,20 @@ enum Command {
         #[arg(required = true)]
         presets: Vec<PathBuf>,
     },
-    /// Render the f64 CPU reference frame of a preset to a PNG.
+    /// Render the f64 CPU reference frame of a preset to a PNG, or its scene-linear
+    /// radiance to an OpenEXR file.
     Reference {
-        /// A preset file, or the name of a built-in preset (learnopengl, desert, factory,
-        /// horror, biochemical_lab).
-        preset: String,
-        /// The PNG to write.
-        #[arg(short, long)]
-        output: PathBuf,
-        /// Frame size as WIDTHxHEIGHT.
-        #[arg(long, default_value = "800x600", value_parser = parse_size)]
-        size: (u32, u32),
+        #[command(flatten)]
+        job: PictureJob,
         /// Rays per pixel along each axis (N×N in all).
         #[arg(long, default_value_t = 4)]
         samples: u32,
     },
-    /// Render a preset on the GPU to a PNG (any size: large frames are drawn in tiles).
+    /// Render a preset on the GPU to a PNG, or its scene-linear frame to an OpenEXR file (any
+    /// size: large frames are drawn in tiles).
     Render {
-        /// A preset file or the name of a built-in preset.
-        preset: String,
-        /// The PNG to write.
-        #[arg(short, long)]
-        output: PathBuf,
-        /// Frame size as WIDTHxHEIGHT.
-        #[arg(long, default_value = "800x600", value_parser = parse_size)]
-        size: (u32, u32),
+        #[command(flatten)]
+        job: PictureJob,
         /// MSAA samples per pixel: 1, 2, 4 or 8 (default: the preset's). When the adapter
         /// offers fewer, the largest it offers is used, and the command says so.
         #[arg(long, value_parser = parse_msaa)]
@@ -102,6 +92,8 @@ enum Command {
         /// Reference rays per pixel along each axis (with --reference).
         #[arg(long, default_value_t = 4)]
         samples: u32,
+        #[command(flatten)]
+        look: LookArgs,
         /// Use the first adapter whose name contains this.
         #[arg(long)]
         adapter: Option<String>,
@@ -124,6 +116,8 @@ enum Command {
         /// Print one JSON object per configuration instead of the table.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        look: LookArgs,
         /// Also measure the editor's window at this size (the smoke mode: window frame,
         /// drag updates per second, the frames after adding a light); needs a display.
         #[arg(long, value_parser = parse_size)]
@@ -132,6 +126,70 @@ enum Command {
         #[arg(long)]
         adapter: Option<String>,
     },
+}
+
+/// How a picture file is written.
+#[derive(clap::Args, Clone, Copy)]
+struct PictureArgs {
+    /// Bits per channel of a PNG: 8 or 16.
+    #[arg(long, default_value_t = 8)]
+    depth: u8,
+    /// Write an OpenEXR file in 32-bit float instead of half.
+    #[arg(long)]
+    float: bool,
+}
+
+/// The exposure and view transform, over the preset's own.
+#[derive(clap::Args, Clone, Copy, Default)]
+struct LookArgs {
+    /// Exposure in stops, −10 to +10 (default: the preset's).
+    #[arg(long, value_parser = parse_exposure, allow_hyphen_values = true)]
+    exposure: Option<f32>,
+    /// View transform: clamp, learnopengl, reinhard, aces, agx, neutral or false-colour
+    /// (default: the preset's).
+    #[arg(long, value_parser = parse_view_transform)]
+    view_transform: Option<ViewTransform>,
+}
+
+impl LookArgs {
+    /// `scene` with the exposure and transform asked for.
+    fn apply(self, mut scene: Scene) -> Scene {
+        if let Some(ev) = self.exposure {
+            scene.render.output.exposure_ev = ev;
+        }
+        if let Some(t) = self.view_transform {
+            scene.render.output.view_transform = t;
+        }
+        scene
+    }
+}
+
+/// Parses `--exposure`: stops within [`EXPOSURE_EV`].
+fn parse_exposure(s: &str) -> Result<f32, String> {
+    let ev: f32 = s
+        .parse()
+        .map_err(|_| format!("not a number of stops: {s}"))?;
+    match EXPOSURE_EV.problem(ev) {
+        Some(p) => Err(p),
+        None => Ok(ev),
+    }
+}
+
+/// Parses `--view-transform` by its command-line name.
+fn parse_view_transform(s: &str) -> Result<ViewTransform, String> {
+    ViewTransform::ALL
+        .into_iter()
+        .find(|t| {
+            t.cli_name().eq_ignore_ascii_case(s)
+                || (s == "false-color" && *t == ViewTransform::FalseColour)
+        })
+        .ok_or_else(|| {
+            let names: Vec<&str> = ViewTransform::ALL.iter().map(|t| t.cli_name()).collect();
+            format!(
+                "unknown view transform {s}; the transforms are {}",
+                names.join(", ")
+            )
+        })
 }
 
 /// Parses `--max-rmse`: a finite number of 8-bit steps, 0 or more.
@@ -238,11 +296,40 @@ fn check(presets: &[PathBuf]) -> ExitCode {
     }
 }
 
-fn reference(preset: &str, output: &Path, (width, height): (u32, u32), samples: u32) -> Result<()> {
+/// What `lightlab reference` and `lightlab render` were asked for.
+#[derive(clap::Args)]
+struct PictureJob {
+    /// A preset file, or the name of a built-in preset (learnopengl, desert, factory,
+    /// horror, biochemical_lab, many_lights).
+    preset: String,
+    /// The picture to write: *.png (after the view transform) or *.exr (scene-linear).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Frame size as WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600", value_parser = parse_size)]
+    size: (u32, u32),
+    #[command(flatten)]
+    picture: PictureArgs,
+    #[command(flatten)]
+    look: LookArgs,
+}
+
+impl PictureJob {
+    /// The kind of file to write and the preset with the look asked for.
+    fn prepare(&self) -> Result<(PictureKind, Scene, Option<PathBuf>)> {
+        let kind = PictureKind::for_path(&self.output, self.picture.depth, self.picture.float)
+            .map_err(anyhow::Error::msg)?;
+        let (scene, dir) = load_preset(&self.preset)?;
+        Ok((kind, self.look.apply(scene), dir))
+    }
+}
+
+fn reference(job: &PictureJob, samples: u32) -> Result<()> {
     if samples == 0 || samples > 64 {
         bail!("--samples must be between 1 and 64, got {samples}");
     }
-    let (scene, dir) = load_preset(preset)?;
+    let (kind, scene, dir) = job.prepare()?;
+    let (width, height) = job.size;
     let bar = progress_bar(u64::from(height), "reference");
     let start = std::time::Instant::now();
     let frame = lightlab::reference::render(
@@ -257,11 +344,12 @@ fn reference(preset: &str, output: &Path, (width, height): (u32, u32), samples: 
     )?;
     bar.finish_and_clear();
     let elapsed = start.elapsed();
-    lightlab::atomic_write::save_png(output, &frame.to_rgba8())
-        .with_context(|| format!("{}: cannot save the image", output.display()))?;
+    lightlab::export::save_reference(&frame, &job.output, kind)?;
     println!(
-        "{}: {width}×{height}, {samples}×{samples} samples per pixel, {:.2} s",
-        output.display(),
+        "{}: {width}×{height}, {samples}×{samples} samples per pixel, {}, {}, {:.2} s",
+        job.output.display(),
+        scene.render.output.describe(),
+        kind.describe(),
         elapsed.as_secs_f64()
     );
     Ok(())
@@ -288,14 +376,9 @@ impl log::Log for StderrLogger {
     fn flush(&self) {}
 }
 
-fn render(
-    preset: &str,
-    output: &Path,
-    (width, height): (u32, u32),
-    msaa: Option<u32>,
-    adapter: Option<&str>,
-) -> Result<()> {
-    let (scene, dir) = load_preset(preset)?;
+fn render(job: &PictureJob, msaa: Option<u32>, adapter: Option<&str>) -> Result<()> {
+    let (kind, scene, dir) = job.prepare()?;
+    let (width, height) = job.size;
     let start = std::time::Instant::now();
     let gpu = Gpu::new(adapter)?;
     let mut renderer = gpu.renderer();
@@ -320,12 +403,13 @@ fn render(
     } else {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let image = render_image(
+    lightlab::export::save_gpu(
         &mut renderer,
         &scene,
-        width,
-        height,
+        job.size,
         samples,
+        &job.output,
+        kind,
         &mut |done, _| {
             bar.set_position(u64::from(done));
         },
@@ -334,13 +418,17 @@ fn render(
     for problem in renderer.take_texture_problems() {
         eprintln!("warning: {problem}");
     }
-    let elapsed = start.elapsed();
-    lightlab::atomic_write::save_png(output, &image)
-        .with_context(|| format!("{}: cannot save the image", output.display()))?;
+    let samples = if kind == PictureKind::Png8 && !scene.render.output.is_linear() {
+        samples
+    } else {
+        lightlab::render::target::half_samples(samples)
+    };
     println!(
-        "{}: {width}×{height}, MSAA {samples}, {:.2} s on {}",
-        output.display(),
-        elapsed.as_secs_f64(),
+        "{}: {width}×{height}, MSAA {samples}, {}, {}, {:.2} s on {}",
+        job.output.display(),
+        scene.render.output.describe(),
+        kind.describe(),
+        start.elapsed().as_secs_f64(),
         describe(&gpu.info)
     );
     Ok(())
@@ -355,6 +443,7 @@ struct DiffArgs<'a> {
     size: (u32, u32),
     max_rmse: Option<f64>,
     samples: u32,
+    look: LookArgs,
     adapter: Option<&'a str>,
 }
 
@@ -414,10 +503,11 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
     let (width, height) = args.size;
     check_diff_args(args)?;
     // Both presets are read (and any problem of either reported) before anything renders.
-    let side_a = load_preset(args.a)?;
+    let with_look = |(scene, dir): (Scene, Option<PathBuf>)| (args.look.apply(scene), dir);
+    let side_a = with_look(load_preset(args.a)?);
     let side_b = args
         .b
-        .map(|b| load_preset(b).map(|side| (b, side)))
+        .map(|b| load_preset(b).map(|side| (b, with_look(side))))
         .transpose()?;
     let gpu = Gpu::new(args.adapter)?;
     println!("{width}×{height} on {}", describe(&gpu.info));
@@ -500,6 +590,18 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
     })
 }
 
+/// `lightlab diff`'s exit status: 0 within --max-rmse, 1 beyond it, 2 on an error.
+fn diff_exit(args: &DiffArgs<'_>) -> ExitCode {
+    match diff(args) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("error: {}", error_text(&e));
+            ExitCode::from(2)
+        }
+    }
+}
+
 /// What `lightlab bench` was asked for.
 struct BenchArgs<'a> {
     preset: &'a str,
@@ -507,6 +609,7 @@ struct BenchArgs<'a> {
     frames: u32,
     configs: &'a [String],
     json: bool,
+    look: LookArgs,
     window: Option<(u32, u32)>,
     adapter: Option<&'a str>,
 }
@@ -518,6 +621,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
         frames,
         configs: wanted,
         json,
+        look,
         window,
         adapter,
     } = *args;
@@ -525,6 +629,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
         bail!("--window needs a display (DISPLAY or WAYLAND_DISPLAY); on a server run under Xvfb");
     }
     let (scene, dir) = load_preset(preset)?;
+    let scene = look.apply(scene);
     let gpu = Gpu::new(adapter)?;
     let mut renderer = gpu.renderer();
     renderer.set_asset_dir(dir);
@@ -725,6 +830,7 @@ fn main() -> ExitCode {
             size,
             max_rmse,
             samples,
+            look,
             adapter,
         }) => {
             if b.is_none() && !reference {
@@ -741,30 +847,13 @@ fn main() -> ExitCode {
                 size,
                 max_rmse,
                 samples,
+                look,
                 adapter: adapter.as_deref(),
             };
-            return match diff(&args) {
-                Ok(true) => ExitCode::SUCCESS,
-                Ok(false) => ExitCode::from(1),
-                Err(e) => {
-                    eprintln!("error: {}", error_text(&e));
-                    ExitCode::from(2)
-                }
-            };
+            return diff_exit(&args);
         }
-        Some(Command::Reference {
-            preset,
-            output,
-            size,
-            samples,
-        }) => reference(&preset, &output, size, samples),
-        Some(Command::Render {
-            preset,
-            output,
-            size,
-            msaa,
-            adapter,
-        }) => render(&preset, &output, size, msaa, adapter.as_deref()),
+        Some(Command::Reference { job, samples }) => reference(&job, samples),
+        Some(Command::Render { job, msaa, adapter }) => render(&job, msaa, adapter.as_deref()),
         Some(Command::Report {
             preset,
             size,
@@ -778,6 +867,7 @@ fn main() -> ExitCode {
             frames,
             configs,
             json,
+            look,
             window,
             adapter,
         }) => bench(&BenchArgs {
@@ -786,6 +876,7 @@ fn main() -> ExitCode {
             frames,
             configs: &configs,
             json,
+            look,
             window,
             adapter: adapter.as_deref(),
         }),

@@ -9,8 +9,6 @@ use glam::DVec3;
 use image::RgbaImage;
 
 use super::ReferenceFrame;
-use crate::scene::OutputEncoding;
-use crate::texels::linear_to_srgb;
 
 /// Error statistics over a set of pixels, in 8-bit units.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -52,19 +50,10 @@ impl Region {
     }
 }
 
-/// The reference pixel `i` in the output encoding, 0..255 unquantised.
+/// The reference pixel `i` as stored (after the output pass), 0..255 unquantised.
 #[must_use]
 pub fn expected_8bit(frame: &ReferenceFrame, i: usize) -> DVec3 {
-    let c = frame.display[i].clamp(DVec3::ZERO, DVec3::ONE);
-    let c = match frame.encoding {
-        OutputEncoding::Classic => c,
-        OutputEncoding::GammaCorrect => DVec3::new(
-            linear_to_srgb(c.x),
-            linear_to_srgb(c.y),
-            linear_to_srgb(c.z),
-        ),
-    };
-    c * 255.0
+    frame.stored(i) * 255.0
 }
 
 /// Statistics of per-pixel channel errors given as (largest, sum, sum of squares) triples.

@@ -19,11 +19,11 @@ use rayon::prelude::*;
 
 use super::Materials;
 use super::shading::{Fragment, shade};
+use super::tonemap;
 use crate::cube::{face_normal, face_uv};
 use crate::lights::{Lights, SpecularParams, specular_params};
 use crate::raycast::{BoxKind, Hit, SceneBox, intersect_box, scene_boxes};
-use crate::scene::{OutputEncoding, Scene};
-use crate::texels::linear_to_srgb;
+use crate::scene::{Output, Scene};
 
 /// What a reference frame needs besides the scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,26 +57,45 @@ pub struct ReferenceFrame {
     /// True where the pixel is on or next to a silhouette or face boundary: its sub-samples,
     /// or the centres of its 8 neighbours, see another face.
     pub edge: Vec<bool>,
-    /// How `display` becomes bytes.
-    pub encoding: OutputEncoding,
+    /// How pixels become stored values: at Clamp and 0 EV `display` encoded, otherwise the
+    /// output pass ([`tonemap::output`]) on `radiance`.
+    pub output: Output,
 }
 
 impl ReferenceFrame {
-    /// The frame as 8-bit RGBA, rounded to nearest (sRGB-encoded in gamma-correct mode).
+    /// Pixel `i` as the target stores it, in [0, 1] unquantised (a byte is this × 255).
+    #[must_use]
+    pub fn stored(&self, i: usize) -> DVec3 {
+        stored(&self.output, self.radiance[i], self.display[i])
+    }
+
+    /// The frame as 8-bit RGBA, rounded to nearest.
     #[must_use]
     pub fn to_rgba8(&self) -> image::RgbaImage {
-        let encode = |c: f64| {
-            let c = c.clamp(0.0, 1.0);
-            let c = match self.encoding {
-                OutputEncoding::Classic => c,
-                OutputEncoding::GammaCorrect => linear_to_srgb(c),
-            };
-            (c * 255.0).round() as u8
-        };
         image::RgbaImage::from_fn(self.width, self.height, |x, y| {
-            let c = self.display[(y * self.width + x) as usize];
-            image::Rgba([encode(c.x), encode(c.y), encode(c.z), 255])
+            let c = self.stored((y * self.width + x) as usize) * 255.0;
+            let b = |v: f64| v.round() as u8;
+            image::Rgba([b(c.x), b(c.y), b(c.z), 255])
         })
+    }
+
+    /// The frame as 16-bit RGBA, rounded to nearest (the transformed picture, finer).
+    #[must_use]
+    pub fn to_rgba16(&self) -> image::ImageBuffer<image::Rgba<u16>, Vec<u16>> {
+        image::ImageBuffer::from_fn(self.width, self.height, |x, y| {
+            let c = self.stored((y * self.width + x) as usize) * 65535.0;
+            let b = |v: f64| v.round() as u16;
+            image::Rgba([b(c.x), b(c.y), b(c.z), u16::MAX])
+        })
+    }
+}
+
+/// A pixel as the target stores it, from its mean radiance and its mean clamped colour.
+fn stored(output: &Output, radiance: DVec3, display: DVec3) -> DVec3 {
+    if output.is_linear() {
+        tonemap::output(radiance, output)
+    } else {
+        tonemap::encode(display.clamp(DVec3::ZERO, DVec3::ONE), output.encoding)
     }
 }
 
@@ -305,20 +324,12 @@ impl Tracer<'_> {
         }
     }
 
-    /// The largest channel difference between two displayed colours, in 8-bit steps of the
-    /// output encoding.
-    fn steps_apart(&self, a: DVec3, b: DVec3) -> f64 {
-        let encode = |c: DVec3| match self.scene.render.output {
-            OutputEncoding::Classic => c * 255.0,
-            OutputEncoding::GammaCorrect => {
-                DVec3::new(
-                    linear_to_srgb(c.x),
-                    linear_to_srgb(c.y),
-                    linear_to_srgb(c.z),
-                ) * 255.0
-            }
-        };
-        (encode(a) - encode(b)).abs().max_element()
+    /// The largest channel difference between two pixels as stored, in 8-bit steps.
+    fn steps_apart(&self, a: &PixelRays, b: &PixelRays) -> f64 {
+        let out = &self.scene.render.output;
+        let a = stored(out, a.radiance, a.display);
+        let b = stored(out, b.radiance, b.display);
+        ((a - b) * 255.0).abs().max_element()
     }
 }
 
@@ -365,7 +376,7 @@ pub fn render_frame_refined_until(
                     let p = tracer.pixel(px, py, n, center_id);
                     let settled = refine.is_some_and(|r| {
                         let coarser = tracer.pixel(px, py, (n / 2).max(1), center_id);
-                        tracer.steps_apart(p.display, coarser.display) <= r.threshold
+                        tracer.steps_apart(&p, &coarser) <= r.threshold
                     });
                     (p, center_id, settled)
                 })
@@ -418,7 +429,7 @@ pub fn render_frame_refined_until(
         display: pixels.iter().map(|p| p.0.display).collect(),
         ids,
         edge,
-        encoding: scene.render.output,
+        output: scene.render.output,
     };
     Some(RefinedFrame {
         frame,

@@ -10,6 +10,7 @@ pub mod compare;
 pub mod frame;
 pub mod sampling;
 pub mod shading;
+pub mod tonemap;
 
 use std::path::Path;
 
@@ -19,7 +20,7 @@ pub use frame::{
 };
 use sampling::{MapSampler, TextureSampler};
 
-use crate::scene::{Map, OutputEncoding, Scene};
+use crate::scene::{Map, Scene};
 use crate::texels::{MipChain, TextureError, load_map};
 
 /// The material's maps, ready to sample.
@@ -36,7 +37,7 @@ pub struct Materials {
 impl Materials {
     /// Loads and mipmaps the scene's maps, decoded the way its output mode reads them.
     pub fn load(scene: &Scene, preset_dir: Option<&Path>) -> Result<Self, TextureError> {
-        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let srgb = scene.render.output.is_srgb();
         let sampler = |map: &Map| -> Result<MapSampler, TextureError> {
             Ok(match (map, load_map(map, preset_dir)?) {
                 (_, Some(image)) => {

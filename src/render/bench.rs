@@ -55,6 +55,32 @@ pub struct BenchResult {
     pub pipeline_build_ms: f64,
 }
 
+/// The scene-linear path (shaded into half float, then the output pass: AgX at +1 EV) at
+/// each size and with MSAA 4, beside the 8-bit path with MSAA 4.
+fn linear_configs(scene: &Scene, sizes: &[(u32, u32)], (w, h): (u32, u32)) -> Vec<BenchConfig> {
+    let config = |label: &str, scene: &Scene, size: (u32, u32), samples| BenchConfig {
+        label: label.into(),
+        scene: scene.clone(),
+        width: size.0,
+        height: size.1,
+        samples,
+        mode: ShaderMode::Specialized,
+        cull_and_sort: true,
+        edit_light: false,
+        target: TargetKind::Display,
+    };
+    let mut linear = scene.clone();
+    linear.render.output.view_transform = crate::scene::ViewTransform::Agx;
+    linear.render.output.exposure_ev = 1.0;
+    let mut out: Vec<BenchConfig> = sizes
+        .iter()
+        .map(|&sz| config("scene, float path (AgX +1 EV)", &linear, sz, 1))
+        .collect();
+    out.push(config("MSAA 4, 8-bit path", scene, (w, h), 4));
+    out.push(config("MSAA 4, float path (AgX +1 EV)", &linear, (w, h), 4));
+    out
+}
+
 /// `n` point lights spread through the classic scene's volume (a low-discrepancy pattern),
 /// coloured like the scene's first point light.
 #[must_use]
@@ -121,8 +147,8 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
             ShaderMode::Specialized,
         )
     });
-    // The targets a scene-linear frame could use, against the 8-bit one (1 sample: the float
-    // targets are single-sampled).
+    out.extend(linear_configs(scene, &sizes, (w, h)));
+    // The bare targets a scene-linear frame could use, against the 8-bit one (1 sample).
     for (kind, label) in [
         (TargetKind::Half, "scene into Rgba16Float"),
         (TargetKind::Float, "scene into Rgba32Float"),

@@ -198,11 +198,72 @@ pub fn render_image_in_tiles(
     side: u32,
     progress: &mut dyn FnMut(u32, u32),
 ) -> Result<RgbaImage, RenderError> {
-    let side = side.max(1);
-    let samples = renderer.supported_samples(samples);
-    let (cols, rows) = (width.div_ceil(side), height.div_ceil(side));
-    let full_aspect = f64::from(width) / f64::from(height);
-    let bytes = u64::from(width) * u64::from(height) * 4;
+    let buffer = image_buffer::<u8>(renderer, width, height, 4)?;
+    let mut out = RgbaImage::from_raw(width, height, buffer)
+        .ok_or_else(|| RenderError::WrongTarget("image buffer has the wrong size".into()))?;
+    for_each_tile(
+        renderer,
+        scene,
+        (width, height),
+        (samples, side),
+        progress,
+        &mut |r, t, x0, y0| {
+            let pixels = t.read_rgba8(r.device(), r.queue())?;
+            image::imageops::replace(&mut out, &pixels, i64::from(x0), i64::from(y0));
+            Ok(())
+        },
+    )?;
+    Ok(out)
+}
+
+/// The scene-linear frame of `scene` (what the float target holds before the output pass:
+/// mean radiance per pixel, RGB), in tiles like [`render_image_in_tiles`]; the exposure
+/// and view transform do not apply.
+pub fn render_linear_in_tiles(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    (width, height): (u32, u32),
+    samples: u32,
+    side: u32,
+    progress: &mut dyn FnMut(u32, u32),
+) -> Result<Vec<[f32; 3]>, RenderError> {
+    let mut out = image_buffer::<[f32; 3]>(renderer, width, height, 12)?;
+    let forced = renderer.linear.always;
+    renderer.linear.always = true;
+    let result = for_each_tile(
+        renderer,
+        scene,
+        (width, height),
+        (samples, side),
+        progress,
+        &mut |r, _, x0, y0| {
+            let linear = r
+                .linear_frame()
+                .ok_or_else(|| RenderError::WrongTarget("no float frame was drawn".into()))?;
+            let pixels = linear.read_f16(r.device(), r.queue())?;
+            let w = linear.width as usize;
+            for (row, line) in pixels.chunks(w).enumerate() {
+                let start = (y0 as usize + row) * width as usize + x0 as usize;
+                for (o, p) in out[start..start + w].iter_mut().zip(line) {
+                    *o = [p[0], p[1], p[2]];
+                }
+            }
+            Ok(())
+        },
+    );
+    renderer.linear.always = forced;
+    result.map(|()| out)
+}
+
+/// A zeroed buffer of `width`×`height` values of `bytes_per_pixel`, within the renderer's
+/// image budget.
+fn image_buffer<T: Clone + Default>(
+    renderer: &Renderer,
+    width: u32,
+    height: u32,
+    bytes_per_pixel: u64,
+) -> Result<Vec<T>, RenderError> {
+    let bytes = u64::from(width) * u64::from(height) * bytes_per_pixel;
     if bytes > renderer.image_budget_bytes {
         return Err(RenderError::TooLarge {
             width,
@@ -211,13 +272,32 @@ pub fn render_image_in_tiles(
             budget: renderer.image_budget_bytes,
         });
     }
-    let mut buffer: Vec<u8> = Vec::new();
+    let len = (bytes / std::mem::size_of::<T>().max(1) as u64) as usize;
+    let mut buffer: Vec<T> = Vec::new();
     buffer
-        .try_reserve_exact(bytes as usize)
+        .try_reserve_exact(len)
         .map_err(|e| RenderError::OutOfMemory(format!("a {width}×{height} image: {e}")))?;
-    buffer.resize(bytes as usize, 0);
-    let mut out = RgbaImage::from_raw(width, height, buffer)
-        .ok_or_else(|| RenderError::WrongTarget("image buffer has the wrong size".into()))?;
+    buffer.resize(len, T::default());
+    Ok(buffer)
+}
+
+/// What [`for_each_tile`] hands each tile to: the renderer, the tile's target, its corner.
+type TakeTile<'a> = dyn FnMut(&Renderer, &RenderTarget, u32, u32) -> Result<(), RenderError> + 'a;
+
+/// Draws `scene` tile by tile (at most `side`×`side` each, `samples` per pixel) and hands
+/// each tile's target and its corner to `take`.
+fn for_each_tile(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    (width, height): (u32, u32),
+    (samples, side): (u32, u32),
+    progress: &mut dyn FnMut(u32, u32),
+    take: &mut TakeTile<'_>,
+) -> Result<(), RenderError> {
+    let side = side.max(1);
+    let samples = renderer.supported_samples(samples);
+    let (cols, rows) = (width.div_ceil(side), height.div_ceil(side));
+    let full_aspect = f64::from(width) / f64::from(height);
     let mut target: Option<RenderTarget> = None;
     for row in 0..rows {
         for col in 0..cols {
@@ -253,12 +333,11 @@ pub fn render_image_in_tiles(
             if let Some(e) = pollster::block_on(scope.pop()) {
                 return Err(RenderError::OutOfMemory(format!("the GPU: {e}")));
             }
-            let pixels = t.read_rgba8(renderer.device(), renderer.queue())?;
-            image::imageops::replace(&mut out, &pixels, i64::from(x0), i64::from(y0));
+            take(renderer, t, x0, y0)?;
             progress(row * cols + col + 1, rows * cols);
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// A frame and what it cost: the median of `frames` timed renders (after one untimed, so

@@ -17,6 +17,7 @@ pub mod frame_timer;
 pub mod gpu_types;
 pub mod headless;
 pub mod light_lists;
+pub mod output;
 pub mod pipeline;
 pub mod reshade;
 pub mod resources;
@@ -138,6 +139,8 @@ pub struct Renderer {
     pub background_builds: bool,
     /// Passes drawn with the general shader while their own pipelines were built.
     pub fallback_passes: u64,
+    /// The scene-linear frame and whether every frame goes through it.
+    pub linear: output::Linear,
 }
 
 /// What a pass draws into: the colour format and samples, and whether it adds to what is
@@ -182,8 +185,8 @@ pub fn clear_colour(bg: [f32; 3], srgb: bool) -> wgpu::Color {
     }
 }
 
-/// Begins the scene's pass into `target`: colour cleared to `bg`, reversed depth cleared to
-/// the far plane (0).
+/// Begins the scene's pass into `target`: colour cleared to `bg` (its exact byte in a display
+/// target, the value itself in a float one), reversed depth cleared to the far plane (0).
 fn begin_scene_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     target: &'e RenderTarget,
@@ -192,6 +195,16 @@ fn begin_scene_pass<'e>(
     timestamps: Option<wgpu::RenderPassTimestampWrites<'e>>,
 ) -> wgpu::RenderPass<'e> {
     let (view, resolve) = target.attachment(srgb);
+    let clear = if target.kind == TargetKind::Display {
+        clear_colour(bg, srgb)
+    } else {
+        wgpu::Color {
+            r: f64::from(bg[0]),
+            g: f64::from(bg[1]),
+            b: f64::from(bg[2]),
+            a: 1.0,
+        }
+    };
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("lightlab scene pass"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -199,7 +212,7 @@ fn begin_scene_pass<'e>(
             depth_slice: None,
             resolve_target: resolve,
             ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(clear_colour(bg, srgb)),
+                load: wgpu::LoadOp::Clear(clear),
                 store: if resolve.is_some() {
                     wgpu::StoreOp::Discard
                 } else {
@@ -228,7 +241,7 @@ fn begin_scene_pass<'e>(
 #[must_use]
 pub fn cull_threshold(scene: &Scene) -> f64 {
     let step = f64::from(scene.render.light_cull_steps) / 255.0;
-    match scene.render.output {
+    match scene.render.output.encoding {
         OutputEncoding::Classic => step,
         OutputEncoding::GammaCorrect => step / 12.92,
     }
@@ -277,6 +290,7 @@ impl Renderer {
             reshade: reshade::Reshade::default(),
             background_builds: false,
             fallback_passes: 0,
+            linear: output::Linear::default(),
         }
     }
 
@@ -446,16 +460,27 @@ impl Renderer {
         Arc::clone(&self.res.pipelines().sources)
     }
 
-    /// The key a sanitized scene's frame into `target` uses.
+    /// The key a sanitized scene's frame into `target` uses (its float frame's format and
+    /// samples where it has one).
     fn pipeline_key(&self, scene: &Scene, target: &RenderTarget) -> PipelineKey {
-        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let srgb = scene.render.output.is_srgb();
+        let linear = (scene.render.output.is_linear() || self.linear.always)
+            && target.kind == TargetKind::Display;
+        let (format, samples) = if linear {
+            (
+                TargetKind::Half.format(srgb),
+                target::half_samples(target.samples),
+            )
+        } else {
+            (target.format(srgb), target.samples)
+        };
         PipelineKey {
             shader: ShaderKey {
                 probe: self.probe,
                 ..ShaderKey::for_scene(scene, self.mode)
             },
-            format: target.format(srgb),
-            samples: target.samples,
+            format,
+            samples,
             additive: false,
         }
     }
@@ -495,22 +520,71 @@ impl Renderer {
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) -> Result<FrameInfo, RenderError> {
         let scene = scene.sanitized();
-        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let srgb = scene.render.output.is_srgb();
         let aspect = full_aspect.unwrap_or(f64::from(target.width) / f64::from(target.height));
-        let plan = self.prepare(
-            &scene,
-            Shape {
-                format: target.format(srgb),
-                samples: target.samples,
-                additive: false,
-            },
-            aspect,
-            tile,
-        )?;
-        let mut pass = begin_scene_pass(encoder, target, srgb, scene.background, timestamps);
+        let linear = (scene.render.output.is_linear() || self.linear.always)
+            && target.kind == TargetKind::Display;
+        self.linear.used = linear;
+        if linear {
+            self.linear_frame_for(target);
+        }
+        let drawn = match (&self.linear.frame, linear) {
+            (Some(frame), true) => &frame.target,
+            _ => target,
+        };
+        let shape = Shape {
+            format: drawn.format(srgb),
+            samples: drawn.samples,
+            additive: false,
+        };
+        let plan = self.prepare(&scene, shape, aspect, tile)?;
+        let drawn = match (&self.linear.frame, linear) {
+            (Some(frame), true) => &frame.target,
+            _ => target,
+        };
+        let mut pass = begin_scene_pass(encoder, drawn, srgb, scene.background, timestamps);
         self.record(&mut pass, &plan, true);
         drop(pass);
+        if let (Some(frame), true) = (&self.linear.frame, linear) {
+            frame.encode_output(
+                &self.res.device,
+                &self.res.queue,
+                &self.res.output,
+                encoder,
+                target,
+                &scene.render.output,
+            );
+        }
         Ok(plan.info)
+    }
+
+    /// Makes the float frame fit `target` (a new one when its size or samples changed).
+    fn linear_frame_for(&mut self, target: &RenderTarget) {
+        let fits = self
+            .linear
+            .frame
+            .as_ref()
+            .is_some_and(|f| f.fits(target.width, target.height, target.samples));
+        if !fits {
+            self.linear.frame = Some(output::LinearFrame::new(
+                &self.res.device,
+                &self.res.output,
+                target.width,
+                target.height,
+                target.samples,
+            ));
+        }
+    }
+
+    /// The scene-linear frame of the last [`Self::render`] or [`Self::encode`], where it went
+    /// through one (a scene not at Clamp and 0 EV, or [`output::Linear::always`]).
+    #[must_use]
+    pub fn linear_frame(&self) -> Option<&RenderTarget> {
+        self.linear
+            .frame
+            .as_ref()
+            .filter(|_| self.linear.used)
+            .map(|f| &f.target)
     }
 
     /// Converts a sanitized scene for one pass into a target of `shape` and uploads its
@@ -524,7 +598,7 @@ impl Renderer {
         tile: DMat4,
     ) -> Result<Plan, RenderError> {
         let start = Instant::now();
-        let srgb = scene.render.output == OutputEncoding::GammaCorrect;
+        let srgb = scene.render.output.is_srgb();
         let mut key = PipelineKey {
             shader: ShaderKey {
                 probe: self.probe,

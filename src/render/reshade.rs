@@ -18,7 +18,7 @@ use glam::{DMat4, DVec3};
 use super::target::DEPTH_FORMAT;
 use super::{FrameInfo, RenderError, RenderTarget, Renderer, Shape, TargetKind, wgpu};
 use crate::render::shader::{Probe, ShaderMode};
-use crate::scene::{DebugView, Map, OutputEncoding, Scene};
+use crate::scene::{DebugView, Map, Scene};
 
 /// Which light is edited.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -170,7 +170,10 @@ impl Renderer {
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
         let s = scene.sanitized();
+        // A scene-linear frame is drawn whole: its base would have to be the float frame.
         let eligible = target.kind == TargetKind::Display
+            && !s.render.output.is_linear()
+            && !self.linear.always
             && self.mode == ShaderMode::Specialized
             && self.probe == Probe::Color
             && s.render.debug_view == DebugView::Full;
@@ -180,7 +183,7 @@ impl Renderer {
             self.reshade.cache = None;
             return self.render_full(&s, target);
         }
-        let srgb = s.render.output == OutputEncoding::GammaCorrect;
+        let srgb = s.render.output.is_srgb();
         let format = target.format(srgb);
         let same_target = |k: &BaseKey| {
             (k.width, k.height, k.samples, k.format)
@@ -250,7 +253,7 @@ impl Renderer {
             return true;
         }
         let s = scene.sanitized();
-        let format = TargetKind::Display.format(s.render.output == OutputEncoding::GammaCorrect);
+        let format = TargetKind::Display.format(s.render.output.is_srgb());
         let key = |scene: &Scene, additive| super::PipelineKey {
             shader: super::ShaderKey {
                 probe: self.probe,
@@ -411,7 +414,7 @@ impl Renderer {
             self.res
                 .pipelines()
                 .cubes(&self.res.device, format, target.samples, false)?;
-        let srgb = s.render.output == OutputEncoding::GammaCorrect;
+        let srgb = s.render.output.is_srgb();
         let Some(cache) = &self.reshade.cache else {
             return Err(RenderError::NoFrame);
         };

@@ -33,6 +33,8 @@ pub struct Resources {
     background: Mutex<Background>,
     /// Where the driver compiles at the first draw: the private device that draws first.
     warmer: Mutex<Option<Warmer>>,
+    /// The output pass of scene-linear frames.
+    pub(crate) output: super::output::OutputPipelines,
 }
 
 /// A lock that a panic elsewhere did not make unusable (the caches stay consistent: every
@@ -72,6 +74,7 @@ impl Resources {
             textures: Mutex::new(TextureCache::default()),
             background: Mutex::new(Background::default()),
             warmer: Mutex::new(None),
+            output: super::output::OutputPipelines::new(&device),
             device,
             queue,
             sample_counts,

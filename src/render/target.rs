@@ -5,7 +5,8 @@
 //! with the same sample count. Display targets are `Rgba8Unorm` with an `Rgba8UnormSrgb`
 //! view of the same memory: the classic look writes through the plain view, gamma-correct
 //! output through the sRGB one, and egui shows the bytes either way. Float targets
-//! (`Rgba32Float`, single-sampled) hold unclamped values for the NaN/Inf hunts.
+//! (`Rgba32Float`, single-sampled) hold unclamped values for the NaN/Inf hunts; half-float
+//! targets (`Rgba16Float`, 1 or 4 samples) hold the scene-linear frame of `render::output`.
 
 use image::RgbaImage;
 
@@ -19,8 +20,8 @@ pub enum TargetKind {
     Display,
     /// 32-bit float RGBA, unclamped (single-sampled only).
     Float,
-    /// 16-bit float RGBA, unclamped (single-sampled only): the half-float target a
-    /// scene-linear frame would use, measured by `bench` against the others.
+    /// 16-bit float RGBA, unclamped, 1 or 4 samples (the counts WebGPU guarantees for it):
+    /// the scene-linear frame.
     Half,
 }
 
@@ -58,6 +59,13 @@ pub struct RenderTarget {
     msaa_texture: Option<wgpu::Texture>,
     msaa: Option<(wgpu::TextureView, Option<wgpu::TextureView>)>,
     depth: wgpu::TextureView,
+}
+
+/// The samples a half-float target has for `requested`: 4 from 4 up, else 1 (WebGPU
+/// guarantees only these for `Rgba16Float`).
+#[must_use]
+pub const fn half_samples(requested: u32) -> u32 {
+    if requested >= 4 { 4 } else { 1 }
 }
 
 /// The depth format of every target.
@@ -105,11 +113,11 @@ impl RenderTarget {
             TargetKind::Float => (wgpu::TextureFormat::Rgba32Float, &[]),
             TargetKind::Half => (wgpu::TextureFormat::Rgba16Float, &[]),
         };
-        // The float targets are single-sampled.
-        let samples = if kind == TargetKind::Display {
-            samples.max(1)
-        } else {
-            1
+        // The f32 targets are single-sampled; half float has 4 samples or 1.
+        let samples = match kind {
+            TargetKind::Display => samples.max(1),
+            TargetKind::Half => half_samples(samples),
+            TargetKind::Float => 1,
         };
         let size = wgpu::Extent3d {
             width: width.max(1),
@@ -298,6 +306,28 @@ impl RenderTarget {
             .ok_or_else(|| RenderError::WrongTarget("the read-back has the wrong size".into()))
     }
 
+    /// Reads a half-float target back as f32 RGBA per pixel, row by row (exactly: every half
+    /// is an f32).
+    pub fn read_f16(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Vec<[f32; 4]>, RenderError> {
+        if self.kind != TargetKind::Half {
+            return Err(RenderError::WrongTarget(
+                "read_f16 needs a half-float target".into(),
+            ));
+        }
+        let bytes = self.read_bytes(device, queue, 8)?;
+        Ok(bytes
+            .chunks_exact(8)
+            .map(|c| {
+                let f = |i: usize| half_to_f32(u16::from_le_bytes([c[i], c[i + 1]]));
+                [f(0), f(2), f(4), f(6)]
+            })
+            .collect())
+    }
+
     /// Reads a float target back: RGBA f32 per pixel, row by row.
     pub fn read_f32(
         &self,
@@ -317,5 +347,35 @@ impl RenderTarget {
                 [f(0), f(4), f(8), f(12)]
             })
             .collect())
+    }
+}
+
+/// An IEEE 754 binary16 value as f32 (exact).
+#[must_use]
+pub fn half_to_f32(h: u16) -> f32 {
+    let sign = if h & 0x8000 == 0 { 1.0 } else { -1.0 };
+    let exp = i32::from((h >> 10) & 0x1f);
+    let mant = f32::from(h & 0x3ff);
+    sign * match exp {
+        0 => mant * (2f32).powi(-24),
+        31 if mant == 0.0 => f32::INFINITY,
+        31 => f32::NAN,
+        e => (1.0 + mant / 1024.0) * (2f32).powi(e - 15),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::half_to_f32;
+
+    #[test]
+    fn halves_convert_exactly() {
+        assert_eq!(half_to_f32(0x3c00), 1.0);
+        assert_eq!(half_to_f32(0xc000), -2.0);
+        assert_eq!(half_to_f32(0x7bff), 65504.0);
+        assert_eq!(half_to_f32(0x0001), 2f32.powi(-24));
+        assert_eq!(half_to_f32(0x3555), 0.333_251_95);
+        assert!(half_to_f32(0x7c00).is_infinite());
+        assert!(half_to_f32(0x7e00).is_nan());
     }
 }

@@ -177,7 +177,7 @@ impl Warmer {
         for &samples in &counts {
             for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
                 let mut scene = crate::scene::preset::default_scene();
-                scene.render.output = output;
+                scene.render.output.encoding = output;
                 let job = Job {
                     scene,
                     dir: None,
@@ -319,7 +319,7 @@ impl Renderer {
                 let mut r = self.sibling();
                 r.mode = ShaderMode::General;
                 let mut s = scene.clone();
-                s.render.output = output;
+                s.render.output.encoding = output;
                 let _ = r.render(&s, &target);
                 primed.insert(key);
                 return true;

@@ -164,7 +164,7 @@ impl Spec {
     fn scene(&self, scene: &Scene) -> Scene {
         Scene {
             render: crate::scene::RenderOptions {
-                output: self.output,
+                output: self.output.into(),
                 light_cull_steps: self.cull_steps.unwrap_or(scene.render.light_cull_steps),
                 ..scene.render.clone()
             },
@@ -283,7 +283,7 @@ fn reference_frames(
     for (k, output) in encodings.into_iter().enumerate() {
         let s = Scene {
             render: crate::scene::RenderOptions {
-                output,
+                output: output.into(),
                 ..scene.render.clone()
             },
             ..scene.clone()

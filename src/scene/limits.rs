@@ -127,7 +127,7 @@ pub struct Field {
 }
 
 /// Every scalar field with a limit of its own, and one field of each shared bound.
-pub const FIELDS: [Field; 19] = {
+pub const FIELDS: [Field; 21] = {
     use super::{
         ATTENUATION_TERM, BACKGROUND, COORDINATE, FAR, FLAT_COLOR, FOV_DEG, INNER_CUTOFF_DEG,
         LIGHT_COLOR, MOUSE_SENSITIVITY, MOVE_SPEED, NEAR, OUTER_CUTOFF_DEG, PITCH_DEG, SHININESS,
@@ -154,6 +154,12 @@ pub const FIELDS: [Field; 19] = {
             true,
             |s| &mut s.render.light_cull_steps,
         ),
+        field("render.output.exposure_ev", super::EXPOSURE_EV, true, |s| {
+            &mut s.render.output.exposure_ev
+        }),
+        field("render.output.white", super::WHITE_POINT, true, |s| {
+            &mut s.render.output.white
+        }),
         field("camera.pitch_deg", PITCH_DEG, true, |s| {
             &mut s.camera.pitch_deg
         }),

@@ -7,12 +7,15 @@
 //! linear, quadratic, ambient, … }`, `SpotLight { …, cut_off_deg, outer_cut_off_deg }`),
 //! under the keys `dir_light`, `point_lights` and `spot_lights`, and no names or enable flags.
 //! Version 1 groups the colours (`colors`) and the terms (`attenuation`) and names every light.
+//! Version 2 makes `render.output` a struct: the encoding (version 1's whole `output`), the
+//! exposure and the view transform.
 
 use serde::Deserialize;
 
 use super::{
-    Attenuation, Camera, DirectionalLight, LightColors, Material, Object, PointLight,
-    RenderOptions, Scene, SpotLight,
+    Attenuation, Camera, DebugView, DirectionalLight, LIGHT_CULL_STEPS, LightColors, Material,
+    Object, Output, OutputEncoding, PointLight, RenderOptions, Scene, ShadingModel, SpecularGate,
+    SpotLight,
 };
 
 /// Version 0's directional light.
@@ -114,11 +117,11 @@ pub(super) struct SceneV0 {
     spot_lights: Vec<SpotLightV0>,
     objects: Vec<Object>,
     background: Option<[f32; 3]>,
-    render: RenderOptions,
+    render: RenderOptionsV1,
 }
 
 /// The one step from version 0 to version 1: group colours and terms, name the lights.
-pub(super) fn v0_to_v1(old: SceneV0) -> Scene {
+pub(super) fn v0_to_v1(old: SceneV0) -> SceneV1 {
     let SceneV0 {
         version: _,
         description,
@@ -136,7 +139,7 @@ pub(super) fn v0_to_v1(old: SceneV0) -> Scene {
         diffuse,
         specular,
     };
-    Scene {
+    SceneV1 {
         version: 1,
         description,
         camera,
@@ -179,5 +182,104 @@ pub(super) fn v0_to_v1(old: SceneV0) -> Scene {
         objects,
         background: background.unwrap_or([0.1; 3]),
         render,
+    }
+}
+
+/// Version 1's render options: `output` was the encoding alone.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields, rename = "RenderOptions")]
+pub(super) struct RenderOptionsV1 {
+    shading: ShadingModel,
+    specular_gate: SpecularGate,
+    output: OutputEncoding,
+    msaa: u32,
+    debug_view: DebugView,
+    show_light_cubes: bool,
+    light_cull_steps: f32,
+}
+
+impl Default for RenderOptionsV1 {
+    fn default() -> Self {
+        let r = RenderOptions::default();
+        Self {
+            shading: r.shading,
+            specular_gate: r.specular_gate,
+            output: r.output.encoding,
+            msaa: r.msaa,
+            debug_view: r.debug_view,
+            show_light_cubes: r.show_light_cubes,
+            light_cull_steps: LIGHT_CULL_STEPS.default,
+        }
+    }
+}
+
+/// A version 1 preset: today's scene but for its render options.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields, rename = "Scene")]
+pub(super) struct SceneV1 {
+    version: u32,
+    description: String,
+    camera: Camera,
+    material: Material,
+    directional_light: Option<DirectionalLight>,
+    point_lights: Vec<PointLight>,
+    spot_lights: Vec<SpotLight>,
+    objects: Vec<Object>,
+    background: [f32; 3],
+    render: RenderOptionsV1,
+}
+
+impl Default for SceneV1 {
+    fn default() -> Self {
+        let s = Scene::default();
+        Self {
+            version: 1,
+            description: s.description,
+            camera: s.camera,
+            material: s.material,
+            directional_light: s.directional_light,
+            point_lights: s.point_lights,
+            spot_lights: s.spot_lights,
+            objects: s.objects,
+            background: s.background,
+            render: RenderOptionsV1::default(),
+        }
+    }
+}
+
+/// The one step from version 1 to version 2: the encoding becomes `output.encoding`, at Clamp
+/// and 0 EV (the picture version 1 drew).
+pub(super) fn v1_to_v2(old: SceneV1) -> Scene {
+    let SceneV1 {
+        version: _,
+        description,
+        camera,
+        material,
+        directional_light,
+        point_lights,
+        spot_lights,
+        objects,
+        background,
+        render,
+    } = old;
+    Scene {
+        version: 2,
+        description,
+        camera,
+        material,
+        directional_light,
+        point_lights,
+        spot_lights,
+        objects,
+        background,
+        render: RenderOptions {
+            shading: render.shading,
+            specular_gate: render.specular_gate,
+            output: Output::from(render.output),
+            msaa: render.msaa,
+            debug_view: render.debug_view,
+            show_light_cubes: render.show_light_cubes,
+            light_cull_steps: render.light_cull_steps,
+        },
     }
 }

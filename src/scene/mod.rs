@@ -13,6 +13,7 @@ mod light;
 pub mod limits;
 mod material;
 mod migrate;
+mod output;
 pub mod preset;
 mod sanitize;
 pub mod validate;
@@ -27,12 +28,13 @@ pub use light::{
 };
 pub use limits::{Bound, Limit};
 pub use material::{BuiltinTexture, Map, MapSlot, Material, SHININESS};
+pub use output::{EXPOSURE_EV, Output, OutputEncoding, ViewTransform, WHITE_POINT};
 
 use glam::{DMat4, DVec3, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 /// The preset format's version that this build writes.
-pub const SCENE_VERSION: u32 = 1;
+pub const SCENE_VERSION: u32 = 2;
 /// The most point lights a scene may hold (the shader's uniform array size).
 pub const MAX_POINT_LIGHTS: usize = 128;
 /// The most spotlights a scene may hold.
@@ -144,16 +146,6 @@ pub enum SpecularGate {
     FacingLight,
 }
 
-/// How shading values become stored pixels.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum OutputEncoding {
-    /// The classic look: textures read as plain 8-bit, results written with no gamma.
-    #[default]
-    Classic,
-    /// Textures decoded from sRGB, lighting in linear light, results encoded to sRGB.
-    GammaCorrect,
-}
-
 /// Which part of the shading is shown.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum DebugView {
@@ -209,8 +201,8 @@ pub struct RenderOptions {
     pub shading: ShadingModel,
     /// Classic or gated specular. Default classic.
     pub specular_gate: SpecularGate,
-    /// Classic or gamma-correct output. Default classic.
-    pub output: OutputEncoding,
+    /// The encoding, exposure and view transform. Default classic, 0 EV, Clamp.
+    pub output: Output,
     /// Samples per pixel, one of [`MSAA_COUNTS`] (the adapter may offer fewer: then the
     /// largest it offers below this). Default 4.
     pub msaa: u32,
@@ -244,7 +236,7 @@ impl Default for RenderOptions {
         Self {
             shading: ShadingModel::Phong,
             specular_gate: SpecularGate::Classic,
-            output: OutputEncoding::Classic,
+            output: Output::default(),
             msaa: 4,
             debug_view: DebugView::Full,
             show_light_cubes: true,

@@ -204,10 +204,15 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, PresetError> {
             found: probe.version,
         });
     }
-    let scene: Scene = if probe.version == 0 {
-        let old: super::migrate::SceneV0 =
-            options.from_str(text).map_err(|e| syntax_error(path, &e))?;
-        super::migrate::v0_to_v1(old)
+    let scene: Scene = if probe.version <= 1 {
+        let v1 = if probe.version == 0 {
+            let old: super::migrate::SceneV0 =
+                options.from_str(text).map_err(|e| syntax_error(path, &e))?;
+            super::migrate::v0_to_v1(old)
+        } else {
+            options.from_str(text).map_err(|e| syntax_error(path, &e))?
+        };
+        super::migrate::v1_to_v2(v1)
     } else {
         options.from_str(text).map_err(|e| syntax_error(path, &e))?
     };

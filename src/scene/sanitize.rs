@@ -96,6 +96,9 @@ impl Scene {
         }
         s.background = color(s.background);
         s.render.light_cull_steps = super::LIGHT_CULL_STEPS.sanitize(s.render.light_cull_steps);
+        let out = &mut s.render.output;
+        out.exposure_ev = super::EXPOSURE_EV.sanitize(out.exposure_ev);
+        out.white = super::WHITE_POINT.sanitize(out.white);
         s
     }
 }

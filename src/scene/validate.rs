@@ -242,6 +242,16 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
         scene.render.light_cull_steps,
         &super::LIGHT_CULL_STEPS,
     );
+    c.limit(
+        "render.output.exposure_ev",
+        scene.render.output.exposure_ev,
+        &super::EXPOSURE_EV,
+    );
+    c.limit(
+        "render.output.white",
+        scene.render.output.white,
+        &super::WHITE_POINT,
+    );
     let msaa = scene.render.msaa;
     if !MSAA_COUNTS.contains(&msaa) {
         c.fail(

@@ -189,7 +189,7 @@ fn version_0_presets_migrate_and_newer_ones_are_refused() {
     let before = std::fs::read(&old).expect("read");
     let scene = preset::load(&old).expect("version 0 migrates");
     let classic = Scene::classic();
-    assert_eq!(scene.version, 1);
+    assert_eq!(scene.version, lightlab::scene::SCENE_VERSION);
     assert_eq!(
         scene.directional_light.as_ref().map(|d| d.colors),
         classic.directional_light.as_ref().map(|d| d.colors)
@@ -214,7 +214,7 @@ fn version_0_presets_migrate_and_newer_ones_are_refused() {
     assert!(
         std::fs::read_to_string(&new)
             .expect("read")
-            .contains("version: 1,")
+            .contains("version: 2,")
     );
     assert_eq!(preset::load(&new).expect("reload"), scene);
 

@@ -88,7 +88,7 @@ fn flat_textures_match_to_one_step() {
     flat.material.diffuse_map = Map::Flat([0.8, 0.6, 0.4]);
     flat.material.specular_map = Map::Flat([0.5; 3]);
     let mut gamma = scene.clone();
-    gamma.render.output = OutputEncoding::GammaCorrect;
+    gamma.render.output.encoding = OutputEncoding::GammaCorrect;
     for (name, s) in [
         ("flat-1x1", &scene),
         ("flat-uniform", &flat),
@@ -410,7 +410,7 @@ fn light_culling_stays_within_a_step_of_the_unculled_frame() {
     for preset in &BUILTIN_PRESETS {
         for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
             let mut scene = preset.scene().expect("parses");
-            scene.render.output = output;
+            scene.render.output.encoding = output;
             let culled = gpu_frame(&mut shared, &scene, w, h, 1);
             scene.render.light_cull_steps = 0.0;
             let unculled = gpu_frame(&mut shared, &scene, w, h, 1);
@@ -633,7 +633,7 @@ fn the_background_is_the_references_byte_even_on_a_tie() {
             scene.objects.clear();
             scene.point_lights.clear();
             scene.background = bg;
-            scene.render.output = output;
+            scene.render.output.encoding = output;
             let reference = reference_frame(&scene, 64, 64, 1).to_rgba8();
             let actual = gpu_frame(&mut shared, &scene, 64, 64, 1);
             assert_eq!(

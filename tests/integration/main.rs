@@ -13,4 +13,5 @@ mod presets;
 mod reference;
 mod report;
 mod shaders;
+mod view_transforms;
 mod window;

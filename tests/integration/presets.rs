@@ -55,6 +55,43 @@ fn defaults_may_be_left_out() {
 }
 
 #[test]
+fn version_1_output_becomes_the_encoding_at_clamp_and_0_ev() {
+    let old = "(version: 1, render: (output: GammaCorrect, msaa: 8))";
+    let scene = preset::parse(old, Path::new("old.ron")).expect("parses");
+    assert_eq!(scene.version, lightlab::scene::SCENE_VERSION);
+    let out = scene.render.output;
+    assert_eq!(out.encoding, lightlab::scene::OutputEncoding::GammaCorrect);
+    assert_eq!(out.view_transform, lightlab::scene::ViewTransform::Clamp);
+    assert_eq!(out.exposure_ev, 0.0);
+    assert!(!out.is_linear());
+    assert_eq!(scene.render.msaa, 8);
+    // Version 2 states all three; a version 1 `output` in a version 2 file is an error
+    // naming the field.
+    let v2 = "(version: 2, render: (output: (encoding: Classic, exposure_ev: 1.5, view_transform: Agx)))";
+    let scene = preset::parse(v2, Path::new("new.ron")).expect("parses");
+    assert_eq!(scene.render.output.exposure_ev, 1.5);
+    assert_eq!(
+        scene.render.output.view_transform,
+        lightlab::scene::ViewTransform::Agx
+    );
+    let err = preset::parse(
+        "(version: 2, render: (output: Classic))",
+        Path::new("mixed.ron"),
+    )
+    .expect_err("a bare encoding is version 1's");
+    assert!(err.to_string().contains("mixed.ron:1:"), "{err}");
+    let err = preset::parse(
+        "(render: (output: (exposure_ev: 11.0)))",
+        Path::new("bright.ron"),
+    )
+    .expect_err("out of range");
+    assert!(
+        err.to_string().contains("render.output.exposure_ev"),
+        "{err}"
+    );
+}
+
+#[test]
 fn empty_light_sections_are_not_written() {
     let text = preset::to_ron(&Scene::default());
     assert!(!text.contains("point_lights"));
@@ -202,7 +239,7 @@ fn broken_presets_give_precise_messages() {
         let one = "(position: (0.0, 0.0, 0.0)),";
         format!("(point_lights: [{}])", one.repeat(129))
     };
-    let unknown_field = classic_with("    version: 1,\n", "    version: 1,\n    colour: 3,\n");
+    let unknown_field = classic_with("    version: 2,\n", "    version: 2,\n    colour: 3,\n");
     let unknown_line = line_of(&unknown_field, "colour: 3");
     let wrong_type = classic_with("shininess: 32.0", "shininess: \"shiny\"");
     let wrong_type_line = line_of(&wrong_type, "shiny");

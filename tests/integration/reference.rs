@@ -169,7 +169,7 @@ fn the_adaptive_reference_matches_the_full_one() {
     use lightlab::scene::OutputEncoding;
     let never = std::sync::atomic::AtomicBool::new(false);
     let mut gamma = default_scene();
-    gamma.render.output = OutputEncoding::GammaCorrect;
+    gamma.render.output.encoding = OutputEncoding::GammaCorrect;
     let horror = lightlab::scene::preset::builtin("horror")
         .expect("built in")
         .scene()

@@ -57,7 +57,7 @@ pub fn tool(
                 let scene = editor.scene();
                 let key = v.renderer.shader_key(scene);
                 let samples = v.renderer.supported_samples(scene.render.msaa);
-                let target = format!("{:?} output, MSAA {samples}", scene.render.output);
+                let target = format!("{:?} output, MSAA {samples}", scene.render.output.encoding);
                 shader_view.ui(ui, key, &v.renderer.shader_sources(), &target);
             }
             None => {

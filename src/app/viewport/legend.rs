@@ -1,11 +1,17 @@
-//! The attenuation view's legend: a colour bar in a strip of its own beside the viewport's
-//! right edge (the frame narrows by [`STRIP`] while it shows), with the Σ F_att each colour
-//! stands for. The colours come from the reference's `false_color` and
-//! the shader's mapping (log10(Σ F_att) / 2 + 0.5: 0.1 and less is blue, 10 and more is red), encoded
-//! as the frame is (sRGB in gamma-correct output), so the bar shows the frame's own colours.
+//! The false-colour legends: a colour bar in a strip of its own beside the viewport's right
+//! edge (the frame narrows by [`STRIP`] while it shows).
+//!
+//! - The attenuation view's: the Σ F_att each colour stands for. The colours come from the
+//!   reference's `false_color` and the shader's mapping (log10(Σ F_att) / 2 + 0.5: 0.1 and
+//!   less is blue, 10 and more is red), encoded as the frame is (sRGB in gamma-correct
+//!   output), so the bar shows the frame's own colours.
+//! - The False colour view transform's: its bands of stops from middle grey
+//!   (`reference::tonemap::FALSE_COLOUR_BANDS`), written as they are in either encoding. It
+//!   wins where both would show: the transform is the frame's last step.
 
 use crate::reference::shading::false_color;
-use crate::scene::{DebugView, OutputEncoding, Scene};
+use crate::reference::tonemap::{FALSE_COLOUR_BANDS, MIDDLE_GREY, false_colour};
+use crate::scene::{DebugView, Scene, ViewTransform};
 
 /// The values the bar labels, from the top.
 pub const TICKS: [f64; 5] = [10.0, 3.0, 1.0, 0.3, 0.1];
@@ -13,10 +19,32 @@ pub const TICKS: [f64; 5] = [10.0, 3.0, 1.0, 0.3, 0.1];
 /// The width of the legend's strip beside the viewport (points).
 pub const STRIP: f32 = 84.0;
 
-/// Whether `scene` shows the legend (and the viewport leaves it its strip).
+/// Whether `scene` shows a legend (and the viewport leaves it its strip).
 #[must_use]
 pub fn shown(scene: &Scene) -> bool {
-    scene.render.debug_view == DebugView::Attenuation
+    scene.render.debug_view == DebugView::Attenuation || shows_stops(scene)
+}
+
+/// Whether `scene`'s legend is the False colour transform's.
+fn shows_stops(scene: &Scene) -> bool {
+    scene.render.output.view_transform == ViewTransform::FalseColour
+}
+
+/// The stops the False colour bar spans, bottom to top.
+pub const STOPS: (f64, f64) = (-12.0, 8.5);
+
+/// The stops from middle grey at bar position `t` of the False colour legend.
+#[must_use]
+pub fn stops_at(t: f64) -> f64 {
+    STOPS.0 + t * (STOPS.1 - STOPS.0)
+}
+
+/// The False colour band colour at bar position `t`, as the frame shows it.
+#[must_use]
+pub fn band_colour_at(t: f64) -> egui::Color32 {
+    let c = false_colour(glam::DVec3::splat(MIDDLE_GREY * stops_at(t).exp2()));
+    let b = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    egui::Color32::from_rgb(b(c.x), b(c.y), b(c.z))
 }
 
 /// The bar's rectangle beside a viewport of `rect` (points): in the strip at its right.
@@ -40,7 +68,7 @@ pub fn position(value: f64) -> f64 {
 pub fn colour_at(scene: &Scene, t: f64) -> egui::Color32 {
     let c = false_color(t);
     let encode = |v: f64| {
-        let v = if scene.render.output == OutputEncoding::GammaCorrect {
+        let v = if scene.render.output.is_srgb() {
             crate::texels::linear_to_srgb(v)
         } else {
             v
@@ -50,8 +78,24 @@ pub fn colour_at(scene: &Scene, t: f64) -> egui::Color32 {
     egui::Color32::from_rgb(encode(c.x), encode(c.y), encode(c.z))
 }
 
-/// Paints the legend when `scene` shows the attenuation view.
+/// Paints the legend `scene` shows, if any.
 pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
+    if shows_stops(scene) {
+        let at = |s: f64| (s - STOPS.0) / (STOPS.1 - STOPS.0);
+        // The grey band (±0.5) is labelled at its middle; the top edge is where it clips.
+        let last = FALSE_COLOUR_BANDS[FALSE_COLOUR_BANDS.len() - 1].0;
+        let mut ticks: Vec<(f64, String)> = FALSE_COLOUR_BANDS
+            .iter()
+            .filter(|(edge, _)| edge.abs() != 0.5)
+            .map(|&(edge, _)| {
+                let clip = if edge == last { " clip" } else { "" };
+                (at(edge), format!("{edge:+}{clip}"))
+            })
+            .collect();
+        ticks.push((at(0.0), " 0 grey".to_owned()));
+        paint_bar(painter, bar_rect(rect), band_colour_at, &ticks, "EV vs 18 %");
+        return;
+    }
     if !shown(scene) {
         return;
     }

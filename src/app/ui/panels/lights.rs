@@ -32,7 +32,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
     let selection = doc.selection();
     list_ui(ui, &mut scene, selection, actions);
     ui.separator();
-    let encoding = scene.render.output;
+    let encoding = scene.render.output.encoding;
     if selection.len() > 1 {
         let mixed = shared_edit::mixed(original, selection);
         let differs = if mixed.is_empty() {

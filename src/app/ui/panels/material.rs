@@ -127,7 +127,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Ve
     let mut scene = original.clone();
     let dir = doc.asset_dir();
     ui.heading("Material");
-    let encoding = scene.render.output;
+    let encoding = scene.render.output.encoding;
     for slot in MapSlot::ALL {
         let map = slot.get_mut(&mut scene.material);
         ui.push_id(slot.label(), |ui| {

@@ -7,8 +7,8 @@ use crate::app::action::{Action, CameraControl, CameraMode, MouseScheme};
 use crate::app::document::Document;
 use crate::app::ui::widgets::{color_row, grid, note, push_edit, row, slider, wide_slider};
 use crate::scene::{
-    BACKGROUND, Camera, DebugView, FOV_DEG, LIGHT_CULL_STEPS, MOVE_SPEED, OutputEncoding,
-    ShadingModel, SpecularGate,
+    BACKGROUND, Camera, DebugView, EXPOSURE_EV, FOV_DEG, LIGHT_CULL_STEPS, MOVE_SPEED,
+    OutputEncoding, ShadingModel, SpecularGate, ViewTransform, WHITE_POINT,
 };
 
 /// The Rendering section. `samples` are the MSAA counts the adapter offers.
@@ -42,12 +42,17 @@ pub fn ui(ui: &mut Ui, doc: &Document, samples: &[u32], actions: &mut Vec<Action
         ui.end_row();
         ui.label("Output");
         ui.horizontal(|ui| {
-            ui.radio_value(&mut r.output, OutputEncoding::Classic, "Classic")
+            ui.radio_value(&mut r.output.encoding, OutputEncoding::Classic, "Classic")
                 .on_hover_text("No gamma: values are written as they are, as the lecture does");
-            ui.radio_value(&mut r.output, OutputEncoding::GammaCorrect, "Gamma-correct")
-                .on_hover_text("Textures decoded from sRGB, lighting linear, output encoded");
+            ui.radio_value(
+                &mut r.output.encoding,
+                OutputEncoding::GammaCorrect,
+                "Gamma-correct",
+            )
+            .on_hover_text("Textures decoded from sRGB, lighting linear, output encoded");
         });
         ui.end_row();
+        output_rows(ui, &mut r.output);
         row(ui, "MSAA", |ui| {
             ComboBox::from_id_salt("MSAA")
                 .selected_text(format!("{}×", r.msaa))
@@ -86,7 +91,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, samples: &[u32], actions: &mut Vec<Action
                  always left out: it adds nothing.",
             )
         });
-        let encoding = r.output;
+        let encoding = r.output.encoding;
         color_row(
             ui,
             "Background",
@@ -95,7 +100,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, samples: &[u32], actions: &mut Vec<Action
             encoding,
         );
     });
-    if scene.render.output == OutputEncoding::GammaCorrect {
+    if scene.render.output.is_srgb() {
         note(
             ui,
             "The background is a linear value, like every colour: gamma-correct output \
@@ -103,6 +108,77 @@ pub fn ui(ui: &mut Ui, doc: &Document, samples: &[u32], actions: &mut Vec<Action
         );
     }
     push_edit(original, scene, actions);
+}
+
+/// What each view transform does, for its hover text.
+const fn transform_hint(t: ViewTransform) -> &'static str {
+    match t {
+        ViewTransform::Clamp => {
+            "Each channel clipped at 1: the lecture's picture (at 0 EV it is drawn as before, \
+             without the float frame)"
+        }
+        ViewTransform::LearnOpenGl => "1 − e^(−x), LearnOpenGL's HDR chapter",
+        ViewTransform::Reinhard => "x·(1 + x/W²)/(1 + x) per channel: the white point W maps to 1",
+        ViewTransform::Aces => "Stephen Hill's fit of ACES (RRT + sRGB ODT), as three.js and Godot",
+        ViewTransform::Agx => "AgX with its default contrast (Wrensch's fit), Blender 4's default",
+        ViewTransform::KhronosNeutral => {
+            "Khronos PBR Neutral: base colours stay true up to 0.76, then highlights compress"
+        }
+        ViewTransform::FalseColour => {
+            "Luminance in bands of stops around middle grey (18 %), legend beside the view"
+        }
+    }
+}
+
+/// The exposure, view transform and (for Reinhard) white point rows.
+fn output_rows(ui: &mut Ui, out: &mut crate::scene::Output) {
+    row(ui, "Exposure", |ui| {
+        ui.horizontal(|ui| {
+            let r = ui
+                .add(
+                    slider(&mut out.exposure_ev, EXPOSURE_EV.ui_range())
+                        .step_by(0.1)
+                        .suffix(" EV")
+                        .custom_formatter(|x, _| format!("{x:+.1}")),
+                )
+                .on_hover_text(
+                    "Stops of light: each multiplies the frame by 2 before the view transform",
+                );
+            if ui
+                .add_enabled(out.exposure_ev != 0.0, egui::Button::new("0"))
+                .on_hover_text("Back to 0 EV")
+                .clicked()
+            {
+                out.exposure_ev = 0.0;
+            }
+            r
+        })
+        .inner
+    });
+    row(ui, "View transform", |ui| {
+        ComboBox::from_id_salt("View transform")
+            .selected_text(out.view_transform.label())
+            .width(ui.available_width().min(200.0))
+            .show_ui(ui, |ui| {
+                for t in ViewTransform::ALL {
+                    ui.selectable_value(&mut out.view_transform, t, t.label())
+                        .on_hover_text(transform_hint(t));
+                }
+            })
+            .response
+            .on_hover_text(transform_hint(out.view_transform))
+    });
+    if out.view_transform == ViewTransform::Reinhard {
+        row(ui, "White point", |ui| {
+            wide_slider(
+                ui,
+                slider(&mut out.white, WHITE_POINT.ui_range())
+                    .logarithmic(true)
+                    .custom_formatter(|x, _| format!("{x:.2}")),
+            )
+            .on_hover_text("The light (after the exposure) that Reinhard maps to white")
+        });
+    }
 }
 
 /// The Camera section: navigation mode, lens, speed, reset. These change the view, which is

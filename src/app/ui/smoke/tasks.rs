@@ -197,7 +197,9 @@ fn each_action(scene: &Scene, back: &dyn Fn() -> Task) -> Vec<Task> {
     }
     tasks.push(act(
         "gamma-correct",
-        vec![with(&|s| s.render.output = OutputEncoding::GammaCorrect)],
+        vec![with(&|s| {
+            s.render.output.encoding = OutputEncoding::GammaCorrect;
+        })],
     ));
     tasks.push(back());
     for view in DebugView::ALL.into_iter().filter(|v| *v != DebugView::Full) {

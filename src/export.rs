@@ -1,0 +1,183 @@
+//! Saving frames as pictures: which kind a file name and its options ask for, and writing
+//! a GPU or reference frame as that kind.
+//!
+//! - `.png`: the picture after the output pass, 8 bits per channel as the target holds it,
+//!   or 16 (`--depth 16`): then the GPU's scene-linear frame goes through the f64 output pass
+//!   (`reference::tonemap`), since the display target holds 8 bits only.
+//! - `.exr`: the scene-linear frame before exposure and view transform, half float (the
+//!   float target's own precision) or full float on request ([`crate::exr`]).
+//!
+//! The command line and the editor's screenshot dialog both go through [`PictureKind`].
+
+use std::path::Path;
+
+use glam::DVec3;
+
+use crate::exr::Precision;
+use crate::reference::{ReferenceFrame, tonemap};
+use crate::render::Renderer;
+use crate::render::headless::{render_image, render_linear_in_tiles, tile_side};
+use crate::scene::Scene;
+
+/// What a picture file holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PictureKind {
+    /// 8-bit PNG of the transformed picture.
+    Png8,
+    /// 16-bit PNG of the transformed picture.
+    Png16,
+    /// OpenEXR of the scene-linear frame.
+    Exr(Precision),
+}
+
+impl PictureKind {
+    /// The kind `path`'s extension asks for: `.png` (8 or 16 bits by `depth`) or `.exr`
+    /// (full float with `float`). A message naming the file otherwise.
+    pub fn for_path(path: &Path, depth: u8, float: bool) -> Result<Self, String> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_lowercase())
+            .unwrap_or_default();
+        match ext.as_str() {
+            "png" if float => Err(format!(
+                "{}: --float is for OpenEXR; a PNG holds the transformed picture in 8 or 16 bits",
+                path.display()
+            )),
+            "png" => match depth {
+                8 => Ok(Self::Png8),
+                16 => Ok(Self::Png16),
+                d => Err(format!(
+                    "{}: a PNG has 8 or 16 bits per channel, not {d}",
+                    path.display()
+                )),
+            },
+            "exr" if depth != 8 => Err(format!(
+                "{}: --depth is for PNG; an OpenEXR file is half float, or float with --float",
+                path.display()
+            )),
+            "exr" => Ok(Self::Exr(if float {
+                Precision::Float
+            } else {
+                Precision::Half
+            })),
+            _ => Err(format!(
+                "{}: name the picture *.png (the transformed picture) or *.exr (scene-linear)",
+                path.display()
+            )),
+        }
+    }
+
+    /// A short description for messages: "8-bit PNG", "half-float OpenEXR".
+    #[must_use]
+    pub const fn describe(self) -> &'static str {
+        match self {
+            Self::Png8 => "8-bit PNG",
+            Self::Png16 => "16-bit PNG",
+            Self::Exr(Precision::Half) => "half-float OpenEXR (scene-linear)",
+            Self::Exr(Precision::Float) => "float OpenEXR (scene-linear)",
+        }
+    }
+}
+
+/// A 16-bit picture of linear `pixels` through the f64 output pass of `scene`.
+#[must_use]
+pub fn png16_of_linear(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    pixels: &[[f32; 3]],
+) -> image::ImageBuffer<image::Rgba<u16>, Vec<u16>> {
+    let out = scene.render.output;
+    image::ImageBuffer::from_fn(width, height, |x, y| {
+        let p = pixels[(y * width + x) as usize];
+        let c = tonemap::output(DVec3::new(p[0].into(), p[1].into(), p[2].into()), &out);
+        let b = |v: f64| (v.clamp(0.0, 1.0) * 65535.0).round() as u16;
+        image::Rgba([b(c.x), b(c.y), b(c.z), u16::MAX])
+    })
+}
+
+fn save_png16(
+    path: &Path,
+    image: &image::ImageBuffer<image::Rgba<u16>, Vec<u16>>,
+) -> std::io::Result<()> {
+    let mut bytes = Vec::new();
+    image
+        .write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
+        .map_err(std::io::Error::other)?;
+    crate::atomic_write::write_atomic(path, &bytes)
+}
+
+/// Renders `scene` on the GPU at `size` with `samples` and saves it at `path` as `kind`
+/// (in tiles where it is large). `progress` gets (tiles done, tiles).
+pub fn save_gpu(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    size: (u32, u32),
+    samples: u32,
+    path: &Path,
+    kind: PictureKind,
+    progress: &mut dyn FnMut(u32, u32),
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let (w, h) = size;
+    match kind {
+        PictureKind::Png8 => {
+            let image = render_image(renderer, scene, w, h, samples, progress)?;
+            crate::atomic_write::save_png(path, &image)
+        }
+        PictureKind::Png16 | PictureKind::Exr(_) => {
+            let side = tile_side(renderer.device());
+            let linear = render_linear_in_tiles(renderer, scene, size, samples, side, progress)?;
+            if let PictureKind::Exr(precision) = kind {
+                crate::exr::save(path, w, h, &linear, precision)
+            } else {
+                save_png16(path, &png16_of_linear(scene, w, h, &linear))
+            }
+        }
+    }
+    .with_context(|| format!("{}: cannot save the image", path.display()))
+}
+
+/// Saves a reference frame at `path` as `kind`: its mean radiance for OpenEXR, its stored
+/// picture for PNG.
+pub fn save_reference(
+    frame: &ReferenceFrame,
+    path: &Path,
+    kind: PictureKind,
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    match kind {
+        PictureKind::Png8 => crate::atomic_write::save_png(path, &frame.to_rgba8()),
+        PictureKind::Png16 => save_png16(path, &frame.to_rgba16()),
+        PictureKind::Exr(precision) => {
+            let pixels: Vec<[f32; 3]> = frame
+                .radiance
+                .iter()
+                .map(|c| [c.x as f32, c.y as f32, c.z as f32])
+                .collect();
+            crate::exr::save(path, frame.width, frame.height, &pixels, precision)
+        }
+    }
+    .with_context(|| format!("{}: cannot save the image", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_extension_and_options_pick_the_kind() {
+        let k = |p: &str, d, f| PictureKind::for_path(Path::new(p), d, f);
+        assert_eq!(k("a.png", 8, false), Ok(PictureKind::Png8));
+        assert_eq!(k("a.PNG", 16, false), Ok(PictureKind::Png16));
+        assert_eq!(k("a.exr", 8, false), Ok(PictureKind::Exr(Precision::Half)));
+        assert_eq!(k("a.exr", 8, true), Ok(PictureKind::Exr(Precision::Float)));
+        assert!(k("a.png", 8, true).is_err_and(|e| e.contains("a.png")));
+        assert!(k("a.png", 12, false).is_err());
+        assert!(k("a.exr", 16, false).is_err());
+        assert!(k("a.jpg", 8, false).is_err_and(|e| e.contains("*.exr")));
+    }
+}

@@ -1,0 +1,242 @@
+//! The scene-linear frame and its output pass.
+//!
+//! A scene whose `render.output` is not Clamp at 0 EV ([`Output::is_linear`]) is shaded into
+//! a half-float target ([`LinearFrame`], multisampled like the display target and resolved),
+//! then one fullscreen pass (`shaders/output.wgsl`) reads each resolved pixel, applies 2^EV
+//! and the view transform and writes the display target, through its sRGB view in
+//! gamma-correct output. The pipelines are shared ([`OutputPipelines`], one per transform
+//! and target format: the transform is an override constant, so a pipeline holds only its
+//! own transform's code); each renderer keeps its own float target and parameters.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use super::resources::lock;
+use super::target::{RenderTarget, TargetKind};
+use super::wgpu;
+use crate::scene::{Output, ViewTransform};
+
+/// The output pass's shader.
+pub const OUTPUT_WGSL: &str = include_str!("../../shaders/output.wgsl");
+
+/// The output pass's uniform: 2^EV and Reinhard's white point.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct Params {
+    scale: f32,
+    white: f32,
+    pad: [f32; 2],
+}
+
+/// The output pass's layout and pipelines, shared by the device's renderers.
+#[derive(Debug)]
+pub struct OutputPipelines {
+    layout: wgpu::BindGroupLayout,
+    module: wgpu::ShaderModule,
+    pipelines: Mutex<HashMap<(wgpu::TextureFormat, ViewTransform), wgpu::RenderPipeline>>,
+}
+
+impl OutputPipelines {
+    /// The layout and the shader module; pipelines are made on first use.
+    #[must_use]
+    pub fn new(device: &wgpu::Device) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lightlab output layout"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lightlab output.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(OUTPUT_WGSL.into()),
+        });
+        Self {
+            layout,
+            module,
+            pipelines: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The pipeline of `transform` writing `format`, made now if it is new.
+    fn pipeline(
+        &self,
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        transform: ViewTransform,
+    ) -> wgpu::RenderPipeline {
+        let mut pipelines = lock(&self.pipelines);
+        pipelines
+            .entry((format, transform))
+            .or_insert_with(|| {
+                let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("lightlab output pipeline layout"),
+                    bind_group_layouts: &[Some(&self.layout)],
+                    immediate_size: 0,
+                });
+                let constants = [("TRANSFORM", f64::from(transform.index()))];
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("lightlab output pipeline"),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &self.module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: wgpu::PipelineCompilationOptions::default(),
+                        buffers: &[],
+                    },
+                    primitive: wgpu::PrimitiveState::default(),
+                    depth_stencil: None,
+                    multisample: wgpu::MultisampleState::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &self.module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: wgpu::PipelineCompilationOptions {
+                            constants: &constants,
+                            ..Default::default()
+                        },
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            })
+            .clone()
+    }
+}
+
+/// A renderer's scene-linear state.
+#[derive(Debug, Default)]
+pub struct Linear {
+    /// Shade every frame into the float frame, even at Clamp and 0 EV (default false: only
+    /// scenes whose output asks for it; OpenEXR and 16-bit exports turn it on).
+    pub always: bool,
+    /// The float frame, made on the first frame that needs it.
+    pub(crate) frame: Option<LinearFrame>,
+    /// Whether the last frame went through it.
+    pub(crate) used: bool,
+}
+
+/// One renderer's scene-linear frame: the half-float target the scene is shaded into and the
+/// output pass's parameters and bind group over it.
+#[derive(Debug)]
+pub struct LinearFrame {
+    /// The float target (resolved colour, MSAA colour and depth).
+    pub target: RenderTarget,
+    params: wgpu::Buffer,
+    group: wgpu::BindGroup,
+}
+
+impl LinearFrame {
+    /// A frame of `width`×`height` with `samples` (4 or 1, see `target::half_samples`).
+    #[must_use]
+    pub fn new(
+        device: &wgpu::Device,
+        pipelines: &OutputPipelines,
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> Self {
+        let target = RenderTarget::new(device, width, height, samples, TargetKind::Half);
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lightlab output params"),
+            size: std::mem::size_of::<Params>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lightlab output bind group"),
+            layout: &pipelines.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&target.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: params.as_entire_binding(),
+                },
+            ],
+        });
+        Self {
+            target,
+            params,
+            group,
+        }
+    }
+
+    /// Whether it is the frame for a display target of this size and sample count.
+    #[must_use]
+    pub fn fits(&self, width: u32, height: u32, samples: u32) -> bool {
+        self.target.width == width.max(1)
+            && self.target.height == height.max(1)
+            && self.target.samples == super::target::half_samples(samples)
+    }
+
+    /// Records the output pass from this frame into `display` under `out`.
+    pub fn encode_output(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: &OutputPipelines,
+        encoder: &mut wgpu::CommandEncoder,
+        display: &RenderTarget,
+        out: &Output,
+    ) {
+        let params = Params {
+            scale: out.exposure_scale() as f32,
+            white: out.white,
+            pad: [0.0; 2],
+        };
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        // False colour writes its band colours as they are; the others are encoded.
+        let srgb = out.is_srgb() && out.view_transform.is_encoded();
+        let pipeline = pipelines.pipeline(device, display.format(srgb), out.view_transform);
+        // The resolved texture itself: a single-sampled pass needs no resolve.
+        let view = if srgb {
+            display.srgb_view.as_ref().unwrap_or(&display.view)
+        } else {
+            &display.view
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("lightlab output pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
