@@ -185,6 +185,22 @@ pub fn clear_colour(bg: [f32; 3], srgb: bool) -> wgpu::Color {
     }
 }
 
+/// The clear value of `bg` in a target of `format`: its exact byte in an 8-bit one
+/// ([`clear_colour`]), the value itself in a float one.
+pub(crate) fn clear_value(format: wgpu::TextureFormat, bg: [f32; 3]) -> wgpu::Color {
+    match format {
+        wgpu::TextureFormat::Rgba8Unorm | wgpu::TextureFormat::Rgba8UnormSrgb => {
+            clear_colour(bg, format.is_srgb())
+        }
+        _ => wgpu::Color {
+            r: f64::from(bg[0]),
+            g: f64::from(bg[1]),
+            b: f64::from(bg[2]),
+            a: 1.0,
+        },
+    }
+}
+
 /// Begins the scene's pass into `target`: colour cleared to `bg` (its exact byte in a display
 /// target, the value itself in a float one), reversed depth cleared to the far plane (0).
 fn begin_scene_pass<'e>(
@@ -195,16 +211,7 @@ fn begin_scene_pass<'e>(
     timestamps: Option<wgpu::RenderPassTimestampWrites<'e>>,
 ) -> wgpu::RenderPass<'e> {
     let (view, resolve) = target.attachment(srgb);
-    let clear = if target.kind == TargetKind::Display {
-        clear_colour(bg, srgb)
-    } else {
-        wgpu::Color {
-            r: f64::from(bg[0]),
-            g: f64::from(bg[1]),
-            b: f64::from(bg[2]),
-            a: 1.0,
-        }
-    };
+    let clear = clear_value(target.format(srgb), bg);
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("lightlab scene pass"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {

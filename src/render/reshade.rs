@@ -3,7 +3,7 @@
 //!
 //! A frame is a sum of per-light terms (plus emission), clamped. When a frame's scene differs
 //! from the last one in a single light L, the renderer draws once the scene without L (the
-//! *base*, an 8-bit image of the display target's format and samples, with its depth), and
+//! *base*, an image of the drawn target's format and samples, with its depth), and
 //! from then on, as long as only L changes, each frame is: the base copied into the target,
 //! L alone drawn onto the base's depth (greater or equal, so exactly the visible samples)
 //! and added by the blender (which saturates as the clamp does), the light cubes on top back to
@@ -170,10 +170,7 @@ impl Renderer {
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
         let s = scene.sanitized();
-        // A scene-linear frame is drawn whole: its base would have to be the float frame.
         let eligible = target.kind == TargetKind::Display
-            && !s.render.output.is_linear()
-            && !self.linear.always
             && self.mode == ShaderMode::Specialized
             && self.probe == Probe::Color
             && s.render.debug_view == DebugView::Full;
@@ -183,37 +180,87 @@ impl Renderer {
             self.reshade.cache = None;
             return self.render_full(&s, target);
         }
+        let linear = s.render.output.is_linear() || self.linear.always;
+        if !linear {
+            return match self.reshade_onto(&s, target, last)? {
+                Some(info) => Ok(info),
+                None => self.render_full(&s, target),
+            };
+        }
+        // The scene-linear frame: the base and the edited light in half float, then the
+        // output pass into `target`.
+        self.linear_frame_for(target);
+        let Some(frame) = self.linear.frame.take() else {
+            return self.render_full(&s, target);
+        };
+        let drawn = self.reshade_onto(&s, &frame.target, last);
+        if let Ok(Some(_)) = &drawn {
+            let mut encoder =
+                self.res
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("lightlab reshaded output"),
+                    });
+            frame.encode_output(
+                &self.res.device,
+                &self.res.queue,
+                &self.res.output,
+                &mut encoder,
+                target,
+                &s.render.output,
+            );
+            self.res.queue.submit([encoder.finish()]);
+            self.linear.used = true;
+        }
+        self.linear.frame = Some(frame);
+        match drawn? {
+            Some(info) => Ok(info),
+            None => self.render_full(&s, target),
+        }
+    }
+
+    /// Re-shades the edited light of `s` onto the base in `drawn` (the display target, or
+    /// the float frame of a scene-linear one) and submits; None where the frame must be
+    /// drawn whole (no single-light edit, or its pipeline not ready).
+    fn reshade_onto(
+        &mut self,
+        s: &Scene,
+        drawn: &RenderTarget,
+        last: Option<(Scene, u32, u32, u32)>,
+    ) -> Result<Option<FrameInfo>, RenderError> {
         let srgb = s.render.output.is_srgb();
-        let format = target.format(srgb);
+        let format = drawn.format(srgb);
         let same_target = |k: &BaseKey| {
             (k.width, k.height, k.samples, k.format)
-                == (target.width, target.height, target.samples, format)
+                == (drawn.width, drawn.height, drawn.samples, format)
         };
         let cached = self.reshade.cache.as_ref().and_then(|c| {
-            (same_target(&c.key) && c.key.scene == without(&s, c.key.light)).then_some(c.key.light)
+            (same_target(&c.key) && c.key.scene == without(s, c.key.light)).then_some(c.key.light)
         });
         let light = if let Some(light) = cached {
             light
         } else {
+            // The last frame's size is the display target's; a float frame has its size.
             let edit = last
                 .filter(|(_, w, h, n)| {
-                    (*w, *h, *n) == (target.width, target.height, target.samples)
+                    (*w, *h) == (drawn.width, drawn.height)
+                        && (*n == drawn.samples || drawn.kind == TargetKind::Half)
                 })
-                .and_then(|(before, ..)| single_light_edit(&before, &s));
+                .and_then(|(before, ..)| single_light_edit(&before, s));
             let Some(light) = edit else {
                 self.reshade.cache = None;
-                return self.render_full(&s, target);
+                return Ok(None);
             };
-            if !self.additive_ready(&s, light, target, format) {
+            if !self.additive_ready(s, light, drawn, format) {
                 // Its pipeline would compile at its first draw: whole frames until it is
                 // ready (the edit still shows, at a whole frame's cost).
-                return self.render_full(&s, target);
+                return Ok(None);
             }
-            self.draw_base(&s, light, target, format)?;
+            self.draw_base(s, light, drawn, format)?;
             light
         };
         self.reshade.reshaded_frames += 1;
-        self.draw_edited(&s, light, target, format)
+        self.draw_edited(s, light, drawn, format).map(Some)
     }
 
     /// Whether the pipeline that adds `light` alone can be drawn without a compile at its
@@ -253,7 +300,15 @@ impl Renderer {
             return true;
         }
         let s = scene.sanitized();
-        let format = TargetKind::Display.format(s.render.output.is_srgb());
+        let srgb = s.render.output.is_srgb();
+        let (format, samples) = if s.render.output.is_linear() {
+            (
+                TargetKind::Half.format(srgb),
+                super::target::half_samples(samples),
+            )
+        } else {
+            (TargetKind::Display.format(srgb), samples)
+        };
         let key = |scene: &Scene, additive| super::PipelineKey {
             shader: super::ShaderKey {
                 probe: self.probe,
@@ -354,7 +409,7 @@ impl Renderer {
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(super::clear_colour(bg, format.is_srgb())),
+                    load: wgpu::LoadOp::Clear(super::clear_value(format, bg)),
                     store: wgpu::StoreOp::Store,
                 },
             })],

@@ -16,7 +16,7 @@ fn out(name: &str) -> PathBuf {
     dir.join(name)
 }
 
-fn has_gpu() -> bool {
+pub(crate) fn has_gpu() -> bool {
     // The GPU tests' own rule: skip with a reason, except under CI=true.
     match lightlab::render::headless::Gpu::new(None) {
         Ok(_) => true,

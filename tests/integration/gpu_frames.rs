@@ -550,6 +550,70 @@ fn reshading_one_light_equals_a_full_frame() {
     assert!(reshaded_frames >= 20, "{reshaded_frames}");
 }
 
+/// A scene-linear frame re-shades onto a half-float base: the frame after the output pass
+/// (AgX at +1 EV) is the full frame's within one step, at MSAA 4, on every preset.
+#[test]
+fn reshading_onto_a_float_base_equals_a_full_float_frame() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let device = shared.gpu.device.clone();
+    let queue = shared.gpu.queue.clone();
+    let before = shared.renderer.reshade.reshaded_frames;
+    let samples = shared.renderer.supported_samples(4);
+    let target = lightlab::render::RenderTarget::new(
+        &device,
+        w,
+        h,
+        samples,
+        lightlab::render::TargetKind::Display,
+    );
+    let mut exact = 0;
+    let mut frames = 0;
+    for preset in &BUILTIN_PRESETS {
+        let mut scene = preset.scene().expect("parses");
+        scene.render.output.view_transform = lightlab::scene::ViewTransform::Agx;
+        scene.render.output.exposure_ev = 1.0;
+        shared.renderer.reshade_edits = true;
+        shared
+            .renderer
+            .render(&scene, &target)
+            .expect("first frame");
+        for k in 1..=3 {
+            let mut s = scene.clone();
+            if let Some(p) = s.point_lights.first_mut() {
+                p.colors.diffuse = p.colors.diffuse.map(|c| c * (1.0 + 2.0 * k as f32));
+                p.position[0] += 0.3 * k as f32;
+            } else if let Some(l) = s.spot_lights.first_mut() {
+                l.colors.diffuse = [3.0 * k as f32; 3];
+            }
+            shared.renderer.reshade_edits = true;
+            shared.renderer.render(&s, &target).expect("reshaded");
+            assert!(shared.renderer.linear_frame().is_some(), "the float path");
+            let reshaded = target.read_rgba8(&device, &queue).expect("read");
+            shared.renderer.reshade_edits = false;
+            shared.renderer.render(&s, &target).expect("full");
+            let full = target.read_rgba8(&device, &queue).expect("read");
+            let step = max_step(&reshaded, &full);
+            let differ = reshaded
+                .pixels()
+                .zip(full.pixels())
+                .filter(|(a, b)| a != b)
+                .count();
+            eprintln!(
+                "{} float base, edit {k}: max {step} steps, {differ} of {} pixels differ",
+                preset.name,
+                w * h
+            );
+            assert!(step <= 1, "{}: edit {k}: {step} steps", preset.name);
+            exact += usize::from(reshaded == full);
+            frames += 1;
+        }
+    }
+    let reshaded = shared.renderer.reshade.reshaded_frames - before;
+    eprintln!("{reshaded} of {frames} frames re-shaded onto a float base, {exact} byte-identical");
+    assert!(reshaded >= 12, "{reshaded}");
+}
+
 /// A structural edit with background builds: the frame is drawn at once with the general
 /// shader (nothing built in the frame), then, once the worker has built the specialised
 /// pipeline, the next frame uses it; both frames agree within one 8-bit step.

@@ -5,6 +5,7 @@
 mod cli;
 mod common;
 mod editor;
+mod exr;
 mod faults;
 mod fuzz;
 mod gpu_frames;

@@ -32,4 +32,4 @@ pub use navigation::{
     Button, CameraControl, CameraMode, MouseScheme, Navigation, ViewDrag, ViewFrom,
 };
 pub use session::Session;
-pub use settings::{ScreenshotSettings, ScreenshotSize};
+pub use settings::{PictureFormat, ScreenshotSettings, ScreenshotSize};

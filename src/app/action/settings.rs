@@ -2,7 +2,7 @@
 //! the time-stamped name a default export gets. The export itself is the files layer's
 //! (`files::screenshot`), the window that edits these the UI's.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use serde::{Deserialize, Serialize};
@@ -33,6 +33,57 @@ pub struct ScreenshotSettings {
     pub msaa: u32,
     /// Where exports go by default (None: ~/Pictures, else the current folder).
     pub folder: Option<PathBuf>,
+    /// What the default file is; a chosen path's extension decides for itself.
+    pub format: PictureFormat,
+}
+
+/// What a screenshot file holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PictureFormat {
+    /// The picture after the view transform, 8 bits per channel.
+    #[default]
+    Png8,
+    /// The same, 16 bits per channel.
+    Png16,
+    /// The scene-linear frame, half float.
+    ExrHalf,
+    /// The scene-linear frame, 32-bit float.
+    ExrFloat,
+}
+
+impl PictureFormat {
+    /// Every format, for the picker.
+    pub const ALL: [Self; 4] = [Self::Png8, Self::Png16, Self::ExrHalf, Self::ExrFloat];
+
+    /// A label for the picker.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::Png8 => "PNG, 8-bit (as shown)",
+            Self::Png16 => "PNG, 16-bit (as shown)",
+            Self::ExrHalf => "OpenEXR, half (scene-linear)",
+            Self::ExrFloat => "OpenEXR, float (scene-linear)",
+        }
+    }
+
+    /// The file extension.
+    #[must_use]
+    pub const fn extension(self) -> &'static str {
+        match self {
+            Self::Png8 | Self::Png16 => "png",
+            Self::ExrHalf | Self::ExrFloat => "exr",
+        }
+    }
+
+    /// What a file at `path` holds: its extension picks PNG or OpenEXR, this format the
+    /// depth or precision. A message naming the file for any other extension.
+    pub fn kind_for(self, path: &Path) -> Result<crate::export::PictureKind, String> {
+        let depth = if self == Self::Png16 { 16 } else { 8 };
+        let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
+        let exr = ext.as_deref() == Some("exr");
+        let depth = if exr { 8 } else { depth };
+        crate::export::PictureKind::for_path(path, depth, exr && self == Self::ExrFloat)
+    }
 }
 
 impl Default for ScreenshotSettings {
@@ -42,6 +93,7 @@ impl Default for ScreenshotSettings {
             custom: (2560, 1440),
             msaa: 4,
             folder: None,
+            format: PictureFormat::Png8,
         }
     }
 }
@@ -93,10 +145,12 @@ impl ScreenshotSettings {
             .unwrap_or_else(|| PathBuf::from("."))
     }
 
-    /// A fresh default file path.
+    /// A fresh default file path, with the format's extension.
     #[must_use]
     pub fn default_path(&self) -> PathBuf {
-        self.folder().join(timestamped_name())
+        self.folder()
+            .join(timestamped_name())
+            .with_extension(self.format.extension())
     }
 
     /// The pixel size for a viewport of `viewport` pixels.
@@ -121,6 +175,32 @@ mod tests {
         assert_eq!(civil_from_days(0), (1970, 1, 1));
         assert_eq!(civil_from_days(20_436), (2025, 12, 14));
         assert_eq!(civil_from_days(11_016), (2000, 2, 29));
+    }
+
+    #[test]
+    fn the_extension_picks_the_file_and_the_format_its_depth() {
+        use crate::export::PictureKind;
+        use crate::exr::Precision;
+        let kind = |f: PictureFormat, p: &str| f.kind_for(Path::new(p));
+        assert_eq!(kind(PictureFormat::Png16, "a.png"), Ok(PictureKind::Png16));
+        assert_eq!(
+            kind(PictureFormat::ExrFloat, "a.png"),
+            Ok(PictureKind::Png8)
+        );
+        assert_eq!(
+            kind(PictureFormat::Png16, "a.exr"),
+            Ok(PictureKind::Exr(Precision::Half))
+        );
+        assert_eq!(
+            kind(PictureFormat::ExrFloat, "a.EXR"),
+            Ok(PictureKind::Exr(Precision::Float))
+        );
+        assert!(kind(PictureFormat::Png8, "a.tif").is_err_and(|e| e.contains("a.tif")));
+        let s = ScreenshotSettings {
+            format: PictureFormat::ExrHalf,
+            ..ScreenshotSettings::default()
+        };
+        assert!(s.default_path().to_string_lossy().ends_with(".exr"));
     }
 
     #[test]

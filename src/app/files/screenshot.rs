@@ -1,11 +1,11 @@
 //! Screenshot export: the view rendered offscreen at a chosen size through the same
-//! renderer (not a capture of the window), saved atomically as PNG.
+//! renderer (not a capture of the window), saved atomically as PNG (8 or 16 bits, after the
+//! view transform) or OpenEXR (the scene-linear frame), see `crate::export`.
 
 use std::path::{Path, PathBuf};
 
 use crate::app::action::ScreenshotSettings;
 use crate::render::Renderer;
-use crate::render::headless::render_image;
 use crate::scene::Scene;
 
 /// Why a screenshot was not written.
@@ -19,7 +19,7 @@ pub enum ExportError {
         /// Why.
         source: crate::render::RenderError,
     },
-    /// The PNG could not be written; nothing was left behind.
+    /// The file could not be written; nothing was left behind.
     #[error("{}: cannot save the screenshot: {source}", path.display())]
     Save {
         /// The file.
@@ -27,6 +27,9 @@ pub enum ExportError {
         /// Why.
         source: std::io::Error,
     },
+    /// The file's name asks for no picture format lightlab writes.
+    #[error("{0}")]
+    Format(String),
 }
 
 /// Renders `scene` at the settings' size and writes it to `path`. Returns the size.
@@ -38,16 +41,28 @@ pub fn export(
     path: &Path,
 ) -> Result<(u32, u32), ExportError> {
     let (w, h) = settings.pixels(viewport);
-    let image =
-        render_image(renderer, scene, w, h, settings.msaa, &mut |_, _| {}).map_err(|source| {
-            ExportError::Render {
-                path: path.to_owned(),
-                source,
-            }
-        })?;
-    crate::atomic_write::save_png(path, &image).map_err(|source| ExportError::Save {
-        path: path.to_owned(),
-        source,
+    let kind = settings
+        .format
+        .kind_for(path)
+        .map_err(ExportError::Format)?;
+    crate::export::save_gpu(
+        renderer,
+        scene,
+        (w, h),
+        settings.msaa,
+        path,
+        kind,
+        &mut |_, _| {},
+    )
+    .map_err(|e| match e.downcast::<crate::render::RenderError>() {
+        Ok(source) => ExportError::Render {
+            path: path.to_owned(),
+            source,
+        },
+        Err(e) => ExportError::Save {
+            path: path.to_owned(),
+            source: std::io::Error::other(e.root_cause().to_string()),
+        },
     })?;
     Ok((w, h))
 }

@@ -239,4 +239,17 @@ fn settings_ui(ui: &mut egui::Ui, s: &mut ScreenshotSettings, viewport: Option<(
                 ui.selectable_value(&mut s.msaa, n, format!("{n}×"));
             }
         });
+    egui::ComboBox::from_label("File")
+        .selected_text(s.format.label())
+        .show_ui(ui, |ui| {
+            for f in crate::app::action::PictureFormat::ALL {
+                ui.selectable_value(&mut s.format, f, f.label());
+            }
+        })
+        .response
+        .on_hover_text(
+            "PNG: the picture as shown, after the exposure and view transform. OpenEXR: the \
+             light before them, for compositing. A name typed in Export as… picks by its \
+             extension (.png or .exr).",
+        );
 }

@@ -93,7 +93,13 @@ pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
             })
             .collect();
         ticks.push((at(0.0), " 0 grey".to_owned()));
-        paint_bar(painter, bar_rect(rect), band_colour_at, &ticks, "EV vs 18 %");
+        paint_bar(
+            painter,
+            bar_rect(rect),
+            band_colour_at,
+            &ticks,
+            "EV vs 18 %",
+        );
         return;
     }
     if !shown(scene) {

@@ -9,6 +9,7 @@ use lightlab::scene::MapSlot;
 
 mod docking;
 mod edits;
+mod exposure;
 mod lights_in_view;
 mod look_dev;
 mod quit;

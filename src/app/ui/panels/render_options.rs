@@ -134,6 +134,10 @@ const fn transform_hint(t: ViewTransform) -> &'static str {
 fn output_rows(ui: &mut Ui, out: &mut crate::scene::Output) {
     row(ui, "Exposure", |ui| {
         ui.horizontal(|ui| {
+            // Room for the reset button beside the value field.
+            ui.spacing_mut().slider_width =
+                (ui.available_width() - crate::app::ui::widgets::SLIDER_ROOM - 24.0)
+                    .clamp(80.0, 320.0);
             let r = ui
                 .add(
                     slider(&mut out.exposure_ev, EXPOSURE_EV.ui_range())

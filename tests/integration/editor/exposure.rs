@@ -1,0 +1,177 @@
+//! Light beyond 1.0 in the editor: the Rendering section's exposure and view transform as a
+//! user sets them, the frame they give, undo, the false-colour legend, and a screenshot
+//! saved as OpenEXR.
+
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+
+use super::{editor, latest, slide};
+use crate::common::reference_frame;
+use lightlab::reference::compare::{Region, compare_rgba8};
+use lightlab::scene::{ViewTransform, preset::default_scene};
+
+fn transform(harness: &mut egui_kittest::Harness<'_, lightlab::app::LightlabApp>, label: &str) {
+    harness
+        .get_by_role_and_label(Role::ComboBox, "View transform")
+        .click();
+    harness.run();
+    harness.get_by_label(label).click();
+    harness.run();
+}
+
+#[test]
+fn exposure_and_transform_change_the_frame_as_the_reference_says_and_undo() {
+    let Some(mut harness) = editor() else { return };
+    let before = harness.state().scene().clone();
+    slide(&mut harness, "Exposure", 1.5);
+    transform(&mut harness, "AgX");
+    let out = harness.state().scene().render.output;
+    assert_eq!(
+        (out.exposure_ev, out.view_transform),
+        (1.5, ViewTransform::Agx)
+    );
+    assert!(harness.state().is_dirty());
+
+    // The viewport shows the frame the reference computes for it.
+    harness.run();
+    let frame = harness.state().viewport().expect("viewport");
+    let image = frame.read_pixels().expect("pixels");
+    let mut scene = harness.state().render_scene();
+    scene.render.msaa = 1;
+    let reference = reference_frame(&scene, image.width(), image.height(), 1);
+    let s = compare_rgba8(&image, &reference, Region::Interior);
+    eprintln!(
+        "viewport at AgX +1.5 EV against the reference: rmse {:.3}, p99 {:.2}",
+        s.rmse, s.p99
+    );
+    assert!(s.rmse < 1.0 && s.p99 <= 3.0, "{s:?}");
+    assert!(
+        frame.renderer.linear_frame().is_some(),
+        "the viewport drew through the float frame"
+    );
+
+    // Two edits, two undo steps, back to the classic picture.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(
+        harness.state().scene().render.output.view_transform,
+        ViewTransform::Clamp
+    );
+    assert_eq!(harness.state().scene().render.output.exposure_ev, 1.5);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().render, before.render);
+    harness.run();
+    let frame = harness.state().viewport().expect("viewport");
+    assert!(
+        frame.renderer.linear_frame().is_none(),
+        "Clamp at 0 EV draws as before, without the float frame"
+    );
+}
+
+#[test]
+fn false_colour_shows_its_legend_and_reinhard_its_white_point() {
+    let Some(mut harness) = editor() else { return };
+    assert!(harness.query_by_label("White point").is_none());
+    transform(&mut harness, "Reinhard (extended)");
+    slide(&mut harness, "White point", 8.0);
+    assert_eq!(harness.state().scene().render.output.white, 8.0);
+    transform(&mut harness, "False colour");
+    assert!(harness.query_by_label("White point").is_none());
+    assert!(lightlab::app::viewport::legend::shown(
+        harness.state().scene()
+    ));
+    // The legend's grey band is middle grey: 0.18 after the exposure shows as grey.
+    assert_eq!(
+        lightlab::app::viewport::legend::band_colour_at(
+            (0.0 - lightlab::app::viewport::legend::STOPS.0)
+                / (lightlab::app::viewport::legend::STOPS.1
+                    - lightlab::app::viewport::legend::STOPS.0)
+        ),
+        egui::Color32::from_gray(128)
+    );
+}
+
+#[test]
+fn a_screenshot_named_exr_holds_the_scene_linear_frame() {
+    let Some(mut harness) = editor() else { return };
+    let dir = super::scratch("screenshot-exr");
+    let path = dir.join("shot.exr");
+    slide(&mut harness, "Exposure", 2.0);
+    harness.get_by_label("Screenshot…").click();
+    harness.run();
+    harness.get_by_label("Custom").click_accesskit();
+    harness.run();
+    harness
+        .get_by_role_and_label(Role::SpinButton, "width")
+        .set_value_accesskit(64.0);
+    harness
+        .get_by_role_and_label(Role::SpinButton, "height")
+        .set_value_accesskit(48.0);
+    harness.run();
+    harness
+        .get_by_role_and_label(Role::ComboBox, "File")
+        .click();
+    harness.run();
+    harness
+        .get_by_label("OpenEXR, float (scene-linear)")
+        .click();
+    harness.run();
+    harness.get_by_label("Export as…").click_accesskit();
+    harness.run();
+    harness
+        .get_by_role_and_label(Role::TextInput, "Path")
+        .set_text_value_accesskit(path.to_str().expect("utf8"));
+    harness.run();
+    harness.get_by_label("Save").click_accesskit();
+    harness.run();
+    let bytes =
+        std::fs::read(&path).unwrap_or_else(|e| panic!("no EXR ({e}): {}", latest(&harness)));
+    assert_eq!(
+        &bytes[..4],
+        &[0x76, 0x2f, 0x31, 0x01],
+        "OpenEXR's magic number"
+    );
+    // 64×48 RGB floats: the pixels alone take 36 KiB; the file holds them uncompressed.
+    assert!(bytes.len() > 64 * 48 * 12, "{} bytes", bytes.len());
+    // The light before the exposure: the frame of the scene at 0 EV, not 2. The file is
+    // its header, 48 offsets, then 48 lines of (y, size, 64 B, 64 G, 64 R floats).
+    let line = 8 + 64 * 3 * 4;
+    let first = bytes.len() - 48 * line;
+    let mut brightest_file: f32 = 0.0;
+    for y in 0..48 {
+        let data = &bytes[first + y * line + 8..first + (y + 1) * line];
+        for v in data.chunks_exact(4) {
+            brightest_file = brightest_file.max(f32::from_le_bytes([v[0], v[1], v[2], v[3]]));
+        }
+    }
+    let reference = reference_frame(&default_scene(), 64, 48, 1);
+    let brightest = reference
+        .radiance
+        .iter()
+        .map(|c| c.max_element())
+        .fold(0.0, f64::max);
+    let ratio = f64::from(brightest_file) / brightest;
+    eprintln!("brightest: file {brightest_file}, reference {brightest:.3}");
+    assert!(brightest > 1.0, "the classic scene has light beyond 1");
+    assert!(
+        (0.7..1.3).contains(&ratio),
+        "ratio {ratio}: the exposure left out"
+    );
+    // A bad name says so and writes nothing.
+    let wrong = dir.join("shot.tiff");
+    harness.get_by_label("Export as…").click_accesskit();
+    harness.run();
+    harness
+        .get_by_role_and_label(Role::TextInput, "Path")
+        .set_text_value_accesskit(wrong.to_str().expect("utf8"));
+    harness.run();
+    harness.get_by_label("Save").click_accesskit();
+    harness.run();
+    assert!(!wrong.exists());
+    assert!(
+        latest(&harness).contains("shot.tiff"),
+        "{}",
+        latest(&harness)
+    );
+}
