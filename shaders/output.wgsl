@@ -10,8 +10,14 @@ struct OutputParams {
     scale: f32,
     // Reinhard's white point (>= 1).
     white: f32,
-    _pad: vec2f,
+    // 1: stripe the pixels a channel of which exceeds 1 after the exposure (the editor's
+    // clipping overlay); 0: the picture alone.
+    clip: u32,
+    _pad: f32,
 }
+
+// The clipping overlay's stripes: magenta and black, this many pixels wide on the diagonal.
+const CLIP_STRIPE: u32 = 6u;
 
 @group(0) @binding(0) var frame: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> params: OutputParams;
@@ -126,6 +132,10 @@ fn false_colour(c: vec3f) -> vec3f {
 @fragment
 fn fs_main(@builtin(position) p: vec4f) -> @location(0) vec4f {
     let c = textureLoad(frame, vec2u(p.xy), 0).rgb * params.scale;
+    if params.clip != 0u && max(c.r, max(c.g, c.b)) > 1.0 {
+        let on = ((u32(p.x) + u32(p.y)) / CLIP_STRIPE) % 2u == 0u;
+        return select(vec4f(0.0, 0.0, 0.0, 1.0), vec4f(1.0, 0.0, 1.0, 1.0), on);
+    }
     var v: vec3f;
     switch TRANSFORM {
         case 1u: { v = learnopengl(c); }

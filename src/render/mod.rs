@@ -17,6 +17,7 @@ pub mod frame_timer;
 pub mod gpu_types;
 pub mod headless;
 pub mod light_lists;
+pub mod light_range;
 pub mod output;
 pub mod pipeline;
 pub mod reshade;
@@ -554,12 +555,11 @@ impl Renderer {
         drop(pass);
         if let (Some(frame), true) = (&self.linear.frame, linear) {
             frame.encode_output(
-                &self.res.device,
-                &self.res.queue,
-                &self.res.output,
+                &self.res,
                 encoder,
                 target,
                 &scene.render.output,
+                self.linear.clip_overlay,
             );
         }
         Ok(plan.info)

@@ -19,13 +19,14 @@ use crate::scene::{Output, ViewTransform};
 /// The output pass's shader.
 pub const OUTPUT_WGSL: &str = include_str!("../../shaders/output.wgsl");
 
-/// The output pass's uniform: 2^EV and Reinhard's white point.
+/// The output pass's uniform: 2^EV, Reinhard's white point, the clipping overlay.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct Params {
     scale: f32,
     white: f32,
-    pad: [f32; 2],
+    clip: u32,
+    pad: f32,
 }
 
 /// The output pass's layout and pipelines, shared by the device's renderers.
@@ -130,8 +131,12 @@ impl OutputPipelines {
 #[derive(Debug, Default)]
 pub struct Linear {
     /// Shade every frame into the float frame, even at Clamp and 0 EV (default false: only
-    /// scenes whose output asks for it; OpenEXR and 16-bit exports turn it on).
+    /// scenes whose output asks for it; OpenEXR and 16-bit exports and the editor's light
+    /// range turn it on).
     pub always: bool,
+    /// Stripe the pixels a channel of which exceeds 1 after the exposure, magenta and black
+    /// (the editor's clipping overlay; default false, never in exports).
+    pub clip_overlay: bool,
     /// The float frame, made on the first frame that needs it.
     pub(crate) frame: Option<LinearFrame>,
     /// Whether the last frame went through it.
@@ -197,22 +202,25 @@ impl LinearFrame {
     /// Records the output pass from this frame into `display` under `out`.
     pub fn encode_output(
         &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        pipelines: &OutputPipelines,
+        res: &super::Resources,
         encoder: &mut wgpu::CommandEncoder,
         display: &RenderTarget,
         out: &Output,
+        clip_overlay: bool,
     ) {
         let params = Params {
             scale: out.exposure_scale() as f32,
             white: out.white,
-            pad: [0.0; 2],
+            clip: u32::from(clip_overlay),
+            pad: 0.0,
         };
-        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        res.queue
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
         // False colour writes its band colours as they are; the others are encoded.
         let srgb = out.is_srgb() && out.view_transform.is_encoded();
-        let pipeline = pipelines.pipeline(device, display.format(srgb), out.view_transform);
+        let pipeline = res
+            .output
+            .pipeline(&res.device, display.format(srgb), out.view_transform);
         // The resolved texture itself: a single-sampled pass needs no resolve.
         let view = if srgb {
             display.srgb_view.as_ref().unwrap_or(&display.view)

@@ -202,12 +202,11 @@ impl Renderer {
                         label: Some("lightlab reshaded output"),
                     });
             frame.encode_output(
-                &self.res.device,
-                &self.res.queue,
-                &self.res.output,
+                &self.res,
                 &mut encoder,
                 target,
                 &s.render.output,
+                self.linear.clip_overlay,
             );
             self.res.queue.submit([encoder.finish()]);
             self.linear.used = true;

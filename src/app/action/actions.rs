@@ -52,6 +52,8 @@ pub enum Action {
     ShowAllHelpers(bool),
     /// Draw the ground grid and the world axes, or not.
     ShowGrid(bool),
+    /// What to show of the light's range (histogram, clipping overlay, continuous Meter).
+    ShowLightRange(super::navigation::LightRange),
     /// Attach a spotlight to the camera, or detach it where the camera puts it now.
     AttachToCamera {
         /// Which spotlight.

@@ -65,6 +65,7 @@ impl Editor {
             Action::ShowHelpers(on) => self.nav.show_helpers = on,
             Action::ShowAllHelpers(on) => self.nav.all_helpers = on,
             Action::ShowGrid(on) => self.nav.show_grid = on,
+            Action::ShowLightRange(range) => self.nav.light_range = range,
             Action::AttachToCamera { spot, attached } => self.attach_to_camera(spot, attached),
             Action::SetMapFile(slot, path) => self.set_map_file(slot, &path, effects),
             Action::PickMap(slot) => {

@@ -29,7 +29,7 @@ pub use editor::{Editor, Prompts, Windows};
 pub use effect::{CompareCommand, Effect};
 pub use messages::{Level, Message, Messages};
 pub use navigation::{
-    Button, CameraControl, CameraMode, MouseScheme, Navigation, ViewDrag, ViewFrom,
+    Button, CameraControl, CameraMode, LightRange, MouseScheme, Navigation, ViewDrag, ViewFrom,
 };
 pub use session::Session;
 pub use settings::{PictureFormat, ScreenshotSettings, ScreenshotSize};

@@ -211,6 +211,29 @@ pub struct Navigation {
     pub all_helpers: bool,
     /// Draw the ground grid and the world axes (View menu; default on).
     pub show_grid: bool,
+    /// The light's range: histogram, clipping overlay, Meter (View menu; all off).
+    pub light_range: LightRange,
+}
+
+/// What the editor shows of the light's range (none of it by default: the viewport then
+/// draws Clamp at 0 EV without the float frame).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LightRange {
+    /// Measure each new frame's float frame: the histogram and the clipped share in the
+    /// Rendering section, and Meter.
+    pub measure: bool,
+    /// Stripe the pixels a channel of which exceeds 1 after the exposure.
+    pub clipping: bool,
+    /// Meter on every measured frame (needs `measure`).
+    pub continuous_meter: bool,
+}
+
+impl LightRange {
+    /// Whether the viewport draws through the float frame for it.
+    #[must_use]
+    pub const fn needs_float_frame(&self) -> bool {
+        self.measure || self.clipping
+    }
 }
 
 impl Navigation {
@@ -223,6 +246,11 @@ impl Navigation {
             show_helpers: true,
             all_helpers: false,
             show_grid: true,
+            light_range: LightRange {
+                measure: false,
+                clipping: false,
+                continuous_meter: false,
+            },
         }
     }
 

@@ -152,6 +152,25 @@ fn view_menu(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
     {
         actions.push(Action::ShowGrid(grid));
     }
+    let mut range = nav.light_range;
+    let measure = ui
+        .checkbox(&mut range.measure, "Light range")
+        .on_hover_text(
+            "A histogram of the frame's luminance in stops from middle grey, the share of \
+             clipped pixels and Meter, in the Rendering section; the viewport draws through \
+             its float frame to measure it",
+        )
+        .changed();
+    let clipping = ui
+        .checkbox(&mut range.clipping, "Clipping overlay")
+        .on_hover_text(
+            "Stripes where a channel exceeds 1 after the exposure: what Clamp clips; never in \
+             screenshots",
+        )
+        .changed();
+    if measure || clipping {
+        actions.push(Action::ShowLightRange(range));
+    }
     ui.menu_button("Look from", |ui| {
         let keys = ["1", "Ctrl+1", "3", "Ctrl+3", "7", "Ctrl+7"];
         for (from, key) in crate::app::action::ViewFrom::ALL.into_iter().zip(keys) {

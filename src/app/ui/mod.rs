@@ -72,6 +72,7 @@ impl Ui {
                 });
             });
         let renderer = viewport.frame.as_ref().map(|v| &v.renderer);
+        let light_stats = viewport.frame.as_ref().and_then(|v| v.light.stats.as_ref());
         let samples: Vec<u32> = renderer.map_or_else(|| vec![1], |r| r.sample_counts().to_vec());
         if let Some(r) = renderer {
             self.thumbs.sync(r.texture_generation());
@@ -87,6 +88,7 @@ impl Ui {
                     panels::material::ui(ui, doc, thumbs, actions);
                     ui.separator();
                     panels::render_options::ui(ui, doc, &samples, actions);
+                    panels::light_range::ui(ui, doc, nav.light_range, light_stats, actions);
                     ui.separator();
                     panels::render_options::camera_ui(ui, &nav.view, &nav.control, actions);
                 });

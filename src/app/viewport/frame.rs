@@ -172,6 +172,9 @@ pub struct Viewport {
     last_error: Option<String>,
     lost: Arc<Mutex<Option<String>>>,
     fallback: Option<Fallback>,
+    /// Measuring each new frame's light (the float frame read back): switched from View →
+    /// Light range before each paint.
+    pub light: crate::render::light_range::Measuring,
 }
 
 /// What the viewport makes ready while idle: the general pipelines drawn once (see
@@ -257,6 +260,7 @@ impl Viewport {
             last_error: None,
             lost,
             fallback: None,
+            light: crate::render::light_range::Measuring::default(),
         }
     }
 
@@ -396,6 +400,21 @@ impl Viewport {
         s
     }
 
+    /// Reads the float frame just drawn back and measures its light (see
+    /// `render::light_range`); a failed read leaves the last figures.
+    fn measure(&mut self, scene: &Scene) {
+        let device = &self.render_state.device;
+        let queue = &self.render_state.queue;
+        if let Some(linear) = self.renderer.linear_frame()
+            && let Ok(pixels) = linear.read_f16(device, queue)
+        {
+            self.light.stats = Some(crate::render::light_range::LightStats::measure(
+                &pixels,
+                scene.render.output.exposure_scale(),
+            ));
+        }
+    }
+
     /// Takes a frame reading that arrived, if any.
     fn poll_timer(&mut self) {
         if let Some(t) = self.timer.poll() {
@@ -455,6 +474,9 @@ impl Viewport {
                     self.last_record_time = Some(start.elapsed());
                     self.timed_scale = scale;
                     self.frames_rendered += 1;
+                    if self.light.on {
+                        self.measure(scene);
+                    }
                     self.rates.rendered(ui.ctx().cumulative_pass_nr());
                     self.last_error = None;
                 }

@@ -149,6 +149,7 @@ impl Panel {
             || ui.input(|i| i.pointer.any_down())
             || in_gesture;
         if let Some(v) = &mut self.frame {
+            follow_light_range(v, editor.navigation().light_range);
             if let Some(e) = v.paint(ui, rect, &scene, gesture) {
                 editor.messages.error(e.to_string());
             }
@@ -286,5 +287,22 @@ fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &
         && let Some(name) = icons::light_at(&view, &scene, pos).and_then(|l| l.name(&scene))
     {
         response.clone().on_hover_text_at_pointer(name);
+    }
+}
+
+/// Switches the viewport's float frame, clipping overlay and measuring to what View → Light
+/// range asks for; a change draws the frame again.
+fn follow_light_range(v: &mut Viewport, range: crate::app::action::LightRange) {
+    if v.renderer.linear.always != range.needs_float_frame()
+        || v.renderer.linear.clip_overlay != range.clipping
+        || v.light.on != range.measure
+    {
+        v.request();
+    }
+    v.light.on = range.measure;
+    v.renderer.linear.always = range.needs_float_frame();
+    v.renderer.linear.clip_overlay = range.clipping;
+    if !range.measure {
+        v.light.stats = None;
     }
 }

@@ -175,3 +175,77 @@ fn a_screenshot_named_exr_holds_the_scene_linear_frame() {
         latest(&harness)
     );
 }
+
+#[test]
+fn the_light_range_measures_meters_and_stripes_what_clips() {
+    let Some(mut harness) = editor() else { return };
+    assert!(
+        harness
+            .state()
+            .viewport()
+            .expect("viewport")
+            .light
+            .stats
+            .is_none()
+    );
+    harness
+        .get_by_role_and_label(Role::CheckBox, "Light range")
+        .click();
+    harness.run();
+    let stats = harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .light
+        .stats
+        .clone()
+        .expect("the frame was measured");
+    eprintln!(
+        "classic view: {:.2} % clipped, log-average {:.4}, Meter {:+.1} EV",
+        stats.clipped * 100.0,
+        stats.log_average,
+        stats.meter_ev()
+    );
+    assert!(stats.clipped > 0.0, "the flashlight's centre burns out");
+    assert_eq!(
+        stats.bins.iter().map(|&n| n as usize).sum::<usize>(),
+        stats.pixels
+    );
+    // Meter: one edit, to the exposure the figures give, and one undo back.
+    harness.get_by_label("Meter").click();
+    harness.run();
+    assert_eq!(
+        harness.state().scene().render.output.exposure_ev,
+        stats.meter_ev()
+    );
+    // The clipping overlay stripes exactly the pixels a channel of which exceeds 1: where
+    // the float frame says so, the picture is magenta or black, elsewhere never magenta.
+    harness
+        .get_by_role_and_label(Role::CheckBox, "Clipping overlay")
+        .click();
+    harness.run();
+    let frame = harness.state().viewport().expect("viewport");
+    let image = frame.read_pixels().expect("pixels");
+    let linear = frame
+        .renderer
+        .linear_frame()
+        .expect("the float frame")
+        .read_f16(frame.renderer.device(), frame.renderer.queue())
+        .expect("reads");
+    let scale = harness.state().scene().render.output.exposure_scale() as f32;
+    let (mut striped, mut clipped) = (0, 0);
+    for (i, p) in linear.iter().enumerate() {
+        let q = image.get_pixel(i as u32 % image.width(), i as u32 / image.width());
+        let stripe = q.0 == [255, 0, 255, 255] || q.0 == [0, 0, 0, 255];
+        if p[0].max(p[1]).max(p[2]) * scale > 1.0 {
+            clipped += 1;
+            striped += usize::from(stripe);
+        } else {
+            assert_ne!(q.0, [255, 0, 255, 255], "pixel {i} is not clipped");
+        }
+    }
+    assert!(clipped > 0 && striped == clipped, "{striped} of {clipped}");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().render.output.exposure_ev, 0.0);
+}

@@ -6,6 +6,7 @@
 //! or widens it (the widgets are in `ui::widgets`).
 
 pub mod attenuation;
+pub mod light_range;
 pub mod lights;
 pub mod material;
 pub mod render_options;
