@@ -282,7 +282,7 @@ fn false_color(t_in: f32) -> vec3f {
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     // Each map is sampled once per fragment.
 //#if DIFFUSE_TEXTURE
-    var diffuse_texel = textureSample(diffuse_map, map_sampler, in.uv).rgb;
+    var diffuse_texel = textureSampleBias(diffuse_map, map_sampler, in.uv, globals.lod_bias).rgb;
 //#if GENERAL
     if (globals.flags & FLAG_DIFFUSE_FLAT) != 0u {
         diffuse_texel = globals.diffuse_flat.rgb;
@@ -292,7 +292,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let diffuse_texel = globals.diffuse_flat.rgb;
 //#endif
 //#if SPECULAR_TEXTURE
-    var specular_texel = textureSample(specular_map, map_sampler, in.uv).rgb;
+    var specular_texel = textureSampleBias(specular_map, map_sampler, in.uv, globals.lod_bias).rgb;
 //#if GENERAL
     if (globals.flags & FLAG_SPECULAR_FLAT) != 0u {
         specular_texel = globals.specular_flat.rgb;
@@ -304,7 +304,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     var emission = vec3f(0.0);
 //#if EMISSION
 //#if EMISSION_TEXTURE
-    let emission_sample = textureSample(emission_map, map_sampler, in.uv).rgb;
+    let emission_sample = textureSampleBias(emission_map, map_sampler, in.uv, globals.lod_bias).rgb;
 //#if GENERAL
     if (globals.flags & FLAG_EMISSION_TEXTURE) != 0u {
         emission = emission_sample;

@@ -32,38 +32,35 @@ pub enum PictureKind {
 
 impl PictureKind {
     /// The kind `path`'s extension asks for: `.png` (8 or 16 bits by `depth`) or `.exr`
-    /// (full float with `float`). A message naming the file otherwise.
+    /// (full float with `float`); otherwise why not (the caller names the file).
     pub fn for_path(path: &Path, depth: u8, float: bool) -> Result<Self, String> {
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_lowercase())
             .unwrap_or_default();
         match ext.as_str() {
-            "png" if float => Err(format!(
-                "{}: --float is for OpenEXR; a PNG holds the transformed picture in 8 or 16 bits",
-                path.display()
-            )),
+            "png" if float => Err(
+                "--float is for OpenEXR; a PNG holds the transformed picture in 8 or 16 bits"
+                    .to_owned(),
+            ),
             "png" => match depth {
                 8 => Ok(Self::Png8),
                 16 => Ok(Self::Png16),
-                d => Err(format!(
-                    "{}: a PNG has 8 or 16 bits per channel, not {d}",
-                    path.display()
-                )),
+                d => Err(format!("a PNG has 8 or 16 bits per channel, not {d}")),
             },
-            "exr" if depth != 8 => Err(format!(
-                "{}: --depth is for PNG; an OpenEXR file is half float, or float with --float",
-                path.display()
-            )),
+            "exr" if depth != 8 => Err(
+                "--depth is for PNG; an OpenEXR file is half float, or float with --float"
+                    .to_owned(),
+            ),
             "exr" => Ok(Self::Exr(if float {
                 Precision::Float
             } else {
                 Precision::Half
             })),
-            _ => Err(format!(
-                "{}: name the picture *.png (the transformed picture) or *.exr (scene-linear)",
-                path.display()
-            )),
+            _ => Err(
+                "name the picture *.png (the transformed picture) or *.exr (scene-linear)"
+                    .to_owned(),
+            ),
         }
     }
 
@@ -141,6 +138,72 @@ pub fn save_gpu(
     .with_context(|| format!("{}: cannot save the image", path.display()))
 }
 
+/// The grid of a refinement of `samples` frames: the smallest power of two whose square
+/// holds them (1, 2, 4 or 8), so 4, 16 and 64 frames are whole 2×2, 4×4 and 8×8 grids.
+#[must_use]
+pub fn refinement_grid(samples: u32) -> u32 {
+    let mut n = 1;
+    while n * n < samples {
+        n *= 2;
+    }
+    n
+}
+
+/// Renders `samples` refinement frames of `scene` (see `render::refine`; 1 to 64) at `size`
+/// in one target and saves their mean at `path` as `kind`.
+pub fn save_refined(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    size: (u32, u32),
+    samples: u32,
+    path: &Path,
+    kind: PictureKind,
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let (w, h) = size;
+    let side = tile_side(renderer.device());
+    if w > side || h > side {
+        anyhow::bail!(
+            "{}: a refined picture is drawn in one piece, at most {side}×{side}; {w}×{h} is larger",
+            path.display()
+        );
+    }
+    if !(1..=64).contains(&samples) {
+        anyhow::bail!("--samples must be between 1 and 64, got {samples}");
+    }
+    let n = refinement_grid(samples);
+    let target = crate::render::RenderTarget::new(
+        renderer.device(),
+        w,
+        h,
+        1,
+        crate::render::TargetKind::Display,
+    );
+    for k in 0..samples {
+        renderer.refine(scene, &target, (k, n), k + 1 == samples)?;
+    }
+    let last = samples - 1;
+    match kind {
+        PictureKind::Png8 => {
+            let image = target.read_rgba8(renderer.device(), renderer.queue())?;
+            crate::atomic_write::save_png(path, &image)
+        }
+        PictureKind::Png16 | PictureKind::Exr(_) => {
+            let light: Vec<[f32; 3]> = renderer
+                .refined_light(last)?
+                .iter()
+                .map(|p| [p[0], p[1], p[2]])
+                .collect();
+            if let PictureKind::Exr(precision) = kind {
+                crate::exr::save(path, w, h, &light, precision)
+            } else {
+                save_png16(path, &png16_of_linear(scene, w, h, &light))
+            }
+        }
+    }
+    .with_context(|| format!("{}: cannot save the image", path.display()))
+}
+
 /// Saves a reference frame at `path` as `kind`: its mean radiance for OpenEXR, its stored
 /// picture for PNG.
 pub fn save_reference(
@@ -175,7 +238,7 @@ mod tests {
         assert_eq!(k("a.PNG", 16, false), Ok(PictureKind::Png16));
         assert_eq!(k("a.exr", 8, false), Ok(PictureKind::Exr(Precision::Half)));
         assert_eq!(k("a.exr", 8, true), Ok(PictureKind::Exr(Precision::Float)));
-        assert!(k("a.png", 8, true).is_err_and(|e| e.contains("a.png")));
+        assert!(k("a.png", 8, true).is_err_and(|e| e.contains("--float")));
         assert!(k("a.png", 12, false).is_err());
         assert!(k("a.exr", 16, false).is_err());
         assert!(k("a.jpg", 8, false).is_err_and(|e| e.contains("*.exr")));

@@ -42,6 +42,11 @@ enum Command {
     Render {
         #[command(flatten)]
         job: PictureJob,
+        /// Refine: average this many jittered single-sample frames (1 to 64; 4, 16 and 64
+        /// are whole 2×2, 4×4 and 8×8 grids, the reference's --samples 2, 4 and 8) instead
+        /// of one MSAA frame. 1: one MSAA frame.
+        #[arg(long, default_value_t = 1)]
+        samples: u32,
         /// MSAA samples per pixel: 1, 2, 4 or 8 (default: the preset's). When the adapter
         /// offers fewer, the largest it offers is used, and the command says so.
         #[arg(long, value_parser = parse_msaa)]
@@ -318,7 +323,7 @@ impl PictureJob {
     /// The kind of file to write and the preset with the look asked for.
     fn prepare(&self) -> Result<(PictureKind, Scene, Option<PathBuf>)> {
         let kind = PictureKind::for_path(&self.output, self.picture.depth, self.picture.float)
-            .map_err(anyhow::Error::msg)?;
+            .map_err(|why| anyhow::anyhow!("{}: {why}", self.output.display()))?;
         let (scene, dir) = load_preset(&self.preset)?;
         Ok((kind, self.look.apply(scene), dir))
     }
@@ -376,8 +381,11 @@ impl log::Log for StderrLogger {
     fn flush(&self) {}
 }
 
-fn render(job: &PictureJob, msaa: Option<u32>, adapter: Option<&str>) -> Result<()> {
+fn render(job: &PictureJob, refine: u32, msaa: Option<u32>, adapter: Option<&str>) -> Result<()> {
     let (kind, scene, dir) = job.prepare()?;
+    if refine > 1 {
+        return render_refined(job, (kind, &scene, dir), refine, adapter);
+    }
     let (width, height) = job.size;
     let start = std::time::Instant::now();
     let gpu = Gpu::new(adapter)?;
@@ -426,6 +434,35 @@ fn render(job: &PictureJob, msaa: Option<u32>, adapter: Option<&str>) -> Result<
     println!(
         "{}: {width}×{height}, MSAA {samples}, {}, {}, {:.2} s on {}",
         job.output.display(),
+        scene.render.output.describe(),
+        kind.describe(),
+        start.elapsed().as_secs_f64(),
+        describe(&gpu.info)
+    );
+    Ok(())
+}
+
+/// `lightlab render --samples N` with N > 1: the mean of N jittered frames.
+fn render_refined(
+    job: &PictureJob,
+    (kind, scene, dir): (PictureKind, &Scene, Option<PathBuf>),
+    samples: u32,
+    adapter: Option<&str>,
+) -> Result<()> {
+    let start = std::time::Instant::now();
+    let gpu = Gpu::new(adapter)?;
+    let mut renderer = gpu.renderer();
+    renderer.set_asset_dir(dir);
+    lightlab::export::save_refined(&mut renderer, scene, job.size, samples, &job.output, kind)?;
+    for problem in renderer.take_texture_problems() {
+        eprintln!("warning: {problem}");
+    }
+    let n = lightlab::export::refinement_grid(samples);
+    println!(
+        "{}: {}×{}, refined: {samples} jittered frames on a {n}×{n} grid, {}, {}, {:.2} s on {}",
+        job.output.display(),
+        job.size.0,
+        job.size.1,
         scene.render.output.describe(),
         kind.describe(),
         start.elapsed().as_secs_f64(),
@@ -853,7 +890,12 @@ fn main() -> ExitCode {
             return diff_exit(&args);
         }
         Some(Command::Reference { job, samples }) => reference(&job, samples),
-        Some(Command::Render { job, msaa, adapter }) => render(&job, msaa, adapter.as_deref()),
+        Some(Command::Render {
+            job,
+            samples,
+            msaa,
+            adapter,
+        }) => render(&job, samples, msaa, adapter.as_deref()),
         Some(Command::Report {
             preset,
             size,

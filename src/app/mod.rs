@@ -54,6 +54,9 @@ pub struct AppOptions {
     /// Draw every pipeline first on a private device (true; see `render::warm`), never
     /// (false), or where the adapter is a CPU device (None).
     pub warm_pipelines: Option<bool>,
+    /// Refine the idle viewport with this many jittered frames (None: 64, see
+    /// `render::refine`; 0: never).
+    pub refine_samples: Option<u32>,
 }
 
 impl std::fmt::Debug for LightlabApp {
@@ -137,6 +140,10 @@ impl LightlabApp {
                 warm_pipelines: std::env::var("LIGHTLAB_WARM_PIPELINES")
                     .ok()
                     .map(|v| v != "0"),
+                // `LIGHTLAB_REFINE=N` refines with N frames (0: not at all).
+                refine_samples: std::env::var("LIGHTLAB_REFINE")
+                    .ok()
+                    .and_then(|v| v.parse().ok()),
             },
         )
     }
@@ -147,10 +154,14 @@ impl LightlabApp {
         let files = files::Files::new(options.data_dir.map(files::DataDir));
         let mut messages = action::Messages::default();
         let (session, recovery) = files.load_session(&mut messages);
-        let frame = cc
-            .wgpu_render_state
-            .as_ref()
-            .map(|rs| Viewport::new(rs, &cc.egui_ctx, options.warm_pipelines));
+        let frame = cc.wgpu_render_state.as_ref().map(|rs| {
+            let mut v = Viewport::new(rs, &cc.egui_ctx, options.warm_pipelines);
+            v.refine_samples = options
+                .refine_samples
+                .unwrap_or(crate::render::refine::GRID * crate::render::refine::GRID)
+                .min(crate::render::refine::GRID * crate::render::refine::GRID);
+            v
+        });
         let mut app = Self::assemble(Editor::restored(session), frame, files);
         for m in messages.all() {
             app.editor.messages.push(m.level, m.text.clone());

@@ -29,8 +29,8 @@ pub struct Globals {
     pub debug_view: u32,
     /// `FLAG_*` bits (general shader).
     pub flags: u32,
-    /// Padding to 16 bytes.
-    pub pad: u32,
+    /// Added to the maps' level of detail (0; −log2(n) in an n×n refinement frame).
+    pub lod_bias: f32,
     /// Diffuse colour where the map is flat.
     pub diffuse_flat: [f32; 4],
     /// Specular colour where the map is flat.
@@ -231,7 +231,7 @@ pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
         shininess: crate::lights::specular_params(scene).shininess as f32,
         debug_view: debug_view_index(scene.render.debug_view),
         flags: f,
-        pad: 0,
+        lod_bias: 0.0,
         diffuse_flat: flat(&m.diffuse_map),
         specular_flat: flat(&m.specular_map),
         emission_flat: flat(&m.emission_map),

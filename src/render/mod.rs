@@ -20,6 +20,7 @@ pub mod light_lists;
 pub mod light_range;
 pub mod output;
 pub mod pipeline;
+pub mod refine;
 pub mod reshade;
 pub mod resources;
 pub mod shader;
@@ -142,6 +143,10 @@ pub struct Renderer {
     pub fallback_passes: u64,
     /// The scene-linear frame and whether every frame goes through it.
     pub linear: output::Linear,
+    /// Idle refinement's frames (made on the first [`Self::refine`]).
+    refinement: Option<refine::Refinement>,
+    /// Added to the maps' level of detail in the next prepared pass (refinement's −log2 n).
+    lod_bias: f32,
 }
 
 /// What a pass draws into: the colour format and samples, and whether it adds to what is
@@ -299,6 +304,8 @@ impl Renderer {
             background_builds: false,
             fallback_passes: 0,
             linear: output::Linear::default(),
+            refinement: None,
+            lod_bias: 0.0,
         }
     }
 
@@ -656,7 +663,8 @@ impl Renderer {
             Duration::ZERO
         };
 
-        let globals = gpu_types::globals(scene, gpu_types::clip_from_rel(scene, aspect, tile));
+        let mut globals = gpu_types::globals(scene, gpu_types::clip_from_rel(scene, aspect, tile));
+        globals.lod_bias = self.lod_bias;
         self.res
             .queue
             .write_buffer(&self.frame.globals, 0, bytemuck::bytes_of(&globals));

@@ -144,13 +144,12 @@ pub struct Linear {
 }
 
 /// One renderer's scene-linear frame: the half-float target the scene is shaded into and the
-/// output pass's parameters and bind group over it.
+/// output pass over it.
 #[derive(Debug)]
 pub struct LinearFrame {
     /// The float target (resolved colour, MSAA colour and depth).
     pub target: RenderTarget,
-    params: wgpu::Buffer,
-    group: wgpu::BindGroup,
+    source: OutputSource,
 }
 
 impl LinearFrame {
@@ -164,31 +163,8 @@ impl LinearFrame {
         samples: u32,
     ) -> Self {
         let target = RenderTarget::new(device, width, height, samples, TargetKind::Half);
-        let params = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("lightlab output params"),
-            size: std::mem::size_of::<Params>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("lightlab output bind group"),
-            layout: &pipelines.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&target.view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: params.as_entire_binding(),
-                },
-            ],
-        });
-        Self {
-            target,
-            params,
-            group,
-        }
+        let source = OutputSource::new(device, pipelines, &target.view);
+        Self { target, source }
     }
 
     /// Whether it is the frame for a display target of this size and sample count.
@@ -201,6 +177,57 @@ impl LinearFrame {
 
     /// Records the output pass from this frame into `display` under `out`.
     pub fn encode_output(
+        &self,
+        res: &super::Resources,
+        encoder: &mut wgpu::CommandEncoder,
+        display: &RenderTarget,
+        out: &Output,
+        clip_overlay: bool,
+    ) {
+        self.source.encode(res, encoder, display, out, clip_overlay);
+    }
+}
+
+/// What an output pass reads: a float texture's view and the pass's parameters.
+#[derive(Debug)]
+pub struct OutputSource {
+    params: wgpu::Buffer,
+    group: wgpu::BindGroup,
+}
+
+impl OutputSource {
+    /// The output pass over `view` (a single-sampled float texture).
+    #[must_use]
+    pub fn new(
+        device: &wgpu::Device,
+        pipelines: &OutputPipelines,
+        view: &wgpu::TextureView,
+    ) -> Self {
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lightlab output params"),
+            size: std::mem::size_of::<Params>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lightlab output bind group"),
+            layout: &pipelines.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: params.as_entire_binding(),
+                },
+            ],
+        });
+        Self { params, group }
+    }
+
+    /// Records the output pass from this source into `display` under `out`.
+    pub fn encode(
         &self,
         res: &super::Resources,
         encoder: &mut wgpu::CommandEncoder,

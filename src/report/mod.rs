@@ -22,7 +22,7 @@ use crate::reference::{self, FrameOptions, ReferenceFrame};
 use crate::render::bench::{GpuTimer, quantile, wait_ms};
 use crate::render::supersample::Downsampler;
 use crate::render::{RenderError, RenderTarget, Renderer, ShaderMode, TargetKind, wgpu};
-use crate::scene::{OutputEncoding, Scene};
+use crate::scene::{OutputEncoding, Scene, ViewTransform};
 
 /// What to measure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -126,6 +126,10 @@ pub struct ConfigRow {
     /// Whether no other configuration of the same output is both faster and more accurate
     /// (RMSE over all pixels; each output is measured against its own reference).
     pub pareto: bool,
+    /// Refinement frames averaged (0: one frame). A refinement takes the reference's own
+    /// sample positions, so it converges on the reference, error and all: it does not
+    /// count when the reference's convergence is judged.
+    pub refined_frames: u32,
 }
 
 /// A whole report.
@@ -157,14 +161,25 @@ struct Spec {
     output: OutputEncoding,
     /// Light culling's budget in steps (None: the scene's own).
     cull_steps: Option<f32>,
+    /// The view transform and exposure (None: Clamp at 0 EV, the classic picture).
+    look: Option<(ViewTransform, f32)>,
+    /// Drawn through the half-float frame and the output pass even at Clamp and 0 EV.
+    float_path: bool,
+    /// Refinement: this many jittered frames on the 8×8 grid, timed together (0: none).
+    refine: u32,
 }
 
 impl Spec {
     /// `scene` with this configuration's output and culling.
     fn scene(&self, scene: &Scene) -> Scene {
+        let mut output = crate::scene::Output::from(self.output);
+        if let Some((t, ev)) = self.look {
+            output.view_transform = t;
+            output.exposure_ev = ev;
+        }
         Scene {
             render: crate::scene::RenderOptions {
-                output: self.output.into(),
+                output,
                 light_cull_steps: self.cull_steps.unwrap_or(scene.render.light_cull_steps),
                 ..scene.render.clone()
             },
@@ -180,6 +195,53 @@ fn output_label(o: OutputEncoding) -> &'static str {
     }
 }
 
+/// The output a configuration's error is measured in: its encoding, and its transform where
+/// it has one (each such output has its own Pareto front).
+fn spec_output_label(spec: &Spec) -> String {
+    match spec.look {
+        Some((t, ev)) => format!("{}, {} {ev:+.0} EV", output_label(spec.output), t.label()),
+        None => output_label(spec.output).to_owned(),
+    }
+}
+
+/// The scene-linear configurations: Clamp through the float frame, AgX +1 EV, and idle
+/// refinement after 4, 16 and 64 frames at Clamp and at AgX.
+fn linear_specs(sample_counts: &[u32]) -> Vec<Spec> {
+    let msaa = if sample_counts.contains(&4) { 4 } else { 1 };
+    let base = |label: String| Spec {
+        label,
+        msaa,
+        supersample: 1,
+        mode: ShaderMode::Specialized,
+        output: OutputEncoding::Classic,
+        cull_steps: None,
+        look: None,
+        float_path: false,
+        refine: 0,
+    };
+    let agx = Some((ViewTransform::Agx, 1.0));
+    let mut out = vec![
+        Spec {
+            float_path: true,
+            ..base(format!("float path (half), MSAA {msaa}"))
+        },
+        Spec {
+            look: agx,
+            ..base(format!("AgX +1 EV, MSAA {msaa}"))
+        },
+    ];
+    for look in [None, agx] {
+        for frames in [4, 16, 64] {
+            out.push(Spec {
+                look,
+                refine: frames,
+                ..base(format!("refined, {frames} frames"))
+            });
+        }
+    }
+    out
+}
+
 fn specs(sample_counts: &[u32]) -> Vec<Spec> {
     let spec = |label: String, msaa, supersample, mode, output| Spec {
         label,
@@ -188,6 +250,9 @@ fn specs(sample_counts: &[u32]) -> Vec<Spec> {
         mode,
         output,
         cull_steps: None,
+        look: None,
+        float_path: false,
+        refine: 0,
     };
     let classic = OutputEncoding::Classic;
     let mut out: Vec<Spec> = [1, 2, 4, 8]
@@ -244,6 +309,7 @@ fn specs(sample_counts: &[u32]) -> Vec<Spec> {
             gamma,
         ));
     }
+    out.extend(linear_specs(sample_counts));
     out
 }
 
@@ -410,15 +476,29 @@ pub fn run(
             .find(|(o, _)| *o == spec.output)
             .map(|(_, f)| f)
             .ok_or(ReportError::MissingReference(spec.output))?;
-        configs.push(measure(
-            renderer,
-            &mut downsampler,
-            &s,
-            spec,
-            options,
-            reference,
-            stop,
-        )?);
+        // The reference keeps its light: a transformed configuration is measured against
+        // the reference through the same output pass.
+        let reference = ReferenceFrame {
+            output: s.render.output,
+            ..reference.clone()
+        };
+        let row = if spec.refine > 0 {
+            measure_refined(renderer, &s, spec, options, &reference, stop)?
+        } else {
+            renderer.linear.always = spec.float_path;
+            let row = measure(
+                renderer,
+                &mut downsampler,
+                &s,
+                spec,
+                options,
+                &reference,
+                stop,
+            );
+            renderer.linear.always = false;
+            row?
+        };
+        configs.push(row);
         done += 1.0;
     }
     mark_pareto(&mut configs);
@@ -427,7 +507,7 @@ pub fn run(
     for info in &mut references {
         let best = configs
             .iter()
-            .filter(|c| c.output == info.output)
+            .filter(|c| c.output == info.output && c.refined_frames == 0)
             .map(|c| c.all.rmse)
             .fold(f64::INFINITY, f64::min);
         info.tolerance = 0.5 * best;
@@ -540,7 +620,7 @@ fn measure(
         msaa: if k > 1 { 1 } else { samples },
         supersample: k,
         shader: spec.mode.label().to_owned(),
-        output: output_label(spec.output).to_owned(),
+        output: spec_output_label(spec),
         gpu_median_ms: quantile(times, 0.5),
         gpu_p90_ms: quantile(times, 0.9),
         timing: if gpu.is_empty() {
@@ -553,6 +633,54 @@ fn measure(
         all: compare_rgba8(&image, reference, Region::All),
         edges: compare_rgba8(&image, reference, Region::Edges),
         pareto: false,
+        refined_frames: 0,
+    })
+}
+
+/// Times a refinement of `spec.refine` frames (one untimed first, then three, the median
+/// kept) and measures its picture.
+fn measure_refined(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    spec: &Spec,
+    options: ReportOptions,
+    reference: &ReferenceFrame,
+    stop: &AtomicBool,
+) -> Result<ConfigRow, ReportError> {
+    let (w, h) = options.size;
+    let device = renderer.device().clone();
+    let queue = renderer.queue().clone();
+    let target = RenderTarget::new(&device, w, h, 1, TargetKind::Display);
+    let grid = crate::render::refine::GRID;
+    let mut wall = Vec::new();
+    for run in 0..4 {
+        let start = Instant::now();
+        for k in 0..spec.refine {
+            if stop.load(Ordering::Relaxed) {
+                return Err(ReportError::Cancelled);
+            }
+            renderer.refine(scene, &target, (k, grid), k + 1 == spec.refine)?;
+        }
+        let ms = wait_ms(&device, start)?;
+        if run > 0 {
+            wall.push(ms);
+        }
+    }
+    let image = target.read_rgba8(&device, &queue)?;
+    Ok(ConfigRow {
+        label: spec.label.clone(),
+        msaa: 1,
+        supersample: 1,
+        shader: spec.mode.label().to_owned(),
+        output: spec_output_label(spec),
+        gpu_median_ms: quantile(&wall, 0.5),
+        gpu_p90_ms: quantile(&wall, 0.9),
+        timing: format!("wall time of all {} frames", spec.refine),
+        prepare_ms: 0.0,
+        all: compare_rgba8(&image, reference, Region::All),
+        edges: compare_rgba8(&image, reference, Region::Edges),
+        pareto: false,
+        refined_frames: spec.refine,
     })
 }
 

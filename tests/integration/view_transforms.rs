@@ -172,3 +172,51 @@ fn the_float_frame_holds_the_references_radiance() {
         "the classic scene has light beyond 1 to keep"
     );
 }
+
+/// Idle refinement converges on the reference's supersampling: 16 jittered frames on a 4×4
+/// grid against the reference's 4×4 rays, every pixel counted (edges too), at Clamp and 0 EV
+/// (each sample clamped, as MSAA resolves) and at AgX +1 EV (the light averaged, then
+/// transformed).
+#[test]
+fn refinement_converges_to_the_supersampled_reference() {
+    let Some(mut shared) = gpu() else { return };
+    let (w, h) = (160, 120);
+    let device = shared.renderer.device().clone();
+    let queue = shared.renderer.queue().clone();
+    let target = RenderTarget::new(&device, w, h, 1, TargetKind::Display);
+    for (name, transform, ev) in [
+        ("clamp", ViewTransform::Clamp, 0.0),
+        ("agx", ViewTransform::Agx, 1.0),
+    ] {
+        let mut scene = default_scene();
+        scene.render.output.view_transform = transform;
+        scene.render.output.exposure_ev = ev;
+        let reference = reference_frame(&scene, w, h, 4);
+        let mut curve = Vec::new();
+        for k in 0..16 {
+            shared
+                .renderer
+                .refine(&scene, &target, (k, 4), true)
+                .expect("refines");
+            if [0, 3, 15].contains(&k) {
+                let image = target.read_rgba8(&device, &queue).expect("reads");
+                let all = compare_rgba8(&image, &reference, Region::All);
+                curve.push(all.rmse);
+                if k == 15 {
+                    save_pictures(
+                        &out_dir("view_transforms"),
+                        &format!("refined-{name}"),
+                        &image,
+                        &reference,
+                        all.rmse < 0.5,
+                    );
+                }
+            }
+        }
+        eprintln!(
+            "refinement {name}: rmse after 1, 4, 16 frames {curve:.3?} (4×4 reference, all pixels)"
+        );
+        assert!(curve[0] > curve[1] && curve[1] > curve[2], "{curve:?}");
+        assert!(curve[2] < 0.5, "{curve:?}");
+    }
+}

@@ -76,7 +76,7 @@ impl PictureFormat {
     }
 
     /// What a file at `path` holds: its extension picks PNG or OpenEXR, this format the
-    /// depth or precision. A message naming the file for any other extension.
+    /// depth or precision; for any other extension, why not.
     pub fn kind_for(self, path: &Path) -> Result<crate::export::PictureKind, String> {
         let depth = if self == Self::Png16 { 16 } else { 8 };
         let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
@@ -195,7 +195,7 @@ mod tests {
             kind(PictureFormat::ExrFloat, "a.EXR"),
             Ok(PictureKind::Exr(Precision::Float))
         );
-        assert!(kind(PictureFormat::Png8, "a.tif").is_err_and(|e| e.contains("a.tif")));
+        assert!(kind(PictureFormat::Png8, "a.tif").is_err_and(|e| e.contains("*.exr")));
         let s = ScreenshotSettings {
             format: PictureFormat::ExrHalf,
             ..ScreenshotSettings::default()

@@ -27,9 +27,6 @@ pub enum ExportError {
         /// Why.
         source: std::io::Error,
     },
-    /// The file's name asks for no picture format lightlab writes.
-    #[error("{0}")]
-    Format(String),
 }
 
 /// Renders `scene` at the settings' size and writes it to `path`. Returns the size.
@@ -44,7 +41,10 @@ pub fn export(
     let kind = settings
         .format
         .kind_for(path)
-        .map_err(ExportError::Format)?;
+        .map_err(|why| ExportError::Save {
+            path: path.to_owned(),
+            source: std::io::Error::other(why),
+        })?;
     crate::export::save_gpu(
         renderer,
         scene,

@@ -29,6 +29,9 @@ use crate::scene::Scene;
 /// resolution (a scene at 30 updates a second).
 pub const INTERACTIVE_BUDGET: Duration = Duration::from_millis(33);
 
+/// How many refinement samples the mean has before it replaces the live frame on screen.
+pub const SHOW_REFINED_FROM: u32 = 4;
+
 /// How long without a new frame before the overlay says "idle".
 pub const IDLE_AFTER: Duration = Duration::from_secs(1);
 
@@ -175,6 +178,10 @@ pub struct Viewport {
     /// Measuring each new frame's light (the float frame read back): switched from View →
     /// Light range before each paint.
     pub light: crate::render::light_range::Measuring,
+    /// How many jittered frames refine an idle view (0: none; see `render::refine`).
+    pub refine_samples: u32,
+    /// How many the frame on screen has (0: the live frame).
+    pub refined: u32,
 }
 
 /// What the viewport makes ready while idle: the general pipelines drawn once (see
@@ -261,6 +268,8 @@ impl Viewport {
             lost,
             fallback: None,
             light: crate::render::light_range::Measuring::default(),
+            refine_samples: 0,
+            refined: 0,
         }
     }
 
@@ -400,6 +409,69 @@ impl Viewport {
         s
     }
 
+    /// What an idle frame does: the general pipelines and the other encoding's maps made
+    /// ready first (one a frame), then refinement.
+    fn use_idle(
+        &mut self,
+        ctx: &egui::Context,
+        scene: &Scene,
+        samples: u32,
+        idle: bool,
+    ) -> Option<RenderError> {
+        let p = &mut self.priming;
+        p.busy = idle
+            && (self
+                .renderer
+                .prime_general(scene, &[samples, 1], &mut p.done)
+                || self.renderer.prime_textures(scene));
+        if idle && samples > 1 {
+            // A gesture's reduced frames have one sample: their pipelines, the re-shading
+            // ones too, made ready before the hand moves (the warmer's own thread does it,
+            // and wakes the window when done).
+            p.waiting = !self.renderer.ready_to_draw(scene, 1);
+        }
+        if p.busy {
+            // One a frame, until every fallback is drawn once.
+            ctx.request_repaint();
+            None
+        } else if idle && !self.showing_reduced {
+            self.refine_step(ctx, scene)
+        } else {
+            None
+        }
+    }
+
+    /// One more jittered frame into the idle view's mean, while it has fewer than
+    /// [`Self::refine_samples`]; asks for the next frame until the last. A failed frame
+    /// ends the refinement (the live frame stays) and is returned to report.
+    fn refine_step(&mut self, ctx: &egui::Context, scene: &Scene) -> Option<RenderError> {
+        let goal = self.refine_samples;
+        if self.refined >= goal {
+            return None;
+        }
+        let shown = self.target.as_ref()?;
+        let grid = crate::render::refine::GRID;
+        // The live frame (MSAA) stays on screen until the mean has 4 samples: one jittered
+        // sample alone is coarser than it.
+        let show = self.refined + 1 >= SHOW_REFINED_FROM.min(goal);
+        match self
+            .renderer
+            .refine(scene, &shown.target, (self.refined, grid), show)
+        {
+            Ok(_) => {
+                self.refined += 1;
+                if self.refined < goal {
+                    ctx.request_repaint();
+                }
+                None
+            }
+            Err(e) => {
+                self.refined = goal;
+                Some(e)
+            }
+        }
+    }
+
     /// Reads the float frame just drawn back and measures its light (see
     /// `render::light_range`); a failed read leaves the last figures.
     fn measure(&mut self, scene: &Scene) {
@@ -490,27 +562,15 @@ impl Viewport {
             self.needs_render = false;
             self.showing_reduced = reduce;
             self.drawn = Some(scene.clone());
+            self.refined = 0;
         }
         if new_target && let Some(shown) = &self.target {
             // After the frame, so the first frame does not share the CPU with these builds.
             self.renderer.prewarm_general(&shown.target);
         }
         let idle = !gesture && !stale && !ui.ctx().input(|i| i.pointer.any_down());
-        let p = &mut self.priming;
-        p.busy = idle
-            && (self
-                .renderer
-                .prime_general(scene, &[samples, 1], &mut p.done)
-                || self.renderer.prime_textures(scene));
-        if idle && samples > 1 {
-            // A gesture's reduced frames have one sample: their pipelines, the re-shading
-            // ones too, made ready before the hand moves (the warmer's own thread does it,
-            // and wakes the window when done).
-            p.waiting = !self.renderer.ready_to_draw(scene, 1);
-        }
-        if p.busy {
-            // One a frame, until every fallback is drawn once.
-            ui.ctx().request_repaint();
+        if let Some(e) = self.use_idle(ui.ctx(), scene, samples, idle) {
+            error = error.or(Some(e));
         }
         if let Some(left) = self.rates.until_idle() {
             // One window frame (no scene frame) when the overlay turns to "idle".

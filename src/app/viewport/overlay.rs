@@ -55,6 +55,14 @@ pub fn info(v: &Viewport, samples: u32) -> String {
     if let Some(t) = v.rates.window_frame {
         parts.push(format!("window {:.0} ms", ms(t)));
     }
+    if v.refined > 0 {
+        let verb = if v.refined < v.refine_samples {
+            "refining"
+        } else {
+            "refined"
+        };
+        parts.push(format!("{verb} {}/{}", v.refined, v.refine_samples));
+    }
     if v.showing_reduced() {
         parts.push(format!("{w}×{h} (reduced while dragging)"));
     } else {

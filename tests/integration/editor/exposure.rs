@@ -5,7 +5,7 @@
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 
-use super::{editor, latest, slide};
+use super::{editor, editor_refining, latest, slide};
 use crate::common::reference_frame;
 use lightlab::reference::compare::{Region, compare_rgba8};
 use lightlab::scene::{ViewTransform, preset::default_scene};
@@ -248,4 +248,56 @@ fn the_light_range_measures_meters_and_stripes_what_clips() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
     assert_eq!(harness.state().scene().render.output.exposure_ev, 0.0);
+}
+
+/// The idle view refines itself: frame after frame while nothing changes, the overlay
+/// counting, the mean replacing the live frame from its 4th sample and closer to the
+/// reference's supersampling than the live MSAA frame; then the editor is idle (no frames,
+/// no repaints); an edit starts again from the live frame.
+#[test]
+fn an_idle_view_refines_toward_the_reference_then_rests() {
+    let Some(mut harness) = editor_refining(16) else {
+        return;
+    };
+    let v = harness.state().viewport().expect("viewport");
+    assert_eq!(v.refined, 16, "refined while idle");
+    let refined = v.read_pixels().expect("pixels");
+    assert!(
+        lightlab::app::viewport::overlay::info(v, 4).contains("refined 16/16"),
+        "{}",
+        lightlab::app::viewport::overlay::info(v, 4)
+    );
+    // At rest: more steps draw nothing.
+    let frames = v.frames_rendered;
+    for _ in 0..5 {
+        harness.step();
+    }
+    let v = harness.state().viewport().expect("viewport");
+    assert_eq!((v.frames_rendered, v.refined), (frames, 16));
+    // Closer to the reference than the live frame, which an edit brings back.
+    let scene = harness.state().render_scene();
+    let reference = reference_frame(&scene, refined.width(), refined.height(), 4);
+    let refined_error = compare_rgba8(&refined, &reference, Region::All);
+    slide(&mut harness, "Exposure", 0.5);
+    slide(&mut harness, "Exposure", 0.0);
+    let v = harness.state().viewport().expect("viewport");
+    assert_eq!(v.refined, 16, "refined again after the edit");
+    let live = crate::common::gpu().map(|mut shared| {
+        let image =
+            crate::common::gpu_frame(&mut shared, &scene, refined.width(), refined.height(), 4);
+        compare_rgba8(&image, &reference, Region::All)
+    });
+    eprintln!(
+        "refined 16: rmse {:.3} against the 4×4 reference; the live MSAA 4 frame {:.3}",
+        refined_error.rmse,
+        live.map_or(f64::NAN, |l| l.rmse)
+    );
+    // 16 of the 8×8 grid's samples (a 4×4 grid a sixteenth of a pixel off the reference's,
+    // filtering an eighth of the pixel): most of the way, not all.
+    if let Some(live) = live {
+        assert!(
+            refined_error.rmse < 0.75 * live.rmse,
+            "{refined_error:?} against {live:?}"
+        );
+    }
 }

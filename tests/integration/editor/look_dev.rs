@@ -582,10 +582,11 @@ fn the_other_shader_files_reload_too_and_their_errors_name_them() {
     .expect("write");
     // A typo in the globals every shader shares: named with its own file and line.
     let globals = dir.join("globals.wgsl");
-    let broken = lightlab::render::shader::GLOBALS_WGSL.replace("    pad: u32,", "    pad: u32");
+    let broken =
+        lightlab::render::shader::GLOBALS_WGSL.replace("    lod_bias: f32,", "    lod_bias: f32");
     let line = 1 + broken
         .lines()
-        .position(|l| l == "    pad: u32")
+        .position(|l| l == "    lod_bias: f32")
         .expect("the line");
     std::fs::write(&globals, &broken).expect("write");
     harness.state_mut().apply(changed(&globals, Kind::Shader));

@@ -32,6 +32,18 @@ fn editor() -> Option<Harness<'static, LightlabApp>> {
 
 /// The editor keeping its session and recovery files in `data_dir`.
 fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, LightlabApp>> {
+    editor_built(data_dir, 0)
+}
+
+/// The editor refining its idle view with `samples` jittered frames.
+fn editor_refining(samples: u32) -> Option<Harness<'static, LightlabApp>> {
+    editor_built(None, samples)
+}
+
+fn editor_built(
+    data_dir: Option<std::path::PathBuf>,
+    refine: u32,
+) -> Option<Harness<'static, LightlabApp>> {
     if let Err(e) = lightlab::render::headless::Gpu::new(None) {
         assert!(
             std::env::var("CI").as_deref() != Ok("true"),
@@ -56,6 +68,8 @@ fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, 
                     // Frames drawn with the pipelines a test expects, at once (the warmer
                     // has tests of its own, and the quit stress runs with it).
                     warm_pipelines: Some(false),
+                    // Idle refinement has tests of its own (editor::exposure).
+                    refine_samples: Some(refine),
                 },
             )
         });

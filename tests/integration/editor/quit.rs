@@ -111,6 +111,7 @@ fn small_editor() -> Harness<'static, LightlabApp> {
                     native_dialogs: Some(false),
                     // On a CPU adapter: the warmer's private device compiling too.
                     warm_pipelines: None,
+                    refine_samples: Some(0),
                 },
             )
         });

@@ -1,0 +1,336 @@
+//! Refinement: a picture that converges to the f64 reference's n×n supersampling while
+//! nothing changes.
+//!
+//! Sample k of a refinement (0-based) draws the scene single-sampled into a half-float frame
+//! with the projection shifted by [`jitter`]`(k, n)` (the k-th of the reference's n×n
+//! sub-pixel centres, in an order whose first 4 and 16 samples spread as 2×2 and 4×4 grids),
+//! its maps' level of detail biased by −log2(n) (each sample filters 1/n of the pixel
+//! across, as a reference ray does). `shaders/accumulate.wgsl` folds it into the running mean
+//! of the samples before (f32, two targets in turn), and the output pass
+//! (`render::output`) writes the mean into the display target. After n² samples the mean
+//! holds exactly the reference's sample positions. At Clamp and 0 EV each sample is clamped
+//! to [0, 1] before it is averaged, as the classic path's MSAA resolve averages clamped
+//! samples; any other output averages the light and transforms the mean, as the reference
+//! does.
+
+use glam::{DMat4, DVec3};
+
+use super::output::OutputSource;
+use super::target::{RenderTarget, TargetKind};
+use super::{FrameInfo, RenderError, Renderer, Shape, wgpu};
+use crate::scene::Scene;
+
+/// The accumulation shader.
+pub const ACCUMULATE_WGSL: &str = include_str!("../../shaders/accumulate.wgsl");
+
+/// Samples per axis of a full refinement (8×8 = 64 frames, the reference's 8×8 rays).
+pub const GRID: u32 = 8;
+
+/// The sub-pixel offset of sample `k` of an n×n grid (n a power of two), in pixels from the
+/// pixel's centre (x right, y down): the grid's cell centres in bit-reversed order, so each
+/// first 4^m samples form a 2^m × 2^m grid.
+#[must_use]
+pub fn jitter(k: u32, n: u32) -> (f64, f64) {
+    let bits = n.max(1).trailing_zeros();
+    let (mut i, mut j) = (0u32, 0u32);
+    for b in 0..bits {
+        i |= ((k >> (2 * b)) & 1) << (bits - 1 - b);
+        j |= ((k >> (2 * b + 1)) & 1) << (bits - 1 - b);
+    }
+    let n = f64::from(n.max(1));
+    (
+        (f64::from(i) + 0.5) / n - 0.5,
+        (f64::from(j) + 0.5) / n - 0.5,
+    )
+}
+
+/// The projection's shift for a sub-pixel offset in a `width`×`height` frame: clip-space x
+/// and y move by 2·offset/size (y flipped: framebuffer y runs down).
+#[must_use]
+pub fn jitter_transform((dx, dy): (f64, f64), width: u32, height: u32) -> DMat4 {
+    DMat4::from_translation(DVec3::new(
+        2.0 * dx / f64::from(width.max(1)),
+        -2.0 * dy / f64::from(height.max(1)),
+        0.0,
+    ))
+}
+
+/// The accumulation pass's uniform.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct Params {
+    weight: f32,
+    clamp01: u32,
+    pad: [f32; 2],
+}
+
+/// One renderer's refinement: the jittered frame, the two means, their passes.
+#[derive(Debug)]
+pub struct Refinement {
+    /// The jittered sample (half float, one sample per pixel).
+    frame: RenderTarget,
+    /// The running mean, written into each in turn (f32).
+    means: [RenderTarget; 2],
+    /// Accumulating into means[i] reads means[1 − i] and the frame.
+    groups: [wgpu::BindGroup; 2],
+    /// The output pass over means[i].
+    outputs: [OutputSource; 2],
+    params: wgpu::Buffer,
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl Refinement {
+    fn new(res: &super::Resources, width: u32, height: u32) -> Self {
+        let device = &res.device;
+        let frame = RenderTarget::new(device, width, height, 1, TargetKind::Half);
+        let means = [0, 1].map(|_| RenderTarget::new(device, width, height, 1, TargetKind::Float));
+        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lightlab accumulate layout"),
+            entries: &[
+                texture_entry(0),
+                texture_entry(1),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lightlab accumulate params"),
+            size: std::mem::size_of::<Params>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let group = |into: usize| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("lightlab accumulate bind group"),
+                layout: &layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&means[1 - into].view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&frame.view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: params.as_entire_binding(),
+                    },
+                ],
+            })
+        };
+        let groups = [group(0), group(1)];
+        let outputs = [0, 1].map(|i| OutputSource::new(device, &res.output, &means[i].view));
+        let pipeline = accumulate_pipeline(device, &layout);
+        Self {
+            frame,
+            means,
+            groups,
+            outputs,
+            params,
+            pipeline,
+        }
+    }
+
+    fn fits(&self, width: u32, height: u32) -> bool {
+        (self.frame.width, self.frame.height) == (width.max(1), height.max(1))
+    }
+}
+
+fn accumulate_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+) -> wgpu::RenderPipeline {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("lightlab accumulate.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(ACCUMULATE_WGSL.into()),
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("lightlab accumulate pipeline layout"),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("lightlab accumulate pipeline"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: wgpu::TextureFormat::Rgba32Float,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// A full-target pass with one pipeline and bind group, clearing first.
+fn fullscreen(
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    pipeline: &wgpu::RenderPipeline,
+    group: &wgpu::BindGroup,
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("lightlab accumulate pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, group, &[]);
+    pass.draw(0..3, 0..1);
+}
+
+impl Renderer {
+    /// Draws refinement sample `k` (0-based, below n²) of `scene` on an n×n grid, folds it
+    /// into the mean of samples 0..k and, with `show`, writes the mean's picture into
+    /// `target` (a display target of the same size); submits.
+    pub fn refine(
+        &mut self,
+        scene: &Scene,
+        target: &RenderTarget,
+        (k, n): (u32, u32),
+        show: bool,
+    ) -> Result<FrameInfo, RenderError> {
+        if target.kind != TargetKind::Display {
+            return Err(RenderError::WrongTarget(
+                "refinement writes a display target".into(),
+            ));
+        }
+        let s = scene.sanitized();
+        let (w, h) = (target.width, target.height);
+        if !self.refinement.as_ref().is_some_and(|r| r.fits(w, h)) {
+            self.refinement = Some(Refinement::new(&self.res, w, h));
+        }
+        let srgb = s.render.output.is_srgb();
+        let aspect = f64::from(w) / f64::from(h);
+        let tile = jitter_transform(jitter(k, n), w, h);
+        self.lod_bias = -(n.max(1) as f32).log2();
+        let plan = self.prepare(
+            &s,
+            Shape {
+                format: TargetKind::Half.format(srgb),
+                samples: 1,
+                additive: false,
+            },
+            aspect,
+            tile,
+        );
+        self.lod_bias = 0.0;
+        let plan = plan?;
+        let Some(r) = &self.refinement else {
+            return Err(RenderError::NoFrame);
+        };
+        let params = Params {
+            weight: 1.0 / (k + 1) as f32,
+            clamp01: u32::from(!s.render.output.is_linear()),
+            pad: [0.0; 2],
+        };
+        self.res
+            .queue
+            .write_buffer(&r.params, 0, bytemuck::bytes_of(&params));
+        let mut encoder = self
+            .res
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("lightlab refinement"),
+            });
+        let mut pass = super::begin_scene_pass(&mut encoder, &r.frame, srgb, s.background, None);
+        self.record(&mut pass, &plan, true);
+        drop(pass);
+        let into = (k % 2) as usize;
+        fullscreen(
+            &mut encoder,
+            &r.means[into].view,
+            &r.pipeline,
+            &r.groups[into],
+        );
+        if show {
+            r.outputs[into].encode(
+                &self.res,
+                &mut encoder,
+                target,
+                &s.render.output,
+                self.linear.clip_overlay,
+            );
+        }
+        self.res.queue.submit([encoder.finish()]);
+        Ok(plan.info)
+    }
+
+    /// The mean of the refinement samples drawn so far, RGBA f32 (the light before the
+    /// output pass; clamped per sample at Clamp and 0 EV), after sample `k`.
+    pub fn refined_light(&self, k: u32) -> Result<Vec<[f32; 4]>, RenderError> {
+        let r = self.refinement.as_ref().ok_or(RenderError::NoFrame)?;
+        r.means[(k % 2) as usize].read_f32(&self.res.device, &self.res.queue)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_jitter_visits_every_cell_once_and_spreads_each_prefix() {
+        let n = GRID;
+        let mut seen = std::collections::HashSet::new();
+        for k in 0..n * n {
+            let (x, y) = jitter(k, n);
+            assert!(x.abs() < 0.5 && y.abs() < 0.5);
+            assert!(seen.insert(((x * 16.0) as i32, (y * 16.0) as i32)), "{k}");
+        }
+        // The first 4 samples lie one in each quadrant, the first 16 one in each 4×4 cell.
+        for (count, cells) in [(4u32, 2.0), (16, 4.0)] {
+            let mut cells_seen = std::collections::HashSet::new();
+            for k in 0..count {
+                let (x, y) = jitter(k, n);
+                let cell = (((x + 0.5) * cells) as i32, ((y + 0.5) * cells) as i32);
+                assert!(cells_seen.insert(cell), "prefix {count}, sample {k}");
+            }
+        }
+        // One sample is the pixel centre.
+        assert_eq!(jitter(0, 1), (0.0, 0.0));
+    }
+}
