@@ -27,8 +27,11 @@ pub const ACCUMULATE_WGSL: &str = include_str!("../../shaders/accumulate.wgsl");
 pub const GRID: u32 = 8;
 
 /// The sub-pixel offset of sample `k` of an n×n grid (n a power of two), in pixels from the
-/// pixel's centre (x right, y down): the grid's cell centres in bit-reversed order, so each
-/// first 4^m samples form a 2^m × 2^m grid.
+/// pixel's centre (x right, y down). The cells are visited in bit-reversed order along each
+/// axis, so each first 4^m samples spread as a 2^m × 2^m grid, and each axis's cells are
+/// then renumbered ([`centred`]) so that those first samples are centred on the pixel too (a
+/// first 2×2 of an 8×8 grid at cells 2 and 5, not 0 and 4, which would shift the picture a
+/// fifth of a pixel).
 #[must_use]
 pub fn jitter(k: u32, n: u32) -> (f64, f64) {
     let bits = n.max(1).trailing_zeros();
@@ -37,11 +40,23 @@ pub fn jitter(k: u32, n: u32) -> (f64, f64) {
         i |= ((k >> (2 * b)) & 1) << (bits - 1 - b);
         j |= ((k >> (2 * b + 1)) & 1) << (bits - 1 - b);
     }
+    let (i, j) = (centred(i, n), centred(j, n));
     let n = f64::from(n.max(1));
     (
         (f64::from(i) + 0.5) / n - 0.5,
         (f64::from(j) + 0.5) / n - 0.5,
     )
+}
+
+/// The cell of bit-reversed index `v` along an axis of `n` cells: a permutation whose first
+/// 2 and 4 entries (in bit-reversed order 0, 4, 2, 6, …) are centred on the axis's middle.
+#[must_use]
+pub const fn centred(v: u32, n: u32) -> u32 {
+    match n {
+        4 => [1, 0, 2, 3][(v & 3) as usize],
+        8 => [2, 1, 0, 3, 5, 4, 7, 6][(v & 7) as usize],
+        _ => v,
+    }
 }
 
 /// The projection's shift for a sub-pixel offset in a `width`×`height` frame: clip-space x
@@ -330,7 +345,23 @@ mod tests {
                 assert!(cells_seen.insert(cell), "prefix {count}, sample {k}");
             }
         }
-        // One sample is the pixel centre.
+        // Each whole 2^m × 2^m prefix is centred on the pixel.
+        for count in [4u32, 16, 64] {
+            let (sx, sy) = (0..count)
+                .map(|k| jitter(k, n))
+                .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+            assert!(
+                sx.abs() < 1e-12 && sy.abs() < 1e-12,
+                "prefix {count}: {sx} {sy}"
+            );
+        }
+        // One sample is the pixel centre; 4 on a 2×2 grid are the reference's 2×2 rays.
         assert_eq!(jitter(0, 1), (0.0, 0.0));
+        let mut four: Vec<(f64, f64)> = (0..4).map(|k| jitter(k, 2)).collect();
+        four.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+        assert_eq!(
+            four,
+            [(-0.25, -0.25), (-0.25, 0.25), (0.25, -0.25), (0.25, 0.25)]
+        );
     }
 }

@@ -1,5 +1,7 @@
 //! `report.png`: each configuration's error (log axis) against its GPU time, with the Pareto
-//! front drawn through the configurations nothing beats in both.
+//! front drawn through the configurations nothing beats in both (one frame each, in the two
+//! encodings at Clamp). `refinement.png`: idle refinement's error against its frames, with
+//! the seconds each count took.
 
 use std::sync::OnceLock;
 
@@ -57,6 +59,18 @@ pub fn label_positions(points: &[(i32, i32)], sizes: &[(i32, i32)]) -> Vec<(i32,
     out
 }
 
+/// The rows of one frame each at Clamp: a refinement's many frames, and a transformed
+/// output's own reference, have charts or fronts of their own.
+fn single_frames(report: &Report) -> Vec<&super::ConfigRow> {
+    report
+        .configs
+        .iter()
+        .filter(|r| {
+            r.refined_frames == 0 && ["classic", "gamma-correct"].contains(&r.output.as_str())
+        })
+        .collect()
+}
+
 fn draw_into(
     report: &Report,
     buffer: &mut [u8],
@@ -65,7 +79,7 @@ fn draw_into(
     let family = font();
     let root = BitMapBackend::with_buffer(buffer, size).into_drawing_area();
     root.fill(&WHITE)?;
-    let rows = &report.configs;
+    let rows = single_frames(report);
     let max_t = rows.iter().map(|r| r.gpu_median_ms).fold(1e-3, f64::max);
     let errors = rows.iter().map(|r| r.all.rmse.max(1e-3));
     let min_e = errors.clone().fold(f64::INFINITY, f64::min).min(1.0);
@@ -151,6 +165,111 @@ fn draw_into(
             ))?;
         }
         root.draw(&Text::new(r.label.clone(), at, label_font.clone()))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font((family, 14))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// The refinement chart as an image (None when the report has no refinement rows).
+pub fn draw_refinement(report: &Report) -> Result<Option<image::RgbaImage>, String> {
+    if !report.configs.iter().any(|r| r.refined_frames > 0) {
+        return Ok(None);
+    }
+    let (w, h) = (820_u32, 460_u32);
+    let mut buffer = vec![0_u8; (w * h * 3) as usize];
+    draw_refinement_into(report, &mut buffer, (w, h))
+        .map_err(|e| format!("drawing the refinement chart: {e}"))?;
+    let rgb = image::RgbImage::from_raw(w, h, buffer).ok_or("chart buffer has the wrong size")?;
+    Ok(Some(image::DynamicImage::ImageRgb8(rgb).into_rgba8()))
+}
+
+fn draw_refinement_into(
+    report: &Report,
+    buffer: &mut [u8],
+    size: (u32, u32),
+) -> Result<(), Box<dyn std::error::Error>> {
+    let family = font();
+    let root = BitMapBackend::with_buffer(buffer, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    let refined: Vec<&super::ConfigRow> = report
+        .configs
+        .iter()
+        .filter(|r| r.refined_frames > 0)
+        .collect();
+    let max_e = refined.iter().map(|r| r.all.rmse).fold(1.0, f64::max);
+    let min_e = refined.iter().map(|r| r.all.rmse).fold(0.5, f64::min);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "Idle refinement: {} at {}×{}",
+                report.preset, report.size.0, report.size.1
+            ),
+            (family, 20),
+        )
+        .margin(20)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        // x is log2 of the frames: 4, 16 and 64 sit evenly.
+        .build_cartesian_2d(1.5_f64..6.8, (min_e / 1.5..max_e * 1.5).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .x_label_formatter(&|x| format!("{:.0}", x.exp2()))
+        .x_desc("jittered frames averaged (log)")
+        .y_desc("RMSE over all pixels (8-bit steps, log)")
+        .label_style((family, 14))
+        .axis_desc_style((family, 16))
+        .draw()?;
+    // The goal: half a step.
+    chart.draw_series(LineSeries::new(
+        [(1.5, 0.5), (6.8, 0.5)],
+        BLACK.mix(0.4).stroke_width(1),
+    ))?;
+    let outputs: Vec<String> = {
+        let mut o: Vec<String> = refined.iter().map(|r| r.output.clone()).collect();
+        o.dedup();
+        o
+    };
+    let label_font = (family, 13).into_font().color(&BLACK);
+    for (series, (output, color)) in outputs.iter().zip([BLUE, RED, GREEN]).enumerate() {
+        let points: Vec<(f64, f64, f64)> = refined
+            .iter()
+            .filter(|r| &r.output == output)
+            .map(|r| {
+                (
+                    f64::from(r.refined_frames).log2(),
+                    r.all.rmse,
+                    r.gpu_median_ms,
+                )
+            })
+            .collect();
+        chart
+            .draw_series(LineSeries::new(
+                points.iter().map(|p| (p.0, p.1)),
+                color.stroke_width(2),
+            ))?
+            .label(output.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        for &(frames, rmse, ms) in &points {
+            chart.draw_series([Circle::new((frames, rmse), 4, color.filled())])?;
+            let at = chart.backend_coord(&(frames, rmse));
+            // The first series labelled above its points, the others below.
+            let dy = if series == 0 { -18 } else { 6 };
+            root.draw(&Text::new(
+                format!("{rmse:.2} in {:.2} s", ms / 1000.0),
+                (at.0 + 7, at.1 + dy),
+                label_font.clone(),
+            ))?;
+        }
     }
     chart
         .configure_series_labels()

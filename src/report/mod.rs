@@ -230,12 +230,12 @@ fn linear_specs(sample_counts: &[u32]) -> Vec<Spec> {
             ..base(format!("AgX +1 EV, MSAA {msaa}"))
         },
     ];
-    for look in [None, agx] {
+    for (look, what) in [(None, ""), (agx, ", AgX +1 EV")] {
         for frames in [4, 16, 64] {
             out.push(Spec {
                 look,
                 refine: frames,
-                ..base(format!("refined, {frames} frames"))
+                ..base(format!("refined, {frames} frames{what}"))
             });
         }
     }
@@ -790,7 +790,7 @@ pub fn markdown(r: &Report) -> String {
     md
 }
 
-/// Writes `report.md`, `report.json` and `report.png` into `dir`.
+/// Writes `report.md`, `report.json`, `report.png` and `refinement.png` into `dir`.
 pub fn write(report: &Report, dir: &Path) -> Result<(), ReportError> {
     let err = |path: &Path| {
         let path = path.to_owned();
@@ -809,5 +809,12 @@ pub fn write(report: &Report, dir: &Path) -> Result<(), ReportError> {
         .map_err(std::io::Error::other)
         .map_err(err(&png))?;
     crate::atomic_write::save_png(&png, &image).map_err(err(&png))?;
+    let png = dir.join("refinement.png");
+    if let Some(image) = chart::draw_refinement(report)
+        .map_err(std::io::Error::other)
+        .map_err(err(&png))?
+    {
+        crate::atomic_write::save_png(&png, &image).map_err(err(&png))?;
+    }
     Ok(())
 }

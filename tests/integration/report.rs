@@ -84,7 +84,7 @@ fn quick_report_has_its_invariants() {
             p.max
         );
     }
-    for file in ["report.md", "report.json", "report.png"] {
+    for file in ["report.md", "report.json", "report.png", "refinement.png"] {
         assert!(dir.join(file).is_file(), "{file}");
     }
     let json: serde_json::Value =
