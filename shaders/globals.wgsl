@@ -13,9 +13,9 @@ struct Globals {
     debug_view: u32,
     // Bit flags, read by the general shader only: see FLAG_* in lighting.wgsl.
     flags: u32,
-    // Added to each map's level of detail: 0, or −log2(n) for a refinement frame whose n×n
-    // jittered samples share the pixel (each then filters 1/n of it across, as the
-    // reference's rays do).
+    // Added to each map's level of detail in a refinement frame (the LOD_BIAS shaders):
+    // −log2(n) when n×n jittered samples share the pixel (each then filters 1/n of it
+    // across, as the reference's rays do).
     lod_bias: f32,
     // Flat map colours, used where a map is a colour rather than a texture.
     diffuse_flat: vec4f,

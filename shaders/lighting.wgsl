@@ -108,6 +108,15 @@ struct Lights {
 //#endif
 //#if ANY_TEXTURE
 @group(1) @binding(3) var map_sampler: sampler;
+
+// A map's texel at uv; a refinement frame's maps at a finer level of detail (globals.lod_bias).
+fn sample_map(map: texture_2d<f32>, uv: vec2f) -> vec4f {
+//#if LOD_BIAS
+    return textureSampleBias(map, map_sampler, uv, globals.lod_bias);
+//#else
+    return textureSample(map, map_sampler, uv);
+//#endif
+}
 //#endif
 
 struct VertexIn {
@@ -282,7 +291,7 @@ fn false_color(t_in: f32) -> vec3f {
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     // Each map is sampled once per fragment.
 //#if DIFFUSE_TEXTURE
-    var diffuse_texel = textureSampleBias(diffuse_map, map_sampler, in.uv, globals.lod_bias).rgb;
+    var diffuse_texel = sample_map(diffuse_map, in.uv).rgb;
 //#if GENERAL
     if (globals.flags & FLAG_DIFFUSE_FLAT) != 0u {
         diffuse_texel = globals.diffuse_flat.rgb;
@@ -292,7 +301,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let diffuse_texel = globals.diffuse_flat.rgb;
 //#endif
 //#if SPECULAR_TEXTURE
-    var specular_texel = textureSampleBias(specular_map, map_sampler, in.uv, globals.lod_bias).rgb;
+    var specular_texel = sample_map(specular_map, in.uv).rgb;
 //#if GENERAL
     if (globals.flags & FLAG_SPECULAR_FLAT) != 0u {
         specular_texel = globals.specular_flat.rgb;
@@ -304,7 +313,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     var emission = vec3f(0.0);
 //#if EMISSION
 //#if EMISSION_TEXTURE
-    let emission_sample = textureSampleBias(emission_map, map_sampler, in.uv, globals.lod_bias).rgb;
+    let emission_sample = sample_map(emission_map, in.uv).rgb;
 //#if GENERAL
     if (globals.flags & FLAG_EMISSION_TEXTURE) != 0u {
         emission = emission_sample;

@@ -613,9 +613,11 @@ impl Renderer {
     ) -> Result<Plan, RenderError> {
         let start = Instant::now();
         let srgb = scene.render.output.is_srgb();
+        let lod_bias = self.lod_bias != 0.0;
         let mut key = PipelineKey {
             shader: ShaderKey {
                 probe: self.probe,
+                lod_bias,
                 ..ShaderKey::for_scene(scene, self.mode)
             },
             format: shape.format,
@@ -636,6 +638,7 @@ impl Renderer {
             let general = PipelineKey {
                 shader: ShaderKey {
                     probe: self.probe,
+                    lod_bias,
                     ..ShaderKey::general()
                 },
                 ..key

@@ -134,6 +134,9 @@ pub struct ShaderKey {
     pub debug_view: DebugView,
     /// What the fragment shader writes.
     pub probe: Probe,
+    /// Maps sampled with the globals' level-of-detail bias (refinement frames only: a
+    /// biased sample costs lavapipe about a fifth of a frame).
+    pub lod_bias: bool,
 }
 
 fn map_kind(map: &Map) -> MapKind {
@@ -170,6 +173,7 @@ impl ShaderKey {
             gate: scene.render.specular_gate,
             debug_view: scene.render.debug_view,
             probe: Probe::Color,
+            lod_bias: false,
         };
         match mode {
             ShaderMode::Specialized => key,
@@ -198,6 +202,7 @@ impl ShaderKey {
             gate: SpecularGate::Classic,
             debug_view: DebugView::Full,
             probe: Probe::Color,
+            lod_bias: false,
         }
     }
 
@@ -400,6 +405,10 @@ pub fn reason(condition: &str) -> String {
             "specialised: counts and switches are literals",
         ),
         "OVERRIDES" => ("override constants are used", "no override constants"),
+        "LOD_BIAS" => (
+            "the maps are sampled with a level-of-detail bias (refinement)",
+            "no level-of-detail bias",
+        ),
         other => return format!("{condition} does not hold ({other})"),
     };
     if negated { words.0 } else { words.1 }.to_owned()
@@ -429,6 +438,7 @@ pub fn flags(key: &ShaderKey) -> HashSet<&'static str> {
         ("ANY_TEXTURE", diffuse_tex || specular_tex || emission_tex),
         ("GENERAL", key.mode != ShaderMode::Specialized),
         ("OVERRIDES", key.mode == ShaderMode::Overrides),
+        ("LOD_BIAS", key.lod_bias),
     ]
     .into_iter()
     .filter_map(|(name, on)| on.then_some(name))
@@ -446,6 +456,7 @@ pub fn coverage_keys() -> Vec<ShaderKey> {
         mode: ShaderMode::Specialized,
         point_lights: 4,
         spot_lights: 1,
+        lod_bias: true,
         ..ShaderKey::general()
     };
     let nothing = ShaderKey {
@@ -455,6 +466,7 @@ pub fn coverage_keys() -> Vec<ShaderKey> {
         diffuse: MapKind::Flat,
         specular: MapKind::Flat,
         emission: EmissionKind::None,
+        lod_bias: false,
         ..everything
     };
     let flat = ShaderKey {

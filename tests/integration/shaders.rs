@@ -54,6 +54,8 @@ fn keys() -> Vec<ShaderKey> {
                                         gate,
                                         debug_view: DebugView::Full,
                                         probe: Probe::Color,
+                                        // Both ways of sampling, without doubling the keys.
+                                        lod_bias: point_lights % 2 == 1,
                                     });
                                 }
                             }
