@@ -82,24 +82,15 @@ pub fn colour_at(scene: &Scene, t: f64) -> egui::Color32 {
 pub fn paint(painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
     if shows_stops(scene) {
         let at = |s: f64| (s - STOPS.0) / (STOPS.1 - STOPS.0);
-        // The grey band (±0.5) is labelled at its middle; the top edge is where it clips.
-        let last = FALSE_COLOUR_BANDS[FALSE_COLOUR_BANDS.len() - 1].0;
+        // The grey band (±0.5) is labelled at its middle, middle grey; the white above the
+        // top edge is what clips. The labels fit the strip.
         let mut ticks: Vec<(f64, String)> = FALSE_COLOUR_BANDS
             .iter()
             .filter(|(edge, _)| edge.abs() != 0.5)
-            .map(|&(edge, _)| {
-                let clip = if edge == last { " clip" } else { "" };
-                (at(edge), format!("{edge:+}{clip}"))
-            })
+            .map(|&(edge, _)| (at(edge), format!("{edge:+}")))
             .collect();
-        ticks.push((at(0.0), " 0 grey".to_owned()));
-        paint_bar(
-            painter,
-            bar_rect(rect),
-            band_colour_at,
-            &ticks,
-            "EV vs 18 %",
-        );
+        ticks.push((at(0.0), "0 18%".to_owned()));
+        paint_bar(painter, bar_rect(rect), band_colour_at, &ticks, "stops");
         return;
     }
     if !shown(scene) {
