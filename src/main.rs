@@ -85,6 +85,10 @@ enum Command {
         /// Compare A's GPU frame with A's f64 reference frame (lightlab's error).
         #[arg(long)]
         reference: bool,
+        /// Compare the scene-linear light (before exposure and view transform) instead of
+        /// the pictures: relative error where lit, as two OpenEXR frames would be compared.
+        #[arg(long)]
+        linear: bool,
         /// Write the difference picture here (false colour; black where equal).
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -481,6 +485,7 @@ struct DiffArgs<'a> {
     max_rmse: Option<f64>,
     samples: u32,
     look: LookArgs,
+    linear: bool,
     adapter: Option<&'a str>,
 }
 
@@ -548,6 +553,10 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
         .transpose()?;
     let gpu = Gpu::new(args.adapter)?;
     println!("{width}×{height} on {}", describe(&gpu.info));
+    if args.linear {
+        diff_linear(&gpu, args, &side_a, side_b.as_ref().map(|(_, s)| s))?;
+        return Ok(true);
+    }
     let a = diff_side(&gpu, args.a, &side_a, args.size)?;
     let (scene_a, dir_a) = side_a;
     let mut edges = None;
@@ -625,6 +634,90 @@ fn diff(args: &DiffArgs<'_>) -> Result<bool> {
         }
         None => true,
     })
+}
+
+/// The light of one side: its GPU float frame (MSAA as its preset says), RGB.
+fn linear_side(
+    gpu: &Gpu,
+    (scene, dir): &(Scene, Option<PathBuf>),
+    size: (u32, u32),
+) -> Result<Vec<[f32; 3]>> {
+    let mut renderer = gpu.renderer();
+    renderer.set_asset_dir(dir.clone());
+    let samples = renderer.supported_samples(scene.render.msaa);
+    let side = lightlab::render::headless::tile_side(&gpu.device);
+    Ok(lightlab::render::headless::render_linear_in_tiles(
+        &mut renderer,
+        scene,
+        size,
+        samples,
+        side,
+        &mut |_, _| {},
+    )?)
+}
+
+/// `lightlab diff --linear`: A's light against B's (or against A's f64 reference light),
+/// the relative error of each channel where the second side is lit (above 0.01).
+fn diff_linear(
+    gpu: &Gpu,
+    args: &DiffArgs<'_>,
+    side_a: &(Scene, Option<PathBuf>),
+    side_b: Option<&(Scene, Option<PathBuf>)>,
+) -> Result<()> {
+    let a = linear_side(gpu, side_a, args.size)?;
+    let (b, what): (Vec<[f32; 3]>, String) = if let Some(side) = side_b {
+        (
+            linear_side(gpu, side, args.size)?,
+            args.b.unwrap_or_default().to_owned(),
+        )
+    } else {
+        let frame = lightlab::reference::render(
+            &side_a.0,
+            side_a.1.as_deref(),
+            lightlab::reference::FrameOptions {
+                width: args.size.0,
+                height: args.size.1,
+                samples: args.samples,
+            },
+            &|_| {},
+        )?;
+        let light = frame
+            .radiance
+            .iter()
+            .map(|c| [c.x as f32, c.y as f32, c.z as f32])
+            .collect();
+        (
+            light,
+            format!(
+                "the f64 reference of {} ({n}×{n} rays)",
+                args.a,
+                n = args.samples
+            ),
+        )
+    };
+    let mut relative: Vec<f64> = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(p, q)| (0..3).map(move |c| (p[c], q[c])))
+        .filter(|(_, q)| *q > 0.01)
+        .map(|(p, q)| f64::from((p - q).abs() / q))
+        .collect();
+    relative.sort_by(f64::total_cmp);
+    if relative.is_empty() {
+        println!("linear light: nothing lit above 0.01 in {what}");
+        return Ok(());
+    }
+    let at = |q: f64| relative[((q * relative.len() as f64) as usize).min(relative.len() - 1)];
+    println!(
+        "linear light of {} against {what}, relative error where lit ({} channels): median {:.2e}, p90 {:.2e}, p99 {:.2e}, max {:.2e}",
+        args.a,
+        relative.len(),
+        at(0.5),
+        at(0.9),
+        at(0.99),
+        relative[relative.len() - 1]
+    );
+    Ok(())
 }
 
 /// `lightlab diff`'s exit status: 0 within --max-rmse, 1 beyond it, 2 on an error.
@@ -868,6 +961,7 @@ fn main() -> ExitCode {
             max_rmse,
             samples,
             look,
+            linear,
             adapter,
         }) => {
             if b.is_none() && !reference {
@@ -885,6 +979,7 @@ fn main() -> ExitCode {
                 max_rmse,
                 samples,
                 look,
+                linear,
                 adapter: adapter.as_deref(),
             };
             return diff_exit(&args);

@@ -303,6 +303,54 @@ fn diff_against_the_reference_measures_lightlabs_error() {
     assert!(text.contains("without edge pixels ("), "{text}");
 }
 
+/// `diff --linear` compares the light before the view transform: the same preset under two
+/// transforms has the same light (median 0), and against the reference the GPU's half-float
+/// light is within a few tenths of a percent where lit; the transform flags apply to both.
+#[test]
+fn diff_in_linear_compares_the_light_before_the_transform() {
+    if !has_gpu() {
+        return;
+    }
+    let median = |args: &[&str]| -> f64 {
+        let o = lightlab(args);
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(
+            o.status.success(),
+            "{text}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        text.lines()
+            .find_map(|l| l.split("median ").nth(1))
+            .and_then(|r| r.split(',').next())
+            .and_then(|r| r.parse().ok())
+            .unwrap_or_else(|| panic!("a median in {text}"))
+    };
+    let same = median(&[
+        "diff",
+        "learnopengl",
+        "learnopengl",
+        "--linear",
+        "--size",
+        "96x72",
+        "--view-transform",
+        "agx",
+    ]);
+    assert_eq!(same, 0.0);
+    let against = median(&[
+        "diff",
+        "learnopengl",
+        "--reference",
+        "--linear",
+        "--size",
+        "96x72",
+        "--samples",
+        "1",
+        "--exposure",
+        "2",
+    ]);
+    assert!(against > 0.0 && against < 0.02, "{against}");
+}
+
 #[test]
 fn diff_refuses_bad_arguments_before_rendering() {
     for (args, says) in [
