@@ -14,6 +14,7 @@ pub mod bench;
 pub mod draw_order;
 mod frame_data;
 pub mod frame_timer;
+mod fullscreen;
 pub mod gpu_types;
 pub mod headless;
 pub mod light_lists;

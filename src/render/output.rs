@@ -88,40 +88,15 @@ impl OutputPipelines {
         pipelines
             .entry((format, transform))
             .or_insert_with(|| {
-                let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("lightlab output pipeline layout"),
-                    bind_group_layouts: &[Some(&self.layout)],
-                    immediate_size: 0,
-                });
                 let constants = [("TRANSFORM", f64::from(transform.index()))];
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("lightlab output pipeline"),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &self.module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: wgpu::PipelineCompilationOptions::default(),
-                        buffers: &[],
-                    },
-                    primitive: wgpu::PrimitiveState::default(),
-                    depth_stencil: None,
-                    multisample: wgpu::MultisampleState::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &self.module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: wgpu::PipelineCompilationOptions {
-                            constants: &constants,
-                            ..Default::default()
-                        },
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+                super::fullscreen::pipeline(
+                    device,
+                    "lightlab output pipeline",
+                    &self.module,
+                    &self.layout,
+                    format,
+                    &constants,
+                )
             })
             .clone()
     }
@@ -254,24 +229,12 @@ impl OutputSource {
         } else {
             &display.view
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("lightlab output pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &self.group, &[]);
-        pass.draw(0..3, 0..1);
+        super::fullscreen::pass(
+            encoder,
+            "lightlab output pass",
+            view,
+            (&pipeline, &self.group),
+            None,
+        );
     }
 }

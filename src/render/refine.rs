@@ -178,64 +178,14 @@ fn accumulate_pipeline(
         label: Some("lightlab accumulate.wgsl"),
         source: wgpu::ShaderSource::Wgsl(ACCUMULATE_WGSL.into()),
     });
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("lightlab accumulate pipeline layout"),
-        bind_group_layouts: &[Some(layout)],
-        immediate_size: 0,
-    });
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("lightlab accumulate pipeline"),
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_main"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_main"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: wgpu::TextureFormat::Rgba32Float,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
-}
-
-/// A full-target pass with one pipeline and bind group, clearing first.
-fn fullscreen(
-    encoder: &mut wgpu::CommandEncoder,
-    view: &wgpu::TextureView,
-    pipeline: &wgpu::RenderPipeline,
-    group: &wgpu::BindGroup,
-) {
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("lightlab accumulate pass"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, group, &[]);
-    pass.draw(0..3, 0..1);
+    super::fullscreen::pipeline(
+        device,
+        "lightlab accumulate pipeline",
+        &module,
+        layout,
+        wgpu::TextureFormat::Rgba32Float,
+        &[],
+    )
 }
 
 impl Renderer {
@@ -296,11 +246,12 @@ impl Renderer {
         self.record(&mut pass, &plan, true);
         drop(pass);
         let into = (k % 2) as usize;
-        fullscreen(
+        super::fullscreen::pass(
             &mut encoder,
+            "lightlab accumulate pass",
             &r.means[into].view,
-            &r.pipeline,
-            &r.groups[into],
+            (&r.pipeline, &r.groups[into]),
+            None,
         );
         if show {
             r.outputs[into].encode(

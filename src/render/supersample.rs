@@ -52,40 +52,15 @@ impl Downsampler {
                 label: Some("lightlab downsample.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(DOWNSAMPLE_WGSL.into()),
             });
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("lightlab downsample pipeline layout"),
-                bind_group_layouts: &[Some(layout)],
-                immediate_size: 0,
-            });
             let constants = [("FACTOR", f64::from(factor))];
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("lightlab downsample pipeline"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            super::fullscreen::pipeline(
+                device,
+                "lightlab downsample pipeline",
+                &module,
+                layout,
+                format,
+                &constants,
+            )
         })
     }
 
@@ -126,25 +101,13 @@ impl Downsampler {
         let format = small.format(srgb);
         let pipeline = self.pipeline(device, format, factor).clone();
         let (view, _) = small.attachment(srgb);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("lightlab downsample pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &group, &[]);
-        pass.draw(0..3, 0..1);
+        super::fullscreen::pass(
+            encoder,
+            "lightlab downsample pass",
+            view,
+            (&pipeline, &group),
+            timestamps,
+        );
         Ok(())
     }
 }
