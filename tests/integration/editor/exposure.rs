@@ -5,7 +5,7 @@
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 
-use super::{editor, editor_refining, latest, slide};
+use super::{editor, editor_refining, export_as, latest, screenshot_dialog, slide};
 use crate::common::reference_frame;
 use lightlab::reference::compare::{Region, compare_rgba8};
 use lightlab::scene::{ViewTransform, preset::default_scene};
@@ -98,17 +98,7 @@ fn a_screenshot_named_exr_holds_the_scene_linear_frame() {
     let dir = super::scratch("screenshot-exr");
     let path = dir.join("shot.exr");
     slide(&mut harness, "Exposure", 2.0);
-    harness.get_by_label("Screenshot…").click();
-    harness.run();
-    harness.get_by_label("Custom").click_accesskit();
-    harness.run();
-    harness
-        .get_by_role_and_label(Role::SpinButton, "width")
-        .set_value_accesskit(64.0);
-    harness
-        .get_by_role_and_label(Role::SpinButton, "height")
-        .set_value_accesskit(48.0);
-    harness.run();
+    screenshot_dialog(&mut harness, (64.0, 48.0));
     harness
         .get_by_role_and_label(Role::ComboBox, "File")
         .click();
@@ -117,14 +107,7 @@ fn a_screenshot_named_exr_holds_the_scene_linear_frame() {
         .get_by_label("OpenEXR, float (scene-linear)")
         .click();
     harness.run();
-    harness.get_by_label("Export as…").click_accesskit();
-    harness.run();
-    harness
-        .get_by_role_and_label(Role::TextInput, "Path")
-        .set_text_value_accesskit(path.to_str().expect("utf8"));
-    harness.run();
-    harness.get_by_label("Save").click_accesskit();
-    harness.run();
+    export_as(&mut harness, &path);
     let bytes =
         std::fs::read(&path).unwrap_or_else(|e| panic!("no EXR ({e}): {}", latest(&harness)));
     assert_eq!(
@@ -160,14 +143,7 @@ fn a_screenshot_named_exr_holds_the_scene_linear_frame() {
     );
     // A bad name says so and writes nothing.
     let wrong = dir.join("shot.tiff");
-    harness.get_by_label("Export as…").click_accesskit();
-    harness.run();
-    harness
-        .get_by_role_and_label(Role::TextInput, "Path")
-        .set_text_value_accesskit(wrong.to_str().expect("utf8"));
-    harness.run();
-    harness.get_by_label("Save").click_accesskit();
-    harness.run();
+    export_as(&mut harness, &wrong);
     assert!(!wrong.exists());
     assert!(
         latest(&harness).contains("shot.tiff"),

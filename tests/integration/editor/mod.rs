@@ -315,22 +315,23 @@ fn undo_after_a_drag_restores_the_exact_value() {
     );
 }
 
-#[test]
-fn screenshot_writes_a_png_of_the_requested_size() {
-    let Some(mut harness) = editor() else { return };
-    let dir = scratch("screenshot");
-    let path = dir.join("shot.png");
+/// Opens the screenshot dialog and sets a custom size, as a user does.
+fn screenshot_dialog(harness: &mut Harness<'_, LightlabApp>, (w, h): (f64, f64)) {
     harness.get_by_label("Screenshot…").click();
     harness.run();
     harness.get_by_label("Custom").click_accesskit();
     harness.run();
     harness
         .get_by_role_and_label(Role::SpinButton, "width")
-        .set_value_accesskit(640.0);
+        .set_value_accesskit(w);
     harness
         .get_by_role_and_label(Role::SpinButton, "height")
-        .set_value_accesskit(360.0);
+        .set_value_accesskit(h);
     harness.run();
+}
+
+/// Export as…, the path typed into the path field, Save.
+fn export_as(harness: &mut Harness<'_, LightlabApp>, path: &std::path::Path) {
     harness.get_by_label("Export as…").click_accesskit();
     harness.run();
     harness
@@ -339,6 +340,15 @@ fn screenshot_writes_a_png_of_the_requested_size() {
     harness.run();
     harness.get_by_label("Save").click_accesskit();
     harness.run();
+}
+
+#[test]
+fn screenshot_writes_a_png_of_the_requested_size() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("screenshot");
+    let path = dir.join("shot.png");
+    screenshot_dialog(&mut harness, (640.0, 360.0));
+    export_as(&mut harness, &path);
     let image = image::open(&path).unwrap_or_else(|e| {
         let log: Vec<String> = harness
             .state()
