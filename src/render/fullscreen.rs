@@ -4,6 +4,34 @@
 
 use super::wgpu;
 
+/// Group 0's entry at `binding` for a single-sampled float texture read with `textureLoad`.
+pub(crate) const fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+/// Group 0's entry at `binding` for the pass's uniform buffer.
+pub(crate) const fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
 /// A fullscreen pipeline: `module`'s `vs_main` and `fs_main` (with override `constants`),
 /// group 0 laid out as `layout`, writing `format` without blending.
 pub(crate) fn pipeline(

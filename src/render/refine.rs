@@ -99,31 +99,12 @@ impl Refinement {
         let device = &res.device;
         let frame = RenderTarget::new(device, width, height, 1, TargetKind::Half);
         let means = [0, 1].map(|_| RenderTarget::new(device, width, height, 1, TargetKind::Float));
-        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lightlab accumulate layout"),
             entries: &[
-                texture_entry(0),
-                texture_entry(1),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
+                super::fullscreen::texture_entry(0),
+                super::fullscreen::texture_entry(1),
+                super::fullscreen::uniform_entry(2),
             ],
         });
         let params = device.create_buffer(&wgpu::BufferDescriptor {
