@@ -171,18 +171,19 @@ impl Resources {
         b.failed.clear();
     }
 
-    /// The pipeline of `key` when it is cached; otherwise queues it on the worker and
-    /// returns None. A key whose background build failed (or with no worker) is built here
+    /// The pipeline of `key` when it is cached (and, with `warm`, the warmer drew it so);
+    /// otherwise queues it on the worker and returns None. A key whose background build failed (or with no worker) is built here
     /// (for its error).
     pub(crate) fn lighting_or_queue(
         &self,
         key: &PipelineKey,
+        warm: Option<&super::warm::WarmKey>,
     ) -> Result<Option<Arc<LightingPipeline>>, super::RenderError> {
         let sources = {
             let p = self.pipelines();
             if let Some(cached) = p.cached_lighting(key) {
                 // Built; where its first draw would compile, only once the warmer drew it.
-                return Ok(self.drawable(key).then_some(cached));
+                return Ok(warm.is_none_or(|w| self.ready(w)).then_some(cached));
             }
             Arc::clone(&p.sources)
         };
@@ -257,6 +258,10 @@ impl Renderer {
             (1, false),
             (1, true),
         ] {
+            // Where a warmer works the viewport's stand-in is single-sampled only.
+            if samples != 1 && self.res.warms() {
+                continue;
+            }
             for additive in [false, true] {
                 let key = PipelineKey {
                     shader: super::ShaderKey {
@@ -268,7 +273,7 @@ impl Renderer {
                     additive,
                 };
                 // A key that fails here is built (and reported) by the frame that needs it.
-                let _ = self.res.lighting_or_queue(&key);
+                let _ = self.res.lighting_or_queue(&key, None);
             }
         }
     }

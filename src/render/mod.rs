@@ -95,6 +95,11 @@ pub enum RenderError {
     /// Nothing has been rendered yet, so there is nothing to read or reload against.
     #[error("no frame has been rendered yet")]
     NoFrame,
+    /// A pipeline the frame needs is still being made ready to draw (see `warm`): drawing it
+    /// now would stall the device's queue while the driver compiles. The caller keeps the
+    /// frame it has and draws again when the warmer wakes it.
+    #[error("the frame's pipelines are still being made ready")]
+    NotReady,
     /// A target or pass was used for what it cannot do (a bug in the caller, not the user's).
     #[error("wrong target: {0}")]
     WrongTarget(String),
@@ -142,12 +147,38 @@ pub struct Renderer {
     pub background_builds: bool,
     /// Passes drawn with the general shader while their own pipelines were built.
     pub fallback_passes: u64,
+    /// Whether the general shader may stand in for pipelines not ready yet (default
+    /// allowed; the viewport asks without first, then draws the stand-in smaller: the
+    /// general shader costs a full frame several times over).
+    pub stand_ins: StandIns,
+    /// Passes prepared so far (after the first, a frame whose pipelines are not ready to
+    /// draw is not drawn: [`RenderError::NotReady`]).
+    prepared_passes: u64,
+    /// Every pipeline (with its maps' shapes) this renderer has drawn: what the warmer's
+    /// renderer reports as ready.
+    pub(crate) drawn: std::collections::HashSet<warm::WarmKey>,
+    /// The pipelines the last pass lacked (not built, or not drawn by the warmer yet).
+    pub(crate) missing: Vec<warm::WarmKey>,
+    /// Whether the sides of the last target drawn are powers of two (passes that sample a
+    /// frame-sized texture compile per shape of it, see `warm`).
+    pot: (bool, bool),
+    /// The aspect ratio of the last frame drawn (its pipelines depend on what is in view).
+    aspect: f64,
     /// The scene-linear frame and whether every frame goes through it.
     pub linear: output::Linear,
     /// Idle refinement's frames (made on the first [`Self::refine`]).
     refinement: Option<refine::Refinement>,
     /// Added to the maps' level of detail in the next prepared pass (refinement's −log2 n).
     lod_bias: f32,
+}
+
+/// Whether the general shader may stand in for a pass's pipelines not ready to draw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StandIns {
+    /// It may (or the pass builds what it needs, where nothing waits for a warmer).
+    Allowed,
+    /// It may not, where a warmer works: the pass is `NotReady` instead.
+    Refused,
 }
 
 /// What a pass draws into: the colour format and samples, and whether it adds to what is
@@ -167,6 +198,20 @@ pub(crate) struct Plan {
     cube_pipeline: Arc<wgpu::RenderPipeline>,
     containers: usize,
     cubes: usize,
+}
+
+/// The pipeline of one group of a pass of `key`: specialised for exactly its lights.
+fn group_key(key: &PipelineKey, lights: &light_lists::LightList) -> PipelineKey {
+    let shader = if key.shader.mode == ShaderMode::Specialized {
+        ShaderKey {
+            point_lights: lights.points.len() as u32,
+            spot_lights: lights.spots.len() as u32,
+            ..key.shader
+        }
+    } else {
+        key.shader
+    };
+    PipelineKey { shader, ..*key }
 }
 
 /// The clear colour that writes `bg` as its correctly rounded byte (in the output encoding:
@@ -304,6 +349,12 @@ impl Renderer {
             reshade: reshade::Reshade::default(),
             background_builds: false,
             fallback_passes: 0,
+            stand_ins: StandIns::Allowed,
+            prepared_passes: 0,
+            drawn: std::collections::HashSet::new(),
+            missing: Vec::new(),
+            pot: (false, false),
+            aspect: 4.0 / 3.0,
             linear: output::Linear::default(),
             refinement: None,
             lod_bias: 0.0,
@@ -508,6 +559,7 @@ impl Renderer {
         scene: &Scene,
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
+        self.missing.clear();
         if self.reshade_edits {
             self.render_reshaded(scene, target)
         } else {
@@ -536,14 +588,17 @@ impl Renderer {
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) -> Result<FrameInfo, RenderError> {
         let scene = scene.sanitized();
+        self.pot = warm::pot(target);
         let srgb = scene.render.output.is_srgb();
         let aspect = full_aspect.unwrap_or(f64::from(target.width) / f64::from(target.height));
+        self.aspect = aspect;
         let linear = (scene.render.output.is_linear() || self.linear.always)
             && target.kind == TargetKind::Display;
-        self.linear.used = linear;
         if linear {
+            self.output_ready(&scene, (TargetKind::Half, target.samples))?;
             self.linear_frame_for(target);
         }
+        self.linear.used = linear;
         let drawn = match (&self.linear.frame, linear) {
             (Some(frame), true) => &frame.target,
             _ => target,
@@ -569,8 +624,68 @@ impl Renderer {
                 &scene.render.output,
                 self.linear.clip_overlay,
             );
+            self.drawn.insert(warm::output_key(
+                &scene.render.output,
+                TargetKind::Half,
+                self.pot,
+            ));
         }
         Ok(plan.info)
+    }
+
+    /// Asks the warmer (if any) to make `scene`'s pipelines into targets of `samples` ready,
+    /// drawn as this renderer draws them (through the float frame where it always does).
+    pub(crate) fn request_warm(&self, scene: &Scene, samples: u32) {
+        self.res.request_warm(
+            scene,
+            self.asset_dir.clone(),
+            (samples, self.pot),
+            self.linear.always,
+        );
+    }
+
+    /// Whether a frame whose pipelines are not ready to draw waits instead of compiling on
+    /// the queue: the viewport's frames after its first, where a warmer works.
+    fn may_wait(&self) -> bool {
+        self.background_builds && self.prepared_passes > 0 && self.res.warms()
+    }
+
+    /// [`RenderError::NotReady`] where the output pass of `scene` from a float frame of
+    /// `source`'s kind would compile at its first draw (see [`Self::may_wait`]); asks the
+    /// warmer for the scene's pipelines into targets of `samples` then.
+    pub(crate) fn output_ready(
+        &mut self,
+        scene: &Scene,
+        (source, samples): (TargetKind, u32),
+    ) -> Result<(), RenderError> {
+        let key = warm::output_key(&scene.render.output, source, self.pot);
+        if self.may_wait() && !self.res.ready(&key) {
+            self.request_warm(scene, samples);
+            self.missing.push(key);
+            return Err(RenderError::NotReady);
+        }
+        Ok(())
+    }
+
+    /// The pipelines the last pass lacked (not built, or not drawn by the warmer yet).
+    #[must_use]
+    pub fn missing(&self) -> Vec<warm::WarmKey> {
+        self.missing.clone()
+    }
+
+    /// Whether every one of `keys` is built and ready to draw (a frame drawn with the
+    /// general shader standing in can then be drawn with its own).
+    #[must_use]
+    pub fn all_ready(&self, keys: &[warm::WarmKey]) -> bool {
+        keys.iter().all(|k| {
+            let built = match k {
+                warm::WarmKey::Lighting(key, _) => {
+                    self.res.pipelines().cached_lighting(key).is_some()
+                }
+                warm::WarmKey::Output(..) => true,
+            };
+            built && self.res.ready(k)
+        })
     }
 
     /// Makes the float frame fit `target` (a new one when its size or samples changed).
@@ -632,22 +747,9 @@ impl Renderer {
         let (grouped, draws, blocks) = if let Some(drawn) = queued {
             drawn
         } else {
-            // Some pipeline is being built (or made ready to draw): the general shader draws
-            // this frame when it is ready, else the frame builds what it needs.
-            self.res
-                .request_warm(scene, self.asset_dir.clone(), shape.samples);
-            let general = PipelineKey {
-                shader: ShaderKey {
-                    probe: self.probe,
-                    lod_bias,
-                    ..ShaderKey::general()
-                },
-                ..key
-            };
-            if self.res.lighting_or_queue(&general)?.is_some() {
-                key = general;
-                self.fallback_passes += 1;
-            }
+            // Some pipeline is being built (or made ready to draw).
+            self.request_warm(scene, shape.samples);
+            key = self.stand_in(scene, key)?;
             self.draws(scene, &key, &order, srgb, false)?
                 .ok_or_else(|| RenderError::Shader("no pipeline".to_owned()))?
         };
@@ -697,6 +799,7 @@ impl Renderer {
             bytemuck::cast_slice(&cubes),
         );
         self.bind_maps(scene, &key, &lighting, srgb);
+        self.prepared_passes += 1;
         Ok(Plan {
             info: FrameInfo {
                 key,
@@ -709,6 +812,38 @@ impl Renderer {
             containers: containers.len(),
             cubes: cubes.len(),
         })
+    }
+
+    /// The key a pass whose own pipelines are not ready draws with: the general shader's
+    /// when it is ready to draw, else its own built now (a first frame, or no warmer);
+    /// [`RenderError::NotReady`] where the frame should wait instead (refinement always, it
+    /// has no stand-in; the viewport's later frames when not even the general shader is
+    /// ready: the frame on screen stays).
+    fn stand_in(&mut self, scene: &Scene, key: PipelineKey) -> Result<PipelineKey, RenderError> {
+        if (key.shader.lod_bias || self.stand_ins == StandIns::Refused) && self.may_wait() {
+            return Err(RenderError::NotReady);
+        }
+        let general = PipelineKey {
+            shader: ShaderKey {
+                probe: self.probe,
+                lod_bias: key.shader.lod_bias,
+                ..ShaderKey::general()
+            },
+            ..key
+        };
+        let general_warm = self.warm_key(scene, &general);
+        if self
+            .res
+            .lighting_or_queue(&general, Some(&general_warm))?
+            .is_some()
+        {
+            self.fallback_passes += 1;
+            Ok(general)
+        } else if self.may_wait() {
+            Err(RenderError::NotReady)
+        } else {
+            Ok(key)
+        }
     }
 
     /// Records a prepared pass's draws: the containers, then (with `cubes`) the light cubes.
@@ -769,6 +904,62 @@ impl Renderer {
         )>,
         RenderError,
     > {
+        let (prepared, grouped) = self.grouped(scene, key, order, srgb);
+
+        // One pipeline per group: specialised for exactly its lights.
+        let mut draws = Vec::with_capacity(grouped.groups.len());
+        let mut blocks = Vec::new();
+        let mut missing = false;
+        let mut drawn = Vec::new();
+        let align = u64::from(self.res.device.limits().min_uniform_buffer_offset_alignment);
+        for (g, group) in grouped.groups.iter().enumerate() {
+            if key.additive && group.lights.points.is_empty() && group.lights.spots.is_empty() {
+                // Added onto the other lights' frame, no light adds nothing.
+                continue;
+            }
+            let pk = group_key(key, &group.lights);
+            let shader = pk.shader;
+            let warm_key = self.warm_key(scene, &pk);
+            let pipeline = if queue_missing {
+                let Some(p) = self.res.lighting_or_queue(&pk, Some(&warm_key))? else {
+                    missing = true;
+                    self.missing.push(warm_key);
+                    continue;
+                };
+                p
+            } else {
+                self.res.lighting(&pk)?
+            };
+            let offset = (blocks.len() as u64).next_multiple_of(align);
+            blocks.resize(offset as usize, 0);
+            blocks.extend(gpu_types::lights_block(
+                scene,
+                &prepared,
+                &group.lights,
+                &shader,
+            ));
+            draws.push((pipeline, offset as u32, g));
+            drawn.push(warm_key);
+        }
+        // Every window of a block must lie inside the buffer.
+        let end =
+            (blocks.len() as u64).next_multiple_of(align) + gpu_types::MAX_LIGHTS_BYTES as u64;
+        blocks.resize(end as usize, 0);
+        if !missing {
+            self.drawn.extend(drawn);
+        }
+        Ok((!missing).then_some((grouped, draws, blocks)))
+    }
+
+    /// The scene's lights as the shaders take them, and its containers grouped by the lights
+    /// that reach them (culled by reach where `key` allows).
+    fn grouped(
+        &self,
+        scene: &Scene,
+        key: &PipelineKey,
+        order: &draw_order::DrawOrder,
+        srgb: bool,
+    ) -> (crate::lights::Lights, light_lists::Grouped) {
         let prepared = crate::lights::Lights::prepare(scene);
         let culls = key.shader.mode == ShaderMode::Specialized
             && scene.render.light_cull_steps > 0.0
@@ -793,51 +984,26 @@ impl Renderer {
             vec![all; order.objects.len()]
         };
         let grouped = light_lists::group(order, &lists);
+        (prepared, grouped)
+    }
 
-        // One pipeline per group: specialised for exactly its lights.
-        let mut draws = Vec::with_capacity(grouped.groups.len());
-        let mut blocks = Vec::new();
-        let mut missing = false;
-        let align = u64::from(self.res.device.limits().min_uniform_buffer_offset_alignment);
-        for (g, group) in grouped.groups.iter().enumerate() {
-            if key.additive && group.lights.points.is_empty() && group.lights.spots.is_empty() {
-                // Added onto the other lights' frame, no light adds nothing.
-                continue;
-            }
-            let shader = if key.shader.mode == ShaderMode::Specialized {
-                ShaderKey {
-                    point_lights: group.lights.points.len() as u32,
-                    spot_lights: group.lights.spots.len() as u32,
-                    ..key.shader
-                }
-            } else {
-                key.shader
-            };
-            let pk = PipelineKey { shader, ..*key };
-            let pipeline = if queue_missing {
-                let Some(p) = self.res.lighting_or_queue(&pk)? else {
-                    missing = true;
-                    continue;
-                };
-                p
-            } else {
-                self.res.lighting(&pk)?
-            };
-            let offset = (blocks.len() as u64).next_multiple_of(align);
-            blocks.resize(offset as usize, 0);
-            blocks.extend(gpu_types::lights_block(
-                scene,
-                &prepared,
-                &group.lights,
-                &shader,
-            ));
-            draws.push((pipeline, offset as u32, g));
-        }
-        // Every window of a block must lie inside the buffer.
-        let end =
-            (blocks.len() as u64).next_multiple_of(align) + gpu_types::MAX_LIGHTS_BYTES as u64;
-        blocks.resize(end as usize, 0);
-        Ok((!missing).then_some((grouped, draws, blocks)))
+    /// The pipelines a pass of `key` draws `scene` with (one per group of containers, see
+    /// `light_lists`), the view's aspect `aspect`.
+    pub(crate) fn pass_keys(
+        &self,
+        scene: &Scene,
+        key: &PipelineKey,
+        aspect: f64,
+    ) -> Vec<PipelineKey> {
+        let order = draw_order::draw_order(scene, aspect, self.cull_and_sort);
+        let srgb = scene.render.output.is_srgb();
+        let (_, grouped) = self.grouped(scene, key, &order, srgb);
+        grouped
+            .groups
+            .iter()
+            .filter(|g| !key.additive || !g.lights.points.is_empty() || !g.lights.spots.is_empty())
+            .map(|g| group_key(key, &g.lights))
+            .collect()
     }
 
     /// The brightest samples the scene's diffuse and specular maps can give (light culling's
@@ -859,6 +1025,47 @@ impl Renderer {
     }
 
     /// Makes (or reuses) the bind group of the maps `key`'s pipeline samples.
+    /// The textures a pass with `shader` binds for `scene`'s maps, by binding (a flat map
+    /// the shader samples gets a white texture).
+    fn bound_maps(
+        &self,
+        scene: &Scene,
+        shader: &ShaderKey,
+        srgb: bool,
+    ) -> Vec<(u32, Arc<texture::GpuTexture>)> {
+        let (diffuse, specular, emission) = shader.textures();
+        let m = &scene.material;
+        let dir = self.asset_dir.clone();
+        let mut textures = Vec::new();
+        for (binding, present, map) in [
+            (0, diffuse, &m.diffuse_map),
+            (1, specular, &m.specular_map),
+            (2, emission, &m.emission_map),
+        ] {
+            if present {
+                let mut cache = self.res.textures();
+                let t = if map.is_texture() {
+                    cache.get(&self.res.device, &self.res.queue, map, dir.as_deref(), srgb)
+                } else {
+                    cache.white(&self.res.device, &self.res.queue, srgb)
+                };
+                textures.push((binding, t));
+            }
+        }
+        textures
+    }
+
+    /// What the warmer must have drawn before this device draws `key` for `scene` without a
+    /// compile: the pipeline with maps of the same shapes.
+    pub(crate) fn warm_key(&self, scene: &Scene, key: &PipelineKey) -> warm::WarmKey {
+        let srgb = scene.render.output.is_srgb();
+        let mut shapes = [None; 3];
+        for (binding, t) in self.bound_maps(scene, &key.shader, srgb) {
+            shapes[binding as usize] = Some(t.shape());
+        }
+        warm::WarmKey::Lighting(*key, shapes)
+    }
+
     fn bind_maps(
         &mut self,
         scene: &Scene,
@@ -870,32 +1077,7 @@ impl Renderer {
             self.frame.maps = None;
             return;
         };
-        let (diffuse, specular, emission) = key.shader.textures();
-        let m = &scene.material;
-        let dir = self.asset_dir.clone();
-        let mut textures: Vec<(u32, Arc<texture::GpuTexture>)> = Vec::new();
-        for (binding, present, map) in [
-            (0, diffuse, &m.diffuse_map),
-            (1, specular, &m.specular_map),
-            (2, emission, &m.emission_map),
-        ] {
-            if present {
-                let t = if map.is_texture() {
-                    self.res.textures().get(
-                        &self.res.device,
-                        &self.res.queue,
-                        map,
-                        dir.as_deref(),
-                        srgb,
-                    )
-                } else {
-                    self.res
-                        .textures()
-                        .white(&self.res.device, &self.res.queue, srgb)
-                };
-                textures.push((binding, t));
-            }
-        }
+        let textures = self.bound_maps(scene, &key.shader, srgb);
         let unchanged = self.frame.maps.as_ref().is_some_and(|m| {
             Arc::ptr_eq(&m.pipeline, lighting)
                 && m.textures.len() == textures.len()

@@ -186,6 +186,11 @@ impl Renderer {
             ));
         }
         let s = scene.sanitized();
+        self.missing.clear();
+        self.pot = super::warm::pot(target);
+        if show {
+            self.output_ready(&s, (TargetKind::Float, 1))?;
+        }
         let (w, h) = (target.width, target.height);
         if !self.refinement.as_ref().is_some_and(|r| r.fits(w, h)) {
             self.refinement = Some(Refinement::new(&self.res, w, h));
@@ -242,6 +247,11 @@ impl Renderer {
                 &s.render.output,
                 self.linear.clip_overlay,
             );
+            self.drawn.insert(super::warm::output_key(
+                &s.render.output,
+                TargetKind::Float,
+                self.pot,
+            ));
         }
         self.res.queue.submit([encoder.finish()]);
         Ok(plan.info)

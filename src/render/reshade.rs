@@ -170,6 +170,7 @@ impl Renderer {
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
         let s = scene.sanitized();
+        self.pot = super::warm::pot(target);
         let eligible = target.kind == TargetKind::Display
             && self.mode == ShaderMode::Specialized
             && self.probe == Probe::Color
@@ -189,6 +190,7 @@ impl Renderer {
         }
         // The scene-linear frame: the base and the edited light in half float, then the
         // output pass into `target`.
+        self.output_ready(&s, (TargetKind::Half, target.samples))?;
         self.linear_frame_for(target);
         let Some(frame) = self.linear.frame.take() else {
             return self.render_full(&s, target);
@@ -210,6 +212,11 @@ impl Renderer {
             );
             self.res.queue.submit([encoder.finish()]);
             self.linear.used = true;
+            self.drawn.insert(super::warm::output_key(
+                &s.render.output,
+                TargetKind::Half,
+                self.pot,
+            ));
         }
         self.linear.frame = Some(frame);
         match drawn? {
@@ -281,10 +288,9 @@ impl Renderer {
             samples: target.samples,
             additive: true,
         };
-        let ready = self.res.drawable(&key);
+        let ready = self.drawable_now(s, &key);
         if !ready {
-            self.res
-                .request_warm(s, self.asset_dir.clone(), target.samples);
+            self.request_warm(s, target.samples);
         }
         ready
     }
@@ -300,7 +306,7 @@ impl Renderer {
         }
         let s = scene.sanitized();
         let srgb = s.render.output.is_srgb();
-        let (format, samples) = if s.render.output.is_linear() {
+        let (format, samples) = if s.render.output.is_linear() || self.linear.always {
             (
                 TargetKind::Half.format(srgb),
                 super::target::half_samples(samples),
@@ -319,14 +325,36 @@ impl Renderer {
         };
         let point = s.point_lights.iter().position(|l| l.enabled);
         let spot = s.spot_lights.iter().position(|l| l.enabled);
-        let mut keys = vec![key(&s, false)];
-        keys.extend(point.map(|i| key(&alone(&s, EditedLight::Point(i)), true)));
-        keys.extend(spot.map(|i| key(&alone(&s, EditedLight::Spot(i)), true)));
-        let ready = keys.iter().all(|k| self.res.drawable(k));
+        let aspect = self.aspect;
+        let mut keys = self.pass_keys(&s, &key(&s, false), aspect);
+        for light in point
+            .map(EditedLight::Point)
+            .into_iter()
+            .chain(spot.map(EditedLight::Spot))
+        {
+            let one = alone(&s, light);
+            keys.extend(self.pass_keys(&one, &key(&one, true), aspect));
+        }
+        // Every key asked (each queued for building if it is not built), not only up to
+        // the first that is not ready.
+        let waiting = keys.iter().filter(|k| !self.drawable_now(&s, k)).count();
+        let ready = waiting == 0;
         if !ready {
-            self.res.request_warm(&s, self.asset_dir.clone(), samples);
+            self.request_warm(&s, samples);
         }
         ready
+    }
+
+    /// Whether `key` draws `s` without a compile at its first draw: where a warmer works,
+    /// drawn by it and built (queued for building if not); elsewhere always (a missing
+    /// pipeline builds at once: no driver compiles at the first draw there).
+    fn drawable_now(&self, s: &Scene, key: &super::PipelineKey) -> bool {
+        let warm = self.warm_key(s, key);
+        if self.background_builds && self.res.warms() {
+            matches!(self.res.lighting_or_queue(key, Some(&warm)), Ok(Some(_)))
+        } else {
+            self.res.ready(&warm)
+        }
     }
 
     /// A full frame (the scene is sanitized already; sanitizing again is idempotent).

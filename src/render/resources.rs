@@ -15,7 +15,7 @@ use super::background::Background;
 use super::pipeline::{LightingPipeline, PipelineKey, Pipelines, build_lighting};
 use super::shader::ShaderSources;
 use super::texture::TextureCache;
-use super::warm::Warmer;
+use super::warm::{WarmKey, Warmer};
 use super::{RenderError, gpu_types, wgpu};
 
 /// The device's long-lived objects.
@@ -130,7 +130,7 @@ impl Resources {
         if w.is_none() {
             *w = Warmer::start(adapter, wake);
             if let Some(w) = w.as_mut() {
-                w.request_general(&self.sample_counts, &sources);
+                w.request_general(&sources);
             }
         }
     }
@@ -141,26 +141,40 @@ impl Resources {
         let sources = Arc::clone(&self.pipelines().sources);
         if let Some(w) = self.warmer().as_mut() {
             w.forget();
-            w.request_general(&self.sample_counts, &sources);
+            w.request_general(&sources);
         }
     }
 
-    /// Whether `key` may be drawn without a compile at its first draw: built, and drawn by
-    /// the warmer where there is one.
-    pub(crate) fn drawable(&self, key: &PipelineKey) -> bool {
+    /// Whether a working warmer draws new pipelines first (frames may then wait for it).
+    pub(crate) fn warms(&self) -> bool {
+        self.warmer().as_ref().is_some_and(Warmer::works)
+    }
+
+    /// Why the warmer could not start, once.
+    #[must_use]
+    pub fn take_warmer_problem(&self) -> Option<String> {
+        self.warmer().as_ref().and_then(Warmer::take_problem)
+    }
+
+    /// Whether the pipeline of `key` may be drawn without a compile at its first draw
+    /// (always, where there is no warmer).
+    pub(crate) fn ready(&self, key: &WarmKey) -> bool {
         self.warmer().as_ref().is_none_or(|w| w.is_ready(key))
     }
 
-    /// Asks the warmer (if any) to make `scene`'s pipelines into targets of `samples` ready.
+    /// Asks the warmer (if any) to make `scene`'s pipelines into targets of (samples,
+    /// whether each side is a power of two) ready (`always_linear`: drawn through the float
+    /// frame whatever the output).
     pub(crate) fn request_warm(
         &self,
         scene: &crate::scene::Scene,
         dir: Option<std::path::PathBuf>,
-        samples: u32,
+        target: (u32, (bool, bool)),
+        always_linear: bool,
     ) {
         let sources = Arc::clone(&self.pipelines().sources);
         if let Some(w) = self.warmer().as_mut() {
-            w.request(scene, dir, samples, &sources);
+            w.request(scene, dir, target, always_linear, &sources);
         }
     }
 

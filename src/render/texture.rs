@@ -28,6 +28,33 @@ pub struct GpuTexture {
     pub max_rgb: u8,
 }
 
+/// What a software rasteriser's compiled shader depends on in a bound texture beyond the
+/// pipeline (llvmpipe keys its shader variants by it): the format (sRGB decoding or not),
+/// whether each side is a power of two, and whether it has one level only. Two draws of one
+/// pipeline with maps of different shapes compile twice (see `warm`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct TextureShape {
+    /// Decoded from sRGB.
+    pub srgb: bool,
+    /// Width and height are powers of two.
+    pub pot: (bool, bool),
+    /// A single mip level.
+    pub one_level: bool,
+}
+
+impl GpuTexture {
+    /// Its [`TextureShape`].
+    #[must_use]
+    pub fn shape(&self) -> TextureShape {
+        let t = &self.texture;
+        TextureShape {
+            srgb: t.format().is_srgb(),
+            pot: (t.width().is_power_of_two(), t.height().is_power_of_two()),
+            one_level: t.mip_level_count() == 1,
+        }
+    }
+}
+
 impl GpuTexture {
     /// The brightest value a sample can return, in the shader's units.
     #[must_use]

@@ -30,7 +30,65 @@ use super::pipeline::PipelineKey;
 use super::resources::lock;
 use super::shader::{ShaderMode, ShaderSources};
 use super::{RenderTarget, Renderer, TargetKind};
-use crate::scene::{OutputEncoding, Scene};
+use crate::scene::{OutputEncoding, Scene, ViewTransform};
+
+/// A pipeline the main device may draw without a compile once the warmer drew it: a
+/// lighting pipeline, or the output pass of a view transform into a display format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum WarmKey {
+    /// A lighting pipeline and the shapes of the maps it was drawn with (diffuse, specular,
+    /// emission; None where unbound): llvmpipe compiles a pipeline once per shape of its
+    /// textures, so a pipeline warmed with the classic look's maps is not ready for the
+    /// gamma-correct look's sRGB ones.
+    Lighting(PipelineKey, [Option<super::texture::TextureShape>; 3]),
+    /// The output pass of a transform writing a format, from a float frame of a format
+    /// whose sides are (or are not) powers of two (the frame is a texture it samples: the
+    /// live frame's half floats, refinement's mean in f32).
+    Output(
+        super::wgpu::TextureFormat,
+        ViewTransform,
+        (super::wgpu::TextureFormat, (bool, bool)),
+    ),
+}
+
+/// Whether each side of `target` is a power of two.
+#[must_use]
+pub fn pot(target: &RenderTarget) -> (bool, bool) {
+    (
+        target.width.is_power_of_two(),
+        target.height.is_power_of_two(),
+    )
+}
+
+/// The side of the warmer's tiny targets: a power of two or not, as the viewport's.
+const fn warm_side(pot: bool) -> u32 {
+    if pot { 16 } else { 18 }
+}
+
+/// The scenes whose general pipelines stand in while a scene's own are made ready: the
+/// default scene in both encodings, and scene-linear in both with every view transform (each
+/// transform's output pass is a pipeline of its own).
+#[must_use]
+pub fn stand_ins() -> Vec<Scene> {
+    let mut scenes = Vec::new();
+    for encoding in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
+        let mut scene = crate::scene::preset::default_scene();
+        scene.render.output.encoding = encoding;
+        scenes.push(scene.clone());
+        for transform in ViewTransform::ALL {
+            let mut linear = scene.clone();
+            linear.render.output.view_transform = transform;
+            // Clamp is scene-linear only with an exposure.
+            linear.render.output.exposure_ev = if transform == ViewTransform::Clamp {
+                1.0
+            } else {
+                0.0
+            };
+            scenes.push(linear);
+        }
+    }
+    scenes
+}
 
 /// What to make ready: a scene's frames into targets of `samples`, its images from `dir`,
 /// its pipelines from `sources`.
@@ -39,6 +97,10 @@ struct Job {
     scene: Scene,
     dir: Option<PathBuf>,
     samples: u32,
+    /// Whether the viewport's sides are powers of two (the warmer's targets follow).
+    pot: (bool, bool),
+    /// Drawn through the float frame whatever the output (the light range measures it).
+    always_linear: bool,
     sources: Arc<ShaderSources>,
     /// One of the general pipeline's jobs (never skipped for a newer one).
     general: bool,
@@ -47,15 +109,23 @@ struct Job {
 /// The keys drawn on the private device so far, and whether a job is waiting or running.
 #[derive(Debug, Default)]
 struct Shared {
-    ready: HashSet<PipelineKey>,
+    ready: HashSet<WarmKey>,
     busy: usize,
-    /// Jobs finished since the main side last looked.
+    /// Draws finished since the main side last looked.
     finished: usize,
+    /// Why the private device could not be made (then nothing waits for it: the main
+    /// device draws every pipeline first itself, as without a warmer).
+    failed: Option<String>,
+    /// The failure, until the main side took it to tell the user.
+    unreported: Option<String>,
 }
 
 /// Whether the warmer was told to stop (checked between draws: a quit waits for one draw's
 /// compile at most, not for a whole job).
 type Stop = Arc<std::sync::atomic::AtomicBool>;
+
+/// A job's scene, image folder, (samples, power-of-two sides) and float-frame switch.
+type Wanted = (Scene, Option<PathBuf>, (u32, (bool, bool)), bool);
 
 /// The private device's thread and what it has made ready.
 pub struct Warmer {
@@ -64,7 +134,7 @@ pub struct Warmer {
     shared: Arc<Mutex<Shared>>,
     stop: Stop,
     /// The last job sent (the same scene is not sent twice in a row).
-    last: Option<(Scene, Option<PathBuf>, u32)>,
+    last: Option<Wanted>,
 }
 
 impl std::fmt::Debug for Warmer {
@@ -99,30 +169,68 @@ impl Warmer {
                 let _ = thread_priority::set_current_thread_priority(
                     thread_priority::ThreadPriority::Min,
                 );
-                let Ok(gpu) = Gpu::new(Some(&adapter)) else {
-                    return;
+                let gpu = match Gpu::new(Some(&adapter)) {
+                    Ok(gpu) => gpu,
+                    Err(e) => {
+                        let why = format!(
+                            "the pipeline warmer's device could not be made ({e}): new \
+                             pipelines compile as the viewport first draws them, which \
+                             can hold the window for a moment"
+                        );
+                        let mut s = lock(&theirs);
+                        s.failed = Some(why.clone());
+                        s.unreported = Some(why);
+                        s.busy = 0;
+                        drop(s);
+                        if let Some(w) = &wake {
+                            w();
+                        }
+                        return;
+                    }
                 };
                 let mut renderer = gpu.renderer();
                 while let Ok(job) = receive.recv() {
                     let mut jobs = vec![job];
                     jobs.extend(receive.try_iter());
-                    // Of the scenes waiting only the newest matters (the scene moved on);
-                    // the general pipelines' jobs all do.
-                    let newest = jobs.iter().rposition(|j| !j.general);
+                    // Of the scenes waiting for one kind of target only the newest matters
+                    // (the scene moved on); the general pipelines' jobs all do.
                     let total = jobs.len();
+                    let shape = |j: &Job| (j.samples, j.pot, j.always_linear);
+                    let superseded: Vec<bool> = (0..total)
+                        .map(|i| {
+                            !jobs[i].general
+                                && jobs[i + 1..]
+                                    .iter()
+                                    .any(|later| !later.general && shape(later) == shape(&jobs[i]))
+                        })
+                        .collect();
                     let mut index = 0;
-                    jobs.retain(|j| {
+                    jobs.retain(|_| {
                         index += 1;
-                        j.general || Some(index - 1) == newest
+                        !superseded[index - 1]
                     });
                     let skipped = total - jobs.len();
                     for (i, job) in jobs.iter().enumerate() {
                         if stopped.load(Ordering::Relaxed) {
                             return;
                         }
-                        let ready = warm(&mut renderer, job, &stopped);
+                        // Each draw's pipelines count as ready as soon as it is done, so
+                        // the viewport takes the first (its own frame's) without waiting
+                        // for the rest of the job.
+                        let mut publish = |ready: HashSet<WarmKey>| {
+                            let mut s = lock(&theirs);
+                            let new = ready.difference(&s.ready).count();
+                            s.ready.extend(ready);
+                            s.finished += usize::from(new > 0);
+                            drop(s);
+                            if new > 0
+                                && let Some(w) = &wake
+                            {
+                                w();
+                            }
+                        };
+                        warm(&mut renderer, job, &stopped, &mut publish);
                         let mut s = lock(&theirs);
-                        s.ready.extend(ready);
                         s.busy = s.busy.saturating_sub(1 + if i == 0 { skipped } else { 0 });
                         s.finished += 1;
                         drop(s);
@@ -147,10 +255,11 @@ impl Warmer {
         &mut self,
         scene: &Scene,
         dir: Option<PathBuf>,
-        samples: u32,
+        (samples, pot): (u32, (bool, bool)),
+        always_linear: bool,
         sources: &Arc<ShaderSources>,
     ) {
-        let wanted = (scene.clone(), dir.clone(), samples);
+        let wanted = (scene.clone(), dir.clone(), (samples, pot), always_linear);
         if self.last.as_ref() == Some(&wanted) {
             return;
         }
@@ -159,6 +268,8 @@ impl Warmer {
             scene: scene.clone(),
             dir,
             samples,
+            pot,
+            always_linear,
             sources: Arc::clone(sources),
             general: false,
         };
@@ -168,34 +279,46 @@ impl Warmer {
         }
     }
 
-    /// Asks for the general pipeline of every output and sample count to be made ready.
-    pub fn request_general(&mut self, sample_counts: &[u32], sources: &Arc<ShaderSources>) {
+    /// Asks for the general pipeline of every stand-in scene ([`stand_ins`]) to be made
+    /// ready, single-sampled: the viewport draws a stand-in smaller and with one sample (it
+    /// costs a full frame several times over).
+    pub fn request_general(&mut self, sources: &Arc<ShaderSources>) {
         let Some(jobs) = &self.jobs else { return };
-        // The viewport's first: its default count (4) and the reduced frame's (1).
-        let mut counts = sample_counts.to_vec();
-        counts.sort_by_key(|&n| (n != 4, n != 1, n));
-        for &samples in &counts {
-            for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
-                let mut scene = crate::scene::preset::default_scene();
-                scene.render.output.encoding = output;
-                let job = Job {
-                    scene,
-                    dir: None,
-                    samples,
-                    sources: Arc::clone(sources),
-                    general: true,
-                };
-                if jobs.send(job).is_ok() {
-                    lock(&self.shared).busy += 1;
-                }
+        for scene in stand_ins() {
+            let job = Job {
+                scene,
+                dir: None,
+                samples: 1,
+                // A window's viewport is seldom a power of two wide or high.
+                pot: (false, false),
+                always_linear: false,
+                sources: Arc::clone(sources),
+                general: true,
+            };
+            if jobs.send(job).is_ok() {
+                lock(&self.shared).busy += 1;
             }
         }
     }
 
-    /// Whether `key` was drawn on the private device (its first draw here costs no compile).
+    /// Whether `key` was drawn on the private device (its first draw here costs no compile),
+    /// or the private device could not be made (nothing will ever be drawn there first).
     #[must_use]
-    pub fn is_ready(&self, key: &PipelineKey) -> bool {
-        lock(&self.shared).ready.contains(key)
+    pub fn is_ready(&self, key: &WarmKey) -> bool {
+        let s = lock(&self.shared);
+        s.failed.is_some() || s.ready.contains(key)
+    }
+
+    /// Whether the warmer draws pipelines first (its device was made, or is being made).
+    #[must_use]
+    pub fn works(&self) -> bool {
+        lock(&self.shared).failed.is_none()
+    }
+
+    /// Why the warmer could not start, once (for the editor's messages).
+    #[must_use]
+    pub fn take_problem(&self) -> Option<String> {
+        lock(&self.shared).unreported.take()
     }
 
     /// Whether no job is waiting or running.
@@ -226,32 +349,40 @@ impl Warmer {
     }
 }
 
-/// Draws `job` on the private device every way the viewport may: culled and not, each kind
-/// of light re-shaded alone, the general shader (a general job: that alone); returns the
-/// keys it drew.
-fn warm(r: &mut Renderer, job: &Job, stop: &AtomicBool) -> HashSet<PipelineKey> {
+/// Draws `job` on the private device every way the viewport may, most wanted first: its
+/// own pipelines culled and not, each kind of light re-shaded alone, an idle refinement
+/// sample, then the general shader single-sampled, as it stands in (a general job: that
+/// alone). After each draw `publish` gets every key drawn so far.
+fn warm(r: &mut Renderer, job: &Job, stop: &AtomicBool, publish: &mut dyn FnMut(HashSet<WarmKey>)) {
     r.res.use_sources(&job.sources);
     r.set_asset_dir(job.dir.clone());
-    let target = RenderTarget::new(r.device(), 16, 16, job.samples, TargetKind::Display);
+    r.linear.always = job.always_linear;
+    let (w, h) = (warm_side(job.pot.0), warm_side(job.pot.1));
+    let target = RenderTarget::new(r.device(), w, h, job.samples, TargetKind::Display);
     let scene = &job.scene;
     r.reshade_edits = false;
-    let modes: &[ShaderMode] = if job.general {
-        &[ShaderMode::General]
-    } else {
-        &[ShaderMode::Specialized, ShaderMode::General]
-    };
-    for &mode in modes {
+    let single = RenderTarget::new(r.device(), w, h, 1, TargetKind::Display);
+    // The general shader stands in single-sampled (see `request_general`).
+    let whole = |r: &mut Renderer, mode: ShaderMode, publish: &mut dyn FnMut(_)| {
         r.mode = mode;
+        let into = if mode == ShaderMode::General {
+            &single
+        } else {
+            &target
+        };
         for cull in [true, false] {
             r.cull_and_sort = cull;
-            draw(r, scene, &target, stop);
+            draw(r, scene, into, stop);
         }
-    }
-    r.mode = ShaderMode::Specialized;
-    r.cull_and_sort = true;
+        r.mode = ShaderMode::Specialized;
+        r.cull_and_sort = true;
+        publish(r.drawn.clone());
+    };
     if job.general {
-        return r.res.pipelines().keys();
+        whole(r, ShaderMode::General, publish);
+        return;
     }
+    whole(r, ShaderMode::Specialized, publish);
     // The re-shading of an edited light: the base without it, the light alone added.
     r.reshade_edits = true;
     let first_point = scene.point_lights.iter().position(|l| l.enabled);
@@ -269,10 +400,19 @@ fn warm(r: &mut Renderer, job: &Job, stop: &AtomicBool) -> HashSet<PipelineKey> 
         }
         draw(r, scene, &target, stop);
         draw(r, &edited, &target, stop);
+        publish(r.drawn.clone());
     }
     r.reshade_edits = false;
     r.reshade.forget();
-    r.res.pipelines().keys()
+    // Idle refinement's frames: one sample, half float, maps at a finer level of detail.
+    if !stop.load(Ordering::Relaxed)
+        && r.refine(scene, &single, (0, super::refine::GRID), true)
+            .is_ok()
+    {
+        let _ = r.device().poll(super::wgpu::PollType::wait_indefinitely());
+        publish(r.drawn.clone());
+    }
+    whole(r, ShaderMode::General, publish);
 }
 
 /// Draws `scene` and waits for it (the compiles happen as the queue runs the draw), unless
@@ -284,49 +424,86 @@ fn draw(r: &mut Renderer, scene: &Scene, target: &RenderTarget, stop: &AtomicBoo
 }
 
 impl Renderer {
-    /// Where the warmer runs: draws one general pipeline that the warmer made ready but this
-    /// device never drew, for `scene` into a tiny target of one of `samples` (the viewport's
-    /// count and the reduced frame's 1), both outputs; `primed` holds those drawn. The first
-    /// draw of a warmed pipeline still loads it from the shader cache (about 100 ms for the
-    /// general shader here): done while the editor is idle, it is not paid by the first edit
-    /// that falls back on it. Returns whether it drew (one pipeline a call, none when nothing
-    /// is left or there is no warmer).
+    /// Where the warmer runs: draws one stand-in ([`stand_ins`]) that the warmer made ready
+    /// but this device never drew, with `scene`'s maps, into a tiny target of one of
+    /// `samples` (the viewport's count and the reduced frame's 1); `primed` holds those drawn
+    /// (by index and samples). The first draw of a warmed pipeline still loads it from the
+    /// shader cache (about 100 ms for the general shader here): done while the editor is
+    /// idle, it is not paid by the first edit that falls back on it. Returns whether it drew
+    /// (one a call, none when nothing is left or there is no warmer).
     pub fn prime_general(
         &mut self,
         scene: &Scene,
         samples: &[u32],
-        primed: &mut HashSet<PipelineKey>,
+        primed: &mut HashSet<(usize, u32)>,
     ) -> bool {
-        if self.res.warmer().is_none() {
+        if !self.res.warms() {
             return false;
         }
         for &n in samples {
-            for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
-                let key = PipelineKey {
-                    shader: super::ShaderKey {
-                        probe: self.probe,
-                        ..super::ShaderKey::general()
-                    },
-                    format: TargetKind::Display.format(output == OutputEncoding::GammaCorrect),
-                    samples: n,
-                    additive: false,
-                };
-                let built = self.res.pipelines().cached_lighting(&key).is_some();
-                if primed.contains(&key) || !built || !self.res.drawable(&key) {
+            for (i, stand_in) in stand_ins().into_iter().enumerate() {
+                if primed.contains(&(i, n)) {
                     continue;
                 }
-                let target = RenderTarget::new(self.device(), 16, 16, n, TargetKind::Display);
+                let mut s = scene.clone();
+                s.render.output = stand_in.render.output;
+                let keys = self.stand_in_keys(&s, n);
+                let built = keys.iter().all(|k| match k {
+                    WarmKey::Lighting(k, _) => self.res.pipelines().cached_lighting(k).is_some(),
+                    WarmKey::Output(..) => true,
+                });
+                if !built || !keys.iter().all(|k| self.res.ready(k)) {
+                    continue;
+                }
+                let (w, h) = (warm_side(self.pot.0), warm_side(self.pot.1));
+                let target = RenderTarget::new(self.device(), w, h, n, TargetKind::Display);
                 let mut r = self.sibling();
                 r.mode = ShaderMode::General;
-                let mut s = scene.clone();
-                s.render.output.encoding = output;
                 let _ = r.render(&s, &target);
-                primed.insert(key);
+                primed.insert((i, n));
                 return true;
             }
         }
         false
     }
+
+    /// The keys the general shader's frame of `scene` into a display target of `samples`
+    /// draws: its lighting pipeline and, for a scene-linear output, the output pass.
+    fn stand_in_keys(&self, scene: &Scene, samples: u32) -> Vec<WarmKey> {
+        let out = &scene.render.output;
+        let linear = out.is_linear();
+        let srgb = out.is_srgb();
+        let (kind, n) = if linear {
+            (TargetKind::Half, super::target::half_samples(samples))
+        } else {
+            (TargetKind::Display, samples)
+        };
+        let key = PipelineKey {
+            shader: super::ShaderKey {
+                probe: self.probe,
+                ..super::ShaderKey::general()
+            },
+            format: kind.format(srgb),
+            samples: n,
+            additive: false,
+        };
+        let mut keys = vec![self.warm_key(scene, &key)];
+        if linear {
+            keys.push(output_key(out, TargetKind::Half, self.pot));
+        }
+        keys
+    }
+}
+
+/// The output pass `out` draws with from a frame of `source`'s format and `pot` sides.
+#[must_use]
+pub fn output_key(out: &crate::scene::Output, source: TargetKind, pot: (bool, bool)) -> WarmKey {
+    let srgb = out.is_srgb() && out.view_transform.is_encoded();
+    WarmKey::Output(
+        TargetKind::Display.format(srgb),
+        out.view_transform,
+        (source.format(false), pot),
+    )
 }
 
 impl Renderer {

@@ -711,8 +711,9 @@ fn the_background_is_the_references_byte_even_on_a_tie() {
 }
 
 /// Where the driver compiles at the first draw, a pipeline is drawn with only once the
-/// warmer drew it on its private device: until then the general pipeline draws, then the
-/// specialised one, one step apart at most; and both first draws stay as cheap as a frame.
+/// warmer drew it on its private device: until then a frame with the viewport's samples is
+/// not drawn at all (`NotReady`: the viewport keeps the frame it has), the general pipeline
+/// stands in single-sampled, then the specialised one draws, one step from it at most.
 #[test]
 fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
     let Some(shared) = gpu() else { return };
@@ -749,19 +750,35 @@ fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
         lamp.position = [0.5 + k as f32, -1.0, -2.0];
         edited.point_lights.push(lamp);
     }
+    assert!(
+        matches!(
+            renderer.render(&edited, &target),
+            Err(lightlab::render::RenderError::NotReady)
+        ),
+        "nothing stands in with four samples"
+    );
+    let single = lightlab::render::RenderTarget::new(
+        &device,
+        w,
+        h,
+        1,
+        lightlab::render::TargetKind::Display,
+    );
     let during = renderer
-        .render(&edited, &target)
+        .render(&edited, &single)
         .expect("a frame during the swap");
     assert_eq!(during.key.shader.mode, ShaderMode::General, "not ready yet");
-    let general = target.read_rgba8(&device, &queue).expect("read");
+    let general = single.read_rgba8(&device, &queue).expect("read");
     wait(&mut renderer);
     assert!(renderer.take_background_ready(), "the warmer says so");
     let after = renderer
-        .render(&edited, &target)
+        .render(&edited, &single)
         .expect("the swapped frame");
     assert_eq!(after.key.shader.mode, ShaderMode::Specialized);
     assert_eq!(after.key.shader.point_lights, 6);
-    let specialised = target.read_rgba8(&device, &queue).expect("read");
+    let specialised = single.read_rgba8(&device, &queue).expect("read");
+    let full = renderer.render(&edited, &target);
+    assert!(full.is_ok(), "{full:?}: {:?}", renderer.missing());
     let step = max_step(&general, &specialised);
     assert!(step <= 1, "the swap changed the picture by {step} steps");
 

@@ -15,4 +15,3 @@ mod reference;
 mod report;
 mod shaders;
 mod view_transforms;
-mod window;

@@ -403,13 +403,16 @@ impl Comparison {
         self.measured_frame = Some(v.frames_rendered);
     }
 
-    /// The split line at `x` with its handle: dragging either moves it by the pointer's
-    /// motion.
-    fn split_line(&self, ui: &egui::Ui, rect: egui::Rect, x: f32, actions: &mut Vec<Action>) {
-        let painter = ui.painter();
-        // The line grabs 12 points wide along its length, and its handle (a pill
-        // at mid-height) more; the id is the same every frame, so a drag stays on
-        // the line however far it moves.
+    /// Where the split line over `rect` grabs the pointer (the line 12 points wide along its
+    /// length and its handle, a pill at mid-height), and the handle; None when no split is
+    /// shown. A press there belongs to the line, never to a light's icon or the camera under
+    /// it.
+    #[must_use]
+    pub fn split_grip(&self, rect: egui::Rect) -> Option<(egui::Rect, egui::Rect)> {
+        if self.a.is_none() || self.mode != Mode::Split {
+            return None;
+        }
+        let x = rect.left() + self.split * rect.width();
         let line = egui::Rect::from_center_size(
             egui::pos2(x, rect.center().y),
             egui::vec2(12.0, rect.height()),
@@ -418,12 +421,19 @@ impl Comparison {
             egui::pos2(x, rect.center().y),
             egui::vec2(SPLIT_HANDLE.0, SPLIT_HANDLE.1),
         );
+        Some((line.union(pill), pill))
+    }
+
+    /// The split line with its handle: dragging either moves it by the pointer's motion.
+    fn split_line(&self, ui: &egui::Ui, rect: egui::Rect, actions: &mut Vec<Action>) {
+        let Some((grip, pill)) = self.split_grip(rect) else {
+            return;
+        };
+        let x = grip.center().x;
+        let painter = ui.painter();
+        // The id is the same every frame, so a drag stays on the line however far it moves.
         let response = ui
-            .interact(
-                line.union(pill),
-                egui::Id::unique("ab split"),
-                egui::Sense::drag(),
-            )
+            .interact(grip, egui::Id::unique("ab split"), egui::Sense::drag())
             .on_hover_cursor(egui::CursorIcon::ResizeHorizontal);
         response.widget_info(|| {
             egui::WidgetInfo::labeled(egui::accesskit::Role::Splitter, true, "A | B split")
@@ -488,7 +498,7 @@ impl Comparison {
                 let x = rect.left() + self.split * rect.width();
                 let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.bottom()));
                 v.show_still(painter, rect, left, &a.still);
-                self.split_line(ui, rect, x, actions);
+                self.split_line(ui, rect, actions);
                 // Each label on its side of the line, or inside the viewport where its side
                 // is too narrow for it (then a row lower, so the two never overlap).
                 let a_text = format!("A · {}{stale}", a.label);

@@ -29,6 +29,46 @@ use crate::scene::Scene;
 /// resolution (a scene at 30 updates a second).
 pub const INTERACTIVE_BUDGET: Duration = Duration::from_millis(33);
 
+/// How the last frame was drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum DrawnWith {
+    /// Its own pipelines.
+    Own,
+    /// The general shader, while its own are made ready.
+    StandIn,
+    /// The general shader smaller ([`stand_in_scale`]) and single-sampled, standing in for a frame
+    /// whose own pipelines the warmer is making ready (it stays until they are).
+    SmallStandIn,
+    /// Not at all: nothing could draw it without a compile on the queue (the frame before
+    /// stays on screen).
+    Nothing,
+}
+
+/// The resolution scale of a frame the general shader draws while the scene's own
+/// pipelines are made ready (with up to [`STAND_IN_LIGHTS`] lights; fewer pixels with more).
+const STAND_IN_SCALE: f32 = 0.35;
+/// The side of the target a frame's pipelines are first drawn into on this device (not a
+/// power of two, as a viewport seldom is: passes sampling frame-sized textures compile per
+/// shape).
+const WARM_UP_SIDE: u32 = 18;
+
+/// The lights a stand-in at [`STAND_IN_SCALE`] is measured for (the classic scene's six).
+const STAND_IN_LIGHTS: f32 = 8.0;
+
+/// The scale a stand-in for `scene` is drawn at: its cost grows with pixels times lights,
+/// kept near the classic scene's at [`STAND_IN_SCALE`]; 0 (none: the frame on screen stays)
+/// where that would be a blur of a few pixels.
+fn stand_in_scale(scene: &Scene) -> f32 {
+    let lights = scene.point_lights.iter().filter(|l| l.enabled).count()
+        + scene.spot_lights.iter().filter(|l| l.enabled).count()
+        + usize::from(scene.directional_light.as_ref().is_some_and(|s| s.enabled));
+    let scale = STAND_IN_SCALE * (STAND_IN_LIGHTS / (lights as f32).max(STAND_IN_LIGHTS)).sqrt();
+    if scale < 0.15 { 0.0 } else { scale }
+}
+
+/// How long the pointer rests before the idle viewport primes a pipeline.
+const PRIME_WHEN_STILL: Duration = Duration::from_millis(400);
+
 /// How many refinement samples the mean has before it replaces the live frame on screen.
 pub const SHOW_REFINED_FROM: u32 = 4;
 
@@ -142,8 +182,14 @@ pub struct Viewport {
     /// The resolution scale of the gesture in progress (fixed at its first frame).
     gesture_scale: Option<f32>,
     needs_render: bool,
-    /// Whether the frame on screen was drawn (in part) with the general shader.
-    drawn_with_fallback: bool,
+    /// How the last frame was drawn: with its own pipelines, the general shader standing
+    /// in, or not at all while they are made ready.
+    last_drawn: DrawnWith,
+    /// The pipelines the frame on screen waits for (drawn with a stand-in until they are
+    /// ready).
+    waiting_for: Vec<crate::render::warm::WarmKey>,
+    /// Their first draw on this device was this frame's: the full frame is the next one's.
+    full_next: bool,
     /// The general pipelines drawn once while idle (see `Renderer::prime_general`).
     pub priming: Priming,
     /// Where the frame was last shown, in points.
@@ -163,7 +209,12 @@ pub struct Viewport {
     /// The CPU time to prepare, record and submit the last frame.
     pub last_record_time: Option<Duration>,
     timer: FrameTimer,
-    timed_scale: f32,
+    /// The timed frame's resolution scale, and whether it was drawn whole (not the
+    /// re-shading of one light, nor a stand-in).
+    timed: (f32, bool),
+    /// The last reading of a whole frame and its scale: what a gesture's frames will cost
+    /// (a re-shaded frame's reading costs a fraction of it).
+    whole_reading: Option<(FrameTime, f32)>,
     /// Updates per second and the window's frame time.
     pub rates: Rates,
     /// The most a frame may cost during a gesture before frames are reduced
@@ -188,7 +239,7 @@ pub struct Viewport {
 /// `Renderer::prime_general`), the maps in the other encoding (`Renderer::prime_textures`).
 #[derive(Debug, Default)]
 pub struct Priming {
-    done: std::collections::HashSet<crate::render::pipeline::PipelineKey>,
+    done: std::collections::HashSet<(usize, u32)>,
     /// This frame drew one of them (more may follow).
     pub busy: bool,
     /// The warmer is making a gesture's pipelines ready.
@@ -243,7 +294,8 @@ impl Viewport {
         Self {
             render_state: render_state.clone(),
             timer: FrameTimer::new(&render_state.device, &render_state.queue),
-            timed_scale: 1.0,
+            timed: (1.0, true),
+            whole_reading: None,
             renderer,
             exact: None,
             target: None,
@@ -252,7 +304,9 @@ impl Viewport {
             gesture_scale: None,
             needs_render: true,
             shown_rect: None,
-            drawn_with_fallback: false,
+            last_drawn: DrawnWith::Own,
+            waiting_for: Vec::new(),
+            full_next: false,
             priming: Priming::default(),
             drawn: None,
             adapter: crate::render::headless::describe(&render_state.adapter.get_info()),
@@ -384,6 +438,25 @@ impl Viewport {
         !fits
     }
 
+    /// Whether the frame on screen was drawn by the general shader standing in for the
+    /// scene's own pipelines (smaller, until they are ready).
+    #[must_use]
+    pub fn standing_in(&self) -> bool {
+        self.last_drawn == DrawnWith::SmallStandIn
+    }
+
+    /// Whether the last frame waits for its pipelines (the one before it stays on screen).
+    #[must_use]
+    pub fn waiting_for_pipelines(&self) -> bool {
+        self.last_drawn == DrawnWith::Nothing
+    }
+
+    /// Whether the frame on screen is of `scene`.
+    #[must_use]
+    pub fn shows(&self, scene: &Scene) -> bool {
+        self.drawn.as_ref() == Some(scene)
+    }
+
     /// The resolution scale of the next frame: below 1 only during a gesture whose frames
     /// cost more than the budget at full resolution.
     fn scale(&mut self, gesture: bool) -> f32 {
@@ -394,7 +467,7 @@ impl Viewport {
         if let Some(s) = self.gesture_scale {
             return s;
         }
-        let Some((reading, scale)) = self.last_reading else {
+        let Some((reading, scale)) = self.whole_reading.or(self.last_reading) else {
             return 1.0;
         };
         let full = reading.scene().as_secs_f64() / f64::from(scale * scale);
@@ -418,12 +491,20 @@ impl Viewport {
         samples: u32,
         idle: bool,
     ) -> Option<RenderError> {
+        // A prime's first draw loads a pipeline on the queue (about 100 ms here): only while
+        // the pointer rests, when no frame is waited for.
+        let still = ctx.input(|i| {
+            i.pointer.time_since_last_movement() >= PRIME_WHEN_STILL.as_secs_f32()
+                && i.events.is_empty()
+        });
         let p = &mut self.priming;
         p.busy = idle
-            && (self
-                .renderer
-                .prime_general(scene, &[samples, 1], &mut p.done)
+            && still
+            && (self.renderer.prime_general(scene, &[1], &mut p.done)
                 || self.renderer.prime_textures(scene));
+        if idle && !still {
+            ctx.request_repaint_after(PRIME_WHEN_STILL);
+        }
         if idle && samples > 1 {
             // A gesture's reduced frames have one sample: their pipelines, the re-shading
             // ones too, made ready before the hand moves (the warmer's own thread does it,
@@ -465,6 +546,8 @@ impl Viewport {
                 }
                 None
             }
+            // Its pipelines are being made ready: the next sample when the warmer wakes us.
+            Err(RenderError::NotReady) => None,
             Err(e) => {
                 self.refined = goal;
                 Some(e)
@@ -491,9 +574,131 @@ impl Viewport {
     fn poll_timer(&mut self) {
         if let Some(t) = self.timer.poll() {
             self.last_frame_time = Some(t.scene());
-            self.last_reading = Some((t, self.timed_scale));
+            self.last_reading = Some((t, self.timed.0));
+            if self.timed.1 {
+                self.whole_reading = self.last_reading;
+            }
             self.readings += 1;
         }
+    }
+
+    /// Draws the stale frame of `scene` (reduced at `scale` when `reduce`); an error to
+    /// report once. Where its pipelines are not ready, nothing is drawn and the frame on
+    /// screen stays until the warmer wakes the window.
+    fn draw(
+        &mut self,
+        ctx: &egui::Context,
+        scene: &Scene,
+        (mut reduce, mut scale): (bool, f32),
+    ) -> Option<RenderError> {
+        if self.last_drawn == DrawnWith::Nothing
+            && self.renderer.all_ready(&self.waiting_for)
+            && self.warm_up(ctx, scene)
+        {
+            // The frame it waited for draws next, its pipelines loaded.
+            return None;
+        }
+        let start = Instant::now();
+        let fallbacks = self.renderer.fallback_passes;
+        let reshaded = self.renderer.reshade.reshaded_frames;
+        self.timer.begin();
+        // Its own pipelines first; where they are not ready, the general shader stands in
+        // at a quarter of the pixels and one sample (it costs a full frame several times
+        // over), until they are.
+        self.renderer.stand_ins = crate::render::StandIns::Refused;
+        let mut result = match if reduce { &self.reduced } else { &self.target } {
+            Some(shown) => self.renderer.render(scene, &shown.target),
+            None => return None,
+        };
+        self.renderer.stand_ins = crate::render::StandIns::Allowed;
+        self.waiting_for.clear();
+        if matches!(result, Err(RenderError::NotReady)) {
+            self.waiting_for = self.renderer.missing();
+            // The general shader loops over every light: with many, even a small stand-in
+            // costs more than waiting with the frame on screen.
+            let stand_in = stand_in_scale(scene);
+            if !reduce
+                && stand_in > 0.0
+                && let Some(full) = &self.target
+            {
+                let size = [full.target.width, full.target.height];
+                scale = stand_in.min(scale);
+                let small = size.map(|n| ((n as f32 * scale).round() as u32).max(1));
+                Self::ensure(&self.render_state, &mut self.reduced, small, 1);
+                reduce = true;
+            }
+            if reduce
+                && stand_in > 0.0
+                && let Some(small) = &self.reduced
+            {
+                result = self.renderer.render(scene, &small.target);
+            }
+        }
+        self.timer.end();
+        let small = !self.waiting_for.is_empty() && reduce;
+        self.last_drawn = match &result {
+            Err(RenderError::NotReady) => DrawnWith::Nothing,
+            _ if self.renderer.fallback_passes != fallbacks && small => DrawnWith::SmallStandIn,
+            _ if self.renderer.fallback_passes != fallbacks => DrawnWith::StandIn,
+            _ => DrawnWith::Own,
+        };
+        let mut error = None;
+        match result {
+            Err(RenderError::NotReady) => return None,
+            Ok(_) => {
+                self.last_record_time = Some(start.elapsed());
+                self.timed = (
+                    scale,
+                    self.renderer.reshade.reshaded_frames == reshaded
+                        && self.last_drawn == DrawnWith::Own,
+                );
+                self.frames_rendered += 1;
+                if self.light.on {
+                    self.measure(scene);
+                }
+                self.rates.rendered(ctx.cumulative_pass_nr());
+                self.last_error = None;
+            }
+            Err(e) => {
+                if self.last_error.as_deref() != Some(&e.to_string()) {
+                    self.last_error = Some(e.to_string());
+                    error = Some(e);
+                }
+            }
+        }
+        self.needs_render = false;
+        self.showing_reduced = reduce;
+        self.drawn = Some(scene.clone());
+        self.refined = 0;
+        error
+    }
+
+    /// Where the pipelines the frame waited for are ready (the warmer drew them): draws
+    /// `scene` once into a tiny target of the frame's samples, so that their first draw on
+    /// this device (lavapipe loads each from its shader cache then, about 100 ms for a large
+    /// one) is a window frame of its own, not one with the full frame's work too; asks for
+    /// the next frame. Returns whether it drew (nothing waited: no).
+    fn warm_up(&mut self, ctx: &egui::Context, scene: &Scene) -> bool {
+        if self.waiting_for.is_empty() {
+            return false;
+        }
+        self.waiting_for.clear();
+        let Some(full) = &self.target else {
+            return false;
+        };
+        let tiny = RenderTarget::new(
+            &self.render_state.device,
+            WARM_UP_SIDE,
+            WARM_UP_SIDE,
+            full.target.samples,
+            TargetKind::Display,
+        );
+        let mut r = self.renderer.sibling();
+        r.linear.always = self.renderer.linear.always;
+        // (Only what the frame waited for: everything in it is ready, so nothing compiles.)
+        let drew = r.render(scene, &tiny).is_ok();
+        ctx.request_repaint();
+        drew
     }
 
     /// Renders (when needed) and shows `scene` in `rect`; `gesture` says a drag is going on.
@@ -517,9 +722,23 @@ impl Viewport {
         // Without waiting: fires finished callbacks (timings, a device loss).
         let _ = self.render_state.device.poll(wgpu::PollType::Poll);
         self.poll_timer();
-        if self.renderer.take_background_ready() && self.drawn_with_fallback {
-            // The frame on screen is the general shader's: draw it with its own pipelines.
+        if std::mem::take(&mut self.full_next) {
             self.needs_render = true;
+        }
+        if self.renderer.take_background_ready()
+            && matches!(
+                self.last_drawn,
+                DrawnWith::StandIn | DrawnWith::SmallStandIn
+            )
+            && self.renderer.all_ready(&self.waiting_for)
+        {
+            // The frame on screen is the general shader's: draw it with its own pipelines,
+            // after their first draw on this device in a frame of its own.
+            if self.warm_up(ui.ctx(), scene) {
+                self.full_next = true;
+            } else {
+                self.needs_render = true;
+            }
         }
         let new_target = Self::ensure(&self.render_state, &mut self.target, size, samples);
         self.needs_render |= new_target;
@@ -529,41 +748,17 @@ impl Viewport {
             let small = size.map(|n| ((n as f32 * scale).round() as u32).max(1));
             Self::ensure(&self.render_state, &mut self.reduced, small, 1);
         }
+        // A stand-in on screen for this very scene stays until its own pipelines are ready
+        // (the warmer wakes the window and `needs_render` says so).
+        let standing_in = self.standing_in() && self.drawn.as_ref() == Some(scene);
         let stale = self.needs_render
             || self.drawn.as_ref() != Some(scene)
-            || self.showing_reduced != reduce;
-        let mut error = None;
-        let shown = if reduce { &self.reduced } else { &self.target };
-        if stale && let Some(shown) = shown {
-            let start = Instant::now();
-            let fallbacks = self.renderer.fallback_passes;
-            self.timer.begin();
-            let result = self.renderer.render(scene, &shown.target);
-            self.timer.end();
-            self.drawn_with_fallback = self.renderer.fallback_passes != fallbacks;
-            match result {
-                Ok(_) => {
-                    self.last_record_time = Some(start.elapsed());
-                    self.timed_scale = scale;
-                    self.frames_rendered += 1;
-                    if self.light.on {
-                        self.measure(scene);
-                    }
-                    self.rates.rendered(ui.ctx().cumulative_pass_nr());
-                    self.last_error = None;
-                }
-                Err(e) => {
-                    if self.last_error.as_deref() != Some(&e.to_string()) {
-                        self.last_error = Some(e.to_string());
-                        error = Some(e);
-                    }
-                }
-            }
-            self.needs_render = false;
-            self.showing_reduced = reduce;
-            self.drawn = Some(scene.clone());
-            self.refined = 0;
-        }
+            || (self.showing_reduced != reduce && !standing_in);
+        let mut error = if stale {
+            self.draw(ui.ctx(), scene, (reduce, scale))
+        } else {
+            None
+        };
         if new_target && let Some(shown) = &self.target {
             // After the frame, so the first frame does not share the CPU with these builds.
             self.renderer.prewarm_general(&shown.target);

@@ -25,6 +25,8 @@ pub struct Panel {
     pending_grab: bool,
     /// The box select being drawn.
     boxing: Option<box_select::BoxSelect>,
+    /// A gesture is going on: a press that changed what the view shows.
+    gesture: bool,
 }
 
 /// This frame's input on the viewport: where it is and what the pointer did there.
@@ -50,6 +52,7 @@ impl Panel {
             grab: None,
             pending_grab: false,
             boxing: None,
+            gesture: false,
         }
     }
 
@@ -74,6 +77,23 @@ impl Panel {
             size.x = (size.x - legend::STRIP).max(1.0);
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        // A press on the comparison's split line (drawn later, over the frame) is the line's:
+        // neither an icon under it nor the camera takes it.
+        let on_split = self.grab.is_none()
+            && self.drag.is_none()
+            && self.compare.split_grip(rect).is_some_and(|(grip, _)| {
+                response
+                    .ctx
+                    .input(|i| i.pointer.press_origin().is_some_and(|p| grip.contains(p)))
+            });
+        if on_split {
+            return Input {
+                rect,
+                response,
+                moving_light: false,
+                animating: false,
+            };
+        }
         // A keyboard grab or a drag on a gizmo handle moves lights, not the camera.
         let grabbing = grab::input(
             &mut self.grab,
@@ -144,16 +164,23 @@ impl Panel {
         }
         self.compare.clip(&mut self.frame, rect);
         let scene = editor.render_scene();
-        let gesture = input.animating
-            || input.response.dragged()
-            || ui.input(|i| i.pointer.any_down())
-            || in_gesture;
+        // A gesture (reduced frames, see `Viewport::scale`) is a press that changes what the
+        // view shows, until the pointer is up: a box select or a tab's drag changes nothing
+        // and keeps the full frame.
+        let held =
+            input.animating || input.response.dragged() || ui.input(|i| i.pointer.any_down());
+        let changes = self.frame.as_ref().is_some_and(|v| !v.shows(&scene));
+        self.gesture = in_gesture || (held && (self.gesture || changes || input.animating));
+        let gesture = self.gesture;
         if let Some(v) = &mut self.frame {
             follow_light_range(v, editor.navigation().light_range);
             if let Some(e) = v.paint(ui, rect, &scene, gesture) {
                 editor.messages.error(e.to_string());
             }
             for problem in v.renderer.take_texture_problems() {
+                editor.messages.warn(problem);
+            }
+            if let Some(problem) = v.renderer.resources().take_warmer_problem() {
                 editor.messages.warn(problem);
             }
         }
@@ -207,14 +234,7 @@ impl Panel {
         orientation::paint(ui.painter(), rect, &scene.camera);
         let Some(v) = &self.frame else { return };
         let info = overlay::info(v, v.renderer.supported_samples(scene.render.msaa));
-        overlay::text_in(
-            ui,
-            rect.left_top() + egui::vec2(8.0, 6.0),
-            egui::Align2::LEFT_TOP,
-            &info,
-            egui::FontId::monospace(13.0),
-            overlay::info_colour(v),
-        );
+        overlay::info_line(ui, rect, &info, overlay::info_colour(v));
         overlay::text(
             ui,
             rect.left_bottom() + egui::vec2(8.0, -6.0),

@@ -7,7 +7,8 @@
 //! helpers and gizmo; with `LIGHTLAB_SMOKE_ADD=point|spot|duplicate`, that light added by
 //! the button's action, selected, with its helpers). `LIGHTLAB_SMOKE_FRAMES` sets the steady frames (default 30),
 //! `LIGHTLAB_SMOKE_WINDOW=WxH` the window size, `LIGHTLAB_SMOKE_ACTIONS=0` leaves the actions
-//! out (frames and drags only), `LIGHTLAB_SMOKE_TRACE=1` prints every frame after each
+//! out (frames and drags only; `=kinds`: one action of each kind), `LIGHTLAB_SMOKE_TRACE=1`
+//! prints every frame after each
 //! action, and `LIGHTLAB_SMOKE_QUIT_MS` makes it the
 //! quit-while-busy run instead (`busy.rs`).
 //!
@@ -16,7 +17,14 @@
 //! `window_frame_ms_without_scene`, `window_frame_ms_floor` (the same window drawing
 //! nothing) and `window_frame_ms_parts` (floor, panels, panels and viewport, everything),
 //! `scene_ms` (the median GPU time), `drag_updates_per_s` and `drag_scene_ms` per drag
-//! (slider, gizmo, camera), `longest_frame_ms_after` per action, and `viewport`.
+//! (slider, gizmo, camera), `longest_update_ms_after` per action (the longest interval
+//! between two of the program's updates, as it times them itself: a stall in the driver
+//! that holds a frame back from the window is not in it), and `viewport`. Each action's
+//! start and end, and those of the steady full frames (of the classic scene, `steady`, and
+//! of a scene an action leaves that costs more a frame: a preset, the light range), are
+//! printed as `smoke-act: NAME START END` and `smoke-steady: NAME START END` (seconds since
+//! the epoch), so a probe outside the program (the window test's, watching the X server)
+//! can time the frames the window really got.
 
 pub mod busy;
 pub mod step;
@@ -60,6 +68,8 @@ struct Current {
     frames: u64,
     rendered_at_start: u64,
     started: Instant,
+    /// The same moment on the wall clock (for probes in other processes).
+    started_wall: std::time::SystemTime,
     /// The frame times seen (milliseconds).
     times: Vec<f64>,
     /// The GPU times seen (milliseconds).
@@ -179,7 +189,7 @@ impl Smoke {
             self.first_frame = Some(since_launch());
             let scene = editor.scene().clone();
             let view = editor.navigation().view.clone();
-            let actions = std::env::var("LIGHTLAB_SMOKE_ACTIONS").as_deref() != Ok("0");
+            let actions = tasks::Actions::from_env();
             self.tasks = tasks::script(&scene, &view, self.steady_frames, actions);
             self.original = Some((scene, view));
             return self.begin(0, stats.rendered);
@@ -244,6 +254,7 @@ impl Smoke {
             frames: 0,
             rendered_at_start: rendered,
             started: Instant::now(),
+            started_wall: std::time::SystemTime::now(),
             times: Vec::new(),
             scene: Vec::new(),
         });
@@ -290,6 +301,14 @@ impl Smoke {
         let Some(c) = &self.current else { return };
         match &self.tasks[index] {
             Task::Frames { name, parts, .. } => {
+                if parts.render_each {
+                    println!(
+                        "smoke-steady: {} {:.6} {:.6}",
+                        name.replace(' ', "_"),
+                        unix_seconds(c.started_wall),
+                        unix_seconds(std::time::SystemTime::now())
+                    );
+                }
                 let figure = if parts.render_each {
                     self.steady_scene_ms = median(&c.scene);
                     mean(&c.times)
@@ -315,6 +334,14 @@ impl Smoke {
                 self.drag_scene_ms.insert(drag.name(), median(&c.scene));
             }
             Task::Act { name, .. } => {
+                // For a probe outside the program (the X server's frames): when the action
+                // began and its frames ended, on the wall clock both processes share.
+                println!(
+                    "smoke-act: {} {:.6} {:.6}",
+                    name.replace(' ', "_"),
+                    unix_seconds(c.started_wall),
+                    unix_seconds(std::time::SystemTime::now())
+                );
                 // The frame the action arrived in counts too.
                 let longest = c.times.iter().copied().fold(0.0, f64::max);
                 if std::env::var_os("LIGHTLAB_SMOKE_TRACE").is_some() {
@@ -344,7 +371,8 @@ impl Smoke {
             "smoke: first lit frame {first_ms:.0} ms after launch; {:.1} ms per window frame, of \
              which the scene {:.1} ms, at {w}×{h} px ({:.1} ms without a new scene frame, {:.1} \
              ms for the empty window); drags update the viewport {:?} times a second; the \
-             longest frames after each action {:?} ms",
+             longest interval between two of its updates after each action, as the program \
+             times it, {:?} ms",
             f("steady"),
             self.steady_scene_ms,
             f("still"),
@@ -367,8 +395,8 @@ impl Smoke {
             "scene_ms": self.steady_scene_ms,
             "drag_updates_per_s": self.drag_updates,
             "drag_scene_ms": self.drag_scene_ms,
-            "longest_frame_ms_after": self.longest_after,
-            "longest_frame_ms_after_add_light": self.longest_after.get("add point"),
+            "longest_update_ms_after": self.longest_after,
+            "longest_update_ms_after_add_light": self.longest_after.get("add point"),
             "viewport": [w, h],
         });
         println!("smoke-json: {json}");
@@ -393,6 +421,11 @@ impl Smoke {
         });
         SmokeStep::default()
     }
+}
+
+fn unix_seconds(t: std::time::SystemTime) -> f64 {
+    t.duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
 }
 
 fn median(v: &[f64]) -> f64 {

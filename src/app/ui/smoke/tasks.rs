@@ -6,12 +6,15 @@
 //!    everything with a new scene frame each time (the steady frame).
 //! 2. Three drags, one edit a frame as a gesture: a slider (the first point light's diffuse
 //!    level), a gizmo handle (its position), the camera (the view turns).
-//! 3. Every action that may build something new, each followed until no pipeline waits (or
-//!    for at most 90 frames): the longest window frame after it is its figure.
+//! 3. Every action that may build something new (lights added, duplicated, removed, the
+//!    output, each debug view and view transform, the light range and clipping overlay,
+//!    MSAA, each tool opened, each built-in preset loaded), each followed until no pipeline
+//!    waits (or for at most 90 frames): the longest interval between two updates after it
+//!    is its figure.
 
-use crate::app::action::{Action, Decision, Window};
+use crate::app::action::{Action, Decision, LightRange, Window};
 use crate::app::document::LightId;
-use crate::scene::{Camera, DebugView, OutputEncoding, Scene};
+use crate::scene::{Camera, DebugView, OutputEncoding, Scene, ViewTransform};
 
 /// What a window frame draws.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -126,7 +129,7 @@ const DRAG_UPDATES: u64 = 24;
 /// The script for `scene` seen from `view`, with `steady` full frames; `actions`: with the
 /// actions of step 3.
 #[must_use]
-pub fn script(scene: &Scene, view: &Camera, steady: u64, actions: bool) -> Vec<Task> {
+pub fn script(scene: &Scene, view: &Camera, steady: u64, actions: Actions) -> Vec<Task> {
     let part = steady.clamp(6, 20);
     let frames = |name, parts| Task::Frames {
         name,
@@ -166,11 +169,56 @@ pub fn script(scene: &Scene, view: &Camera, steady: u64, actions: bool) -> Vec<T
         tasks.push(back());
     }
     tasks.push(Task::Quietly(vec![Action::SetView(Box::new(view.clone()))]));
-    if actions {
-        tasks.extend(each_action(scene, &back));
+    match actions {
+        Actions::None => {}
+        Actions::Every => tasks.extend(each_action(scene, &back)),
+        Actions::OneOfEachKind => {
+            tasks.extend(each_action(scene, &back).into_iter().filter(|t| match t {
+                Task::Act { name, .. } | Task::Frames { name, .. } => {
+                    ONE_OF_EACH_KIND.contains(name)
+                }
+                _ => true,
+            }));
+        }
     }
     tasks
 }
+
+/// Which actions a smoke run takes (`LIGHTLAB_SMOKE_ACTIONS`: `0`, `kinds`, or every one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Actions {
+    /// None: frames and drags only (`0`).
+    None,
+    /// One of each kind (`kinds`): a light added, a spotlight, the output, a debug view, a
+    /// view transform, the light range, a tool, the heaviest built-in preset.
+    OneOfEachKind,
+    /// Every one.
+    Every,
+}
+
+impl Actions {
+    /// What the environment asks for.
+    #[must_use]
+    pub fn from_env() -> Self {
+        match std::env::var("LIGHTLAB_SMOKE_ACTIONS").as_deref() {
+            Ok("0") => Self::None,
+            Ok("kinds") => Self::OneOfEachKind,
+            _ => Self::Every,
+        }
+    }
+}
+
+/// The actions of [`Actions::OneOfEachKind`].
+const ONE_OF_EACH_KIND: [&str; 8] = [
+    "add point",
+    "add spot",
+    "gamma-correct",
+    "debug attenuation",
+    "transform aces",
+    "light range",
+    "open shader",
+    "preset many lights",
+];
 
 /// Every action a user takes that may need something new built, each undone after.
 fn each_action(scene: &Scene, back: &dyn Fn() -> Task) -> Vec<Task> {
@@ -214,25 +262,108 @@ fn each_action(scene: &Scene, back: &dyn Fn() -> Task) -> Vec<Task> {
         tasks.push(act(name, vec![with(&|s| s.render.debug_view = view)]));
     }
     tasks.push(back());
+    for transform in ViewTransform::ALL
+        .into_iter()
+        .filter(|t| *t != ViewTransform::Clamp)
+    {
+        let name = match transform {
+            ViewTransform::LearnOpenGl => "transform learnopengl",
+            ViewTransform::Reinhard => "transform reinhard",
+            ViewTransform::Aces => "transform aces",
+            ViewTransform::Agx => "transform agx",
+            ViewTransform::KhronosNeutral => "transform neutral",
+            ViewTransform::FalseColour | ViewTransform::Clamp => "transform false colour",
+        };
+        tasks.push(act(
+            name,
+            vec![with(&|s| s.render.output.view_transform = transform)],
+        ));
+    }
+    tasks.push(back());
+    tasks.extend(light_range_actions());
     // From the preset's count (4 by default) to 1 and back.
     for (name, samples) in [("msaa 1", 1), ("msaa 4", 4)] {
         tasks.push(act(name, vec![with(&|s| s.render.msaa = samples)]));
     }
     tasks.push(back());
+    tasks.extend(tool_and_preset_actions(back));
+    tasks
+}
+
+/// Light range and clipping overlay on, each measured in its own frames, then off.
+fn light_range_actions() -> Vec<Task> {
+    let mut tasks = Vec::new();
+    for (name, measure, clipping) in [
+        ("light range", true, false),
+        ("clipping overlay", false, true),
+    ] {
+        tasks.push(Task::Act {
+            name,
+            actions: vec![Action::ShowLightRange(LightRange {
+                measure,
+                clipping,
+                ..LightRange::default()
+            })],
+        });
+        // Its frames read the light back: their own steady cost.
+        tasks.push(steady_of(name));
+        tasks.push(Task::Quietly(vec![Action::ShowLightRange(
+            LightRange::default(),
+        )]));
+    }
+    tasks
+}
+
+/// Each tool opened (and closed), each other built-in preset loaded (its own frames
+/// measured, the scene put back after).
+fn tool_and_preset_actions(back: &dyn Fn() -> Task) -> Vec<Task> {
+    let act = |name, actions| Task::Act { name, actions };
+    let mut tasks = Vec::new();
     for (name, window) in [
         ("open compare", Window::Compare),
+        ("open quality", Window::Quality),
         ("open shader", Window::Shader),
+        ("open messages", Window::Messages),
     ] {
         tasks.push(act(name, vec![Action::Show(window, true)]));
         tasks.push(Task::Quietly(vec![Action::Show(window, false)]));
     }
-    tasks.push(act(
-        "preset load",
-        vec![
-            Action::OpenBuiltin("many_lights"),
-            Action::Confirm(Decision::Discard),
-        ],
-    ));
-    tasks.push(back());
+    for preset in crate::scene::preset::BUILTIN_PRESETS.iter().skip(1) {
+        let name = preset_task_name(preset.name);
+        tasks.push(act(
+            name,
+            vec![
+                Action::OpenBuiltin(preset.name),
+                Action::Confirm(Decision::Discard),
+            ],
+        ));
+        tasks.push(steady_of(name));
+        tasks.push(back());
+    }
     tasks
+}
+
+/// Full frames of the scene action `name` left, back to back: its own steady cost (a
+/// heavier scene's frames are its own, not a freeze).
+fn steady_of(name: &'static str) -> Task {
+    Task::Frames {
+        name,
+        parts: Parts {
+            render_each: true,
+            ..Parts::ALL
+        },
+        frames: 6,
+    }
+}
+
+/// The figure of loading a built-in preset: "preset desert".
+fn preset_task_name(name: &str) -> &'static str {
+    match name {
+        "desert" => "preset desert",
+        "factory" => "preset factory",
+        "horror" => "preset horror",
+        "biochemical_lab" => "preset biochemical lab",
+        "many_lights" => "preset many lights",
+        _ => "preset load",
+    }
 }

@@ -1,0 +1,281 @@
+//! The real editor window under Xvfb: it starts, renders frames, a capture of the window
+//! shows the lit containers (not a blank or black viewport), and from a fresh start with an
+//! empty Mesa shader cache no action freezes it as the X server sees it (`x_frames`).
+//!
+//! A test binary of its own: it times the window's frames, which the other tests running
+//! beside it in one binary would disturb (cargo runs test binaries one after another).
+
+use std::fmt::Write as _;
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+mod x_frames;
+
+fn skip(reason: &str) {
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "CI=true: {reason}"
+    );
+    eprintln!("skipping the window smoke test: {reason}");
+}
+
+/// A child process stopped whatever happens to the test (a failed assertion, a panic).
+struct Stopped(std::process::Child);
+
+impl Drop for Stopped {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+#[test]
+fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
+    // The binary itself says whether an adapter renders here.
+    let probe = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window-adapter.png");
+    let render = Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args(["render", "learnopengl", "--size", "64x48", "-o"])
+        .arg(&probe)
+        .output()
+        .expect("the binary runs");
+    if !render.status.success() {
+        return skip(&format!(
+            "no GPU adapter: {}",
+            String::from_utf8_lossy(&render.stderr).trim()
+        ));
+    }
+    let xvfb = Command::new("Xvfb")
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "1600x1000x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let Ok(xvfb) = xvfb else {
+        return skip("Xvfb is not installed (apt-get install xvfb)");
+    };
+    let mut xvfb = Stopped(xvfb);
+    let mut display = String::new();
+    if let Some(out) = xvfb.0.stdout.take() {
+        let _ = BufReader::new(out).read_line(&mut display);
+    }
+    let display = format!(":{}", display.trim());
+    assert!(display.len() > 1, "Xvfb did not report a display");
+
+    let tmp = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let capture = tmp.join("window-capture.png");
+    let _ = std::fs::remove_file(&capture);
+    // A new user's machine: Mesa's shader cache empty, so every pipeline compiles.
+    let cache = tmp.join("window-mesa-cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let editor = Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("MESA_SHADER_CACHE_DIR", &cache)
+        .env("LIGHTLAB_SMOKE_CAPTURE", &capture)
+        .env("LIGHTLAB_SMOKE_FRAMES", "16")
+        .env("LIGHTLAB_SMOKE_WINDOW", "1440x880")
+        // Every action under CI; one of each kind in a developer's `cargo test` (its budget).
+        .env(
+            "LIGHTLAB_SMOKE_ACTIONS",
+            if std::env::var("CI").as_deref() == Ok("true") {
+                "all"
+            } else {
+                "kinds"
+            },
+        )
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the editor starts");
+    let probe = x_frames::FrameProbe::start(&display, "lightlab", Duration::from_mins(1));
+    let mut editor = Stopped(editor);
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = editor.0.try_wait().expect("wait") {
+            break Some(status);
+        }
+        if start.elapsed() > Duration::from_mins(4) {
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let frames = probe.finish();
+    let mut out = String::new();
+    let mut err = String::new();
+    if let Some(mut o) = editor.0.stdout.take() {
+        let _ = std::io::Read::read_to_string(&mut o, &mut out);
+    }
+    if let Some(mut e) = editor.0.stderr.take() {
+        let _ = std::io::Read::read_to_string(&mut e, &mut err);
+    }
+    eprintln!("{out}");
+    assert!(
+        status.is_some_and(|s| s.success()),
+        "the editor failed or hung:\n{out}\n{err}"
+    );
+    let json = out
+        .lines()
+        .find_map(|l| l.strip_prefix("smoke-json: "))
+        .unwrap_or_else(|| panic!("no smoke-json line in {out}"));
+    check_smoke_figures(json);
+    assert_lit_wood(&capture);
+    let frames = frames.unwrap_or_else(|e| panic!("the X server's frames: {e}"));
+    check_no_freeze(&out, &frames);
+    // `bench --window` runs the same smoke mode and reports its figures.
+    check_window_figures(&bench_with_window(&display));
+}
+
+/// No action's frames, as the X server got them, are further apart than twice the steady
+/// gap between full frames (each drawing a new scene frame) of the scene the action leaves:
+/// the classic scene's, or, where the smoke run measured the scene an action left (a
+/// preset, the light range's read-back), the larger of the two (the 128-lamp preset's
+/// frames cost three of the classic scene's: those are its frames, not a freeze).
+fn check_no_freeze(out: &str, frames: &[f64]) {
+    let stamps = |prefix: &str| -> Vec<(String, f64, f64)> {
+        out.lines()
+            .filter_map(|l| l.strip_prefix(prefix))
+            .filter_map(|rest| {
+                let mut p = rest.split_whitespace();
+                let (name, a, b) = (p.next()?, p.next()?, p.next()?);
+                Some((name.replace('_', " "), a.parse().ok()?, b.parse().ok()?))
+            })
+            .collect()
+    };
+    let steady: std::collections::HashMap<String, f64> = stamps("smoke-steady: ")
+        .into_iter()
+        .map(|(name, a, b)| (name, x_frames::median(&x_frames::gaps_in(frames, a, b))))
+        .collect();
+    let steady_gap = steady.get("steady").copied().unwrap_or(0.0);
+    assert!(
+        steady_gap > 0.0,
+        "no steady frames reached the X server: {steady:?}"
+    );
+    let mut table = format!(
+        "frames as the X server saw them: steady gap {steady_gap:.0} ms between full frames\n"
+    );
+    let mut frozen = Vec::new();
+    for (name, from, to) in stamps("smoke-act: ") {
+        let gaps = x_frames::gaps_in(frames, from, to);
+        let longest = gaps.iter().copied().fold(0.0, f64::max);
+        let own = steady.get(&name).copied().unwrap_or(0.0).max(steady_gap);
+        let _ = writeln!(
+            table,
+            "  {name:<24} longest gap {longest:>6.0} ms ({:.1}× its scene's steady {own:.0} ms) over {} frames",
+            longest / own,
+            gaps.len()
+        );
+        if gaps.is_empty() || longest > 2.0 * own {
+            frozen.push(name);
+        }
+    }
+    eprintln!("{table}");
+    assert!(
+        frozen.is_empty(),
+        "the window froze (a gap over twice the steady one) after: {frozen:?}\n{table}"
+    );
+}
+
+/// Every figure of the smoke run's JSON is there and positive.
+fn check_smoke_figures(json: &str) {
+    let figures: serde_json::Value = serde_json::from_str(json).expect("json");
+    let positive = |what: String, v: &serde_json::Value| {
+        let v = v.as_f64().unwrap_or(-1.0);
+        assert!(v > 0.0 && v.is_finite(), "{what} = {v} in {json}");
+    };
+    for key in [
+        "first_frame_ms",
+        "window_frame_ms",
+        "window_frame_ms_without_scene",
+        "window_frame_ms_floor",
+        "ready_ms",
+        "scene_ms",
+        "longest_update_ms_after_add_light",
+    ] {
+        positive(key.to_owned(), &figures[key]);
+    }
+    for part in ["floor", "panels", "panels_and_viewport", "everything"] {
+        positive(
+            format!("part {part}"),
+            &figures["window_frame_ms_parts"][part],
+        );
+    }
+    for drag in ["slider", "gizmo", "camera"] {
+        positive(format!("{drag} drag"), &figures["drag_updates_per_s"][drag]);
+    }
+    let after = figures["longest_update_ms_after"]
+        .as_object()
+        .expect("longest updates after each action");
+    assert!(after.contains_key("add point"), "{after:?}");
+    for (action, figure) in after {
+        positive(format!("after {action}"), figure);
+    }
+}
+
+fn bench_with_window(display: &str) -> std::process::Output {
+    // (`display` is ":N".)
+    Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args([
+            "bench", "--config", "edit one", "--size", "64x48", "--frames", "1",
+        ])
+        .args(["--window", "900x600", "--json"])
+        // The frames and drags only: the test above follows every action.
+        .env("LIGHTLAB_SMOKE_ACTIONS", "0")
+        .env("LIGHTLAB_SMOKE_FRAMES", "6")
+        .env("DISPLAY", display)
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("bench runs")
+}
+
+fn check_window_figures(bench: &std::process::Output) {
+    let bench_out = String::from_utf8_lossy(&bench.stdout);
+    assert!(
+        bench.status.success(),
+        "{bench_out}{}",
+        String::from_utf8_lossy(&bench.stderr)
+    );
+    let window_line = bench_out
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .find(|v| v["configuration"] == "editor window (smoke)")
+        .unwrap_or_else(|| panic!("no window figures in {bench_out}"));
+    assert!(
+        window_line["window"]["drag_updates_per_s"]["slider"]
+            .as_f64()
+            .unwrap_or(0.0)
+            > 0.0
+    );
+}
+
+/// The viewport sits in the middle of the capture: most of it is lit wood.
+fn assert_lit_wood(capture: &std::path::Path) {
+    let img = image::open(capture)
+        .expect("the capture was written")
+        .into_rgba8();
+    let (w, h) = img.dimensions();
+    assert!(w >= 1000 && h >= 600, "window {w}×{h}");
+    // Orange-brown: r > g > b.
+    let mut wood = 0;
+    let mut total = 0;
+    for y in h / 4..3 * h / 4 {
+        for x in 2 * w / 5..3 * w / 5 {
+            let p = img.get_pixel(x, y);
+            total += 1;
+            if p[0] > 120 && p[0] > p[1] && p[1] > p[2] && p[0] - p[2] > 60 {
+                wood += 1;
+            }
+        }
+    }
+    assert!(
+        wood * 4 > total,
+        "only {wood} of {total} pixels look like lit wood"
+    );
+}
