@@ -30,6 +30,7 @@ pub mod exr;
 pub mod fuzz;
 pub mod guards;
 pub mod lights;
+pub mod numbers;
 pub mod raycast;
 pub mod reference;
 pub mod render;

@@ -695,6 +695,16 @@ fn diff_linear(
             ),
         )
     };
+    if let Some(path) = args.output {
+        let picture = linear_error_picture(&a, &b, args.size);
+        lightlab::atomic_write::save_png(path, &picture)
+            .with_context(|| format!("{}: cannot save the image", path.display()))?;
+        println!(
+            "{}: the relative error of the light in false colour (its largest channel): \
+             black unlit or below 1e-4, blue 1e-4 … red 1 and above, in decades",
+            path.display()
+        );
+    }
     let mut relative: Vec<f64> = a
         .iter()
         .zip(&b)
@@ -718,6 +728,30 @@ fn diff_linear(
         relative[relative.len() - 1]
     );
     Ok(())
+}
+
+/// The relative error of `a`'s light against `b`'s, pixel by pixel (the largest of the
+/// channels lit above 0.01 in `b`), in the difference picture's false colour over four
+/// decades: black below 1e-4 or unlit, blue at 1e-4 … red at 1 and above.
+fn linear_error_picture(a: &[[f32; 3]], b: &[[f32; 3]], (w, h): (u32, u32)) -> image::RgbaImage {
+    const TOP: u8 = 201;
+    image::RgbaImage::from_fn(w, h, |x, y| {
+        let i = (y * w + x) as usize;
+        let (Some(p), Some(q)) = (a.get(i), b.get(i)) else {
+            return image::Rgba([0, 0, 0, 255]);
+        };
+        let e = (0..3)
+            .filter(|&c| q[c] > 0.01)
+            .map(|c| f64::from((p[c] - q[c]).abs() / q[c]))
+            .fold(0.0, f64::max);
+        let steps = if e < 1e-4 {
+            0
+        } else {
+            1 + ((e.log10() + 4.0) * 50.0).clamp(0.0, 200.0) as u8
+        };
+        let [r, g, b] = lightlab::ab::false_colour(steps, TOP);
+        image::Rgba([r, g, b, 255])
+    })
 }
 
 /// `lightlab diff`'s exit status: 0 within --max-rmse, 1 beyond it, 2 on an error.

@@ -121,34 +121,48 @@ fn walk(owner: &str, path: &str, x: Option<&Value>, y: Option<&Value>, out: &mut
     } else {
         format!("{owner} · {path}")
     };
-    out.push(Difference {
-        what,
-        a: x.map_or_else(|| "none".into(), show),
-        b: y.map_or_else(|| "none".into(), show),
-    });
+    // Six significant digits read as typed ("0.06", not the slider's 0.060000002); where
+    // that prints both sides alike, every digit of the f32s.
+    let text = |v: Option<&Value>, exact: bool| v.map_or_else(|| "none".into(), |v| show(v, exact));
+    let (mut a, mut b) = (text(x, false), text(y, false));
+    if a == b {
+        (a, b) = (text(x, true), text(y, true));
+    }
+    out.push(Difference { what, a, b });
 }
 
-/// A value as a user reads it.
-fn show(v: &Value) -> String {
+/// A value as a user reads it (`exact`: numbers with every digit of their f32).
+fn show(v: &Value, exact: bool) -> String {
     match v {
         Value::Null => "none".into(),
         Value::Bool(b) => if *b { "on" } else { "off" }.into(),
-        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), number),
+        Value::Number(n) => n.as_f64().map_or_else(
+            || n.to_string(),
+            |x| {
+                if exact {
+                    number(x)
+                } else {
+                    crate::numbers::typed(x)
+                }
+            },
+        ),
         Value::String(s) => format!("{s:?}"),
         Value::Array(items) => {
-            let parts: Vec<String> = items.iter().map(show).collect();
+            let parts: Vec<String> = items.iter().map(|v| show(v, exact)).collect();
             format!("({})", parts.join(", "))
         }
         Value::Object(m) => {
-            let parts: Vec<String> = m.iter().map(|(k, v)| format!("{k}: {}", show(v))).collect();
+            let parts: Vec<String> = m
+                .iter()
+                .map(|(k, v)| format!("{k}: {}", show(v, exact)))
+                .collect();
             format!("{{{}}}", parts.join(", "))
         }
     }
 }
 
-/// A number as it was typed: the shortest text that reads back as the same f32 (every scene
-/// number is one), so Kq 9.28e-5 shows as 0.0000928 and two values that differ never print
-/// alike. A fixed number of decimals would round it to 0.0001, hiding the change.
+/// A number with every digit of its f32: the shortest text that reads back as the same f32
+/// (every scene number is one), so two values that differ never print alike.
 fn number(x: f64) -> String {
     let s = (x as f32).to_string();
     if s == "-0" { "0".into() } else { s }
@@ -205,6 +219,11 @@ mod tests {
         assert_eq!(d[0].b, "(0.25, 0.5, 1)");
         assert_eq!(number(0.090_000_003_576_278_69), "0.09");
         assert_eq!(number(-0.0), "0");
+        // A slider's value prints as typed, without the f32's noise.
+        let mut c = a.clone();
+        c.point_lights[0].attenuation.linear = 0.060_000_002;
+        let [d] = differences(&a, &c).try_into().expect("one difference");
+        assert_eq!(d.b, "0.06");
     }
 
     #[test]

@@ -581,6 +581,11 @@ impl eframe::App for LightlabApp {
             self.ui
                 .side_panels(ui, &self.editor, &self.viewport, &mut actions);
         }
+        actions.extend(
+            ui::widgets::take_notices(&ctx)
+                .into_iter()
+                .map(Action::Notice),
+        );
         self.smoke_step(&ctx, &mut actions);
         self.apply_all(actions);
         // A drag, a typed value or a keyboard grab is one undo step: it ends when the
@@ -592,6 +597,9 @@ impl eframe::App for LightlabApp {
             self.apply(Action::EndGesture);
         }
         self.files.autosave(&mut self.editor, false);
+        if let Some(due) = self.files.autosave_due_in() {
+            ctx.request_repaint_after(due);
+        }
         self.device_loss();
 
         let mut later = Vec::new();

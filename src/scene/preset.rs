@@ -159,6 +159,43 @@ pub fn builtin(name: &str) -> Option<&'static BuiltinPreset> {
     BUILTIN_PRESETS.iter().find(|p| p.name == name)
 }
 
+/// What a scene holds, in a sentence: "A sun, 5 point lights and 1 spotlight over 10
+/// containers." (a saved preset's description when its old one no longer fits).
+#[must_use]
+pub fn contents(scene: &Scene) -> String {
+    let count = |n: usize, one: &str, many: &str| match n {
+        1 => format!("1 {one}"),
+        n => format!("{n} {many}"),
+    };
+    let mut lights = Vec::new();
+    if scene.directional_light.is_some() {
+        lights.push("a sun".to_owned());
+    }
+    if !scene.point_lights.is_empty() {
+        lights.push(count(
+            scene.point_lights.len(),
+            "point light",
+            "point lights",
+        ));
+    }
+    if !scene.spot_lights.is_empty() {
+        lights.push(count(scene.spot_lights.len(), "spotlight", "spotlights"));
+    }
+    let lights = match lights.as_slice() {
+        [] => "No light".to_owned(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    };
+    let mut lights = lights;
+    if let Some(first) = lights.get(..1) {
+        lights = first.to_uppercase() + &lights[1..];
+    }
+    format!(
+        "{lights} over {}.",
+        count(scene.objects.len(), "container", "containers")
+    )
+}
+
 /// The classic scene from the embedded `presets/learnopengl.ron`.
 #[must_use]
 pub fn default_scene() -> Scene {
@@ -344,6 +381,20 @@ pub fn resolve_map_path(path: &Path, preset_dir: Option<&Path>) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn contents_say_what_a_scene_holds() {
+        let mut scene = default_scene();
+        assert_eq!(
+            contents(&scene),
+            "A sun, 4 point lights and 1 spotlight over 10 containers."
+        );
+        scene.directional_light = None;
+        scene.spot_lights.clear();
+        scene.point_lights.truncate(1);
+        scene.objects.truncate(1);
+        assert_eq!(contents(&scene), "1 point light over 1 container.");
+    }
 
     #[test]
     fn builtin_presets_parse() {

@@ -46,6 +46,11 @@ pub enum Action {
     /// Frame the selected light: turn the view to it and move it back so the light and its
     /// near reach fill a third of the view (navigation, not an edit).
     FrameSelected,
+    /// Turns the view to the whole scene: every container and positioned light in view
+    /// (Home).
+    FrameAll,
+    /// Tells the user something in the messages (a typed value outside its range, …).
+    Notice(String),
     /// Draw the selected light's helpers (range sphere, cones) and gizmo, or not.
     ShowHelpers(bool),
     /// Draw every light's helpers, or only the selected one's.

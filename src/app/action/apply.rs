@@ -62,6 +62,8 @@ impl Editor {
             | Action::AllLightsOn
             | Action::MoveLightToView => self.change_list(&action),
             Action::FrameSelected => self.frame_selected(),
+            Action::FrameAll => self.frame_all(),
+            Action::Notice(text) => self.messages.warn(text),
             Action::ShowHelpers(on) => self.nav.show_helpers = on,
             Action::ShowAllHelpers(on) => self.nav.all_helpers = on,
             Action::ShowGrid(on) => self.nav.show_grid = on,
@@ -213,10 +215,22 @@ impl Editor {
                 .get(i)
                 .filter(|l| !l.attach_to_camera)
                 .map(|l| (v(l.position), Some(l.attenuation))),
-            Some(LightId::Sun) => scene.directional_light.as_ref().map(|s| {
-                let d = glam::Vec3::from(s.direction).normalize_or_zero();
-                (v((glam::Vec3::from(view.position) - d).to_array()), None)
-            }),
+            Some(LightId::Sun) => {
+                // The sun has no place: the view looks along its light at the whole scene,
+                // the faces it lights towards the eye.
+                if let Some(sun) = &scene.directional_light
+                    && let Some((yaw, pitch)) = crate::scene::look_at(
+                        glam::DVec3::ZERO,
+                        glam::DVec3::from(sun.direction.map(f64::from)),
+                    )
+                {
+                    self.nav.view.yaw_deg = yaw;
+                    self.nav.view.pitch_deg =
+                        pitch.clamp(crate::scene::PITCH_DEG.ui.0, crate::scene::PITCH_DEG.ui.1);
+                }
+                self.frame_all();
+                return;
+            }
             None => None,
         };
         let Some((target, attenuation)) = framed else {
@@ -234,6 +248,34 @@ impl Editor {
             self.nav.view.position = (target - front * distance).as_vec3().to_array();
         }
         self.nav.control.target = target.as_vec3().to_array();
+    }
+
+    /// Keeps the view's direction and moves the eye back (or forward) until the whole scene
+    /// is in view: every container and every light with a place, within the bounding sphere
+    /// of their boxes; the orbit turns around its centre.
+    fn frame_all(&mut self) {
+        let scene = self.doc.scene();
+        let Some((centre, radius)) = scene_bounds(scene) else {
+            return;
+        };
+        // Back from the centre along the view until every point of the scene (its boxes'
+        // corners, its lights) lies inside the view's narrower (vertical) half-angle, with a
+        // tenth to spare: as close as that, not the loose sphere around them.
+        let b = self.nav.view.basis_f64();
+        let tan = (f64::from(self.nav.view.fov_deg).to_radians() / 2.0)
+            .tan()
+            .max(1e-3)
+            / 1.1;
+        let distance = scene_points(scene)
+            .into_iter()
+            .map(|p| {
+                let rel = p - centre;
+                rel.dot(b.up).abs().max(rel.dot(b.right).abs()) / tan - rel.dot(b.front)
+            })
+            .fold(0.5, f64::max)
+            .max(0.25 * radius);
+        self.nav.view.position = (centre - b.front * distance).as_vec3().to_array();
+        self.nav.control.target = centre.as_vec3().to_array();
     }
 
     /// Runs `replace` now, or asks first when it would lose unsaved changes.
@@ -358,6 +400,18 @@ impl Editor {
     /// old file is untouched and the scene stays unsaved.
     fn save_to(&mut self, path: &Path, effects: &mut Vec<Effect>) {
         let mut scene = self.doc.scene().clone();
+        // A description the user left as it came, of a scene whose lights or containers
+        // were added or removed since, says what the scene now holds.
+        let before = self.doc.saved_scene();
+        if scene.description == before.description
+            && preset::contents(&scene) != preset::contents(before)
+        {
+            scene.description = format!(
+                "{} Edited from {}.",
+                preset::contents(&scene),
+                self.doc.name()
+            );
+        }
         let to_dir = path
             .parent()
             .map_or_else(|| PathBuf::from("."), Path::to_owned);
@@ -600,6 +654,50 @@ fn suggested_stem(origin: &Origin) -> String {
     }
 }
 
+/// The centre and radius of a sphere around the scene's containers (their rotated boxes)
+/// and its lights that have a place (not the sun, not a flashlight on the camera); None for
+/// an empty scene.
+#[must_use]
+pub fn scene_bounds(scene: &crate::scene::Scene) -> Option<(glam::DVec3, f64)> {
+    let points = scene_points(scene);
+    let first = *points.first()?;
+    let (lo, hi) = points
+        .iter()
+        .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let centre = (lo + hi) * 0.5;
+    let radius = points
+        .iter()
+        .map(|p| p.distance(centre))
+        .fold(0.0, f64::max)
+        .max(0.5);
+    Some((centre, radius))
+}
+
+/// The points that bound the scene: the corners of a cube around each container (its
+/// half-diagonal bounds it whatever its rotation) and each light with a place.
+fn scene_points(scene: &crate::scene::Scene) -> Vec<glam::DVec3> {
+    let v = |p: [f32; 3]| glam::DVec3::from(p.map(f64::from));
+    let mut points = Vec::new();
+    for o in &scene.objects {
+        let centre = v(o.position);
+        let r = (v(o.scale).abs() * 0.5).length();
+        for corner in 0..8 {
+            let sign = |bit: u32| if corner & bit == 0 { -r } else { r };
+            points.push(centre + glam::DVec3::new(sign(1), sign(2), sign(4)));
+        }
+    }
+    points.extend(scene.point_lights.iter().map(|l| v(l.position)));
+    points.extend(
+        scene
+            .spot_lights
+            .iter()
+            .filter(|l| !l.attach_to_camera)
+            .map(|l| v(l.position)),
+    );
+    points.retain(|p| p.is_finite());
+    points
+}
+
 /// How far from a light Frame selected puts the eye: where the sphere in which the light's
 /// F_att stays above half its value at 1 unit fills a third of the view's height, within
 /// [`FRAMING_DISTANCE`] (the classic lights' sphere, 5 units across, would need 36 units).
@@ -651,13 +749,17 @@ mod tests {
     #[test]
     fn title_marks_unsaved_changes_and_names_built_in_presets() {
         let mut e = editor();
-        assert_eq!(e.title(), "lightlab — untitled");
+        assert_eq!(e.title(), "lightlab — Classic (LearnOpenGL) (built-in)");
         let mut scene = e.scene().clone();
         scene.background = [1.0, 0.0, 0.0];
         apply(&mut e, Action::Edit(Box::new(scene)));
         assert!(e.title().ends_with("(unsaved)"));
         apply(&mut e, Action::OpenBuiltin("desert"));
-        assert_eq!(e.title(), "lightlab — untitled (unsaved)", "asks first");
+        assert_eq!(
+            e.title(),
+            "lightlab — Classic (LearnOpenGL) (built-in) (unsaved)",
+            "asks first"
+        );
         assert!(e.prompts().confirm.is_some());
         apply(&mut e, Action::Confirm(Decision::Discard));
         assert_eq!(e.title(), "lightlab — Desert (built-in)");
@@ -835,7 +937,10 @@ mod tests {
             panic!("{effects:?}");
         };
         assert_eq!(path.parent(), Some(documents_dir().as_path()));
-        assert_eq!(path.file_name().and_then(|n| n.to_str()), Some("scene.ron"));
+        assert_eq!(
+            path.file_name().and_then(|n| n.to_str()),
+            Some("my-learnopengl.ron")
+        );
     }
 
     #[test]

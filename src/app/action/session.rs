@@ -47,7 +47,8 @@ impl Default for Session {
             selected: None,
             scene,
             path: None,
-            builtin: None,
+            // The classic scene is the first built-in preset: the title names it so.
+            builtin: Some(preset::BUILTIN_PRESETS[0].name.to_owned()),
             camera: CameraControl::default(),
             recent: Vec::new(),
             screenshot: ScreenshotSettings::default(),

@@ -19,9 +19,11 @@ pub const NEW_LIGHT_DISTANCE: f64 = 2.0;
 /// Where new lights go in `view`: (a point light's position, a spotlight's position, the
 /// spotlight's direction), so that they light what the view looks at without hiding it.
 /// The point light goes over the surface under the view's centre (the scene's ray caster),
-/// lifted off it along its normal by [`LIFT`] of the distance to it, and never nearer the eye
-/// than a tenth of that distance; the spotlight beside and above that point (a fifth of the
-/// distance to the right and up), aimed at the surface. With no surface in view the point is
+/// lifted off it along its normal by [`LIFT`] of the distance to it and moved [`ASIDE`] of it
+/// up and to the right on screen (so its cube does not cover the centre of the view and the
+/// surface shows its fall-off, not a flood of light), never nearer the eye than a tenth of
+/// that distance; the spotlight as far off the surface, a fifth of the distance up and to
+/// the left, aimed at the surface. With no surface in view the point is
 /// [`NEW_LIGHT_DISTANCE`] ahead.
 #[must_use]
 pub fn placement(scene: &Scene, view: &Camera) -> ([f32; 3], [f32; 3], [f32; 3]) {
@@ -36,20 +38,28 @@ pub fn placement(scene: &Scene, view: &Camera) -> ([f32; 3], [f32; 3], [f32; 3])
         ),
         |(t, n)| (t, b.eye + b.front * t, n),
     );
-    let lift = if hit.is_some() { LIFT * t } else { 0.0 };
-    let mut point = surface + normal * lift;
+    let (lift, aside) = if hit.is_some() {
+        (LIFT * t, ASIDE * t)
+    } else {
+        (0.0, 0.0)
+    };
+    let mut point = surface + normal * lift + (b.right + b.up) * aside;
     let nearest = 0.1 * t;
     if (point - b.eye).dot(b.front) < nearest {
         point = b.eye + b.front * nearest;
     }
-    let spot = point + (b.right + b.up) * (0.2 * t);
+    // The spotlight on the other side, above and to the left: the two cubes never meet.
+    let spot = surface + normal * lift + (b.up - b.right) * (0.2 * t);
     let aim = (surface - spot).try_normalize().unwrap_or(b.front);
     let f = |v: DVec3| v.as_vec3().to_array();
     (f(point), f(spot), f(aim))
 }
 
 /// How far off the surface a new light goes, as a share of the distance to it.
-pub const LIFT: f64 = 0.1;
+pub const LIFT: f64 = 0.15;
+/// How far up and to the right of the view's centre a new light goes, as a share of the
+/// distance to the surface there.
+pub const ASIDE: f64 = 0.15;
 
 /// How far beside the original a duplicate goes, as a share of the original's distance from
 /// the eye (at least [`DUPLICATE_MIN_OFFSET`] units): far enough that both can be seen.
@@ -239,6 +249,13 @@ fn shift(ids: &mut [LightId], inserted: LightId) {
 /// removed one was (or the one before it), or to nothing when its kind has none left.
 pub fn remove(scene: &mut Scene, selection: &mut Selection) {
     let active = selection.active();
+    // Removing the only lights on (a solo's) turns the others back on: a scene is never
+    // left dark by a removal.
+    let was_lit = any_enabled(scene);
+    let only_removed_lit = was_lit
+        && LightId::all(scene)
+            .filter(|&l| is_enabled(scene, l))
+            .all(|l| selection.contains(l));
     if selection.contains(LightId::Sun) {
         scene.directional_light = None;
     }
@@ -266,6 +283,21 @@ pub fn remove(scene: &mut Scene, selection: &mut Selection) {
         _ => None,
     };
     *selection = next.map_or_else(Selection::none, Selection::one);
+    if only_removed_lit && !any_enabled(scene) {
+        set_all(scene, true);
+    }
+}
+
+fn is_enabled(scene: &Scene, light: LightId) -> bool {
+    match light {
+        LightId::Sun => scene.directional_light.as_ref().is_some_and(|s| s.enabled),
+        LightId::Point(i) => scene.point_lights.get(i).is_some_and(|l| l.enabled),
+        LightId::Spot(i) => scene.spot_lights.get(i).is_some_and(|l| l.enabled),
+    }
+}
+
+fn any_enabled(scene: &Scene) -> bool {
+    LightId::all(scene).any(|l| is_enabled(scene, l))
 }
 
 /// Enables the selected lights and disables every other.
@@ -311,6 +343,22 @@ mod tests {
     }
 
     #[test]
+    fn removing_a_soloed_light_turns_the_others_back_on() {
+        let mut scene = default_scene();
+        let mut s = Selection::one(LightId::Point(1));
+        solo(&mut scene, &s);
+        remove(&mut scene, &mut s);
+        assert!(scene.point_lights.iter().all(|l| l.enabled));
+        assert!(scene.directional_light.as_ref().is_some_and(|l| l.enabled));
+        // A light removed while others are on leaves them as they are.
+        let mut scene = default_scene();
+        scene.point_lights[2].enabled = false;
+        let mut s = Selection::one(LightId::Point(0));
+        remove(&mut scene, &mut s);
+        assert!(!scene.point_lights[1].enabled);
+    }
+
+    #[test]
     fn a_copy_goes_to_the_right_of_its_original_on_screen() {
         let mut scene = default_scene();
         let view = scene.camera.clone();
@@ -333,14 +381,20 @@ mod tests {
             .expect("the classic view looks at a container");
         let surface = b.eye + b.front * t;
         let v = |p: [f32; 3]| DVec3::from(p.map(f64::from));
-        // Lifted off the surface along its normal by a tenth of the distance.
-        assert!((v(point) - (surface + n * LIFT * t)).length() < 1e-5);
+        // Lifted off the surface along its normal and moved up and right on screen.
+        let want = surface + n * LIFT * t + (b.right + b.up) * ASIDE * t;
+        assert!((v(point) - want).length() < 1e-5);
+        // Off the centre of the view: its cube does not cover what the view looks at.
+        let off = (v(point) - b.eye).normalize();
+        assert!(off.dot(b.front) < 0.99, "{}", off.dot(b.front));
         for p in [point, spot] {
             let depth = (v(p) - b.eye).dot(b.front);
             assert!(depth >= 0.1 * t - 1e-6, "{depth} ahead, the surface {t}");
         }
-        // The spotlight beside and above, aimed at the surface under the centre.
-        assert!((v(spot) - v(point)).dot(b.up) > 0.0 && (v(spot) - v(point)).dot(b.right) > 0.0);
+        // The spotlight up and to the left (the point light up and right), aimed at the
+        // surface under the centre.
+        assert!((v(spot) - surface).dot(b.up) > 0.0 && (v(spot) - surface).dot(b.right) < 0.0);
+        assert!((v(point) - surface).dot(b.right) > 0.0);
         let to_surface = (surface - v(spot)).normalize();
         assert!(v(aim).dot(to_surface) > 1.0 - 1e-5);
     }

@@ -109,6 +109,12 @@ impl Document {
         self.path().and_then(|p| p.parent().map(Path::to_owned))
     }
 
+    /// The scene as last saved (or as it came: the file, the built-in preset).
+    #[must_use]
+    pub const fn saved_scene(&self) -> &Scene {
+        &self.saved
+    }
+
     /// Whether there are unsaved changes.
     #[must_use]
     pub fn is_dirty(&self) -> bool {

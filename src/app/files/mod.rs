@@ -33,6 +33,8 @@ pub struct Files {
     pub data: Option<DataDir>,
     /// The document's step count at the last autosave.
     autosaved_at: u64,
+    /// When the step count last moved past the autosaved one (None: nothing waits).
+    changed_at: Option<(u64, std::time::Instant)>,
     /// Whether the recovery file holds this session's unsaved work.
     recovery_written: bool,
     /// The last screenshot written.
@@ -180,10 +182,20 @@ impl Files {
             self.autosaved_at = steps;
             return;
         }
+        // A new edit starts the wait; the file is written once edits pause for
+        // AUTOSAVE_AFTER (or after AUTOSAVE_EVERY of them in a row), so a crash loses at most
+        // the last moment's work.
+        if steps != self.autosaved_at && self.changed_at.is_none_or(|(s, _)| s != steps) {
+            self.changed_at = Some((steps, std::time::Instant::now()));
+        }
+        let settled = self
+            .changed_at
+            .is_some_and(|(_, at)| at.elapsed() >= recovery::AUTOSAVE_AFTER);
         let due = if now {
             steps > self.autosaved_at || !self.recovery_written
         } else {
-            steps >= self.autosaved_at + recovery::AUTOSAVE_EVERY
+            steps != self.autosaved_at
+                && (settled || steps >= self.autosaved_at + recovery::AUTOSAVE_EVERY)
         };
         if due {
             match d.save_recovery(&editor.session(true)) {
@@ -191,7 +203,15 @@ impl Files {
                 Err(e) => editor.messages.error(format!("autosave failed: {e}")),
             }
             self.autosaved_at = steps;
+            self.changed_at = None;
         }
+    }
+
+    /// How long until an autosave is due, if one waits (the app wakes then).
+    #[must_use]
+    pub fn autosave_due_in(&self) -> Option<std::time::Duration> {
+        self.changed_at
+            .map(|(_, at)| recovery::AUTOSAVE_AFTER.saturating_sub(at.elapsed()))
     }
 
     /// The GPU device was lost: the scene goes to the recovery file at once, and the message

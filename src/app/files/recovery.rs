@@ -3,9 +3,9 @@
 //! `session.ron` (the document as last saved, its file, the view, recent files) is written
 //! atomically when eframe asks the app to save (every 10 s while it runs) and at exit;
 //! eframe's own storage keeps only the UI layout. Unsaved changes are never in it:
-//! `recovery.ron` holds them, written every [`AUTOSAVE_EVERY`] edits and at each of those
-//! 10-second saves while there are unsaved changes not yet in it (and at once when the GPU
-//! device is lost), and removed at a clean exit, once the scene is saved, or when the user discards
+//! `recovery.ron` holds them, written once edits pause for [`AUTOSAVE_AFTER`] (or after
+//! [`AUTOSAVE_EVERY`] edits in a row) and at each of those 10-second saves while there are
+//! unsaved changes not yet in it (and at once when the GPU device is lost), and removed at a clean exit, once the scene is saved, or when the user discards
 //! them; finding it at start means the last session ended badly, and the editor offers it.
 
 use std::path::{Path, PathBuf};
@@ -13,8 +13,10 @@ use std::path::{Path, PathBuf};
 use crate::app::action::Session;
 use crate::atomic_write::write_atomic;
 
-/// Edits between two autosaves.
+/// Edits in a row after which the recovery file is written without waiting for a pause.
 pub const AUTOSAVE_EVERY: u64 = 5;
+/// How long after the last edit the recovery file is written.
+pub const AUTOSAVE_AFTER: std::time::Duration = std::time::Duration::from_millis(500);
 
 /// Where the files live.
 #[derive(Clone, Debug)]

@@ -171,6 +171,13 @@ fn view_menu(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
     if measure || clipping {
         actions.push(Action::ShowLightRange(range));
     }
+    if ui
+        .add(egui::Button::new("Frame all").shortcut_text("Home"))
+        .on_hover_text("The whole scene in view; the orbit turns around its centre")
+        .clicked()
+    {
+        actions.push(Action::FrameAll);
+    }
     ui.menu_button("Look from", |ui| {
         let keys = ["1", "Ctrl+1", "3", "Ctrl+3", "7", "Ctrl+7"];
         for (from, key) in crate::app::action::ViewFrom::ALL.into_iter().zip(keys) {

@@ -91,6 +91,8 @@ impl Ui {
                     panels::light_range::ui(ui, doc, nav.light_range, light_stats, actions);
                     ui.separator();
                     panels::render_options::camera_ui(ui, &nav.view, &nav.control, actions);
+                    ui.separator();
+                    panels::scene_info::ui(ui, doc, actions);
                 });
             });
     }

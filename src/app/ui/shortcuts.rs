@@ -32,6 +32,8 @@ pub const SCREENSHOT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, 
 pub const RELOAD_SHADERS: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::R);
 /// Frame the selected light.
 pub const FRAME_SELECTED: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F);
+/// Frame all (as in Blender and Godot).
+pub const FRAME_ALL: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Home);
 /// Select every light.
 pub const SELECT_ALL: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::A);
 /// Show A or B, in the comparison's toggle mode.
@@ -42,7 +44,7 @@ pub type Binding = (KeyboardShortcut, fn() -> Action, &'static str);
 
 /// Every shortcut with what it does, in the order they are matched: a shortcut with Shift
 /// comes before the same one without, since egui's matching ignores an extra Shift.
-pub const ALL: [Binding; 13] = [
+pub const ALL: [Binding; 14] = [
     (REDO, || Action::Redo, "redo"),
     (REDO_ALT, || Action::Redo, "redo"),
     (
@@ -79,6 +81,11 @@ pub const ALL: [Binding; 13] = [
         "frame the selected light (turn to it, move to see it and its reach)",
     ),
     (
+        FRAME_ALL,
+        || Action::FrameAll,
+        "frame all (the whole scene in view, orbiting its centre; F on the sun too)",
+    ),
+    (
         SELECT_ALL,
         || Action::SelectAllLights,
         "select every light (in a text field: all its text)",
@@ -96,7 +103,16 @@ pub fn pressed(ctx: &egui::Context, actions: &mut Vec<Action>) {
     let typing = ctx.text_edit_focused();
     for (shortcut, action, _) in ALL {
         let text_owns_it = typing
-            && [UNDO, REDO, REDO_ALT, FRAME_SELECTED, SELECT_ALL, TOGGLE_AB].contains(&shortcut);
+            && [
+                UNDO,
+                REDO,
+                REDO_ALT,
+                FRAME_SELECTED,
+                FRAME_ALL,
+                SELECT_ALL,
+                TOGGLE_AB,
+            ]
+            .contains(&shortcut);
         if !text_owns_it && ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
             actions.push(action());
         }

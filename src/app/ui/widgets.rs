@@ -85,9 +85,67 @@ pub fn one_decimal(x: f64, _: std::ops::RangeInclusive<usize>) -> String {
     format!("{x:.1}")
 }
 
-/// A grid row with a drag value.
+/// A grid row with a drag value; a typed value outside its range is clamped and said so in
+/// the messages ([`notice`]).
 pub fn drag_row(ui: &mut Ui, label: &str, value: &mut f32, speed: f64, limit: &Limit) -> bool {
-    row(ui, label, |ui| ui.add(drag_value(value, speed, limit))).changed()
+    let typed = std::cell::Cell::new(None);
+    let r = row(ui, label, |ui| {
+        ui.add(drag_value(value, speed, limit).custom_parser(|t| note_typed(t, &typed)))
+    });
+    tell_if_clamped(ui, label, typed.get(), limit);
+    r.changed()
+}
+
+/// Parses a typed number as egui does (spaces ignored, '−' for '-') and keeps it in `typed`.
+fn note_typed(text: &str, typed: &std::cell::Cell<Option<f64>>) -> Option<f64> {
+    let text: String = text
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .map(|c| if c == '−' { '-' } else { c })
+        .collect();
+    let v = text.parse::<f64>().ok()?;
+    typed.set(Some(v));
+    Some(v)
+}
+
+/// Says in the messages that a typed `value` for `label` fell outside `limit`'s range and
+/// what it became.
+fn tell_if_clamped(ui: &Ui, label: &str, typed: Option<f64>, limit: &Limit) {
+    let Some(v) = typed else { return };
+    let (lo, hi) = (f64::from(limit.ui.0), f64::from(limit.ui.1));
+    let side = if v < lo {
+        format!("below the least value, {}", crate::numbers::typed(lo))
+    } else if v > hi {
+        format!("above the most, {}", crate::numbers::typed(hi))
+    } else {
+        return;
+    };
+    notice(
+        ui,
+        format!(
+            "{label}: {} is {side}; it was set to {}",
+            crate::numbers::typed(v),
+            crate::numbers::typed(v.clamp(lo, hi))
+        ),
+    );
+}
+
+const NOTICES: &str = "lightlab notices";
+
+/// Leaves a message for the user; the app takes these once a frame ([`take_notices`]) and
+/// shows them in the messages.
+pub fn notice(ui: &Ui, text: String) {
+    ui.data_mut(|d| {
+        d.get_temp_mut_or_default::<Vec<String>>(egui::Id::unique(NOTICES))
+            .push(text);
+    });
+}
+
+/// The messages left this frame by [`notice`].
+#[must_use]
+pub fn take_notices(ctx: &egui::Context) -> Vec<String> {
+    ctx.data_mut(|d| d.remove_temp::<Vec<String>>(egui::Id::unique(NOTICES)))
+        .unwrap_or_default()
 }
 
 /// `x` with three decimals and no "-0.000".
@@ -117,6 +175,7 @@ pub fn vec3_widgets(ui: &mut Ui, label: &str, v: &mut [f32; 3], speed: f64, limi
     let mut changed = false;
     ui.horizontal(|ui| {
         for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            let typed = std::cell::Cell::new(None);
             let r = ui
                 .add(
                     DragValue::new(&mut v[i])
@@ -124,10 +183,12 @@ pub fn vec3_widgets(ui: &mut Ui, label: &str, v: &mut [f32; 3], speed: f64, limi
                         .range(limit.ui_range())
                         .clamp_existing_to_range(false)
                         .custom_formatter(|x, _| three_decimals(x))
+                        .custom_parser(|t| note_typed(t.trim_start_matches(axis), &typed))
                         .update_while_editing(false)
                         .prefix(format!("{axis} ")),
                 )
                 .accessible_name(format!("{label} {axis}"));
+            tell_if_clamped(ui, &format!("{label} {axis}"), typed.get(), limit);
             changed |= r.changed();
         }
     });
@@ -208,18 +269,6 @@ pub fn color_row(
             new_hue = picker.map(from_picker);
             changed = true;
         }
-        // Room for the swatch, the value field and the K menu.
-        ui.spacing_mut().slider_width =
-            (ui.available_width() - SLIDER_ROOM - 60.0).clamp(60.0, 240.0);
-        let s = ui
-            .add(
-                slider(&mut new_intensity, limit.ui_range())
-                    .custom_formatter(|x, _| significant(x))
-                    .logarithmic(true)
-                    .smallest_positive(1e-3),
-            )
-            .accessible_name(format!("{label} intensity"));
-        changed |= s.changed();
         ui.menu_button("K", |ui| {
             ui.label("Set the colour by temperature");
             for (name, k) in TEMPERATURES {
@@ -240,6 +289,23 @@ pub fn color_row(
         })
         .response
         .on_hover_text("Colour temperature");
+    });
+    ui.end_row();
+    // The intensity on a row of its own: a logarithmic slider over five decades needs the
+    // whole column to move by small steps (in the swatch's row it had 55 points).
+    ui.label("");
+    ui.horizontal(|ui| {
+        // Its value field needs about 60 points; four decades (0.01 to 100, less typed).
+        ui.spacing_mut().slider_width = (ui.available_width() - 64.0).clamp(80.0, 360.0);
+        let s = ui
+            .add(
+                slider(&mut new_intensity, limit.ui_range())
+                    .custom_formatter(|x, _| significant(x))
+                    .logarithmic(true)
+                    .smallest_positive(1e-2),
+            )
+            .accessible_name(format!("{label} intensity"));
+        changed |= s.changed();
     });
     ui.end_row();
     if changed {

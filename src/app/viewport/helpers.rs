@@ -290,7 +290,8 @@ pub fn paint(
         if let (Some(text), Some(at)) = (&line.label, top) {
             // Never under the overlay's line of figures along the top.
             let at = egui::pos2(at.x, at.y.max(view.rect.top() + 44.0));
-            painter.text(
+            super::overlay::on_plate(
+                &painter,
                 at - egui::vec2(0.0, 3.0),
                 egui::Align2::CENTER_BOTTOM,
                 text,
@@ -302,7 +303,8 @@ pub fn paint(
         if let ([p], Some(text)) = (line.points.as_slice(), &line.label)
             && let Some(at) = view.project(*p)
         {
-            painter.text(
+            super::overlay::on_plate(
+                &painter,
                 at + egui::vec2(0.0, super::icons::RADIUS + 4.0),
                 egui::Align2::CENTER_TOP,
                 text,

@@ -19,10 +19,22 @@ pub fn text_in(
     font: egui::FontId,
     colour: egui::Color32,
 ) {
+    on_plate(ui.painter(), pos, align, text, font, colour);
+}
+
+/// `text` in `colour` on a dark plate, readable over any frame (a white face, a bright
+/// sky): the viewport's labels.
+pub fn on_plate(
+    painter: &egui::Painter,
+    pos: egui::Pos2,
+    align: egui::Align2,
+    text: &str,
+    font: egui::FontId,
+    colour: egui::Color32,
+) {
     if text.is_empty() {
         return;
     }
-    let painter = ui.painter();
     let galley = painter.layout_no_wrap(text.to_owned(), font, colour);
     let rect = align.anchor_size(pos, galley.size());
     painter.rect_filled(
@@ -43,8 +55,13 @@ pub fn info(v: &Viewport, samples: u32) -> String {
     };
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     let rate = v.rates.updates_per_second();
-    let mut parts = if v.rates.idle() {
+    let refining = v.refined > 0 && v.refined < v.refine_samples;
+    let mut parts = if v.waiting_for_pipelines() {
+        vec!["preparing shaders (the last frame stays)".to_owned()]
+    } else if v.rates.idle() && !refining {
         vec!["idle".to_owned(), format!("last burst {rate} updates/s")]
+    } else if v.rates.idle() {
+        Vec::new()
     } else {
         vec![format!("{rate} updates/s")]
     };
@@ -63,12 +80,39 @@ pub fn info(v: &Viewport, samples: u32) -> String {
         };
         parts.push(format!("{verb} {}/{}", v.refined, v.refine_samples));
     }
-    if v.showing_reduced() {
+    if v.standing_in() {
+        parts.push(format!(
+            "{w}×{h} (a stand-in while its shaders are made ready)"
+        ));
+    } else if v.showing_reduced() {
         parts.push(format!("{w}×{h} (reduced while dragging)"));
     } else {
         parts.push(format!("{w}×{h}  ·  MSAA {samples}"));
     }
     parts.join("  ·  ")
+}
+
+/// The figures' line over the top of `rect`, wrapped to its width (a narrow viewport gets
+/// two lines rather than a clipped one).
+pub fn info_line(ui: &egui::Ui, rect: egui::Rect, text: &str, colour: egui::Color32) {
+    if text.is_empty() {
+        return;
+    }
+    let painter = ui.painter();
+    let width = (rect.width() - 16.0).max(120.0);
+    let galley = painter.layout(
+        text.to_owned(),
+        egui::FontId::monospace(13.0),
+        colour,
+        width,
+    );
+    let at = rect.left_top() + egui::vec2(8.0, 6.0);
+    painter.rect_filled(
+        egui::Rect::from_min_size(at, galley.size()).expand2(egui::vec2(5.0, 2.0)),
+        3.0,
+        egui::Color32::from_black_alpha(170),
+    );
+    painter.galley(at, galley, colour);
 }
 
 /// The colour of the figures: dimmed while idle (they are the last burst's).

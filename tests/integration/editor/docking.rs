@@ -121,6 +121,47 @@ fn the_split_line_follows_a_160_point_drag() {
     assert_ne!(harness.state().scene().point_lights[0].position, before);
 }
 
+/// In the default view the split line's handle lies over Point light 3's icon (both at the
+/// view's centre): pressing the handle and dragging moves the line, never the light, and a
+/// press on the line lower down never orbits the camera.
+#[test]
+fn the_split_handle_over_a_lights_icon_moves_the_line_not_the_light() {
+    let Some(mut harness) = editor() else { return };
+    harness
+        .state_mut()
+        .apply(Action::SetCameraMode(CameraMode::Orbit));
+    harness.get_by_label("Compare…").click();
+    harness.run();
+    harness.get_by_label("Hold as A").click();
+    harness.run();
+    let rect = viewport_rect(&harness);
+    let handle = harness.get_by_label("A | B split").rect();
+    let lights = harness.state().scene().point_lights.clone();
+    let camera = harness.state().render_scene().camera;
+    let split = harness.state().comparison().split;
+    drag(
+        &mut harness,
+        egui::pos2(handle.center().x, rect.center().y),
+        egui::vec2(120.0, 0.0),
+        egui::Modifiers::NONE,
+    );
+    assert_eq!(
+        harness.state().scene().point_lights,
+        lights,
+        "no light moved"
+    );
+    assert!(harness.state().comparison().split > split, "the line moved");
+    let x = rect.left() + harness.state().comparison().split * rect.width();
+    drag(
+        &mut harness,
+        egui::pos2(x, rect.bottom() - 60.0),
+        egui::vec2(-80.0, -40.0),
+        egui::Modifiers::NONE,
+    );
+    assert_eq!(harness.state().render_scene().camera, camera, "no orbit");
+    assert_eq!(harness.state().scene().point_lights, lights);
+}
+
 /// A finished reference as A, "A = f64 reference" again, Cancel at once: the new job stops,
 /// the finished reference and its figures stay, the tool stays open. With nothing running,
 /// Cancel is there (nothing below it moves) but does nothing.

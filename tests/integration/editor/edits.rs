@@ -77,7 +77,10 @@ fn discarding_on_quit_is_not_restored_at_the_next_start() {
         &lightlab::scene::preset::default_scene()
     );
     assert!(!harness.state().is_dirty());
-    assert_eq!(harness.state().title(), "lightlab — untitled");
+    assert_eq!(
+        harness.state().title(),
+        "lightlab — Classic (LearnOpenGL) (built-in)"
+    );
     assert!(
         harness.query_by_label("Recover").is_none(),
         "no recovery offer after a clean quit"
@@ -262,7 +265,7 @@ fn the_discard_prompt_names_the_document_without_its_unsaved_mark() {
     slide(&mut harness, "Ambient intensity", 0.3);
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::N);
     harness.run();
-    harness.get_by_label("Discard the changes to untitled?");
+    harness.get_by_label("Discard the changes to Classic (LearnOpenGL) (built-in)?");
     harness.get_by_label("Cancel").click();
     harness.run();
 }

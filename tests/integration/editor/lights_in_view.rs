@@ -132,8 +132,14 @@ fn new_lights_appear_where_the_view_looks() {
         camera: &scene.camera,
         rect,
     };
+    // Up and to the right of the view's centre, off what the view looks at but near it.
     let on_screen = view.project(lamp).expect("in front");
-    assert!(on_screen.distance(rect.center()) < 2.0, "{on_screen:?}");
+    let off = on_screen - rect.center();
+    assert!(
+        off.x > 10.0 && off.y < -10.0 && off.length() < 0.4 * rect.height(),
+        "{on_screen:?} from the centre {:?}",
+        rect.center()
+    );
     // Its cube is no wall: it hides a small part of the view.
     let with_point = frame(&harness);
     let hidden = newly_white(&empty, &with_point);
@@ -211,7 +217,7 @@ fn move_to_view_and_frame_selected() {
 }
 
 /// Where world point `p` lands in the window (points), by the pinhole model of the camera.
-fn pinhole(camera: &lightlab::scene::Camera, rect: egui::Rect, p: DVec3) -> egui::Pos2 {
+pub(super) fn pinhole(camera: &lightlab::scene::Camera, rect: egui::Rect, p: DVec3) -> egui::Pos2 {
     let eye = v3(camera.position);
     let yaw = f64::from(camera.yaw_deg).to_radians();
     let pitch = f64::from(camera.pitch_deg).to_radians();

@@ -12,6 +12,7 @@ mod edits;
 mod exposure;
 mod lights_in_view;
 mod look_dev;
+mod new_user;
 mod quit;
 mod viewport;
 mod viewport_tools;
@@ -594,6 +595,9 @@ fn unsaved_work_is_autosaved_and_offered_after_a_crash() {
             slide(&mut harness, "Diffuse intensity", 1.0 + f64::from(i));
         }
         assert!(recovery.is_file(), "five edits write the recovery file");
+        // Half a second after the last edit the file holds it too.
+        std::thread::sleep(std::time::Duration::from_millis(600));
+        harness.run();
         harness.state().scene().clone()
         // The harness is dropped here without on_exit: a crash.
     };

@@ -229,22 +229,40 @@ fn plot_ui(ui: &mut Ui, a: &Attenuation, range: f64) {
         .include_x(hi)
         .include_y(0.0)
         .include_y(1.0)
-        // Bottom left is where no curve goes (F_att is near 1 close to the light).
-        .legend(egui_plot::Legend::default().position(egui_plot::Corner::LeftBottom))
+        // The legend stands under the plot, not over it: inside, some curve always ran
+        // under it (a short light's F_att lies along the bottom, a long one's along the top).
         .show(ui, |plot| {
-            plot.line(egui_plot::Line::new("F_att", curve(a)).allow_band(false));
-            plot.hline(egui_plot::HLine::new(
-                format!("threshold 1/{:.1}", 1.0 / DEFAULT_THRESHOLD),
-                DEFAULT_THRESHOLD,
-            ));
+            plot.line(
+                egui_plot::Line::new("F_att", curve(a))
+                    .allow_band(false)
+                    .color(CURVE),
+            );
+            plot.hline(egui_plot::HLine::new("threshold", DEFAULT_THRESHOLD).color(THRESHOLD));
             if range.is_finite() {
-                plot.vline(egui_plot::VLine::new(
-                    format!("rated range {range:.1} units"),
-                    range.log10(),
-                ));
+                plot.vline(egui_plot::VLine::new("rated range", range.log10()).color(RATED));
             }
         });
+    ui.horizontal_wrapped(|ui| {
+        let key = |ui: &mut Ui, colour: egui::Color32, text: String| {
+            ui.label(egui::RichText::new("—").strong().color(colour));
+            ui.label(text);
+        };
+        key(ui, CURVE, "F_att".to_owned());
+        key(
+            ui,
+            THRESHOLD,
+            format!("threshold 1/{:.1}", 1.0 / DEFAULT_THRESHOLD),
+        );
+        if range.is_finite() {
+            key(ui, RATED, format!("rated range {range:.1} units"));
+        }
+    });
 }
+
+/// The plot's colours, matched by its legend under it.
+const CURVE: egui::Color32 = egui::Color32::from_rgb(110, 170, 255);
+const THRESHOLD: egui::Color32 = egui::Color32::from_gray(150);
+const RATED: egui::Color32 = egui::Color32::from_rgb(255, 170, 60);
 
 #[cfg(test)]
 mod tests {

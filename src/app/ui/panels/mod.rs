@@ -10,3 +10,4 @@ pub mod light_range;
 pub mod lights;
 pub mod material;
 pub mod render_options;
+pub mod scene_info;
