@@ -25,14 +25,15 @@ const CLIP_STRIPE: u32 = 6u;
 // 0 Clamp, 1 LearnOpenGL, 2 Reinhard, 3 ACES, 4 AgX, 5 Khronos PBR Neutral, 6 false colour.
 override TRANSFORM: u32 = 0u;
 
-const AGX_MIN_INPUT: f32 = 1e-10;
-const AGX_MIN_EV: f32 = -12.47393;
-const AGX_MAX_EV: f32 = 4.026069;
-const NEUTRAL_START: f32 = 0.76;
-const NEUTRAL_DESATURATION: f32 = 0.15;
-const FALSE_COLOUR_MIN_LUMINANCE: f32 = 1e-30;
-const MIDDLE_GREY: f32 = 0.18;
-const LUMINANCE: vec3f = vec3f(0.2126, 0.7152, 0.0722);
+// Filled in from `src/tone.rs`, which the f64 reference reads too.
+const AGX_MIN_INPUT: f32 = {{AGX_MIN_INPUT}};
+const AGX_MIN_EV: f32 = {{AGX_MIN_EV}};
+const AGX_MAX_EV: f32 = {{AGX_MAX_EV}};
+const NEUTRAL_START: f32 = {{NEUTRAL_START}};
+const NEUTRAL_DESATURATION: f32 = {{NEUTRAL_DESATURATION}};
+const FALSE_COLOUR_MIN_LUMINANCE: f32 = {{FALSE_COLOUR_MIN_LUMINANCE}};
+const MIDDLE_GREY: f32 = {{MIDDLE_GREY}};
+const LUMINANCE: vec3f = {{LUMINANCE}};
 
 // One triangle that covers the whole target.
 @vertex
@@ -109,19 +110,9 @@ fn khronos_neutral(color: vec3f) -> vec3f {
 
 fn false_colour(c: vec3f) -> vec3f {
     let s = log2(max(dot(c, LUMINANCE), FALSE_COLOUR_MIN_LUMINANCE) / MIDDLE_GREY);
-    var edges = array<f32, 9>(-10.0, -7.0, -4.0, -2.0, -0.5, 0.5, 2.0, 4.0, 6.5);
-    var colours = array<vec3f, 10>(
-        vec3f(0.0, 0.0, 0.0),
-        vec3f(0.16, 0.0, 0.5),
-        vec3f(0.0, 0.25, 0.9),
-        vec3f(0.0, 0.7, 0.85),
-        vec3f(0.2, 0.7, 0.2),
-        vec3f(0.5, 0.5, 0.5),
-        vec3f(0.85, 0.85, 0.3),
-        vec3f(1.0, 0.55, 0.1),
-        vec3f(0.9, 0.1, 0.1),
-        vec3f(1.0, 1.0, 1.0),
-    );
+    var edges = array<f32, 9>({{FALSE_COLOUR_EDGES}});
+    // Below the first edge: black.
+    var colours = array<vec3f, 10>({{FALSE_COLOUR_COLOURS}});
     var band = 0u;
     for (var i = 0u; i < 9u; i++) {
         band += select(0u, 1u, s >= edges[i]);

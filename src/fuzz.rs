@@ -289,9 +289,20 @@ struct QuietPanics {
     was: bool,
 }
 
+/// Threads in a fuzz run's mutation loop now (their panics are kept quiet).
+static QUIETED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// How many threads are in a fuzz run's mutation loop now: a test of the panic hook waits
+/// for them instead of guessing how long the seeds take.
+#[must_use]
+pub fn threads_fuzzing() -> usize {
+    QUIETED.load(std::sync::atomic::Ordering::SeqCst)
+}
+
 impl QuietPanics {
     fn begin() -> Self {
         static WRAP: std::sync::Once = std::sync::Once::new();
+        QUIETED.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
         WRAP.call_once(|| {
             let previous = std::panic::take_hook();
             std::panic::set_hook(Box::new(move |info| {
@@ -308,6 +319,7 @@ impl QuietPanics {
 
 impl Drop for QuietPanics {
     fn drop(&mut self) {
+        QUIETED.fetch_sub(1, std::sync::atomic::Ordering::SeqCst);
         QUIET.with(|q| q.set(self.was));
     }
 }

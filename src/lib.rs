@@ -9,6 +9,9 @@
 //! - [`scene`]: the scene as plain data, which is also the preset format (RON);
 //! - [`attenuation`]: F_att, the Ogre3D table, coefficients for a range, the rated range;
 //! - [`guards`]: the numeric guards shared by the WGSL and the reference;
+//! - [`tone`]: the output pass's constants (middle grey, luminance, false colour's bands,
+//!   AgX's and Neutral's), shared by its WGSL, the reference and the editor;
+//! - [`numbers`]: numbers as a person typed them (no float noise in printed values);
 //! - [`lights`]: the lights as the shaders take them (the one conversion from user units);
 //! - [`raycast`]: the scene's boxes and the ray tests the reference and the editor share;
 //! - [`cube`]: the classic cube's faces and texture coordinates;
@@ -37,3 +40,4 @@ pub mod render;
 pub mod report;
 pub mod scene;
 pub mod texels;
+pub mod tone;

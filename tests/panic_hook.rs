@@ -2,9 +2,8 @@
 //! (Its own binary: this test owns the process-wide panic hook.)
 
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Barrier};
 
-use lightlab::fuzz::{Target, run, seeds};
+use lightlab::fuzz::{Target, run, seeds, threads_fuzzing};
 
 #[test]
 fn fuzzing_keeps_other_threads_panics_reported() {
@@ -15,22 +14,31 @@ fn fuzzing_keeps_other_threads_panics_reported() {
         }
     }));
     // Two overlapping fuzz runs (as parallel tests make them), and a panic on a third thread
-    // while they run.
-    let start = Arc::new(Barrier::new(3));
+    // while both are in their mutation loops (they run until a deadline well after it).
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(2);
     let runs: Vec<_> = (0..2)
         .map(|i| {
-            let start = Arc::clone(&start);
             std::thread::spawn(move || {
-                start.wait();
-                run(Target::Preset, &seeds(Target::Preset), i, 3000, None)
+                run(
+                    Target::Preset,
+                    &seeds(Target::Preset),
+                    i,
+                    u64::MAX,
+                    Some(deadline),
+                )
             })
         })
         .collect();
-    start.wait();
-    // Let the runs get past their seeds and into their mutation loops.
-    std::thread::sleep(std::time::Duration::from_millis(20));
+    while threads_fuzzing() < 2 {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the runs never reached their mutation loops"
+        );
+        std::thread::yield_now();
+    }
     let during = std::thread::spawn(|| panic!("a test's own panic, during the runs"));
     assert!(during.join().is_err());
+    assert_eq!(threads_fuzzing(), 2, "the panic came after the runs");
     for r in runs {
         let report = r.join().expect("a fuzz run");
         assert!(report.crashes.is_empty(), "{:?}", report.crashes);

@@ -10,15 +10,10 @@ use glam::{DMat3, DVec3};
 
 use crate::scene::{Output, OutputEncoding, ViewTransform};
 use crate::texels::linear_to_srgb;
-
-/// The smallest value AgX takes the logarithm of (log2 of it is below AgX's range anyway).
-pub const AGX_MIN_INPUT: f64 = 1.0e-10;
-/// The smallest luminance false colour takes the logarithm of.
-pub const FALSE_COLOUR_MIN_LUMINANCE: f64 = 1.0e-30;
-/// Middle grey, the 0 EV of false colour and the target of Meter.
-pub const MIDDLE_GREY: f64 = 0.18;
-/// Rec. 709 luminance weights.
-pub const LUMINANCE: DVec3 = DVec3::new(0.2126, 0.7152, 0.0722);
+pub use crate::tone::{
+    AGX_MAX_EV, AGX_MIN_EV, AGX_MIN_INPUT, FALSE_COLOUR_BANDS, FALSE_COLOUR_MIN_LUMINANCE,
+    LUMINANCE, MIDDLE_GREY, NEUTRAL_DESATURATION, NEUTRAL_START,
+};
 
 /// LearnOpenGL's exposure curve: 1 − e^(−x).
 #[must_use]
@@ -83,10 +78,6 @@ const AGX_OUTSET: DMat3 = DMat3::from_cols_array(&[
     -0.098_961_176_844_843_3,
     1.151_073_672_641_16,
 ]);
-/// AgX's log2 range: 16.5 stops, middle grey at 10/16.5 of it.
-pub const AGX_MIN_EV: f64 = -12.473_93;
-/// The top of AgX's range.
-pub const AGX_MAX_EV: f64 = 4.026_069;
 
 /// AgX's default contrast: Wrensch's 6th-order polynomial of the sigmoid.
 #[must_use]
@@ -113,11 +104,6 @@ pub fn agx(c: DVec3) -> DVec3 {
     (AGX_OUTSET * agx_encoded(c)).max(DVec3::ZERO).powf(2.2)
 }
 
-/// Khronos PBR Neutral: where compression starts.
-pub const NEUTRAL_START: f64 = 0.8 - 0.04;
-/// Khronos PBR Neutral: how far highlights desaturate.
-pub const NEUTRAL_DESATURATION: f64 = 0.15;
-
 /// Khronos PBR Neutral, as its specification writes it.
 #[must_use]
 pub fn khronos_neutral(c: DVec3) -> DVec3 {
@@ -134,20 +120,6 @@ pub fn khronos_neutral(c: DVec3) -> DVec3 {
     let g = 1.0 - 1.0 / (NEUTRAL_DESATURATION * (peak - new_peak) + 1.0);
     c.lerp(DVec3::splat(new_peak), g)
 }
-
-/// False colour's bands: the lower edge of each band above the first, in stops from middle
-/// grey, with its colour (the first band, below −10 EV, is black).
-pub const FALSE_COLOUR_BANDS: [(f64, [f64; 3]); 9] = [
-    (-10.0, [0.16, 0.0, 0.5]),
-    (-7.0, [0.0, 0.25, 0.9]),
-    (-4.0, [0.0, 0.7, 0.85]),
-    (-2.0, [0.2, 0.7, 0.2]),
-    (-0.5, [0.5, 0.5, 0.5]),
-    (0.5, [0.85, 0.85, 0.3]),
-    (2.0, [1.0, 0.55, 0.1]),
-    (4.0, [0.9, 0.1, 0.1]),
-    (6.5, [1.0, 1.0, 1.0]),
-];
 
 /// The stops of `c`'s luminance from middle grey.
 #[must_use]

@@ -5,7 +5,7 @@
 //! The viewport reads its float frame back when the user shows the range (View → Light
 //! range) and measures it here; the Rendering section draws the histogram.
 
-use crate::reference::tonemap::{LUMINANCE, MIDDLE_GREY};
+use crate::tone::{LUMINANCE, MIDDLE_GREY};
 
 /// The stops from middle grey the histogram spans, low to high; values beyond fall in the
 /// end bins.

@@ -16,8 +16,15 @@ use super::target::{RenderTarget, TargetKind};
 use super::wgpu;
 use crate::scene::{Output, ViewTransform};
 
-/// The output pass's shader.
+/// The output pass's shader, before its constants are filled in ([`output_wgsl`]).
 pub const OUTPUT_WGSL: &str = include_str!("../../shaders/output.wgsl");
+
+/// The output pass's shader with the constants it shares with the reference
+/// ([`crate::tone`]).
+#[must_use]
+pub fn output_wgsl() -> String {
+    crate::tone::fill(OUTPUT_WGSL)
+}
 
 /// The output pass's uniform: 2^EV, Reinhard's white point, the clipping overlay.
 #[repr(C)]
@@ -50,7 +57,7 @@ impl OutputPipelines {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("lightlab output.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(OUTPUT_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(output_wgsl().into()),
         });
         Self {
             layout,

@@ -321,10 +321,12 @@ impl Warmer {
         lock(&self.shared).unreported.take()
     }
 
-    /// Whether no job is waiting or running.
+    /// Whether no job is waiting or running (none ever runs once the device failed, even
+    /// one counted as it failed).
     #[must_use]
     pub fn idle(&self) -> bool {
-        lock(&self.shared).busy == 0
+        let s = lock(&self.shared);
+        s.busy == 0 || s.failed.is_some()
     }
 
     /// How many jobs finished since the last call.

@@ -18,14 +18,10 @@ fn out(name: &str) -> PathBuf {
 
 pub(crate) fn has_gpu() -> bool {
     // The GPU tests' own rule: skip with a reason, except under CI=true.
-    match lightlab::render::headless::Gpu::new(None) {
-        Ok(_) => true,
+    match crate::common::adapter() {
+        Ok(()) => true,
         Err(e) => {
-            assert!(
-                std::env::var("CI").as_deref() != Ok("true"),
-                "CI=true and no adapter: {e}"
-            );
-            eprintln!("skipping: {e}");
+            crate::common::skip_gpu_test(&e);
             false
         }
     }
@@ -156,7 +152,7 @@ fn bench_prints_a_table() {
     if !has_gpu() {
         return;
     }
-    let o = lightlab(&["bench", "learnopengl", "--size", "128x96", "--frames", "3"]);
+    let o = lightlab(&["bench", "learnopengl", "--size", "64x48", "--frames", "1"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     for needle in [

@@ -34,18 +34,46 @@ pub fn gpu() -> Option<MutexGuard<'static, Shared>> {
             let renderer = gpu.renderer();
             Some(Mutex::new(Shared { gpu, renderer }))
         }
-        Err(e) => {
-            assert!(
-                std::env::var("CI").as_deref() != Ok("true"),
-                "CI=true and no GPU adapter: {e}"
-            );
-            eprintln!("skipping GPU test: {e}");
-            None
-        }
+        Err(_) => None,
     });
+    if shared.is_none() {
+        skip_gpu_test(&adapter().err().unwrap_or_default());
+    }
     shared
         .as_ref()
         .map(|m| m.lock().unwrap_or_else(std::sync::PoisonError::into_inner))
+}
+
+/// GPU tests skipped so far in this run.
+static SKIPPED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// Says that the running GPU test skips, where `cargo test` shows it (libtest hides what a
+/// passing test prints with `eprintln!`, not what it writes to the process's stderr), with
+/// the count so far; under `CI=true` it fails instead.
+pub fn skip_gpu_test(reason: &str) {
+    use std::io::Write as _;
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "CI=true and no GPU adapter: {reason}"
+    );
+    let n = SKIPPED.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+    let test = std::thread::current()
+        .name()
+        .unwrap_or("a GPU test")
+        .to_owned();
+    let _ = writeln!(
+        std::io::stderr(),
+        "SKIPPED {test}: no GPU adapter ({reason}); {n} GPU tests skipped so far"
+    );
+}
+
+/// Whether an adapter renders here, asked once for the whole binary (a device each time
+/// costs a test's time); the reason when none does.
+pub fn adapter() -> Result<(), String> {
+    static ADAPTER: OnceLock<Result<(), String>> = OnceLock::new();
+    ADAPTER
+        .get_or_init(|| Gpu::new(None).map(drop).map_err(|e| e.to_string()))
+        .clone()
 }
 
 /// Where this test binary writes its pictures.

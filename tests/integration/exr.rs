@@ -72,9 +72,10 @@ fn read_with_python(exr: &Path) -> Option<(String, u32, u32, Vec<f32>)> {
         Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout).into_owned(),
         Ok(o) => {
             let err = String::from_utf8_lossy(&o.stderr);
+            // Under CI both modules are installed (`.ci/run`): either one missing fails.
             assert!(
-                std::env::var("CI").as_deref() != Ok("true") || !err.contains("OpenEXR"),
-                "CI=true and {python} has no OpenEXR module: {err}"
+                std::env::var("CI").as_deref() != Ok("true"),
+                "CI=true and {python} lacks a module the check needs: {err}"
             );
             assert!(err.contains("No module named"), "{python} failed: {err}");
             eprintln!("skipping the Python check: {err}");

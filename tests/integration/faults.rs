@@ -146,8 +146,7 @@ fn an_image_over_the_adapter_limit_is_scaled_down_with_a_notice() {
     let gpu = match Gpu::with_limits(None, Some(limits)) {
         Ok(g) => g,
         Err(e) => {
-            assert!(std::env::var("CI").as_deref() != Ok("true"), "{e}");
-            eprintln!("skipping: {e}");
+            crate::common::skip_gpu_test(&e.to_string());
             return;
         }
     };

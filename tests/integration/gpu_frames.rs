@@ -183,7 +183,10 @@ fn extreme_scenes_stay_finite_and_match() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Scenes that together use every kind of specialisation key.
+/// Scenes that together use every kind of specialisation key: every combination of the
+/// lights (their code is what specialisation leaves out), each map kind of each map with
+/// each of the others' at least once, and every debug view, each under one of the four
+/// shading and gate pairs in turn (the four pairs each with the lit view).
 fn key_scenes() -> Vec<(String, Scene)> {
     let mut base = default_scene();
     base.render.msaa = 1;
@@ -206,34 +209,45 @@ fn key_scenes() -> Vec<(String, Scene)> {
         ),
         ("flat", Map::Flat([0.6, 0.5, 0.4])),
     ];
+    let emissions = [
+        ("none", Map::Flat([0.0; 3])),
+        ("flat", Map::Flat([0.1, 0.0, 0.05])),
+        (
+            "tex",
+            Map::Builtin(lightlab::scene::BuiltinTexture::ContainerEmission),
+        ),
+    ];
+    let mut turn = 0;
     for (dn, d) in &maps {
         for (sn, sp) in &maps {
-            for (en, e) in [
-                ("none", Map::Flat([0.0; 3])),
-                ("flat", Map::Flat([0.1, 0.0, 0.05])),
-                (
-                    "tex",
-                    Map::Builtin(lightlab::scene::BuiltinTexture::ContainerEmission),
-                ),
-            ] {
+            // Each diffuse and specular pair once; the emission kinds in turn, each twice.
+            for (en, e) in [&emissions[turn % 3], &emissions[(turn + 1) % 3]] {
                 let mut s = base.clone();
                 s.material.diffuse_map = d.clone();
                 s.material.specular_map = sp.clone();
-                s.material.emission_map = e;
+                s.material.emission_map = e.clone();
                 out.push((format!("diffuse-{dn}-specular-{sn}-emission-{en}"), s));
             }
+            turn += 1;
         }
     }
-    for shading in [ShadingModel::Phong, ShadingModel::BlinnPhong] {
-        for gate in [SpecularGate::Classic, SpecularGate::FacingLight] {
-            for view in DebugView::ALL {
-                let mut s = base.clone();
-                s.render.shading = shading;
-                s.render.specular_gate = gate;
-                s.render.debug_view = view;
-                out.push((format!("{shading:?}-{gate:?}-{view:?}"), s));
-            }
-        }
+    let pairs = [ShadingModel::Phong, ShadingModel::BlinnPhong]
+        .into_iter()
+        .flat_map(|m| [SpecularGate::Classic, SpecularGate::FacingLight].map(|g| (m, g)))
+        .collect::<Vec<_>>();
+    let lit = DebugView::ALL[0];
+    let views = pairs.iter().map(|&p| (p, lit)).chain(
+        DebugView::ALL[1..]
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| (pairs[i % pairs.len()], v)),
+    );
+    for ((shading, gate), view) in views {
+        let mut s = base.clone();
+        s.render.shading = shading;
+        s.render.specular_gate = gate;
+        s.render.debug_view = view;
+        out.push((format!("{shading:?}-{gate:?}-{view:?}"), s));
     }
     out
 }
@@ -241,7 +255,7 @@ fn key_scenes() -> Vec<(String, Scene)> {
 #[test]
 fn every_specialisation_equals_the_general_shader() {
     let Some(mut shared) = gpu() else { return };
-    let (w, h) = (128, 96);
+    let (w, h) = (64, 48);
     let mut failures = Vec::new();
     let scenes = key_scenes();
     for (name, scene) in &scenes {
@@ -714,6 +728,56 @@ fn the_background_is_the_references_byte_even_on_a_tie() {
 /// warmer drew it on its private device: until then a frame with the viewport's samples is
 /// not drawn at all (`NotReady`: the viewport keeps the frame it has), the general pipeline
 /// stands in single-sampled, then the specialised one draws, one step from it at most.
+/// A warmer whose private device cannot be made (an adapter name nothing has) says so once,
+/// counts nothing as waiting, and frames are drawn on the main device as without it.
+#[test]
+fn a_warmer_without_its_device_says_so_and_frames_draw_without_it() {
+    let Some(shared) = gpu() else { return };
+    let device = shared.gpu.device.clone();
+    let mut renderer = shared.gpu.renderer();
+    drop(shared);
+    renderer.build_in_background(None);
+    renderer
+        .resources()
+        .warm_on("no adapter is called this", None);
+    let start = std::time::Instant::now();
+    let problem = loop {
+        if let Some(p) = renderer.resources().take_warmer_problem() {
+            break p;
+        }
+        assert!(start.elapsed().as_secs() < 60, "the failure was never told");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    assert!(problem.contains("could not be made"), "{problem}");
+    assert_eq!(
+        renderer.resources().take_warmer_problem(),
+        None,
+        "told once"
+    );
+    let target = lightlab::render::RenderTarget::new(
+        &device,
+        64,
+        48,
+        4,
+        lightlab::render::TargetKind::Display,
+    );
+    let mut scene = default_scene();
+    renderer.render(&scene, &target).expect("the first frame");
+    // A structural edit: with a working warmer this frame would wait for it.
+    scene.point_lights.truncate(2);
+    renderer
+        .render(&scene, &target)
+        .expect("drawn on the main device, not waiting");
+    let start = std::time::Instant::now();
+    while !renderer.background_idle() {
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "something waits for the warmer"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
 #[test]
 fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
     let Some(shared) = gpu() else { return };

@@ -107,9 +107,37 @@ fn every_specialisation_validates() {
 }
 
 #[test]
-fn the_light_cube_and_downsample_shaders_validate() {
+fn the_light_cube_downsample_output_and_accumulate_shaders_validate() {
     validate(&light_cube_source()).unwrap_or_else(|e| panic!("{e}"));
     validate(lightlab::render::supersample::DOWNSAMPLE_WGSL).unwrap_or_else(|e| panic!("{e}"));
+    validate(lightlab::render::refine::ACCUMULATE_WGSL).unwrap_or_else(|e| panic!("{e}"));
+    // One module for the seven transforms: each is a branch on the `TRANSFORM` override,
+    // so validating the module validates every transform's code.
+    let output = lightlab::render::output::output_wgsl();
+    assert!(!output.contains("{{"), "unfilled constants in output.wgsl");
+    let module = validate(&output).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        module
+            .overrides
+            .iter()
+            .any(|(_, o)| o.name.as_deref() == Some("TRANSFORM")),
+        "output.wgsl picks its transform by the TRANSFORM override"
+    );
+    // Each transform but Clamp has its function, as `reference::tonemap` has.
+    let functions = function_names(&module);
+    for f in [
+        "learnopengl",
+        "reinhard",
+        "aces",
+        "agx",
+        "khronos_neutral",
+        "false_colour",
+    ] {
+        assert!(
+            functions.iter().any(|n| n == f),
+            "{f} missing: {functions:?}"
+        );
+    }
 }
 
 fn function_names(module: &naga::Module) -> Vec<String> {

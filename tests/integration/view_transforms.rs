@@ -10,7 +10,8 @@ use lightlab::render::{RenderTarget, TargetKind};
 use lightlab::scene::preset::{BUILTIN_PRESETS, default_scene};
 use lightlab::scene::{OutputEncoding, ViewTransform};
 
-/// The frame size of these comparisons (the classic comparisons' size).
+/// The frame size of these comparisons (the classic comparisons' size: smaller frames put
+/// more of their interior pixels next to an edge, and the bounds are set for this one).
 const SIZE: (u32, u32) = (512, 384);
 
 #[test]

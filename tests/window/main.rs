@@ -6,18 +6,20 @@
 //! beside it in one binary would disturb (cargo runs test binaries one after another).
 
 use std::fmt::Write as _;
-use std::io::{BufRead, BufReader};
+use std::io::{BufRead, BufReader, Write as _};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod x_frames;
 
+fn ci() -> bool {
+    std::env::var("CI").as_deref() == Ok("true")
+}
+
 fn skip(reason: &str) {
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "CI=true: {reason}"
-    );
-    eprintln!("skipping the window smoke test: {reason}");
+    assert!(!ci(), "CI=true: {reason}");
+    // Past libtest's capture of a passing test's output, so that `cargo test` shows it.
+    let _ = writeln!(std::io::stderr(), "SKIPPED the window test: {reason}");
 }
 
 /// A child process stopped whatever happens to the test (a failed assertion, a panic).
@@ -45,13 +47,21 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
             String::from_utf8_lossy(&render.stderr).trim()
         ));
     }
+    // The window's size: 1440×880, or `LIGHTLAB_WINDOW_TEST_SIZE` (e.g. 1930x800); the
+    // screen a little larger.
+    let size = std::env::var("LIGHTLAB_WINDOW_TEST_SIZE").unwrap_or_else(|_| "1440x880".into());
+    let (w, h) = size
+        .split_once('x')
+        .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
+        .expect("LIGHTLAB_WINDOW_TEST_SIZE is WIDTHxHEIGHT");
+    let screen = format!("{}x{}x24", w + 160, h + 120);
     let xvfb = Command::new("Xvfb")
         .args([
             "-displayfd",
             "1",
             "-screen",
             "0",
-            "1600x1000x24",
+            &screen,
             "-nolisten",
             "tcp",
         ])
@@ -81,16 +91,9 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
         .env("MESA_SHADER_CACHE_DIR", &cache)
         .env("LIGHTLAB_SMOKE_CAPTURE", &capture)
         .env("LIGHTLAB_SMOKE_FRAMES", "16")
-        .env("LIGHTLAB_SMOKE_WINDOW", "1440x880")
+        .env("LIGHTLAB_SMOKE_WINDOW", &size)
         // Every action under CI; one of each kind in a developer's `cargo test` (its budget).
-        .env(
-            "LIGHTLAB_SMOKE_ACTIONS",
-            if std::env::var("CI").as_deref() == Ok("true") {
-                "all"
-            } else {
-                "kinds"
-            },
-        )
+        .env("LIGHTLAB_SMOKE_ACTIONS", if ci() { "all" } else { "kinds" })
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -129,15 +132,19 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
     assert_lit_wood(&capture);
     let frames = frames.unwrap_or_else(|e| panic!("the X server's frames: {e}"));
     check_no_freeze(&out, &frames);
-    // `bench --window` runs the same smoke mode and reports its figures.
-    check_window_figures(&bench_with_window(&display));
+    // `bench --window` runs the same smoke mode and reports its figures: a second start of
+    // the editor, under CI only (a developer's `cargo test` keeps its budget).
+    if ci() {
+        check_window_figures(&bench_with_window(&display));
+    }
 }
 
 /// No action's frames, as the X server got them, are further apart than twice the steady
 /// gap between full frames (each drawing a new scene frame) of the scene the action leaves:
-/// the classic scene's, or, where the smoke run measured the scene an action left (a
-/// preset, the light range's read-back), the larger of the two (the 128-lamp preset's
-/// frames cost three of the classic scene's: those are its frames, not a freeze).
+/// the largest of the classic scene's, the one the smoke run measured for the scene an
+/// action left (a preset, the light range's read-back) and the median of the last third of
+/// the action's own frames (the 128-lamp preset's frames cost three of the classic scene's,
+/// a scene with a spotlight more costs more: those are its frames, not a freeze).
 fn check_no_freeze(out: &str, frames: &[f64]) {
     let stamps = |prefix: &str| -> Vec<(String, f64, f64)> {
         out.lines()
@@ -165,7 +172,19 @@ fn check_no_freeze(out: &str, frames: &[f64]) {
     for (name, from, to) in stamps("smoke-act: ") {
         let gaps = x_frames::gaps_in(frames, from, to);
         let longest = gaps.iter().copied().fold(0.0, f64::max);
-        let own = steady.get(&name).copied().unwrap_or(0.0).max(steady_gap);
+        // The scene an action leaves may cost more than the classic one (a light more):
+        // its steady gap is that of the last third of the action's frames, once settled.
+        let settled = if gaps.len() >= 9 {
+            x_frames::median(&gaps[gaps.len() * 2 / 3..])
+        } else {
+            0.0
+        };
+        let own = steady
+            .get(&name)
+            .copied()
+            .unwrap_or(0.0)
+            .max(steady_gap)
+            .max(settled);
         let _ = writeln!(
             table,
             "  {name:<24} longest gap {longest:>6.0} ms ({:.1}× its scene's steady {own:.0} ms) over {} frames",

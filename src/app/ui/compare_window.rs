@@ -117,8 +117,18 @@ fn sources_ui(ui: &mut egui::Ui, c: &Comparison, actions: &mut Vec<Action>) {
 }
 
 fn figures_ui(ui: &mut egui::Ui, c: &Comparison, a: &HeldA, b_cost: &str) {
+    if let Some(why) = &c.unmeasured {
+        let old = if c.figures.is_some() {
+            "the figures below are of an earlier frame"
+        } else {
+            "no figures"
+        };
+        ui.colored_label(ui.visuals().warn_fg_color, format!("{why}: {old}"));
+    }
     let Some(f) = &c.figures else {
-        ui.label("Measuring…");
+        if c.unmeasured.is_none() {
+            ui.label("Measuring…");
+        }
         return;
     };
     egui::Grid::new("ab figures")

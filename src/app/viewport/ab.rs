@@ -378,10 +378,24 @@ impl Comparison {
             return;
         }
         let start = std::time::Instant::now();
-        let Ok(b) = v.read_pixels() else { return };
-        let Ok(diff) = crate::ab::compare(&a.image, &b) else {
-            return;
+        let measured = v
+            .read_pixels()
+            .map_err(|e| format!("B could not be read back ({e})"))
+            .and_then(|b| {
+                crate::ab::compare(&a.image, &b)
+                    .map(|diff| (b, diff))
+                    .map_err(|e| format!("A and B could not be compared ({e})"))
+            });
+        let (b, diff) = match measured {
+            Ok(m) => m,
+            Err(why) => {
+                // Once per frame: the figures on screen say they are older.
+                self.unmeasured = Some(why);
+                self.measured_frame = Some(v.frames_rendered);
+                return;
+            }
         };
+        self.unmeasured = None;
         let picture = if self.mode == Mode::Difference {
             crate::ab::diff_image(&a.image, &b, diff.legend_top())
                 .ok()

@@ -123,6 +123,8 @@ pub struct Comparison {
     pub figures: Option<Figures>,
     /// The B frame count the figures are of.
     pub measured_frame: Option<u64>,
+    /// Why the latest B frame could not be measured (the figures shown are older).
+    pub unmeasured: Option<String>,
     /// The scene (and view) whose reference the user cancelled: not started again for it.
     pub cancelled: Option<Scene>,
     /// When A is the open preset as changed on disk: its file and scene (as in the file,

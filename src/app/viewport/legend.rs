@@ -6,12 +6,13 @@
 //!   less is blue, 10 and more is red), encoded as the frame is (sRGB in gamma-correct
 //!   output), so the bar shows the frame's own colours.
 //! - The False colour view transform's: its bands of stops from middle grey
-//!   (`reference::tonemap::FALSE_COLOUR_BANDS`), written as they are in either encoding. It
+//!   (`tone::FALSE_COLOUR_BANDS`), written as they are in either encoding. It
 //!   wins where both would show: the transform is the frame's last step.
 
 use crate::reference::shading::false_color;
-use crate::reference::tonemap::{FALSE_COLOUR_BANDS, MIDDLE_GREY, false_colour};
+use crate::reference::tonemap::false_colour;
 use crate::scene::{DebugView, Scene, ViewTransform};
+use crate::tone::{FALSE_COLOUR_BANDS, MIDDLE_GREY};
 
 /// The values the bar labels, from the top.
 pub const TICKS: [f64; 5] = [10.0, 3.0, 1.0, 0.3, 0.1];

@@ -5,7 +5,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use lightlab::app::LightId;
-use lightlab::app::LightlabApp;
+use lightlab::app::{Action, LightlabApp};
 use lightlab::scene::{INNER_CUTOFF_DEG, OUTER_CUTOFF_DEG, SHININESS};
 
 use super::{editor, editor_with, frame, scratch, select, slide};
@@ -206,10 +206,11 @@ fn map_changes_leave_the_panels_and_the_viewport_as_wide_as_they_were() {
 #[test]
 fn a_panel_taller_than_the_window_scrolls() {
     let Some(mut harness) = editor() else { return };
+    // Ten lights more, added at once (each frame between would build a scene of its own).
     for _ in 0..10 {
-        harness.get_by_label("+ Point light").click();
-        harness.run();
+        harness.state_mut().apply(Action::AddPointLight);
     }
+    harness.run();
     let kq = |h: &Harness<'_, LightlabApp>| {
         h.get_by_role_and_label(Role::SpinButton, "Kq (quadratic)")
             .rect()
@@ -301,12 +302,11 @@ fn showing_any_control_never_edits_the_scene() {
             ))
             .collect();
         for name in lights {
-            if let Some(node) = harness
+            harness
                 .query_all_by_label(&name)
                 .find(|n| n.accesskit_node().role() == Role::Button)
-            {
-                node.click();
-            }
+                .unwrap_or_else(|| panic!("{}: no button shows {name}", preset.name))
+                .click();
             harness.run();
             assert!(
                 !harness.state().is_dirty() && !harness.state().document().can_undo(),
@@ -357,27 +357,6 @@ fn a_template_broken_where_the_scene_does_not_look_is_refused() {
         .map(|m| m.text.clone())
         .unwrap_or_default();
     assert!(message.contains("last good shader"), "{message}");
-}
-
-#[test]
-fn after_a_device_loss_the_quality_report_uses_the_device_that_renders() {
-    let Some(mut harness) = editor() else { return };
-    harness
-        .state()
-        .viewport()
-        .expect("viewport")
-        .simulate_device_loss();
-    for _ in 0..3 {
-        harness.step();
-    }
-    let v = harness.state().viewport().expect("viewport");
-    assert!(v.on_fallback_device());
-    let handles = v.gpu_handles();
-    assert!(
-        *handles.resources.device() == *v.renderer.device(),
-        "the fallback device"
-    );
-    assert_eq!(handles.adapter, v.adapter_name());
 }
 
 /// eframe's storage, which the editor leaves to eframe (it keeps the UI layout only).

@@ -33,28 +33,26 @@ fn editor() -> Option<Harness<'static, LightlabApp>> {
 
 /// The editor keeping its session and recovery files in `data_dir`.
 fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, LightlabApp>> {
-    editor_built(data_dir, 0)
+    editor_built(data_dir, 0, egui::vec2(1440.0, 900.0))
 }
 
-/// The editor refining its idle view with `samples` jittered frames.
+/// The editor refining its idle view with `samples` jittered frames, in a smaller window
+/// (the tests compare its frames with the f64 reference's, whose cost is the frame's size).
 fn editor_refining(samples: u32) -> Option<Harness<'static, LightlabApp>> {
-    editor_built(None, samples)
+    editor_built(None, samples, egui::vec2(1100.0, 640.0))
 }
 
 fn editor_built(
     data_dir: Option<std::path::PathBuf>,
     refine: u32,
+    size: egui::Vec2,
 ) -> Option<Harness<'static, LightlabApp>> {
-    if let Err(e) = lightlab::render::headless::Gpu::new(None) {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true and no adapter: {e}"
-        );
-        eprintln!("skipping editor test: {e}");
+    if let Err(e) = crate::common::adapter() {
+        crate::common::skip_gpu_test(&e);
         return None;
     }
     let mut harness = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
+        .with_size(size)
         // After an edit the editor repaints a few more times on its own: when the frame's
         // timing arrives and when a pipeline built in the background is ready (on lavapipe,
         // with the rest of the suite running beside it, the timing took 44 steps once).
@@ -76,6 +74,18 @@ fn editor_built(
         });
     harness.run();
     Some(harness)
+}
+
+/// The viewport's device lost, as a driver reset would, and the frames that notice it.
+fn lose_the_device(harness: &mut Harness<'static, LightlabApp>) {
+    harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .simulate_device_loss();
+    for _ in 0..3 {
+        harness.step();
+    }
 }
 
 /// A press or release of `button` at `pos`.
@@ -456,8 +466,29 @@ fn save_and_reopen_round_trips() {
 }
 
 #[test]
-fn the_quality_window_runs_the_quick_report_without_freezing() {
+fn after_a_device_loss_the_quality_window_runs_the_quick_report_on_the_device_that_renders() {
     let Some(mut harness) = editor() else { return };
+    // The viewport's device is lost: frames come from a fallback device, and so must the
+    // report's (a report on the lost device fails at its first frame).
+    // (The resources, not the `wgpu::Device`: a device of another instance may compare
+    // equal, ids being counted per instance.)
+    let lost = std::sync::Arc::clone(
+        harness
+            .state()
+            .viewport()
+            .expect("viewport")
+            .renderer
+            .resources(),
+    );
+    lose_the_device(&mut harness);
+    let v = harness.state().viewport().expect("viewport");
+    assert!(v.on_fallback_device());
+    let handles = v.gpu_handles();
+    assert!(
+        !std::sync::Arc::ptr_eq(&handles.resources, &lost),
+        "the report would use the lost device"
+    );
+    assert_eq!(handles.adapter, v.adapter_name());
     harness.get_by_label("Quality…").click();
     harness.run();
     harness.get_by_label("Run the quick report").click();
@@ -487,7 +518,11 @@ fn the_quality_window_runs_the_quick_report_without_freezing() {
             .collect::<Vec<_>>()
             .is_empty()
     );
-    let report = harness.state().quality().report().expect("done");
+    let report = harness
+        .state()
+        .quality()
+        .report()
+        .expect("the report ran on the device that renders");
     assert!(report.configs.len() >= 7);
 }
 
@@ -699,14 +734,7 @@ fn a_lost_device_is_reported_the_scene_saved_and_rendering_goes_on() {
     };
     select(&mut harness, "Point light 0");
     slide(&mut harness, "Diffuse intensity", 4.0);
-    harness
-        .state()
-        .viewport()
-        .expect("viewport")
-        .simulate_device_loss();
-    for _ in 0..3 {
-        harness.step();
-    }
+    lose_the_device(&mut harness);
     let all: Vec<String> = harness
         .state()
         .messages()

@@ -10,14 +10,18 @@ use lightlab::app::{Action, LightlabApp};
 
 use super::{editor, scratch};
 
-/// How many quits the test makes: 20, or `LIGHTLAB_QUIT_STRESS` (CI makes 200; each quit
-/// starts and stops a whole editor, 0.5 s here).
+/// How many quits the test makes: one at each of the four moments, or
+/// `LIGHTLAB_QUIT_STRESS` (CI makes 12, the last 8 at random moments; each quit starts and
+/// stops a whole editor with its warmer, 1.7 s here).
 fn quits() -> usize {
     std::env::var("LIGHTLAB_QUIT_STRESS")
         .ok()
         .and_then(|n| n.parse().ok())
-        .unwrap_or(20)
+        .unwrap_or(MOMENTS as usize)
 }
+
+/// Quits come after 0 to `MOMENTS - 1` frames.
+const MOMENTS: u64 = 4;
 
 /// A small deterministic generator (xorshift), so a failure names a reproducible moment.
 struct Moments(u64);
@@ -72,7 +76,13 @@ fn quitting_while_every_helper_runs_stops_them_all() {
         );
         // Quit at a random moment: right away, or after a few frames (a frame queues the
         // new pipelines on the worker, and the watcher sees the save).
-        for _ in 0..moments.next(4) {
+        // The first quits take each moment in turn, later ones one at random.
+        let frames = if i < MOMENTS as usize {
+            i as u64
+        } else {
+            moments.next(MOMENTS)
+        };
+        for _ in 0..frames {
             harness.step();
         }
         // What eframe calls when the window closes, before the device goes.

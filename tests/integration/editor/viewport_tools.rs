@@ -301,8 +301,18 @@ fn the_ground_grid_lies_on_the_floor_and_not_in_screenshots() {
         rect,
     };
     let g = lightlab::app::viewport::grid::grid(&scene);
-    let floor = lightlab::app::viewport::grid::floor(&scene);
-    assert_eq!(g.floor, floor);
+    let floor = g.floor;
+    // Under the lowest container: a unit box turned any way reaches between half its side
+    // and half its diagonal below its centre.
+    let lowest = scene
+        .objects
+        .iter()
+        .map(|o| f64::from(o.position[1]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        floor <= lowest - 0.5 && floor >= lowest - 0.5 * 3f64.sqrt(),
+        "the floor at {floor} for a lowest container at {lowest}"
+    );
     let containers = lightlab::raycast::Containers::of(&scene);
     let eye = scene.camera.basis_f64().eye;
     let half = f64::from(lightlab::app::viewport::grid::HALF_LINES) * g.spacing;

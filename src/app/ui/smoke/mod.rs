@@ -52,7 +52,7 @@ fn since_launch() -> Duration {
 }
 
 /// The most frames an action is followed for.
-const ACT_MAX_FRAMES: u64 = 90;
+const ACT_MAX_FRAMES: u64 = 45;
 /// The fewest frames an action is followed for.
 const ACT_MIN_FRAMES: u64 = 8;
 /// The longest wait for the pipelines at the start.
@@ -213,9 +213,12 @@ impl Smoke {
             Task::Drag(_, frames) => {
                 stats.rendered.saturating_sub(current.rendered_at_start) >= *frames
             }
-            Task::Act { .. } | Task::Quietly(_) => {
+            Task::Act { .. } => {
                 current.frames >= ACT_MAX_FRAMES || (current.frames >= ACT_MIN_FRAMES && stats.idle)
             }
+            // What an undoing builds is made ready during the next action, whose frames
+            // the probe times all the same.
+            Task::Quietly(_) => current.frames >= ACT_MIN_FRAMES,
             Task::Ready => stats.idle || current.started.elapsed() > READY_MAX,
         };
         if done {

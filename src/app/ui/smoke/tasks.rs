@@ -9,7 +9,7 @@
 //! 3. Every action that may build something new (lights added, duplicated, removed, the
 //!    output, each debug view and view transform, the light range and clipping overlay,
 //!    MSAA, each tool opened, each built-in preset loaded), each followed until no pipeline
-//!    waits (or for at most 90 frames): the longest interval between two updates after it
+//!    waits (or for at most 45 frames): the longest interval between two updates after it
 //!    is its figure.
 
 use crate::app::action::{Action, Decision, LightRange, Window};
@@ -115,8 +115,8 @@ pub enum Task {
         name: &'static str,
         actions: Vec<Action>,
     },
-    /// These actions, then frames until nothing waits, measured by no figure (putting the
-    /// scene back between actions).
+    /// These actions, then a few frames, measured by no figure (putting the scene back
+    /// between actions).
     Quietly(Vec<Action>),
     /// Frames until no pipeline waits to be built or made ready (for at most 30 s): the
     /// figure `ready_ms`, from the first frame on.
@@ -173,11 +173,18 @@ pub fn script(scene: &Scene, view: &Camera, steady: u64, actions: Actions) -> Ve
         Actions::None => {}
         Actions::Every => tasks.extend(each_action(scene, &back)),
         Actions::OneOfEachKind => {
+            // The chosen actions, the frames measuring each, and the undoing of any chosen
+            // since the last (one undoing may follow several actions).
+            let mut kept = false;
+            let mut undo = false;
             tasks.extend(each_action(scene, &back).into_iter().filter(|t| match t {
-                Task::Act { name, .. } | Task::Frames { name, .. } => {
-                    ONE_OF_EACH_KIND.contains(name)
+                Task::Act { name, .. } => {
+                    kept = ONE_OF_EACH_KIND.contains(name);
+                    undo |= kept;
+                    kept
                 }
-                _ => true,
+                Task::Quietly(_) => std::mem::take(&mut undo),
+                _ => kept,
             }));
         }
     }
@@ -365,5 +372,36 @@ fn preset_task_name(name: &str) -> &'static str {
         "biochemical_lab" => "preset biochemical lab",
         "many_lights" => "preset many lights",
         _ => "preset load",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One of each kind: the eight actions, each followed by its undoing before the next.
+    #[test]
+    fn one_of_each_kind_undoes_each_action_before_the_next() {
+        let scene = crate::scene::preset::default_scene();
+        let tasks = script(&scene, &scene.camera, 8, Actions::OneOfEachKind);
+        let mut acts = Vec::new();
+        let mut undone = true;
+        for t in &tasks[tasks
+            .iter()
+            .position(|t| matches!(t, Task::Act { .. }))
+            .expect("actions")..]
+        {
+            match t {
+                Task::Act { name, .. } => {
+                    assert!(undone, "{name} follows an action not undone");
+                    acts.push(*name);
+                    undone = false;
+                }
+                Task::Quietly(_) => undone = true,
+                _ => {}
+            }
+        }
+        assert!(undone, "the last action is undone");
+        assert_eq!(acts, ONE_OF_EACH_KIND);
     }
 }
