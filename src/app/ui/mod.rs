@@ -52,6 +52,7 @@ impl Ui {
         viewport: &Panel,
         actions: &mut Vec<Action>,
     ) {
+        self.shader_view.prime_font(ui);
         let frame = bare_panel(ui.style());
         egui::Panel::top("menu")
             .frame(frame)

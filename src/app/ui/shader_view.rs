@@ -18,6 +18,8 @@ pub struct ShaderView {
     /// Long lines wrap at the window's edge (default); off, they run on and the code
     /// scrolls sideways, its scroll bars always shown.
     pub wrap: bool,
+    /// Whether the code's font has its glyphs in egui's atlas.
+    font_primed: bool,
 }
 
 impl Default for ShaderView {
@@ -25,6 +27,7 @@ impl Default for ShaderView {
         Self {
             cached: None,
             wrap: true,
+            font_primed: false,
         }
     }
 }
@@ -42,6 +45,22 @@ struct Shown {
     globals_lines: usize,
     general_bytes: usize,
     general_lines: usize,
+}
+
+impl ShaderView {
+    /// Once, early: lays out every printable ASCII character in the code's font, so that
+    /// opening the window does not rasterise a font's glyphs in the frame it first shows
+    /// (at 1930×800 on lavapipe that frame took twice a steady one).
+    pub fn prime_font(&mut self, ui: &egui::Ui) {
+        if std::mem::replace(&mut self.font_primed, true) {
+            return;
+        }
+        let ascii: String = (' '..='~').collect();
+        let font = egui::TextStyle::Monospace.resolve(ui.style());
+        let _ = ui
+            .painter()
+            .layout_no_wrap(ascii, font, ui.visuals().text_color());
+    }
 }
 
 /// What the pipeline key says, in words.
