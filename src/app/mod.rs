@@ -154,15 +154,29 @@ impl LightlabApp {
         let files = files::Files::new(options.data_dir.map(files::DataDir));
         let mut messages = action::Messages::default();
         let (session, recovery) = files.load_session(&mut messages);
-        let frame = cc.wgpu_render_state.as_ref().map(|rs| {
-            let mut v = Viewport::new(rs, &cc.egui_ctx, options.warm_pipelines);
-            v.refine_samples = options
-                .refine_samples
-                .unwrap_or(crate::render::refine::GRID * crate::render::refine::GRID)
-                .min(crate::render::refine::GRID * crate::render::refine::GRID);
-            v
-        });
+        // An adapter that cannot view Rgba8Unorm as sRGB (wgpu's GL backend) draws blank
+        // frames: no viewport, and a message saying why.
+        let blind = cc
+            .wgpu_render_state
+            .as_ref()
+            .filter(|rs| !crate::render::headless::views_formats(&rs.adapter))
+            .map(|rs| crate::render::headless::describe(&rs.adapter.get_info()));
+        let frame = cc
+            .wgpu_render_state
+            .as_ref()
+            .filter(|_| blind.is_none())
+            .map(|rs| {
+                let mut v = Viewport::new(rs, &cc.egui_ctx, options.warm_pipelines);
+                v.refine_samples = options
+                    .refine_samples
+                    .unwrap_or(crate::render::refine::GRID * crate::render::refine::GRID)
+                    .min(crate::render::refine::GRID * crate::render::refine::GRID);
+                v
+            });
         let mut app = Self::assemble(Editor::restored(session), frame, files);
+        app.viewport.off_because = blind
+            .as_ref()
+            .map(|_| "this adapter cannot draw lightlab's frames: see Messages".to_owned());
         for m in messages.all() {
             app.editor.messages.push(m.level, m.text.clone());
         }
@@ -178,10 +192,16 @@ impl LightlabApp {
                 let name = v.adapter_name().to_owned();
                 app.editor.messages.info(format!("Rendering on {name}"));
             }
-            None => app
-                .editor
-                .messages
-                .error("lightlab needs eframe's wgpu renderer; the viewport is off."),
+            None => app.editor.messages.error(blind.map_or_else(
+                || "lightlab needs eframe's wgpu renderer; the viewport is off.".to_owned(),
+                |name| {
+                    format!(
+                        "{name} cannot view a texture in another format (wgpu's VIEW_FORMATS), \
+                         which lightlab's frames need; the viewport is off. A Vulkan driver \
+                         can (on Linux without a GPU: apt-get install mesa-vulkan-drivers)."
+                    )
+                },
+            )),
         }
         if let Some(r) = recovery {
             app.apply(Action::OfferRecovery(Box::new(r)));

@@ -136,10 +136,60 @@ impl Rays {
     }
 }
 
+/// A box as every primary ray of a frame sees it: the eye in the box's model space (the same
+/// for every ray) and a sphere around the box in world space.
+struct Seen {
+    eye: DVec3,
+    centre: DVec3,
+    radius2: f64,
+}
+
+impl Seen {
+    fn of(b: &SceneBox, eye: DVec3) -> Self {
+        let world_from_model = b.model_from_world.inverse();
+        let centre = world_from_model.transform_point3(DVec3::ZERO);
+        let radius2 = (0..8)
+            .map(|k| {
+                let corner = DVec3::new(
+                    if k & 1 == 0 { -0.5 } else { 0.5 },
+                    if k & 2 == 0 { -0.5 } else { 0.5 },
+                    if k & 4 == 0 { -0.5 } else { 0.5 },
+                );
+                world_from_model
+                    .transform_point3(corner)
+                    .distance_squared(centre)
+            })
+            .fold(0.0, f64::max);
+        Self {
+            eye: b.model_from_world.transform_point3(eye),
+            centre,
+            // A margin well above rounding: a box is only ever skipped where no ray could
+            // meet it.
+            radius2: radius2 * (1.0 + 1e-6) + 1e-12,
+        }
+    }
+
+    /// Whether the ray from `eye` along `d` may meet the box at a parameter below `before`:
+    /// false only where it passes the sphere, or enters it after `before`.
+    fn may_hit(&self, eye: DVec3, d: DVec3, before: f64) -> bool {
+        let oc = self.centre - eye;
+        let dd = d.length_squared();
+        let along = oc.dot(d) / dd;
+        let miss2 = oc.length_squared() - along * along * dd;
+        if miss2 > self.radius2 {
+            return false;
+        }
+        let enter = along - ((self.radius2 - miss2) / dd).sqrt();
+        enter <= before * (1.0 + 1e-9) + 1e-9
+    }
+}
+
 /// Everything shared by all rays of a frame.
 struct Tracer<'a> {
     scene: &'a Scene,
     boxes: Vec<SceneBox>,
+    /// Each of `boxes` as the frame's rays see it.
+    seen: Vec<Seen>,
     lights: Lights,
     params: SpecularParams,
     materials: &'a Materials,
@@ -151,8 +201,11 @@ struct Tracer<'a> {
 impl Tracer<'_> {
     fn trace(&self, d: DVec3) -> Option<Hit> {
         let mut best: Option<Hit> = None;
-        for (box_index, b) in self.boxes.iter().enumerate() {
-            let o = b.model_from_world.transform_point3(self.rays.eye);
+        for (box_index, (b, seen)) in self.boxes.iter().zip(&self.seen).enumerate() {
+            if !seen.may_hit(self.rays.eye, d, best.map_or(self.far, |h| h.t)) {
+                continue;
+            }
+            let o = seen.eye;
             let dm = b.model_from_world.transform_vector3(d);
             let culled = matches!(b.kind, BoxKind::LightCube(_));
             if let Some((t, face)) = intersect_box(o, dm, self.near, culled)
@@ -351,13 +404,16 @@ pub fn render_frame_refined_until(
     let scene = &scene.sanitized();
     let n = samples.max(1);
     let refine = refine.filter(|r| r.samples > n);
+    let boxes = scene_boxes(scene);
+    let rays = Rays::new(scene, width, height);
     let tracer = Tracer {
         scene,
-        boxes: scene_boxes(scene),
+        seen: boxes.iter().map(|b| Seen::of(b, rays.eye)).collect(),
+        boxes,
         lights: Lights::prepare(scene),
         params: specular_params(scene),
         materials,
-        rays: Rays::new(scene, width, height),
+        rays,
         near: f64::from(scene.camera.near),
         far: f64::from(scene.camera.far),
     };

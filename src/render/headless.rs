@@ -61,6 +61,16 @@ pub fn describe(info: &wgpu::AdapterInfo) -> String {
     )
 }
 
+/// Whether `adapter` can view a texture in a format other than its own (sRGB of Rgba8Unorm),
+/// which lightlab's frames need.
+#[must_use]
+pub fn views_formats(adapter: &wgpu::Adapter) -> bool {
+    adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::VIEW_FORMATS)
+}
+
 /// The MSAA sample counts the adapter supports for the display format and depth.
 #[must_use]
 pub fn sample_counts(adapter: &wgpu::Adapter) -> Vec<u32> {
@@ -118,6 +128,22 @@ impl Gpu {
                     }
                 )));
             }
+        }
+        // lightlab's frames view an Rgba8Unorm texture as sRGB; an adapter that cannot
+        // (wgpu's GL backend) would draw blank frames.
+        let lacking: Vec<String> = adapters
+            .iter()
+            .filter(|a| !views_formats(a))
+            .map(|a| describe(&a.get_info()))
+            .collect();
+        adapters.retain(views_formats);
+        if adapters.is_empty() && !lacking.is_empty() {
+            return Err(RenderError::NoAdapter(format!(
+                "{} cannot view a texture in another format (wgpu's VIEW_FORMATS: an sRGB view \
+                 of an Rgba8Unorm texture), which lightlab's frames need; a Vulkan driver can \
+                 (on Linux without a GPU: apt-get install mesa-vulkan-drivers)",
+                lacking.join("; ")
+            )));
         }
         adapters.sort_by_key(|a| {
             let i = a.get_info();
@@ -325,11 +351,13 @@ fn for_each_tile(
                         label: Some("lightlab tile"),
                     });
             let tile = tile_transform(width, height, x0, y0, w, h);
-            let scope = renderer
-                .device()
-                .push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-            renderer.encode(scene, t, &mut encoder, tile, Some(full_aspect), None)?;
-            renderer.queue().submit([encoder.finish()]);
+            let device = renderer.device().clone();
+            let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+            super::validated(&device, || {
+                renderer.encode(scene, t, &mut encoder, tile, Some(full_aspect), None)?;
+                renderer.queue().submit([encoder.finish()]);
+                Ok(())
+            })?;
             if let Some(e) = pollster::block_on(scope.pop()) {
                 return Err(RenderError::OutOfMemory(format!("the GPU: {e}")));
             }

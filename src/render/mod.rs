@@ -95,6 +95,9 @@ pub enum RenderError {
     /// Nothing has been rendered yet, so there is nothing to read or reload against.
     #[error("no frame has been rendered yet")]
     NoFrame,
+    /// wgpu found what the frame recorded invalid (the picture would be wrong or blank).
+    #[error("wgpu rejected the frame: {0}")]
+    Validation(String),
     /// A pipeline the frame needs is still being made ready to draw (see `warm`): drawing it
     /// now would stall the device's queue while the driver compiles. The caller keeps the
     /// frame it has and draws again when the warmer wakes it.
@@ -560,19 +563,22 @@ impl Renderer {
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
         self.missing.clear();
-        if self.reshade_edits {
-            self.render_reshaded(scene, target)
-        } else {
-            let mut encoder =
-                self.res
-                    .device
-                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                        label: Some("lightlab frame"),
-                    });
-            let info = self.encode(scene, target, &mut encoder, DMat4::IDENTITY, None, None);
-            self.res.queue.submit([encoder.finish()]);
-            info
-        }
+        let device = self.res.device.clone();
+        validated(&device, || {
+            if self.reshade_edits {
+                self.render_reshaded(scene, target)
+            } else {
+                let mut encoder =
+                    self.res
+                        .device
+                        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                            label: Some("lightlab frame"),
+                        });
+                let info = self.encode(scene, target, &mut encoder, DMat4::IDENTITY, None, None);
+                self.res.queue.submit([encoder.finish()]);
+                info
+            }
+        })
     }
 
     /// Records the frame of `scene` into `encoder`. `tile` restricts the projection to a
@@ -1113,5 +1119,19 @@ impl Renderer {
             textures: textures.into_iter().map(|(_, t)| t).collect(),
             group,
         });
+    }
+}
+
+/// Runs `record` inside a validation error scope (this thread's): what wgpu finds invalid in
+/// what it records and submits is [`RenderError::Validation`], never only a log line.
+pub(crate) fn validated<T>(
+    device: &wgpu::Device,
+    record: impl FnOnce() -> Result<T, RenderError>,
+) -> Result<T, RenderError> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let result = record();
+    match pollster::block_on(scope.pop()) {
+        Some(e) => Err(RenderError::Validation(e.to_string())),
+        None => result,
     }
 }

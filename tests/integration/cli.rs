@@ -277,7 +277,7 @@ fn diff_against_the_reference_measures_lightlabs_error() {
         "--samples",
         "2",
         "--max-rmse",
-        "12",
+        "4.5",
     ]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -295,7 +295,10 @@ fn diff_against_the_reference_measures_lightlabs_error() {
         .and_then(|r| r.split_whitespace().next())
         .and_then(|r| r.parse().ok())
         .expect("an RMSE");
-    assert!(rmse > 0.0 && rmse < 12.0, "{rmse}");
+    // Against the 2×2 reference the shipped scene measures 3.1 (its maps filtered
+    // differently); without its specular term the GPU frame moves 8.0 from it, so at least
+    // 8.0 − 3.1 = 4.9 from the reference: 4.5 holds the right frame and fails that one.
+    assert!(rmse > 0.0 && rmse < 4.5, "{rmse}");
     assert!(text.contains("without edge pixels ("), "{text}");
 }
 
@@ -394,4 +397,29 @@ fn diff_reads_both_presets_before_it_renders_either() {
             String::from_utf8_lossy(&o.stdout)
         );
     }
+}
+
+/// With Vulkan hidden, wgpu offers its GL backend (on a Mesa machine, llvmpipe through EGL),
+/// which cannot view an Rgba8Unorm texture as sRGB: every frame would be blank. `render`
+/// refuses it, says what it lacks, and writes nothing.
+#[test]
+fn without_vulkan_render_refuses_an_adapter_that_would_draw_blank_frames() {
+    let png = out("no-vulkan.png");
+    let _ = std::fs::remove_file(&png);
+    let o = Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args(["render", "learnopengl", "--size", "64x48", "-o"])
+        .arg(&png)
+        .env("VK_ICD_FILENAMES", "/nonexistent-vulkan-driver.json")
+        .env("VK_DRIVER_FILES", "/nonexistent-vulkan-driver.json")
+        .output()
+        .expect("the binary runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "rendered without Vulkan: {err}");
+    assert!(!png.exists(), "a picture was written: {err}");
+    // GL's adapter refused for what it lacks, or (no GL either) no adapter at all.
+    assert!(
+        err.contains("VIEW_FORMATS") || err.contains("no GPU adapter"),
+        "{err}"
+    );
+    eprintln!("{err}");
 }

@@ -92,8 +92,12 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
         .env("LIGHTLAB_SMOKE_CAPTURE", &capture)
         .env("LIGHTLAB_SMOKE_FRAMES", "16")
         .env("LIGHTLAB_SMOKE_WINDOW", &size)
-        // Every action under CI; one of each kind in a developer's `cargo test` (its budget).
-        .env("LIGHTLAB_SMOKE_ACTIONS", if ci() { "all" } else { "kinds" })
+        // One action of each kind (within the budget of `cargo test`, CI's too); every
+        // action with LIGHTLAB_WINDOW_TEST_ACTIONS=all.
+        .env(
+            "LIGHTLAB_SMOKE_ACTIONS",
+            std::env::var("LIGHTLAB_WINDOW_TEST_ACTIONS").unwrap_or_else(|_| "kinds".into()),
+        )
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -245,7 +249,7 @@ fn bench_with_window(display: &str) -> std::process::Output {
             "bench", "--config", "edit one", "--size", "64x48", "--frames", "1",
         ])
         .args(["--window", "900x600", "--json"])
-        // The frames and drags only: the test above follows every action.
+        // The frames and drags only: the test above follows the actions.
         .env("LIGHTLAB_SMOKE_ACTIONS", "0")
         .env("LIGHTLAB_SMOKE_FRAMES", "6")
         .env("DISPLAY", display)

@@ -180,6 +180,8 @@ impl Files {
                 self.recovery_written = false;
             }
             self.autosaved_at = steps;
+            // Nothing waits (an edit undone before it was saved): the editor may rest.
+            self.changed_at = None;
             return;
         }
         // A new edit starts the wait; the file is written once edits pause for

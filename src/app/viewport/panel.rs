@@ -15,6 +15,8 @@ use crate::app::document::LightId;
 pub struct Panel {
     /// The frame and its renderer (None when eframe runs without wgpu).
     pub frame: Option<Viewport>,
+    /// Why there is no frame, shown in its place (None: eframe runs without wgpu).
+    pub off_because: Option<String>,
     /// The A/B comparison.
     pub compare: Comparison,
     /// The gizmo drag in progress.
@@ -47,6 +49,7 @@ impl Panel {
     pub fn new(frame: Option<Viewport>) -> Self {
         Self {
             frame,
+            off_because: None,
             compare: Comparison::new(),
             drag: None,
             grab: None,
@@ -156,7 +159,7 @@ impl Panel {
             ui.painter().text(
                 rect.center(),
                 egui::Align2::CENTER_CENTER,
-                "no wgpu renderer",
+                self.off_because.as_deref().unwrap_or("no wgpu renderer"),
                 egui::FontId::proportional(18.0),
                 egui::Color32::LIGHT_RED,
             );

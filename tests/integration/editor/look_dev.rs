@@ -684,6 +684,7 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_follows_the_scene_and_vie
     let f = c.figures.as_ref().expect("figures");
     let interior = f.interior.expect("the interior figures");
     assert!(interior.pixels < f.diff.pixels, "edges are left out");
+    eprintln!("the live frame against its f64 reference: {:?}", f.diff);
     assert!(f.diff.rmse > 0.0 && f.diff.rmse < 8.0, "{:?}", f.diff);
     assert!(f.params.is_empty(), "the reference is of the live scene");
     harness.get_by_label_contains("f64 reference (2×2 rays per pixel)");

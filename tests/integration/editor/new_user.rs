@@ -157,6 +157,24 @@ fn the_last_edit_reaches_the_recovery_file_once_edits_pause() {
     assert!(text.contains("2.5"), "the one edit is in it");
 }
 
+/// An edit undone before its autosave leaves nothing waiting: the editor rests (before, the
+/// wait for an autosave that would never come asked for a frame after frame).
+#[test]
+fn an_edit_undone_before_its_autosave_lets_the_editor_rest() {
+    let data = scratch("undone-edit");
+    let Some(mut harness) = editor_with(Some(data)) else {
+        return;
+    };
+    select(&mut harness, "Point light 0");
+    super::slide(&mut harness, "Diffuse intensity", 2.5);
+    harness.state_mut().apply(Action::Undo);
+    harness.run();
+    assert!(!harness.state().is_dirty());
+    std::thread::sleep(std::time::Duration::from_millis(600));
+    // `run` fails when the editor keeps asking for frames.
+    harness.run();
+}
+
 #[test]
 fn with_the_light_range_on_refinement_finishes_and_the_editor_rests() {
     let Some(mut harness) = editor_refining(8) else {

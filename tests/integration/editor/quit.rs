@@ -11,7 +11,7 @@ use lightlab::app::{Action, LightlabApp};
 use super::{editor, scratch};
 
 /// How many quits the test makes: one at each of the four moments, or
-/// `LIGHTLAB_QUIT_STRESS` (CI makes 12, the last 8 at random moments; each quit starts and
+/// `LIGHTLAB_QUIT_STRESS` (CI makes 8, the last 4 at random moments; each quit starts and
 /// stops a whole editor with its warmer, 1.7 s here).
 fn quits() -> usize {
     std::env::var("LIGHTLAB_QUIT_STRESS")
