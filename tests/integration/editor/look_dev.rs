@@ -685,7 +685,9 @@ fn the_f64_reference_as_a_measures_lightlabs_error_and_follows_the_scene_and_vie
     let interior = f.interior.expect("the interior figures");
     assert!(interior.pixels < f.diff.pixels, "edges are left out");
     eprintln!("the live frame against its f64 reference: {:?}", f.diff);
-    assert!(f.diff.rmse > 0.0 && f.diff.rmse < 8.0, "{:?}", f.diff);
+    // The live frame measures 2.1 against its 2×2 reference; without its specular term a
+    // frame of this scene moves about 8 (`cli.rs`), so 4.5 fails it.
+    assert!(f.diff.rmse > 0.0 && f.diff.rmse < 4.5, "{:?}", f.diff);
     assert!(f.params.is_empty(), "the reference is of the live scene");
     harness.get_by_label_contains("f64 reference (2×2 rays per pixel)");
     harness.get_by_label_contains("A is the f64 reference of this scene");
