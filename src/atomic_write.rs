@@ -85,6 +85,7 @@ mod tests {
         write_atomic(&path, b"two").expect("second save");
         assert_eq!(fs::read(&path).expect("read"), b"two");
         assert_eq!(fs::read_dir(&dir).expect("list").count(), 1);
+        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -100,6 +101,7 @@ mod tests {
         assert!(err.to_string().contains("disk full"));
         assert_eq!(fs::read(&path).expect("read"), b"precious");
         assert_eq!(fs::read_dir(&dir).expect("list").count(), 1);
+        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -108,5 +110,6 @@ mod tests {
         let err = write_atomic(&dir, b"x").expect_err("a folder is refused");
         assert_eq!(err.kind(), io::ErrorKind::IsADirectory);
         assert!(dir.is_dir());
+        let _ = fs::remove_dir_all(&dir);
     }
 }

@@ -724,10 +724,6 @@ fn the_background_is_the_references_byte_even_on_a_tie() {
     }
 }
 
-/// Where the driver compiles at the first draw, a pipeline is drawn with only once the
-/// warmer drew it on its private device: until then a frame with the viewport's samples is
-/// not drawn at all (`NotReady`: the viewport keeps the frame it has), the general pipeline
-/// stands in single-sampled, then the specialised one draws, one step from it at most.
 /// A warmer whose private device cannot be made (an adapter name nothing has) says so once,
 /// counts nothing as waiting, and frames are drawn on the main device as without it.
 #[test]
@@ -778,6 +774,10 @@ fn a_warmer_without_its_device_says_so_and_frames_draw_without_it() {
     }
 }
 
+/// Where the driver compiles at the first draw, a pipeline is drawn with only once the
+/// warmer drew it on its private device: until then a frame with the viewport's samples is
+/// not drawn at all (`NotReady`: the viewport keeps the frame it has), the general pipeline
+/// stands in single-sampled, then the specialised one draws, one step from it at most.
 #[test]
 fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
     let Some(shared) = gpu() else { return };

@@ -47,6 +47,23 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
             String::from_utf8_lossy(&render.stderr).trim()
         ));
     }
+    // A gap over twice the steady one fails the test when a second start, from scratch
+    // (a new X server, Mesa's cache emptied again), shows one too: a compile on the
+    // viewport's queue freezes every start (1–6 s, 12–24× the steady gap), while a one-frame
+    // hitch of 2.1× came and went between runs. Both tables are printed.
+    let Err(first) = attempt() else { return };
+    eprintln!("the first start froze after {first}; a second start from scratch:");
+    if let Err(second) = attempt() {
+        panic!(
+            "the window froze (a gap over twice the steady one) after {second}, and after {first} in a first start"
+        );
+    }
+}
+
+/// One start of the editor under a new X server with an empty Mesa cache: its figures and
+/// capture checked (a panic), and Err(what froze, with the table) when a gap after an action
+/// was over twice the steady one.
+fn attempt() -> Result<(), String> {
     // The window's size: 1440×880, or `LIGHTLAB_WINDOW_TEST_SIZE` (e.g. 1930x800); the
     // screen a little larger.
     let size = std::env::var("LIGHTLAB_WINDOW_TEST_SIZE").unwrap_or_else(|_| "1440x880".into());
@@ -69,7 +86,8 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
         .stderr(Stdio::null())
         .spawn();
     let Ok(xvfb) = xvfb else {
-        return skip("Xvfb is not installed (apt-get install xvfb)");
+        skip("Xvfb is not installed (apt-get install xvfb)");
+        return Ok(());
     };
     let mut xvfb = Stopped(xvfb);
     let mut display = String::new();
@@ -135,12 +153,13 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
     check_smoke_figures(json);
     assert_lit_wood(&capture);
     let frames = frames.unwrap_or_else(|e| panic!("the X server's frames: {e}"));
-    check_no_freeze(&out, &frames);
+    check_no_freeze(&out, &frames)?;
     // `bench --window` runs the same smoke mode and reports its figures: a second start of
     // the editor, under CI only (a developer's `cargo test` keeps its budget).
     if ci() {
         check_window_figures(&bench_with_window(&display));
     }
+    Ok(())
 }
 
 /// No action's frames, as the X server got them, are further apart than twice the steady
@@ -149,7 +168,7 @@ fn the_editor_window_shows_the_lit_containers_and_never_freezes() {
 /// action left (a preset, the light range's read-back) and the median of the last third of
 /// the action's own frames (the 128-lamp preset's frames cost three of the classic scene's,
 /// a scene with a spotlight more costs more: those are its frames, not a freeze).
-fn check_no_freeze(out: &str, frames: &[f64]) {
+fn check_no_freeze(out: &str, frames: &[f64]) -> Result<(), String> {
     let stamps = |prefix: &str| -> Vec<(String, f64, f64)> {
         out.lines()
             .filter_map(|l| l.strip_prefix(prefix))
@@ -200,10 +219,11 @@ fn check_no_freeze(out: &str, frames: &[f64]) {
         }
     }
     eprintln!("{table}");
-    assert!(
-        frozen.is_empty(),
-        "the window froze (a gap over twice the steady one) after: {frozen:?}\n{table}"
-    );
+    if frozen.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{frozen:?}\n{table}"))
+    }
 }
 
 /// Every figure of the smoke run's JSON is there and positive.
