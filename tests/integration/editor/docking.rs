@@ -57,11 +57,10 @@ fn tools_open_as_tabs_below_the_viewport_and_close_with_their_tab() {
     assert_eq!(viewport_rect(&harness), full);
 }
 
-/// Split mode: pressing on the split line (not its handle) and moving 160 points moves it
-/// 160 points, and the view stays, in orbit mode where a left-drag elsewhere orbits.
-#[test]
-fn the_split_line_follows_a_160_point_drag() {
-    let Some(mut harness) = editor() else { return };
+/// An editor in orbit mode (a left-drag elsewhere orbits) holding its frame as A, shown
+/// split, as a user gets there: Compare…, then Hold as A.
+fn split_in_orbit() -> Option<Harness<'static, LightlabApp>> {
+    let mut harness = editor()?;
     harness
         .state_mut()
         .apply(Action::SetCameraMode(CameraMode::Orbit));
@@ -69,6 +68,16 @@ fn the_split_line_follows_a_160_point_drag() {
     harness.run();
     harness.get_by_label("Hold as A").click();
     harness.run();
+    Some(harness)
+}
+
+/// Split mode: pressing on the split line (not its handle) and moving 160 points moves it
+/// 160 points, and the view stays, in orbit mode where a left-drag elsewhere orbits.
+#[test]
+fn the_split_line_follows_a_160_point_drag() {
+    let Some(mut harness) = split_in_orbit() else {
+        return;
+    };
     let rect = viewport_rect(&harness);
     let camera = harness.state().render_scene().camera;
     let x =
@@ -126,14 +135,9 @@ fn the_split_line_follows_a_160_point_drag() {
 /// press on the line lower down never orbits the camera.
 #[test]
 fn the_split_handle_over_a_lights_icon_moves_the_line_not_the_light() {
-    let Some(mut harness) = editor() else { return };
-    harness
-        .state_mut()
-        .apply(Action::SetCameraMode(CameraMode::Orbit));
-    harness.get_by_label("Compare…").click();
-    harness.run();
-    harness.get_by_label("Hold as A").click();
-    harness.run();
+    let Some(mut harness) = split_in_orbit() else {
+        return;
+    };
     let rect = viewport_rect(&harness);
     let handle = harness.get_by_label("A | B split").rect();
     let lights = harness.state().scene().point_lights.clone();
