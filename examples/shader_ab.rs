@@ -5,8 +5,8 @@
 
 use std::path::PathBuf;
 
-use lightlab::render::bench::{BenchConfig, run, with_point_lights};
-use lightlab::render::headless::Gpu;
+use lightlab::render::device::gpu::Gpu;
+use lightlab::render::tools::bench::{BenchConfig, run, with_point_lights};
 use lightlab::render::{RenderTarget, ShaderMode, TargetKind};
 use lightlab::scene::preset;
 

@@ -16,7 +16,7 @@ use glam::DVec3;
 use crate::exr::Precision;
 use crate::reference::{ReferenceFrame, tonemap};
 use crate::render::Renderer;
-use crate::render::headless::{render_image, render_linear_in_tiles, tile_side};
+use crate::render::tools::headless::{render_image, render_linear_in_tiles, tile_side};
 use crate::scene::Scene;
 
 /// What a picture file holds.
@@ -149,7 +149,7 @@ pub fn refinement_grid(samples: u32) -> u32 {
     n
 }
 
-/// Renders `samples` refinement frames of `scene` (see `render::refine`; 1 to 64) at `size`
+/// Renders `samples` refinement frames of `scene` (see `render::passes::accumulate`; 1 to 64) at `size`
 /// in one target and saves their mean at `path` as `kind`.
 pub fn save_refined(
     renderer: &mut Renderer,

@@ -161,7 +161,7 @@ pub fn save(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::target::half_to_f32;
+    use crate::render::device::target::half_to_f32;
 
     #[test]
     fn halves_round_to_nearest_even_and_round_trip() {

@@ -2,7 +2,7 @@
 //! units (degrees, unnormalised directions, flashlights on the camera) to shader values, in
 //! f64.
 //!
-//! The GPU's `render::gpu_types::to_gpu` and the f64 reference (`reference::shading`) both
+//! The GPU's `render::shaders::gpu_types::to_gpu` and the f64 reference (`reference::shading`) both
 //! start from [`Lights::prepare`] and [`specular_params`], so the two renderers shade the same
 //! inputs and the reference measures only what happens after this step. Beside
 //! [`crate::attenuation`] and [`crate::guards`], it belongs to neither renderer.

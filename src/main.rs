@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use lightlab::export::PictureKind;
-use lightlab::render::headless::{Gpu, describe};
+use lightlab::render::device::gpu::{Gpu, describe};
 use lightlab::scene::{EXPOSURE_EV, Scene, ViewTransform, preset};
 
 #[derive(Parser)]
@@ -403,7 +403,7 @@ fn render(job: &PictureJob, refine: u32, msaa: Option<u32>, adapter: Option<&str
         );
     }
     let tiles = {
-        let side = lightlab::render::headless::tile_side(&gpu.device);
+        let side = lightlab::render::tools::headless::tile_side(&gpu.device);
         u64::from(width.div_ceil(side) * height.div_ceil(side))
     };
     let bar = indicatif::ProgressBar::new(tiles);
@@ -433,7 +433,7 @@ fn render(job: &PictureJob, refine: u32, msaa: Option<u32>, adapter: Option<&str
     let samples = if kind == PictureKind::Png8 && !scene.render.output.is_linear() {
         samples
     } else {
-        lightlab::render::target::half_samples(samples)
+        lightlab::render::device::target::half_samples(samples)
     };
     println!(
         "{}: {width}×{height}, MSAA {samples}, {}, {}, {:.2} s on {}",
@@ -496,11 +496,12 @@ fn diff_side(
     arg: &str,
     (scene, dir): &(Scene, Option<PathBuf>),
     size: (u32, u32),
-) -> Result<lightlab::render::headless::TimedFrame> {
+) -> Result<lightlab::render::tools::headless::TimedFrame> {
     let mut renderer = gpu.renderer();
     renderer.set_asset_dir(dir.clone());
     let samples = renderer.supported_samples(scene.render.msaa);
-    let frame = lightlab::render::headless::timed_frame(&mut renderer, scene, size, samples, 5)?;
+    let frame =
+        lightlab::render::tools::headless::timed_frame(&mut renderer, scene, size, samples, 5)?;
     for problem in renderer.take_texture_problems() {
         eprintln!("warning: {problem}");
     }
@@ -645,8 +646,8 @@ fn linear_side(
     let mut renderer = gpu.renderer();
     renderer.set_asset_dir(dir.clone());
     let samples = renderer.supported_samples(scene.render.msaa);
-    let side = lightlab::render::headless::tile_side(&gpu.device);
-    Ok(lightlab::render::headless::render_linear_in_tiles(
+    let side = lightlab::render::tools::headless::tile_side(&gpu.device);
+    Ok(lightlab::render::tools::headless::render_linear_in_tiles(
         &mut renderer,
         scene,
         size,
@@ -813,7 +814,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
         "device start-up: {:.1} ms",
         gpu.startup.as_secs_f64() * 1e3
     ));
-    let configs: Vec<_> = lightlab::render::bench::standard_configs(&scene, size)
+    let configs: Vec<_> = lightlab::render::tools::bench::standard_configs(&scene, size)
         .into_iter()
         .filter(|c| {
             wanted.is_empty()
@@ -826,7 +827,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
         bail!(
             "no configuration matches {}; the labels are: {}",
             wanted.join(", "),
-            lightlab::render::bench::standard_configs(&scene, size)
+            lightlab::render::tools::bench::standard_configs(&scene, size)
                 .iter()
                 .map(|c| c.label.clone())
                 .collect::<Vec<_>>()
@@ -840,7 +841,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
         );
     }
     for config in &configs {
-        let r = lightlab::render::bench::run(&mut renderer, config, 5, frames)?;
+        let r = lightlab::render::tools::bench::run(&mut renderer, config, 5, frames)?;
         if json {
             println!(
                 "{}",
@@ -852,7 +853,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
                     "timing": timing,
                     "median_ms": r.median(),
                     "p90_ms": r.p90(),
-                    "prepare_ms": lightlab::render::bench::quantile(&r.prepare_ms, 0.5),
+                    "prepare_ms": lightlab::render::tools::bench::quantile(&r.prepare_ms, 0.5),
                     "pipeline_build_ms": r.pipeline_build_ms,
                 })
             );
@@ -866,7 +867,7 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
             r.median(),
             r.p90(),
             1000.0 / r.median(),
-            lightlab::render::bench::quantile(&r.prepare_ms, 0.5),
+            lightlab::render::tools::bench::quantile(&r.prepare_ms, 0.5),
             r.pipeline_build_ms,
         );
     }

@@ -51,11 +51,11 @@ pub struct AppOptions {
     pub data_dir: Option<PathBuf>,
     /// Native file dialogs (true), the path field (false), or decide by the desktop (None).
     pub native_dialogs: Option<bool>,
-    /// Draw every pipeline first on a private device (true; see `render::warm`), never
+    /// Draw every pipeline first on a private device (true; see `render::device::warmer`), never
     /// (false), or where the adapter is a CPU device (None).
     pub warm_pipelines: Option<bool>,
     /// Refine the idle viewport with this many jittered frames (None: 64, see
-    /// `render::refine`; 0: never).
+    /// `render::passes::accumulate`; 0: never).
     pub refine_samples: Option<u32>,
 }
 
@@ -104,7 +104,7 @@ pub fn run() -> eframe::Result<()> {
 }
 
 /// eframe's wgpu setup, asking for timestamp queries where the adapter has them (the
-/// viewport times its frames with them; see `render::frame_timer`).
+/// viewport times its frames with them; see `render::tools::frame_timer`).
 fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
     use eframe::egui_wgpu::{WgpuConfiguration, WgpuSetup, WgpuSetupCreateNew, wgpu};
     let mut setup = WgpuSetupCreateNew::without_display_handle();
@@ -159,8 +159,8 @@ impl LightlabApp {
         let blind = cc
             .wgpu_render_state
             .as_ref()
-            .filter(|rs| !crate::render::headless::views_formats(&rs.adapter))
-            .map(|rs| crate::render::headless::describe(&rs.adapter.get_info()));
+            .filter(|rs| !crate::render::device::gpu::views_formats(&rs.adapter))
+            .map(|rs| crate::render::device::gpu::describe(&rs.adapter.get_info()));
         let frame = cc
             .wgpu_render_state
             .as_ref()
@@ -169,8 +169,14 @@ impl LightlabApp {
                 let mut v = Viewport::new(rs, &cc.egui_ctx, options.warm_pipelines);
                 v.refine_samples = options
                     .refine_samples
-                    .unwrap_or(crate::render::refine::GRID * crate::render::refine::GRID)
-                    .min(crate::render::refine::GRID * crate::render::refine::GRID);
+                    .unwrap_or(
+                        crate::render::passes::accumulate::GRID
+                            * crate::render::passes::accumulate::GRID,
+                    )
+                    .min(
+                        crate::render::passes::accumulate::GRID
+                            * crate::render::passes::accumulate::GRID,
+                    );
                 v
             });
         let mut app = Self::assemble(Editor::restored(session), frame, files);

@@ -3,7 +3,7 @@
 //!
 //! [`run`] renders a converged reference (n×n supersampled, checked against 2n×2n), then
 //! for each configuration (MSAA counts, supersampling, shader variants, output encodings)
-//! times frames ([`crate::render::bench::GpuTimer`]) and measures the last frame's error over
+//! times frames ([`crate::render::tools::bench::GpuTimer`]) and measures the last frame's error over
 //! all pixels and over edge pixels ([`crate::reference::compare`]). [`precision`] separately
 //! measures the shading arithmetic alone. [`write`] produces `report.md`, `report.json` and
 //! `report.png` (error against time, Pareto front drawn, [`chart`]).
@@ -19,8 +19,8 @@ use serde::Serialize;
 
 use crate::reference::compare::{ErrorStats, Region, compare_rgba8, expected_8bit, stats_of};
 use crate::reference::{self, FrameOptions, ReferenceFrame};
-use crate::render::bench::{GpuTimer, quantile, wait_ms};
-use crate::render::supersample::Downsampler;
+use crate::render::passes::downsample::Downsampler;
+use crate::render::tools::bench::{GpuTimer, quantile, wait_ms};
 use crate::render::{RenderError, RenderTarget, Renderer, ShaderMode, TargetKind, wgpu};
 use crate::scene::{OutputEncoding, Scene, ViewTransform};
 
@@ -651,7 +651,7 @@ fn measure_refined(
     let device = renderer.device().clone();
     let queue = renderer.queue().clone();
     let target = RenderTarget::new(&device, w, h, 1, TargetKind::Display);
-    let grid = crate::render::refine::GRID;
+    let grid = crate::render::passes::accumulate::GRID;
     let mut wall = Vec::new();
     for run in 0..4 {
         let start = Instant::now();

@@ -14,7 +14,7 @@ use super::{ReportError, ReportOptions};
 use crate::lights::Lights;
 use crate::reference::compare::stats_of;
 use crate::reference::shading::{Fragment, shade};
-use crate::render::shader::Probe;
+use crate::render::shaders::compose::Probe;
 use crate::render::{RenderTarget, Renderer, TargetKind};
 use crate::scene::Scene;
 use crate::scene::extremes::extreme_cases;

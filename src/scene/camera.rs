@@ -146,7 +146,7 @@ impl Camera {
     /// the near plane maps to 1 and the far plane to 0 (the renderer clears depth to 0 and
     /// keeps the greater). With a float depth buffer this spreads precision evenly over
     /// distance, so no near/far ratio the user picks makes surfaces fight. Keep in sync with
-    /// `render::gpu_types::clip_from_rel`.
+    /// `render::shaders::gpu_types::clip_from_rel`.
     #[must_use]
     pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
         // perspective_rh with near and far swapped is exactly the reversed projection.

@@ -3,9 +3,13 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+/// The binary run with `args`. On lavapipe its shaders compile without LLVM's optimisation
+/// passes (`GALLIVM_PERF=nopt`: half the compile time, the same IEEE arithmetic, slower
+/// frames): these tests check what the commands write, not how fast they draw.
 fn lightlab(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_lightlab"))
         .args(args)
+        .env("GALLIVM_PERF", "nopt")
         .output()
         .expect("the binary runs")
 }

@@ -11,7 +11,8 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use lightlab::reference::compare::{Region, compare_rgba8, diff_image};
 use lightlab::reference::{self, FrameOptions, ReferenceFrame};
-use lightlab::render::headless::{Gpu, render_image};
+use lightlab::render::device::gpu::Gpu;
+use lightlab::render::tools::headless::render_image;
 use lightlab::render::{RenderTarget, Renderer, TargetKind};
 use lightlab::scene::Scene;
 
@@ -29,7 +30,7 @@ pub fn gpu() -> Option<MutexGuard<'static, Shared>> {
         Ok(gpu) => {
             eprintln!(
                 "GPU tests on {}",
-                lightlab::render::headless::describe(&gpu.info)
+                lightlab::render::device::gpu::describe(&gpu.info)
             );
             let renderer = gpu.renderer();
             Some(Mutex::new(Shared { gpu, renderer }))

@@ -17,8 +17,10 @@ fn dir() -> PathBuf {
 }
 
 fn lightlab(args: &[&str]) {
+    // Compiled without LLVM's optimisation passes on lavapipe (see `cli.rs`).
     let o = Command::new(env!("CARGO_BIN_EXE_lightlab"))
         .args(args)
+        .env("GALLIVM_PERF", "nopt")
         .output()
         .expect("the binary runs");
     assert!(

@@ -10,7 +10,8 @@ use std::time::Instant;
 
 use lightlab::check::check_preset;
 use lightlab::reference::compare::{Region, compare_rgba8};
-use lightlab::render::headless::{Gpu, render_image};
+use lightlab::render::device::gpu::Gpu;
+use lightlab::render::tools::headless::render_image;
 use lightlab::scene::preset::{self, PresetError};
 use lightlab::scene::{MAX_POINT_LIGHTS, Map, PointLight, Scene};
 use lightlab::texels::{self, header_only_png, sample_images};
@@ -263,7 +264,7 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     let before = target
         .read_rgba8(shared.renderer.device(), shared.renderer.queue())
         .expect("reads");
-    let broken = lightlab::render::shader::LIGHTING_WGSL
+    let broken = lightlab::render::shaders::compose::LIGHTING_WGSL
         .replace("fn safe_normalize", "fn safe_normalise_typo");
     let err = shared
         .renderer
@@ -272,7 +273,7 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     assert!(err.to_string().contains("shader"), "{err}");
     let unterminated = format!(
         "{}\n//#if NEVER_CLOSED\n",
-        lightlab::render::shader::LIGHTING_WGSL
+        lightlab::render::shaders::compose::LIGHTING_WGSL
     );
     assert!(
         shared
@@ -289,7 +290,7 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
         .expect("reads");
     assert_eq!(before, after, "the last good shader drew the same frame");
     // A working edit is taken: a shader that shows only normals' colour everywhere.
-    let tinted = lightlab::render::shader::LIGHTING_WGSL
+    let tinted = lightlab::render::shaders::compose::LIGHTING_WGSL
         .replace("return {{OUTPUT}};", "return vec4f(1.0, 0.0, 1.0, 1.0);");
     shared
         .renderer
@@ -303,7 +304,7 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     shared
         .renderer
         .set_lighting_template(
-            lightlab::render::shader::LIGHTING_WGSL.to_owned(),
+            lightlab::render::shaders::compose::LIGHTING_WGSL.to_owned(),
             &scene,
             &target,
         )
@@ -312,7 +313,7 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
 
 #[test]
 fn the_most_point_lights_render_and_one_more_is_refused() {
-    let mut scene = lightlab::render::bench::with_point_lights(
+    let mut scene = lightlab::render::tools::bench::with_point_lights(
         &lightlab::scene::preset::default_scene(),
         MAX_POINT_LIGHTS,
     );

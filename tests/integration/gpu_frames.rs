@@ -10,7 +10,7 @@ use common::{
 };
 use lightlab::reference::compare::{Region, compare_f32};
 use lightlab::render::ShaderMode;
-use lightlab::render::headless::render_image_in_tiles;
+use lightlab::render::tools::headless::render_image_in_tiles;
 use lightlab::scene::extremes::extreme_cases;
 use lightlab::scene::preset::{BUILTIN_PRESETS, default_scene};
 use lightlab::scene::{DebugView, Map, OutputEncoding, Scene, ShadingModel, SpecularGate};
@@ -733,9 +733,7 @@ fn a_warmer_without_its_device_says_so_and_frames_draw_without_it() {
     let mut renderer = shared.gpu.renderer();
     drop(shared);
     renderer.build_in_background(None);
-    renderer
-        .resources()
-        .warm_on("no adapter is called this", None);
+    renderer.warm_on("no adapter is called this", None);
     let start = std::time::Instant::now();
     let problem = loop {
         if let Some(p) = renderer.resources().take_warmer_problem() {
@@ -788,7 +786,7 @@ fn a_pipeline_the_warmer_made_ready_is_swapped_in_within_a_step() {
     let mut renderer = shared.gpu.renderer();
     drop(shared);
     renderer.build_in_background(None);
-    renderer.resources().warm_on(&adapter, None);
+    renderer.warm_on(&adapter, None);
     let wait = |r: &mut lightlab::render::Renderer| {
         let start = std::time::Instant::now();
         while !r.background_idle() {
@@ -882,7 +880,7 @@ fn a_map_loaded_for_the_other_output_is_cached_and_reports_nothing_twice() {
     let Some(shared) = gpu() else { return };
     let (device, queue) = (shared.gpu.device.clone(), shared.gpu.queue.clone());
     drop(shared);
-    let mut cache = lightlab::render::texture::TextureCache::default();
+    let mut cache = lightlab::render::device::texture::TextureCache::default();
     let missing = Map::File("no-such-map.png".into());
     let builtin = default_scene().material.diffuse_map;
     for map in [&missing, &builtin] {

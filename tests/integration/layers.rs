@@ -1,29 +1,58 @@
-//! The editor's layers, read from its source: every file of `src/app/` uses only its own
-//! layer and those below it (document < action < viewport < files < ui < `app/mod.rs`), no
-//! files of `src/app/` import each other in a loop, and the two lowest layers know no egui.
+//! The layers of the editor and of the renderer, read from their source. Every file of
+//! `src/app/` uses only its own layer and those below it (document < action < viewport <
+//! files < ui < `app/mod.rs`), and the two lowest know no egui; every file of `src/render/`
+//! uses only its own room and those below it (error < visibility < shaders < device < passes
+//! < frame < tools < `render/mod.rs`). In neither do files import each other in a loop.
 //!
-//! A file's imports are the paths it names outside comments: `crate::app::…`, `super::…`,
-//! `self::…` and its own submodules, each resolved to the file that defines what the path
-//! reaches (a module's file, or the file of the module an item is taken from).
+//! A file's imports are the paths it names outside comments: `crate::app::…` (or
+//! `crate::render::…`), `super::…`, `self::…` and its own submodules, each resolved to the
+//! file that defines what the path reaches (a module's file, or the file of the module an
+//! item is taken from).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// The layers from the bottom up; `app/mod.rs` wires them all.
-const LAYERS: [&str; 5] = ["document", "action", "viewport", "files", "ui"];
+/// A part of the crate read here: its module below `crate` and its layers from the bottom up
+/// (its `mod.rs` wires them all, above every one).
+struct Part {
+    name: &'static str,
+    layers: &'static [&'static str],
+}
 
-/// A module path below `app` ("viewport::gizmo"; "" is `app` itself) and its file.
-fn modules() -> BTreeMap<String, PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/app");
+/// The editor.
+const APP: Part = Part {
+    name: "app",
+    layers: &["document", "action", "viewport", "files", "ui"],
+};
+
+/// The renderer's rooms.
+const RENDER: Part = Part {
+    name: "render",
+    layers: &[
+        "error",
+        "visibility",
+        "shaders",
+        "device",
+        "passes",
+        "frame",
+        "tools",
+    ],
+};
+
+/// A module path below the part ("viewport::gizmo"; "" is the part itself) and its file.
+fn modules(part: &Part) -> BTreeMap<String, PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("src")
+        .join(part.name);
     let mut out = BTreeMap::new();
     let mut stack = vec![root.clone()];
     while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).expect("src/app") {
+        for entry in std::fs::read_dir(&dir).expect("a folder of src") {
             let path = entry.expect("entry").path();
             if path.is_dir() {
                 stack.push(path);
             } else if path.extension().is_some_and(|e| e == "rs") {
-                let rel = path.strip_prefix(&root).expect("below src/app");
+                let rel = path.strip_prefix(&root).expect("below the part's folder");
                 let mut parts: Vec<String> = rel
                     .iter()
                     .map(|p| p.to_string_lossy().trim_end_matches(".rs").to_owned())
@@ -71,16 +100,16 @@ fn code(text: &str) -> String {
     out
 }
 
-/// The paths a file names, each as segments from `app` ("viewport", "gizmo", "Drag"), with
-/// `use` groups (`{a, b::c}`) expanded one level.
-fn paths(module: &str, text: &str, children: &BTreeSet<String>) -> Vec<Vec<String>> {
+/// The paths a file of `part` names, each as segments from the part ("viewport", "gizmo",
+/// "Drag"), with `use` groups (`{a, b::c}`) expanded one level.
+fn paths(part: &str, module: &str, text: &str, children: &BTreeSet<String>) -> Vec<Vec<String>> {
     let here: Vec<String> = module
         .split("::")
         .filter(|s| !s.is_empty())
         .map(str::to_owned)
         .collect();
     // A mod.rs file is its folder's module, so `super` from it is the folder's parent; an
-    // inline `mod` is not followed (name its paths from `crate::app` instead).
+    // inline `mod` is not followed (name its paths from the part's root instead).
     let text = code(text);
     let mut out = Vec::new();
     let bytes: Vec<char> = text.chars().collect();
@@ -102,7 +131,8 @@ fn paths(module: &str, text: &str, children: &BTreeSet<String>) -> Vec<Vec<Strin
         let prefix_colons = i >= 2 && bytes[i - 1] == ':' && bytes[i - 2] == ':';
         let rooted = ["crate", "super", "self"].contains(&first.as_str())
             || (!prefix_colons && children.contains(&first));
-        if !rooted || bytes.get(j) != Some(&':') {
+        // A path goes on with `::` (a field `name: Type` named like a module is not one).
+        if !rooted || bytes.get(j) != Some(&':') || bytes.get(j + 1) != Some(&':') {
             i = j.max(i + 1);
             continue;
         }
@@ -143,7 +173,7 @@ fn paths(module: &str, text: &str, children: &BTreeSet<String>) -> Vec<Vec<Strin
         match rest.peek().map(|s| s.as_str()) {
             Some("crate") => {
                 rest.next();
-                if rest.next().map(String::as_str) != Some("app") {
+                if rest.next().map(String::as_str) != Some(part) {
                     continue;
                 }
             }
@@ -186,18 +216,18 @@ fn target(path: &[String], modules: &BTreeMap<String, PathBuf>) -> Option<String
         .find(|m| modules.contains_key(m))
 }
 
-/// The layer of a module: its place in [`LAYERS`], or past them for `app/mod.rs`.
-fn layer(module: &str) -> usize {
+/// The layer of a module: its place in the part's layers, or past them for its `mod.rs`.
+fn layer(part: &Part, module: &str) -> usize {
     let top = module.split("::").next().unwrap_or_default();
-    LAYERS
+    part.layers
         .iter()
         .position(|l| *l == top)
-        .unwrap_or(LAYERS.len())
+        .unwrap_or(part.layers.len())
 }
 
-/// Every import between files of `src/app/`: (from, to).
-fn imports() -> BTreeSet<(String, String)> {
-    let modules = modules();
+/// Every import between files of the part: (from, to).
+fn imports(part: &Part) -> BTreeSet<(String, String)> {
+    let modules = modules(part);
     let mut edges = BTreeSet::new();
     for (module, file) in &modules {
         let text = std::fs::read_to_string(file).expect("source");
@@ -213,7 +243,7 @@ fn imports() -> BTreeSet<(String, String)> {
             .filter(|m| !m.is_empty() && !m.contains("::"))
             .map(str::to_owned)
             .collect();
-        for p in paths(module, &text, &children) {
+        for p in paths(part.name, module, &text, &children) {
             if let Some(t) = target(&p, &modules)
                 && &t != module
             {
@@ -224,22 +254,32 @@ fn imports() -> BTreeSet<(String, String)> {
     edges
 }
 
+/// The imports of `part` from a lower layer up (after checking the reader found at least
+/// `at_least` imports).
+fn upward(part: &Part, at_least: usize) -> Vec<(String, String)> {
+    let edges = imports(part);
+    assert!(
+        edges.len() >= at_least,
+        "the reader found only {} imports in src/{}: {edges:?}",
+        edges.len(),
+        part.name
+    );
+    edges
+        .into_iter()
+        .filter(|(from, to)| layer(part, to) > layer(part, from))
+        .collect()
+}
+
 #[test]
 fn no_layer_uses_one_above_it() {
-    let edges = imports();
-    assert!(
-        edges.len() > 40,
-        "the reader found only {} imports: {edges:?}",
-        edges.len()
-    );
-    let upward: Vec<_> = edges
-        .iter()
-        .filter(|(from, to)| layer(to) > layer(from))
-        .collect();
-    assert!(
-        upward.is_empty(),
-        "imports from a lower layer up: {upward:#?}"
-    );
+    let up = upward(&APP, 40);
+    assert!(up.is_empty(), "imports from a lower layer up: {up:#?}");
+}
+
+#[test]
+fn no_room_of_the_renderer_uses_one_above_it() {
+    let up = upward(&RENDER, 60);
+    assert!(up.is_empty(), "imports from a lower room up: {up:#?}");
 }
 
 /// Depth-first search from `n`; a back edge closes a loop.
@@ -266,9 +306,9 @@ fn visit<'a>(
     state.insert(n, 2);
 }
 
-#[test]
-fn no_files_of_the_editor_import_each_other_in_a_loop() {
-    let edges = imports();
+/// The loops among the files of `part`.
+fn loops(part: &Part) -> Vec<Vec<String>> {
+    let edges = imports(part);
     let mut graph: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
     for (a, b) in &edges {
         graph.entry(a).or_default().push(b);
@@ -280,13 +320,25 @@ fn no_files_of_the_editor_import_each_other_in_a_loop() {
             visit(n, &graph, &mut state, &mut Vec::new(), &mut loops);
         }
     }
+    loops
+}
+
+#[test]
+fn no_files_of_the_editor_import_each_other_in_a_loop() {
+    let loops = loops(&APP);
     assert!(loops.is_empty(), "import loops in src/app: {loops:#?}");
 }
 
 #[test]
+fn no_files_of_the_renderer_import_each_other_in_a_loop() {
+    let loops = loops(&RENDER);
+    assert!(loops.is_empty(), "import loops in src/render: {loops:#?}");
+}
+
+#[test]
 fn the_document_and_action_layers_know_no_egui() {
-    for (module, file) in modules() {
-        if layer(&module) < 2 {
+    for (module, file) in modules(&APP) {
+        if layer(&APP, &module) < 2 {
             let text = code(&std::fs::read_to_string(&file).expect("source"));
             assert!(
                 !text.contains("egui"),
@@ -299,17 +351,19 @@ fn the_document_and_action_layers_know_no_egui() {
 
 #[test]
 fn the_reader_resolves_what_a_file_names() {
-    let children = BTreeSet::from(["gizmo".to_owned()]);
+    let children = BTreeSet::from(["gizmo".to_owned(), "grid".to_owned()]);
     let got = paths(
+        "app",
         "viewport::panel",
         "use super::{camera_control, gizmo::Drag};\nuse crate::app::action::{Action, Editor};\n\
-         // use crate::app::ui::Ui;\nlet s = \"crate::app::files\";",
+         // use crate::app::ui::Ui;\nlet s = \"crate::app::files\";\nstruct S { grid: u8 }",
         &children,
     );
     let modules: BTreeMap<String, PathBuf> = [
         "viewport",
         "viewport::camera_control",
         "viewport::gizmo",
+        "viewport::grid",
         "action",
         "ui",
         "files",

@@ -15,7 +15,7 @@ fn quick_report_has_its_invariants() {
         size: (160, 96),
         quick: true,
     };
-    let adapter = lightlab::render::headless::describe(&shared.gpu.info);
+    let adapter = lightlab::render::device::gpu::describe(&shared.gpu.info);
     let report = run(
         &mut shared.renderer,
         &adapter,

@@ -2,7 +2,7 @@
 //! specialisation key parses and validates, and specialised modules leave out what a scene
 //! does not use.
 
-use lightlab::render::shader::{
+use lightlab::render::shaders::compose::{
     EmissionKind, MapKind, Probe, ShaderKey, ShaderMode, light_cube_source, lighting_source,
 };
 use lightlab::scene::{
@@ -109,11 +109,11 @@ fn every_specialisation_validates() {
 #[test]
 fn the_light_cube_downsample_output_and_accumulate_shaders_validate() {
     validate(&light_cube_source()).unwrap_or_else(|e| panic!("{e}"));
-    validate(lightlab::render::supersample::DOWNSAMPLE_WGSL).unwrap_or_else(|e| panic!("{e}"));
-    validate(lightlab::render::refine::ACCUMULATE_WGSL).unwrap_or_else(|e| panic!("{e}"));
+    validate(lightlab::render::shaders::DOWNSAMPLE_WGSL).unwrap_or_else(|e| panic!("{e}"));
+    validate(lightlab::render::shaders::ACCUMULATE_WGSL).unwrap_or_else(|e| panic!("{e}"));
     // One module for the seven transforms: each is a branch on the `TRANSFORM` override,
     // so validating the module validates every transform's code.
-    let output = lightlab::render::output::output_wgsl();
+    let output = lightlab::render::shaders::output_wgsl();
     assert!(!output.contains("{{"), "unfilled constants in output.wgsl");
     let module = validate(&output).unwrap_or_else(|e| panic!("{e}"));
     assert!(

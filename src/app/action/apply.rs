@@ -464,7 +464,7 @@ impl Editor {
         let ours = self
             .doc
             .path()
-            .is_some_and(|p| crate::render::texture::same_file(p, &path));
+            .is_some_and(|p| crate::render::device::texture::same_file(p, &path));
         if !ours || &scene == self.doc.saved() || self.prompts.answered.as_ref() == Some(&scene) {
             return;
         }

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use super::watch::Watch;
 use crate::app::action::{Action, Changed, Editor, Kind};
 use crate::app::viewport::Viewport;
-use crate::render::shader::SourceFile;
+use crate::render::shaders::compose::SourceFile;
 use crate::scene::{Map, MapSlot, preset};
 
 /// The state of the loop.
@@ -185,7 +185,7 @@ impl Live {
                 let ours = editor
                     .document()
                     .path()
-                    .is_some_and(|p| crate::render::texture::same_file(p, &change.path));
+                    .is_some_and(|p| crate::render::device::texture::same_file(p, &change.path));
                 ours.then(|| read_preset(editor, &change.path, Some(change.since)))
                     .flatten()
             }
@@ -212,7 +212,7 @@ impl Live {
 
     /// Reloads the shader files from `dir`: `lighting.wgsl`, and `globals.wgsl` and
     /// `light_cube.wgsl` where they are there (else the ones in use stay). Every shader a
-    /// scene can need must compile (see `render::shader::coverage_keys`); a broken file keeps
+    /// scene can need must compile (see `render::shaders::compose::coverage_keys`); a broken file keeps
     /// the last good shaders, and the error, naming the file, line and column, is shown (and
     /// stays as a banner over the viewport until good shaders replace it). Returns whether
     /// the shaders were replaced.

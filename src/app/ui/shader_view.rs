@@ -7,7 +7,7 @@
 //! general shader's. It follows every edit; composing is cached by (key, template), so an
 //! idle editor does no work here.
 
-use crate::render::shader::{
+use crate::render::shaders::compose::{
     self, Composed, EmissionKind, MapKind, ShaderKey, ShaderMode, ShaderSources, TemplateError,
 };
 
@@ -189,7 +189,7 @@ fn code_ui(ui: &mut egui::Ui, s: &Shown, mode: ShaderMode, wrap: bool) {
                     let why = seg
                         .condition
                         .as_deref()
-                        .map_or_else(String::new, shader::reason);
+                        .map_or_else(String::new, compose::reason);
                     let last = seg.first_line + seg.lines - 1;
                     let title = if seg.lines == 1 {
                         format!("… 1 line left out (lighting.wgsl {last}): {why}")

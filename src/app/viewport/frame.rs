@@ -20,8 +20,9 @@ use std::time::{Duration, Instant};
 use eframe::egui_wgpu::{self, wgpu};
 
 use super::composite::{Compositor, ShowFrame};
-use crate::render::frame_timer::{FrameTime, FrameTimer};
-use crate::render::headless::{Gpu, render_image, sample_counts};
+use crate::render::device::gpu::{Gpu, sample_counts};
+use crate::render::tools::frame_timer::{FrameTime, FrameTimer};
+use crate::render::tools::headless::render_image;
 use crate::render::{RenderError, RenderTarget, Renderer, Resources, TargetKind};
 use crate::scene::Scene;
 
@@ -187,7 +188,7 @@ pub struct Viewport {
     last_drawn: DrawnWith,
     /// The pipelines the frame on screen waits for (drawn with a stand-in until they are
     /// ready).
-    waiting_for: Vec<crate::render::warm::WarmKey>,
+    waiting_for: Vec<crate::render::device::warmer::WarmKey>,
     /// Their first draw on this device was this frame's: the full frame is the next one's.
     full_next: bool,
     /// The general pipelines drawn once while idle (see `Renderer::prime_general`).
@@ -228,8 +229,8 @@ pub struct Viewport {
     fallback: Option<Fallback>,
     /// Measuring each new frame's light (the float frame read back): switched from View →
     /// Light range before each paint.
-    pub light: crate::render::light_range::Measuring,
-    /// How many jittered frames refine an idle view (0: none; see `render::refine`).
+    pub light: crate::render::tools::light_range::Measuring,
+    /// How many jittered frames refine an idle view (0: none; see `render::passes::accumulate`).
     pub refine_samples: u32,
     /// How many the frame on screen has (0: the live frame).
     pub refined: u32,
@@ -256,7 +257,7 @@ impl std::fmt::Debug for Viewport {
 
 impl Viewport {
     /// A viewport on eframe's device; `ctx` is repainted when a background build is ready.
-    /// `warm`: draw every pipeline first on a private device (see `render::warm`); None: where
+    /// `warm`: draw every pipeline first on a private device (see `render::device::warmer`); None: where
     /// the adapter is a CPU device, which compiles at the first draw.
     #[must_use]
     pub fn new(
@@ -264,7 +265,7 @@ impl Viewport {
         ctx: &egui::Context,
         warm: Option<bool>,
     ) -> Self {
-        crate::render::headless::install_error_handler(&render_state.device);
+        crate::render::device::gpu::install_error_handler(&render_state.device);
         let lost = Arc::new(Mutex::new(None));
         let flag = Arc::clone(&lost);
         render_state
@@ -281,14 +282,14 @@ impl Viewport {
         );
         // A slider on one light re-shades only that light.
         renderer.reshade_edits = true;
-        renderer.near_cube_share = Some(crate::render::gpu_types::NEAR_CUBE_SHARE);
+        renderer.near_cube_share = Some(crate::render::shaders::gpu_types::NEAR_CUBE_SHARE);
         // A structural edit draws with the general shader while its pipeline builds.
         let wake = ctx.clone();
         let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(move || wake.request_repaint());
         renderer.build_in_background(Some(Arc::clone(&wake)));
         let info = render_state.adapter.get_info();
         if warm.unwrap_or(info.device_type == wgpu::DeviceType::Cpu) {
-            renderer.resources().warm_on(&info.name, Some(wake));
+            renderer.warm_on(&info.name, Some(wake));
         }
         Compositor::install(render_state);
         Self {
@@ -309,7 +310,7 @@ impl Viewport {
             full_next: false,
             priming: Priming::default(),
             drawn: None,
-            adapter: crate::render::headless::describe(&render_state.adapter.get_info()),
+            adapter: crate::render::device::gpu::describe(&render_state.adapter.get_info()),
             frames_rendered: 0,
             last_frame_time: None,
             last_reading: None,
@@ -321,7 +322,7 @@ impl Viewport {
             last_error: None,
             lost,
             fallback: None,
-            light: crate::render::light_range::Measuring::default(),
+            light: crate::render::tools::light_range::Measuring::default(),
             refine_samples: 0,
             refined: 0,
         }
@@ -333,7 +334,7 @@ impl Viewport {
     pub fn take_device_loss(&mut self) -> Option<(String, Result<String, RenderError>)> {
         let reason = self.lost.lock().ok()?.take()?;
         let switched = Gpu::new(None).map(|gpu| {
-            let name = crate::render::headless::describe(&gpu.info);
+            let name = crate::render::device::gpu::describe(&gpu.info);
             self.adapter.clone_from(&name);
             self.renderer = gpu.renderer();
             self.exact = None;
@@ -367,7 +368,7 @@ impl Viewport {
     /// Replaces the shader files; on error the last good shaders stay.
     pub fn reload_shaders(
         &mut self,
-        sources: crate::render::shader::ShaderSources,
+        sources: crate::render::shaders::compose::ShaderSources,
         scene: &Scene,
     ) -> Result<(), RenderError> {
         let Some(shown) = &self.target else {
@@ -531,7 +532,7 @@ impl Viewport {
             return None;
         }
         let shown = self.target.as_ref()?;
-        let grid = crate::render::refine::GRID;
+        let grid = crate::render::passes::accumulate::GRID;
         // The live frame (MSAA) stays on screen until the mean has 4 samples: one jittered
         // sample alone is coarser than it.
         let show = self.refined + 1 >= SHOW_REFINED_FROM.min(goal);
@@ -556,14 +557,14 @@ impl Viewport {
     }
 
     /// Reads the float frame just drawn back and measures its light (see
-    /// `render::light_range`); a failed read leaves the last figures.
+    /// `render::tools::light_range`); a failed read leaves the last figures.
     fn measure(&mut self, scene: &Scene) {
         let device = &self.render_state.device;
         let queue = &self.render_state.queue;
         if let Some(linear) = self.renderer.linear_frame()
             && let Ok(pixels) = linear.read_f16(device, queue)
         {
-            self.light.stats = Some(crate::render::light_range::LightStats::measure(
+            self.light.stats = Some(crate::render::tools::light_range::LightStats::measure(
                 &pixels,
                 scene.render.output.exposure_scale(),
             ));
@@ -877,10 +878,10 @@ impl Viewport {
         scene: &Scene,
         size: (u32, u32),
         dir: Option<std::path::PathBuf>,
-    ) -> Result<crate::render::headless::TimedFrame, RenderError> {
+    ) -> Result<crate::render::tools::headless::TimedFrame, RenderError> {
         let samples = self.renderer.supported_samples(scene.render.msaa);
         let renderer = self.exact_renderer(dir);
-        crate::render::headless::timed_frame(renderer, scene, size, samples, 1)
+        crate::render::tools::headless::timed_frame(renderer, scene, size, samples, 1)
     }
 
     /// Renders on the fallback device and shows the frame through an egui texture.

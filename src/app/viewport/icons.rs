@@ -148,7 +148,8 @@ pub fn light_among(
     pos: egui::Pos2,
 ) -> Option<LightId> {
     // The viewport draws no cube higher than a share of the frame.
-    let largest = view.rect.height() * crate::render::gpu_types::NEAR_CUBE_SHARE as f32 / 2.0;
+    let largest =
+        view.rect.height() * crate::render::shaders::gpu_types::NEAR_CUBE_SHARE as f32 / 2.0;
     let cubes = scene.render.show_light_cubes;
     at(icons, pos).or_else(|| {
         icons

@@ -344,7 +344,7 @@ fn a_template_broken_where_the_scene_does_not_look_is_refused() {
     let dir = scratch("spot-only-broken");
     std::fs::write(
         dir.join("lighting.wgsl"),
-        lightlab::render::shader::LIGHTING_WGSL
+        lightlab::render::shaders::compose::LIGHTING_WGSL
             .replace("fn spot_intensity(", "fn spot_intensity((("),
     )
     .expect("write");

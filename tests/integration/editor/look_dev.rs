@@ -141,7 +141,9 @@ fn deleting_a_watched_texture_keeps_the_last_good_texture_and_says_so() {
 
 /// The template with `bad` after the first line containing `marker`; the new line's number.
 fn broken_template(marker: &str, bad: &str) -> (String, usize) {
-    let mut lines: Vec<&str> = lightlab::render::shader::LIGHTING_WGSL.lines().collect();
+    let mut lines: Vec<&str> = lightlab::render::shaders::compose::LIGHTING_WGSL
+        .lines()
+        .collect();
     let at = lines
         .iter()
         .position(|l| l.contains(marker))
@@ -189,7 +191,7 @@ fn a_shader_broken_where_the_scene_does_not_look_is_refused_with_its_line() {
     harness.run();
     assert_eq!(frame(&harness), before, "the last good pipeline draws");
     // A good save replaces it and takes the banner away.
-    std::fs::write(&path, lightlab::render::shader::LIGHTING_WGSL).expect("write");
+    std::fs::write(&path, lightlab::render::shaders::compose::LIGHTING_WGSL).expect("write");
     harness.state_mut().apply(changed(&path, Kind::Shader));
     harness.run();
     assert!(
@@ -577,13 +579,13 @@ fn the_other_shader_files_reload_too_and_their_errors_name_them() {
     let dir = scratch("watch-shader-files");
     std::fs::write(
         dir.join("lighting.wgsl"),
-        lightlab::render::shader::LIGHTING_WGSL,
+        lightlab::render::shaders::compose::LIGHTING_WGSL,
     )
     .expect("write");
     // A typo in the globals every shader shares: named with its own file and line.
     let globals = dir.join("globals.wgsl");
-    let broken =
-        lightlab::render::shader::GLOBALS_WGSL.replace("    lod_bias: f32,", "    lod_bias: f32");
+    let broken = lightlab::render::shaders::compose::GLOBALS_WGSL
+        .replace("    lod_bias: f32,", "    lod_bias: f32");
     let line = 1 + broken
         .lines()
         .position(|l| l == "    lod_bias: f32")
@@ -606,11 +608,11 @@ fn the_other_shader_files_reload_too_and_their_errors_name_them() {
         "{message} (the typo is on line {line})"
     );
     // The light cubes' shader is taken: magenta cubes.
-    std::fs::write(&globals, lightlab::render::shader::GLOBALS_WGSL).expect("write");
+    std::fs::write(&globals, lightlab::render::shaders::compose::GLOBALS_WGSL).expect("write");
     let cubes = dir.join("light_cube.wgsl");
     std::fs::write(
         &cubes,
-        lightlab::render::shader::LIGHT_CUBE_WGSL.replace(
+        lightlab::render::shaders::compose::LIGHT_CUBE_WGSL.replace(
             "return vec4f(in.color, 1.0);",
             "return vec4f(1.0, 0.0, 1.0, 1.0);",
         ),

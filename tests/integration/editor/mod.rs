@@ -794,7 +794,8 @@ fn a_broken_shader_reload_keeps_the_last_good_shader() {
     let path = dir.join("lighting.wgsl");
     std::fs::write(
         &path,
-        lightlab::render::shader::LIGHTING_WGSL.replace("fn attenuation(", "fn attenuation((("),
+        lightlab::render::shaders::compose::LIGHTING_WGSL
+            .replace("fn attenuation(", "fn attenuation((("),
     )
     .expect("write");
     let before = frame(&harness);
@@ -813,7 +814,7 @@ fn a_broken_shader_reload_keeps_the_last_good_shader() {
         before,
         "the same shader drew the same scene"
     );
-    std::fs::write(&path, lightlab::render::shader::LIGHTING_WGSL).expect("write");
+    std::fs::write(&path, lightlab::render::shaders::compose::LIGHTING_WGSL).expect("write");
     harness.state_mut().reload_shaders_from(&dir);
     harness.run();
     assert!(
@@ -826,7 +827,7 @@ fn a_broken_shader_reload_keeps_the_last_good_shader() {
 #[test]
 fn the_most_point_lights_are_all_the_editor_adds() {
     let Some(mut harness) = editor() else { return };
-    let full = lightlab::render::bench::with_point_lights(
+    let full = lightlab::render::tools::bench::with_point_lights(
         harness.state().scene(),
         lightlab::scene::MAX_POINT_LIGHTS,
     );

@@ -272,7 +272,7 @@ fn a_light_near_the_eye_is_not_a_wall() {
     let tan_half = (f64::from(harness.state().render_scene().camera.fov_deg) / 2.0)
         .to_radians()
         .tan();
-    let size = 0.3 * 2.0 * tan_half * lightlab::render::gpu_types::NEAR_CUBE_SHARE;
+    let size = 0.3 * 2.0 * tan_half * lightlab::render::shaders::gpu_types::NEAR_CUBE_SHARE;
     let face = size / (2.0 * tan_half * (0.3 - size / 2.0));
     let bound = face * face * f64::from(h) / f64::from(w);
     assert!(

@@ -1,7 +1,7 @@
 //! The light's range, under the Rendering section: a histogram of the frame's luminance in
 //! stops from middle grey (egui_plot), the share of pixels Clamp would clip, and Meter, which
 //! sets the exposure so the frame's log-average luminance lands on middle grey (once, or on
-//! every measured frame). The figures are the viewport's (`render::light_range`), measured
+//! every measured frame). The figures are the viewport's (`render::tools::light_range`), measured
 //! while View → Light range is on.
 
 use egui::Ui;
@@ -10,7 +10,7 @@ use egui_plot::{Bar, BarChart, Plot, VLine};
 use crate::app::action::{Action, LightRange};
 use crate::app::document::Document;
 use crate::app::ui::widgets::{note, push_edit};
-use crate::render::light_range::{BINS_PER_STOP, LightStats, RANGE, bin_stops};
+use crate::render::tools::light_range::{BINS_PER_STOP, LightStats, RANGE, bin_stops};
 
 /// The section; `stats` is the viewport's last measurement.
 pub fn ui(

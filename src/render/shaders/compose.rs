@@ -20,11 +20,11 @@ use crate::scene::{
 };
 
 /// The shared declarations, prepended to every shader.
-pub const GLOBALS_WGSL: &str = include_str!("../../shaders/globals.wgsl");
+pub const GLOBALS_WGSL: &str = include_str!("../../../shaders/globals.wgsl");
 /// The lighting template.
-pub const LIGHTING_WGSL: &str = include_str!("../../shaders/lighting.wgsl");
+pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/lighting.wgsl");
 /// The light-cube shader.
-pub const LIGHT_CUBE_WGSL: &str = include_str!("../../shaders/light_cube.wgsl");
+pub const LIGHT_CUBE_WGSL: &str = include_str!("../../../shaders/light_cube.wgsl");
 
 /// How the lighting shader is specialised.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

@@ -11,10 +11,10 @@ use std::sync::Arc;
 
 use image::RgbaImage;
 
-use super::wgpu;
 use crate::scene::preset::resolve_map_path;
 use crate::scene::{BuiltinTexture, Map};
 use crate::texels::{MipChain, TextureError, load_map};
+use eframe::egui_wgpu::wgpu;
 
 /// One uploaded texture.
 #[derive(Debug)]

@@ -9,7 +9,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
-use super::shader::{ShaderKey, debug_view_index};
+use super::compose::{ShaderKey, debug_view_index};
 use crate::lights::{self, Lights};
 use crate::scene::{LIGHT_CUBE_SCALE, Map, Scene, ShadingModel, SpecularGate};
 
@@ -181,7 +181,7 @@ impl SpotLight {
 }
 
 /// `clip_from_rel` for a camera and aspect ratio, computed in f64, times an optional tile
-/// transform (`tile`: NDC scale and offset, see `render::tile_transform`).
+/// transform (`tile`: NDC scale and offset, see `render::tools::headless::tile_transform`).
 #[must_use]
 pub fn clip_from_rel(scene: &Scene, aspect: f64, tile: DMat4) -> [[f32; 4]; 4] {
     let c = &scene.camera;
@@ -244,7 +244,7 @@ pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
 #[must_use]
 pub fn lights_bytes(scene: &Scene, key: &ShaderKey) -> Vec<u8> {
     let lights = Lights::prepare(scene);
-    let all = crate::render::light_lists::LightList {
+    let all = crate::render::visibility::light_lists::LightList {
         points: (0..lights.points.len() as u32).collect(),
         spots: (0..lights.spots.len() as u32).collect(),
     };
@@ -257,7 +257,7 @@ pub fn lights_bytes(scene: &Scene, key: &ShaderKey) -> Vec<u8> {
 pub fn lights_block(
     scene: &Scene,
     prepared: &Lights,
-    list: &crate::render::light_lists::LightList,
+    list: &crate::render::visibility::light_lists::LightList,
     key: &ShaderKey,
 ) -> Vec<u8> {
     let eye = scene.camera.basis_f64().eye;
@@ -388,7 +388,7 @@ pub fn cube_vertices() -> Vec<Vertex> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::ShaderMode;
+    use crate::render::shaders::compose::ShaderMode;
 
     #[test]
     fn only_a_cube_near_the_eye_is_drawn_smaller() {

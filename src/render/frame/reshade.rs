@@ -1,164 +1,20 @@
-//! Re-shading only what changed: while one light is edited and nothing else moves, the other
-//! lights' sum is kept and only the edited light is shaded again.
-//!
-//! A frame is a sum of per-light terms (plus emission), clamped. When a frame's scene differs
-//! from the last one in a single light L, the renderer draws once the scene without L (the
-//! *base*, an image of the drawn target's format and samples, with its depth), and
-//! from then on, as long as only L changes, each frame is: the base copied into the target,
-//! L alone drawn onto the base's depth (greater or equal, so exactly the visible samples)
-//! and added by the blender (which saturates as the clamp does), the light cubes on top back to
-//! front, resolved as a full frame is. lavapipe converts float targets in software, so 8-bit
-//! is also the fast choice. The base is rounded to 8 bits before L is added: a re-shaded frame
-//! is within one step of a full one (tests hold it so on every preset, for both kinds of
-//! light; at MSAA 4, a few edge pixels two steps, each sample rounding before the resolve).
-//! Debug views, other shader modes and probes, and edits of the sun take the full path.
+//! The one-light re-shade as a renderer draws it (the pass and its base: `passes::reshade`).
 
+use eframe::egui_wgpu::wgpu;
 use glam::{DMat4, DVec3};
 
-use super::target::DEPTH_FORMAT;
-use super::{FrameInfo, RenderError, RenderTarget, Renderer, Shape, TargetKind, wgpu};
-use crate::render::shader::{Probe, ShaderMode};
-use crate::scene::{DebugView, Map, Scene};
-
-/// Which light is edited.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EditedLight {
-    /// A point light by index.
-    Point(usize),
-    /// A spotlight by index.
-    Spot(usize),
-}
-
-/// What a cached base was drawn for.
-#[derive(Clone, Debug, PartialEq)]
-struct BaseKey {
-    /// The sanitized scene with the edited light disabled.
-    scene: Scene,
-    light: EditedLight,
-    width: u32,
-    height: u32,
-    samples: u32,
-    format: wgpu::TextureFormat,
-}
-
-/// The base and its depth.
-struct Cache {
-    key: BaseKey,
-    base: wgpu::Texture,
-    depth: wgpu::TextureView,
-}
-
-/// The re-shading state of one renderer.
-#[derive(Default)]
-pub struct Reshade {
-    cache: Option<Cache>,
-    /// The last frame's sanitized scene and target size (to see what a new frame changed).
-    last: Option<(Scene, u32, u32, u32)>,
-    /// How many frames took the re-shading path (for tests and the overlay).
-    pub reshaded_frames: u64,
-    /// How many bases were drawn (once per edited light while nothing else changes).
-    pub bases_drawn: u64,
-}
-
-impl Reshade {
-    /// Forgets the base and the last frame: the next frame is drawn in full (after a texture
-    /// or the shader changed, which no scene comparison can see).
-    pub(crate) fn forget(&mut self) {
-        self.cache = None;
-        self.last = None;
-    }
-}
-
-impl std::fmt::Debug for Reshade {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Reshade")
-            .field("cached", &self.cache.as_ref().map(|c| c.key.light))
-            .field("reshaded_frames", &self.reshaded_frames)
-            .finish_non_exhaustive()
-    }
-}
-
-/// `scene` with `light` taken out: in its place a disabled default light, so two scenes that
-/// differ only in that light compare equal.
-fn without(scene: &Scene, light: EditedLight) -> Scene {
-    let mut s = scene.clone();
-    match light {
-        EditedLight::Point(i) => {
-            s.point_lights[i] = crate::scene::PointLight {
-                enabled: false,
-                ..crate::scene::PointLight::default()
-            };
-        }
-        EditedLight::Spot(i) => {
-            s.spot_lights[i] = crate::scene::SpotLight {
-                enabled: false,
-                ..crate::scene::SpotLight::default()
-            };
-        }
-    }
-    s
-}
-
-/// The one light `after` changed from `before`, if everything else is equal.
-fn single_light_edit(before: &Scene, after: &Scene) -> Option<EditedLight> {
-    if before.point_lights.len() != after.point_lights.len()
-        || before.spot_lights.len() != after.spot_lights.len()
-    {
-        return None;
-    }
-    let points = (0..after.point_lights.len())
-        .filter(|&i| before.point_lights[i] != after.point_lights[i])
-        .map(EditedLight::Point);
-    let spots = (0..after.spot_lights.len())
-        .filter(|&i| before.spot_lights[i] != after.spot_lights[i])
-        .map(EditedLight::Spot);
-    let mut changed = points.chain(spots);
-    let light = changed.next()?;
-    if changed.next().is_some() {
-        return None;
-    }
-    (without(before, light) == without(after, light)).then_some(light)
-}
-
-/// The scene of `light` alone: no sun, no emission, every other light off, nothing culled by
-/// reach (a re-shaded frame culls nothing, so it stays within half a step of the unculled
-/// frame, as a full frame does, and so within one step of the full frame).
-fn alone(scene: &Scene, light: EditedLight) -> Scene {
-    let mut s = scene.clone();
-    s.directional_light = None;
-    s.material.emission_map = Map::Flat([0.0; 3]);
-    s.render.light_cull_steps = 0.0;
-    for (i, l) in s.point_lights.iter_mut().enumerate() {
-        l.enabled &= light == EditedLight::Point(i);
-    }
-    for (i, l) in s.spot_lights.iter_mut().enumerate() {
-        l.enabled &= light == EditedLight::Spot(i);
-    }
-    s
-}
-
-fn texture(
-    device: &wgpu::Device,
-    label: &str,
-    format: wgpu::TextureFormat,
-    view_formats: &[wgpu::TextureFormat],
-    key: &BaseKey,
-) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: key.width,
-            height: key.height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: key.samples,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats,
-    })
-}
+use super::Renderer;
+use crate::render::device::pipeline::PipelineKey;
+use crate::render::device::target::{DEPTH_FORMAT, RenderTarget, TargetKind, half_samples};
+use crate::render::device::warmer::{output_key, pot};
+use crate::render::error::RenderError;
+use crate::render::passes::reshade::{
+    BaseKey, Cache, EditedLight, alone, single_light_edit, texture, without,
+};
+use crate::render::passes::scene::{self as scene_pass, FrameInfo, Shape};
+use crate::render::shaders::compose::{Probe, ShaderKey, ShaderMode};
+use crate::render::shaders::gpu_types;
+use crate::scene::{DebugView, Scene};
 
 impl Renderer {
     /// Draws `scene` into `target` and submits, re-shading only the edited light when the
@@ -170,7 +26,7 @@ impl Renderer {
         target: &RenderTarget,
     ) -> Result<FrameInfo, RenderError> {
         let s = scene.sanitized();
-        self.pot = super::warm::pot(target);
+        self.pot = pot(target);
         let eligible = target.kind == TargetKind::Display
             && self.mode == ShaderMode::Specialized
             && self.probe == Probe::Color
@@ -212,11 +68,8 @@ impl Renderer {
             );
             self.res.queue.submit([encoder.finish()]);
             self.linear.used = true;
-            self.drawn.insert(super::warm::output_key(
-                &s.render.output,
-                TargetKind::Half,
-                self.pot,
-            ));
+            self.drawn
+                .insert(output_key(&s.render.output, TargetKind::Half, self.pot));
         }
         self.linear.frame = Some(frame);
         match drawn? {
@@ -279,10 +132,10 @@ impl Renderer {
         target: &RenderTarget,
         format: wgpu::TextureFormat,
     ) -> bool {
-        let key = super::PipelineKey {
-            shader: super::ShaderKey {
+        let key = PipelineKey {
+            shader: ShaderKey {
                 probe: self.probe,
-                ..super::ShaderKey::for_scene(&alone(s, light), self.mode)
+                ..ShaderKey::for_scene(&alone(s, light), self.mode)
             },
             format,
             samples: target.samples,
@@ -307,17 +160,14 @@ impl Renderer {
         let s = scene.sanitized();
         let srgb = s.render.output.is_srgb();
         let (format, samples) = if s.render.output.is_linear() || self.linear.always {
-            (
-                TargetKind::Half.format(srgb),
-                super::target::half_samples(samples),
-            )
+            (TargetKind::Half.format(srgb), half_samples(samples))
         } else {
             (TargetKind::Display.format(srgb), samples)
         };
-        let key = |scene: &Scene, additive| super::PipelineKey {
-            shader: super::ShaderKey {
+        let key = |scene: &Scene, additive| PipelineKey {
+            shader: ShaderKey {
                 probe: self.probe,
-                ..super::ShaderKey::for_scene(scene, self.mode)
+                ..ShaderKey::for_scene(scene, self.mode)
             },
             format,
             samples,
@@ -348,7 +198,7 @@ impl Renderer {
     /// Whether `key` draws `s` without a compile at its first draw: where a warmer works,
     /// drawn by it and built (queued for building if not); elsewhere always (a missing
     /// pipeline builds at once: no driver compiles at the first draw there).
-    fn drawable_now(&self, s: &Scene, key: &super::PipelineKey) -> bool {
+    fn drawable_now(&self, s: &Scene, key: &PipelineKey) -> bool {
         let warm = self.warm_key(s, key);
         if self.background_builds && self.res.warms() {
             matches!(self.res.lighting_or_queue(key, Some(&warm)), Ok(Some(_)))
@@ -436,7 +286,7 @@ impl Renderer {
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(super::clear_value(format, bg)),
+                    load: wgpu::LoadOp::Clear(scene_pass::clear_value(format, bg)),
                     store: wgpu::StoreOp::Store,
                 },
             })],
@@ -452,7 +302,7 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        self.record(&mut pass, &plan, false);
+        scene_pass::record(&mut pass, &plan, &self.frame, &self.res.vertices, false);
         drop(pass);
         self.res.queue.submit([encoder.finish()]);
         self.reshade.cache = Some(Cache { key, base, depth });
@@ -481,8 +331,8 @@ impl Renderer {
         )?;
         // The light cubes of the whole scene, far to near: drawn without writing depth, so
         // the base's depth stays as it is.
-        let mut cubes = super::gpu_types::cube_instances(s, self.near_cube_share);
-        let distance = |c: &super::gpu_types::CubeInstance| {
+        let mut cubes = gpu_types::cube_instances(s, self.near_cube_share);
+        let distance = |c: &gpu_types::CubeInstance| {
             let t = c.rel_from_model[3];
             DVec3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2])).length_squared()
         };
@@ -543,7 +393,7 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        self.record(&mut pass, &plan, false);
+        scene_pass::record(&mut pass, &plan, &self.frame, &self.res.vertices, false);
         if !cubes.is_empty() {
             pass.set_pipeline(&cube_pipeline);
             pass.set_bind_group(0, &self.frame.frame_group, &[0]);
@@ -554,39 +404,5 @@ impl Renderer {
         drop(pass);
         self.res.queue.submit([encoder.finish()]);
         Ok(plan.info)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn one_changed_light_is_an_edit_and_anything_else_is_not() {
-        let a = Scene::classic();
-        let mut b = a.clone();
-        b.point_lights[2].colors.diffuse = [2.0; 3];
-        assert_eq!(single_light_edit(&a, &b), Some(EditedLight::Point(2)));
-        b.spot_lights[0].inner_cutoff_deg = 10.0;
-        assert_eq!(single_light_edit(&a, &b), None, "two lights");
-        let mut c = a.clone();
-        c.spot_lights[0].enabled = false;
-        assert_eq!(single_light_edit(&a, &c), Some(EditedLight::Spot(0)));
-        let mut d = a.clone();
-        d.camera.yaw_deg += 1.0;
-        assert_eq!(single_light_edit(&a, &d), None, "the camera moved");
-        let mut e = a.clone();
-        e.point_lights.pop();
-        assert_eq!(single_light_edit(&a, &e), None, "a light removed");
-        assert_eq!(single_light_edit(&a, &a), None, "nothing changed");
-    }
-
-    #[test]
-    fn a_light_alone_has_no_sun_emission_or_other_light() {
-        let s = alone(&Scene::classic(), EditedLight::Point(1));
-        assert!(s.directional_light.is_none());
-        assert_eq!(s.active_point_lights().count(), 1);
-        assert_eq!(s.active_spot_lights().count(), 0);
-        assert!(s.material.emission_map.is_black());
     }
 }

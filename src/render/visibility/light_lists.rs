@@ -58,7 +58,10 @@ pub struct Grouped {
 /// Groups `order`'s containers by sidedness and light list (`lists`, one per entry of
 /// `order.objects`).
 #[must_use]
-pub fn group(order: &crate::render::draw_order::DrawOrder, lists: &[LightList]) -> Grouped {
+pub fn group(
+    order: &crate::render::visibility::draw_order::DrawOrder,
+    lists: &[LightList],
+) -> Grouped {
     let mut index: std::collections::HashMap<(bool, &LightList), usize> =
         std::collections::HashMap::new();
     let mut members: Vec<(bool, &LightList, Vec<usize>)> = Vec::new();
@@ -219,7 +222,7 @@ mod tests {
         let lit: Vec<usize> = lists.iter().map(|l| l.spots.len()).collect();
         assert_eq!(lit, [1, 1, 0, 1, 1, 1, 0, 0, 1, 1, 0]);
         // Two draws: the containers the flashlight reaches, and the others.
-        let order = crate::render::draw_order::DrawOrder {
+        let order = crate::render::visibility::draw_order::DrawOrder {
             objects: order,
             two_sided: 0,
         };

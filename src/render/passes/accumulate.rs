@@ -7,21 +7,20 @@
 //! its maps' level of detail biased by −log2(n) (each sample filters 1/n of the pixel
 //! across, as a reference ray does). `shaders/accumulate.wgsl` folds it into the running mean
 //! of the samples before (f32, two targets in turn), and the output pass
-//! (`render::output`) writes the mean into the display target. After n² samples the mean
+//! (`render::passes::output`) writes the mean into the display target. After n² samples the mean
 //! holds exactly the reference's sample positions. At Clamp and 0 EV each sample is clamped
 //! to [0, 1] before it is averaged, as the classic path's MSAA resolve averages clamped
 //! samples; any other output averages the light and transforms the mean, as the reference
 //! does.
 
+use eframe::egui_wgpu::wgpu;
 use glam::{DMat4, DVec3};
 
 use super::output::OutputSource;
-use super::target::{RenderTarget, TargetKind};
-use super::{FrameInfo, RenderError, Renderer, Shape, wgpu};
-use crate::scene::Scene;
-
-/// The accumulation shader.
-pub const ACCUMULATE_WGSL: &str = include_str!("../../shaders/accumulate.wgsl");
+use crate::render::device::fullscreen;
+use crate::render::device::resources::Resources;
+use crate::render::device::target::{RenderTarget, TargetKind};
+use crate::render::shaders::ACCUMULATE_WGSL;
 
 /// Samples per axis of a full refinement (8×8 = 64 frames, the reference's 8×8 rays).
 pub const GRID: u32 = 8;
@@ -73,38 +72,38 @@ pub fn jitter_transform((dx, dy): (f64, f64), width: u32, height: u32) -> DMat4 
 /// The accumulation pass's uniform.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct Params {
-    weight: f32,
-    clamp01: u32,
-    pad: [f32; 2],
+pub(crate) struct Params {
+    pub(crate) weight: f32,
+    pub(crate) clamp01: u32,
+    pub(crate) pad: [f32; 2],
 }
 
 /// One renderer's refinement: the jittered frame, the two means, their passes.
 #[derive(Debug)]
 pub struct Refinement {
     /// The jittered sample (half float, one sample per pixel).
-    frame: RenderTarget,
+    pub(crate) frame: RenderTarget,
     /// The running mean, written into each in turn (f32).
-    means: [RenderTarget; 2],
+    pub(crate) means: [RenderTarget; 2],
     /// Accumulating into means[i] reads means[1 − i] and the frame.
-    groups: [wgpu::BindGroup; 2],
+    pub(crate) groups: [wgpu::BindGroup; 2],
     /// The output pass over means[i].
-    outputs: [OutputSource; 2],
-    params: wgpu::Buffer,
-    pipeline: wgpu::RenderPipeline,
+    pub(crate) outputs: [OutputSource; 2],
+    pub(crate) params: wgpu::Buffer,
+    pub(crate) pipeline: wgpu::RenderPipeline,
 }
 
 impl Refinement {
-    fn new(res: &super::Resources, width: u32, height: u32) -> Self {
+    pub(crate) fn new(res: &Resources, width: u32, height: u32) -> Self {
         let device = &res.device;
         let frame = RenderTarget::new(device, width, height, 1, TargetKind::Half);
         let means = [0, 1].map(|_| RenderTarget::new(device, width, height, 1, TargetKind::Float));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lightlab accumulate layout"),
             entries: &[
-                super::fullscreen::texture_entry(0),
-                super::fullscreen::texture_entry(1),
-                super::fullscreen::uniform_entry(2),
+                fullscreen::texture_entry(0),
+                fullscreen::texture_entry(1),
+                fullscreen::uniform_entry(2),
             ],
         });
         let params = device.create_buffer(&wgpu::BufferDescriptor {
@@ -146,7 +145,7 @@ impl Refinement {
         }
     }
 
-    fn fits(&self, width: u32, height: u32) -> bool {
+    pub(crate) fn fits(&self, width: u32, height: u32) -> bool {
         (self.frame.width, self.frame.height) == (width.max(1), height.max(1))
     }
 }
@@ -159,7 +158,7 @@ fn accumulate_pipeline(
         label: Some("lightlab accumulate.wgsl"),
         source: wgpu::ShaderSource::Wgsl(ACCUMULATE_WGSL.into()),
     });
-    super::fullscreen::pipeline(
+    fullscreen::pipeline(
         device,
         "lightlab accumulate pipeline",
         &module,
@@ -167,102 +166,6 @@ fn accumulate_pipeline(
         wgpu::TextureFormat::Rgba32Float,
         &[],
     )
-}
-
-impl Renderer {
-    /// Draws refinement sample `k` (0-based, below n²) of `scene` on an n×n grid, folds it
-    /// into the mean of samples 0..k and, with `show`, writes the mean's picture into
-    /// `target` (a display target of the same size); submits.
-    pub fn refine(
-        &mut self,
-        scene: &Scene,
-        target: &RenderTarget,
-        (k, n): (u32, u32),
-        show: bool,
-    ) -> Result<FrameInfo, RenderError> {
-        if target.kind != TargetKind::Display {
-            return Err(RenderError::WrongTarget(
-                "refinement writes a display target".into(),
-            ));
-        }
-        let s = scene.sanitized();
-        self.missing.clear();
-        self.pot = super::warm::pot(target);
-        if show {
-            self.output_ready(&s, (TargetKind::Float, 1))?;
-        }
-        let (w, h) = (target.width, target.height);
-        if !self.refinement.as_ref().is_some_and(|r| r.fits(w, h)) {
-            self.refinement = Some(Refinement::new(&self.res, w, h));
-        }
-        let srgb = s.render.output.is_srgb();
-        let aspect = f64::from(w) / f64::from(h);
-        let tile = jitter_transform(jitter(k, n), w, h);
-        self.lod_bias = -(n.max(1) as f32).log2();
-        let plan = self.prepare(
-            &s,
-            Shape {
-                format: TargetKind::Half.format(srgb),
-                samples: 1,
-                additive: false,
-            },
-            aspect,
-            tile,
-        );
-        self.lod_bias = 0.0;
-        let plan = plan?;
-        let Some(r) = &self.refinement else {
-            return Err(RenderError::NoFrame);
-        };
-        let params = Params {
-            weight: 1.0 / (k + 1) as f32,
-            clamp01: u32::from(!s.render.output.is_linear()),
-            pad: [0.0; 2],
-        };
-        self.res
-            .queue
-            .write_buffer(&r.params, 0, bytemuck::bytes_of(&params));
-        let mut encoder = self
-            .res
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("lightlab refinement"),
-            });
-        let mut pass = super::begin_scene_pass(&mut encoder, &r.frame, srgb, s.background, None);
-        self.record(&mut pass, &plan, true);
-        drop(pass);
-        let into = (k % 2) as usize;
-        super::fullscreen::pass(
-            &mut encoder,
-            "lightlab accumulate pass",
-            &r.means[into].view,
-            (&r.pipeline, &r.groups[into]),
-            None,
-        );
-        if show {
-            r.outputs[into].encode(
-                &self.res,
-                &mut encoder,
-                target,
-                &s.render.output,
-                self.linear.clip_overlay,
-            );
-            self.drawn.insert(super::warm::output_key(
-                &s.render.output,
-                TargetKind::Float,
-                self.pot,
-            ));
-        }
-        self.res.queue.submit([encoder.finish()]);
-        Ok(plan.info)
-    }
-
-    /// The mean of the refinement samples drawn so far, RGBA f32 (the light before the
-    /// output pass; clamped per sample at Clamp and 0 EV), after sample `k`.
-    pub fn refined_light(&self, k: u32) -> Result<Vec<[f32; 4]>, RenderError> {
-        let r = self.refinement.as_ref().ok_or(RenderError::NoFrame)?;
-        r.means[(k % 2) as usize].read_f32(&self.res.device, &self.res.queue)
-    }
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use super::wgpu;
+use eframe::egui_wgpu::wgpu;
 
 /// One frame's measured cost.
 #[derive(Clone, Copy, Debug, PartialEq)]

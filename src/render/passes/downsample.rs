@@ -1,14 +1,15 @@
 //! Supersampling: draw the frame k times larger, then average k×k blocks in a render pass
 //! (`shaders/downsample.wgsl`) into the output target. The error report compares it with
-//! MSAA; the large frame goes through the same [`super::Renderer::encode`] as any other.
+//! MSAA; the large frame goes through the same `Renderer::encode` as any other.
 
 use std::collections::HashMap;
 
-use super::target::RenderTarget;
-use super::{RenderError, wgpu};
+use eframe::egui_wgpu::wgpu;
 
-/// The downsample shader.
-pub const DOWNSAMPLE_WGSL: &str = include_str!("../../shaders/downsample.wgsl");
+use crate::render::device::fullscreen;
+use crate::render::device::target::RenderTarget;
+use crate::render::error::RenderError;
+use crate::render::shaders::DOWNSAMPLE_WGSL;
 
 /// Downsample pipelines by (output format, factor).
 #[derive(Debug)]
@@ -23,7 +24,7 @@ impl Downsampler {
     pub fn new(device: &wgpu::Device) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lightlab downsample layout"),
-            entries: &[super::fullscreen::texture_entry(0)],
+            entries: &[fullscreen::texture_entry(0)],
         });
         Self {
             layout,
@@ -44,7 +45,7 @@ impl Downsampler {
                 source: wgpu::ShaderSource::Wgsl(DOWNSAMPLE_WGSL.into()),
             });
             let constants = [("FACTOR", f64::from(factor))];
-            super::fullscreen::pipeline(
+            fullscreen::pipeline(
                 device,
                 "lightlab downsample pipeline",
                 &module,
@@ -92,7 +93,7 @@ impl Downsampler {
         let format = small.format(srgb);
         let pipeline = self.pipeline(device, format, factor).clone();
         let (view, _) = small.attachment(srgb);
-        super::fullscreen::pass(
+        super::fullscreen_pass(
             encoder,
             "lightlab downsample pass",
             view,

@@ -6,12 +6,13 @@
 //! view of the same memory: the classic look writes through the plain view, gamma-correct
 //! output through the sRGB one, and egui shows the bytes either way. Float targets
 //! (`Rgba32Float`, single-sampled) hold unclamped values for the NaN/Inf hunts; half-float
-//! targets (`Rgba16Float`, 1 or 4 samples) hold the scene-linear frame of `render::output`.
+//! targets (`Rgba16Float`, 1 or 4 samples) hold the scene-linear frame of `render::passes::output`.
 
 use image::RgbaImage;
 
-use super::RenderError;
-use super::wgpu;
+use eframe::egui_wgpu::wgpu;
+
+use crate::render::error::RenderError;
 
 /// What a target stores.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

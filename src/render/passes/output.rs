@@ -8,23 +8,12 @@
 //! and target format: the transform is an override constant, so a pipeline holds only its
 //! own transform's code); each renderer keeps its own float target and parameters.
 
-use std::collections::HashMap;
-use std::sync::Mutex;
+use eframe::egui_wgpu::wgpu;
 
-use super::resources::lock;
-use super::target::{RenderTarget, TargetKind};
-use super::wgpu;
-use crate::scene::{Output, ViewTransform};
-
-/// The output pass's shader, before its constants are filled in ([`output_wgsl`]).
-pub const OUTPUT_WGSL: &str = include_str!("../../shaders/output.wgsl");
-
-/// The output pass's shader with the constants it shares with the reference
-/// ([`crate::tone`]).
-#[must_use]
-pub fn output_wgsl() -> String {
-    crate::tone::fill(OUTPUT_WGSL)
-}
+use crate::render::device::output_pipelines::OutputPipelines;
+use crate::render::device::resources::Resources;
+use crate::render::device::target::{RenderTarget, TargetKind, half_samples};
+use crate::scene::Output;
 
 /// The output pass's uniform: 2^EV, Reinhard's white point, the clipping overlay.
 #[repr(C)]
@@ -34,61 +23,6 @@ struct Params {
     white: f32,
     clip: u32,
     pad: f32,
-}
-
-/// The output pass's layout and pipelines, shared by the device's renderers.
-#[derive(Debug)]
-pub struct OutputPipelines {
-    layout: wgpu::BindGroupLayout,
-    module: wgpu::ShaderModule,
-    pipelines: Mutex<HashMap<(wgpu::TextureFormat, ViewTransform), wgpu::RenderPipeline>>,
-}
-
-impl OutputPipelines {
-    /// The layout and the shader module; pipelines are made on first use.
-    #[must_use]
-    pub fn new(device: &wgpu::Device) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("lightlab output layout"),
-            entries: &[
-                super::fullscreen::texture_entry(0),
-                super::fullscreen::uniform_entry(1),
-            ],
-        });
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("lightlab output.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(output_wgsl().into()),
-        });
-        Self {
-            layout,
-            module,
-            pipelines: Mutex::new(HashMap::new()),
-        }
-    }
-
-    /// The pipeline of `transform` writing `format`, made now if it is new.
-    fn pipeline(
-        &self,
-        device: &wgpu::Device,
-        format: wgpu::TextureFormat,
-        transform: ViewTransform,
-    ) -> wgpu::RenderPipeline {
-        let mut pipelines = lock(&self.pipelines);
-        pipelines
-            .entry((format, transform))
-            .or_insert_with(|| {
-                let constants = [("TRANSFORM", f64::from(transform.index()))];
-                super::fullscreen::pipeline(
-                    device,
-                    "lightlab output pipeline",
-                    &self.module,
-                    &self.layout,
-                    format,
-                    &constants,
-                )
-            })
-            .clone()
-    }
 }
 
 /// A renderer's scene-linear state.
@@ -136,13 +70,13 @@ impl LinearFrame {
     pub fn fits(&self, width: u32, height: u32, samples: u32) -> bool {
         self.target.width == width.max(1)
             && self.target.height == height.max(1)
-            && self.target.samples == super::target::half_samples(samples)
+            && self.target.samples == half_samples(samples)
     }
 
     /// Records the output pass from this frame into `display` under `out`.
     pub fn encode_output(
         &self,
-        res: &super::Resources,
+        res: &Resources,
         encoder: &mut wgpu::CommandEncoder,
         display: &RenderTarget,
         out: &Output,
@@ -193,7 +127,7 @@ impl OutputSource {
     /// Records the output pass from this source into `display` under `out`.
     pub fn encode(
         &self,
-        res: &super::Resources,
+        res: &Resources,
         encoder: &mut wgpu::CommandEncoder,
         display: &RenderTarget,
         out: &Output,
@@ -218,7 +152,7 @@ impl OutputSource {
         } else {
             &display.view
         };
-        super::fullscreen::pass(
+        super::fullscreen_pass(
             encoder,
             "lightlab output pass",
             view,

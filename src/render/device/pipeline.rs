@@ -10,10 +10,14 @@ use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use super::gpu_types::{ContainerInstance, CubeInstance, Vertex};
-use super::shader::{Composed, ShaderKey, ShaderSources, SourceFile, override_constants};
+use eframe::egui_wgpu::wgpu;
+
 use super::target::DEPTH_FORMAT;
-use super::{RenderError, wgpu};
+use crate::render::error::RenderError;
+use crate::render::shaders::compose::{
+    Composed, ShaderKey, ShaderSources, SourceFile, override_constants,
+};
+use crate::render::shaders::gpu_types::{ContainerInstance, CubeInstance, Vertex};
 
 /// Everything a lighting pipeline depends on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -527,7 +531,7 @@ fn lighting_pipeline(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::shader::{LIGHTING_WGSL, MapKind, compose, coverage_keys};
+    use crate::render::shaders::compose::{LIGHTING_WGSL, MapKind, compose, coverage_keys};
 
     /// The template with `bad` put in after the line `after` (1-based), and the new line's number.
     fn broken_after(marker: &str, bad: &str) -> (String, usize) {

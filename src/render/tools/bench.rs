@@ -7,8 +7,12 @@
 
 use std::time::Instant;
 
-use super::target::{RenderTarget, TargetKind};
-use super::{RenderError, Renderer, ShaderMode, wgpu};
+use eframe::egui_wgpu::wgpu;
+
+use crate::render::device::target::{RenderTarget, TargetKind};
+use crate::render::error::RenderError;
+use crate::render::frame::Renderer;
+use crate::render::shaders::compose::ShaderMode;
 use crate::scene::{MAX_POINT_LIGHTS, Scene};
 
 /// One configuration to time.
@@ -472,7 +476,7 @@ fn time_edits(
 
 /// The difference of the two timestamps in `read`, in ticks.
 fn read_timestamps(device: &wgpu::Device, read: &wgpu::Buffer) -> Result<f64, RenderError> {
-    let bytes = super::target::read_buffer(device, read)?;
+    let bytes = crate::render::device::target::read_buffer(device, read)?;
     let stamp = |i: usize| {
         bytes
             .get(i * 8..i * 8 + 8)

@@ -2,7 +2,7 @@
 //! texture with `textureLoad`. Supersampling's downsample, the output pass of a scene-linear
 //! frame and refinement's accumulation are all one; this is their pipeline and their pass.
 
-use super::wgpu;
+use eframe::egui_wgpu::wgpu;
 
 /// Group 0's entry at `binding` for a single-sampled float texture read with `textureLoad`.
 pub(crate) const fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
@@ -75,33 +75,4 @@ pub(crate) fn pipeline(
         multiview_mask: None,
         cache: None,
     })
-}
-
-/// Records one fullscreen pass into `view` (cleared first) with `pipeline` and `group`.
-pub(crate) fn pass(
-    encoder: &mut wgpu::CommandEncoder,
-    label: &str,
-    view: &wgpu::TextureView,
-    (pipeline, group): (&wgpu::RenderPipeline, &wgpu::BindGroup),
-    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-) {
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: timestamps,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, group, &[]);
-    pass.draw(0..3, 0..1);
 }

@@ -9,14 +9,18 @@
 
 use std::sync::{Arc, Mutex, MutexGuard};
 
+use eframe::egui_wgpu::wgpu;
 use wgpu::util::DeviceExt;
 
-use super::background::Background;
+use super::background::{Background, Job};
+use super::lock::lock;
+use super::output_pipelines::OutputPipelines;
 use super::pipeline::{LightingPipeline, PipelineKey, Pipelines, build_lighting};
-use super::shader::ShaderSources;
 use super::texture::TextureCache;
-use super::warm::{WarmKey, Warmer};
-use super::{RenderError, gpu_types, wgpu};
+use super::warmer::{WarmKey, Warmer};
+use crate::render::error::RenderError;
+use crate::render::shaders::compose::ShaderSources;
+use crate::render::shaders::gpu_types;
 
 /// The device's long-lived objects.
 #[derive(Debug)]
@@ -34,18 +38,12 @@ pub struct Resources {
     /// Where the driver compiles at the first draw: the private device that draws first.
     warmer: Mutex<Option<Warmer>>,
     /// The output pass of scene-linear frames.
-    pub(crate) output: super::output::OutputPipelines,
-}
-
-/// A lock that a panic elsewhere did not make unusable (the caches stay consistent: every
-/// change to them is a single insert or removal).
-pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    pub(crate) output: OutputPipelines,
 }
 
 impl Resources {
     /// The resources of `device`; `sample_counts` are the MSAA counts the adapter supports
-    /// for the display format (see [`super::headless::sample_counts`]).
+    /// for the display format (see [`super::gpu::sample_counts`]).
     #[must_use]
     pub fn new(device: wgpu::Device, queue: wgpu::Queue, sample_counts: Vec<u32>) -> Arc<Self> {
         let pipelines = Pipelines::new(&device);
@@ -74,7 +72,7 @@ impl Resources {
             textures: Mutex::new(TextureCache::default()),
             background: Mutex::new(Background::default()),
             warmer: Mutex::new(None),
-            output: super::output::OutputPipelines::new(&device),
+            output: OutputPipelines::new(&device),
             device,
             queue,
             sample_counts,
@@ -121,14 +119,13 @@ impl Resources {
         lock(&self.warmer)
     }
 
-    /// Draws every pipeline first on a private device of `adapter` (see `warm.rs`), starting
-    /// with the general pipeline of every output and sample count; `wake` is called when
-    /// something is ready.
-    pub fn warm_on(&self, adapter: &str, wake: Option<Arc<dyn Fn() + Send + Sync>>) {
+    /// Keeps the warmer `start` makes (see `frame::warm`) unless the device has one, and asks
+    /// it for the general pipelines first.
+    pub(crate) fn warm_with(&self, start: impl FnOnce() -> Option<Warmer>) {
         let sources = Arc::clone(&self.pipelines().sources);
         let mut w = self.warmer();
         if w.is_none() {
-            *w = Warmer::start(adapter, wake);
+            *w = start();
             if let Some(w) = w.as_mut() {
                 w.request_general(&sources);
             }
@@ -225,5 +222,88 @@ impl Resources {
     #[must_use]
     pub fn background_stopped(&self) -> bool {
         self.background().is_stopped()
+    }
+}
+
+impl Resources {
+    /// Moves finished builds into the cache; returns how many arrived.
+    pub(crate) fn collect_background(&self) -> usize {
+        let (finished, generation) = {
+            let mut b = self.background();
+            let finished = match b.finished.lock() {
+                Ok(mut f) => std::mem::take(&mut *f),
+                Err(_) => return 0,
+            };
+            for (key, ..) in &finished {
+                b.queued.remove(key);
+            }
+            (finished, b.generation)
+        };
+        let mut arrived = 0;
+        let mut failed = Vec::new();
+        {
+            let mut p = self.pipelines();
+            for (key, built_generation, built) in finished {
+                if built_generation != generation {
+                    continue;
+                }
+                match built {
+                    Some(built) => {
+                        p.insert_lighting(key, built);
+                        arrived += 1;
+                    }
+                    None => failed.push(key),
+                }
+            }
+        }
+        let mut b = self.background();
+        b.failed.extend(failed);
+        b.built += arrived;
+        b.ready += arrived;
+        arrived
+    }
+
+    /// Forgets queued builds of the old template (call when the template changes).
+    pub(crate) fn new_template_generation(&self) {
+        let mut b = self.background();
+        b.generation += 1;
+        b.queued.clear();
+        b.failed.clear();
+    }
+
+    /// The pipeline of `key` when it is cached (and, with `warm`, the warmer drew it so);
+    /// otherwise queues it on the worker and returns None. A key whose background build failed (or with no worker) is built here
+    /// (for its error).
+    pub(crate) fn lighting_or_queue(
+        &self,
+        key: &PipelineKey,
+        warm: Option<&WarmKey>,
+    ) -> Result<Option<Arc<LightingPipeline>>, RenderError> {
+        let sources = {
+            let p = self.pipelines();
+            if let Some(cached) = p.cached_lighting(key) {
+                // Built; where its first draw would compile, only once the warmer drew it.
+                return Ok(warm.is_none_or(|w| self.ready(w)).then_some(cached));
+            }
+            Arc::clone(&p.sources)
+        };
+        let queued = {
+            let mut b = self.background();
+            if b.failed.contains(key) {
+                false
+            } else {
+                let job = Job {
+                    key: *key,
+                    generation: b.generation,
+                    sources,
+                };
+                b.queue(&self.device, &self.frame_layout, job)
+            }
+        };
+        if queued {
+            Ok(None)
+        } else {
+            self.lighting(key).map(Some)
+        }
     }
 }

@@ -1,0 +1,15 @@
+//! What lives as long as the device: the device itself ([`gpu`]), its shared resources
+//! ([`resources`]: the pipeline caches, textures, sampler, the cube mesh), the targets frames
+//! are drawn into ([`target`]), the background pipeline builder ([`background`]) and the
+//! warmer's handle ([`warmer`]), with the lock they all share ([`lock`]).
+
+pub mod background;
+pub mod fullscreen;
+pub mod gpu;
+pub mod lock;
+pub mod output_pipelines;
+pub mod pipeline;
+pub mod resources;
+pub mod target;
+pub mod texture;
+pub mod warmer;
