@@ -1,7 +1,7 @@
 // output.wgsl: the output pass of a scene-linear frame. Each pixel of the resolved float
 // frame is multiplied by 2^EV, mapped by one view transform (TRANSFORM, fixed when the
 // pipeline is made, so only that transform's code is compiled in) and written to the 8-bit
-// target; an sRGB target view encodes it. Mirrored in f64 by src/reference/tonemap.rs,
+// target, whose sRGB view encodes it, or to a float target (a 16-bit picture), encoded here. Mirrored in f64 by src/reference/tonemap.rs,
 // function by function, with the same guards. The input is finite and >= 0 (the lighting
 // shader clamps to [0, MAX_OUTPUT]) and 2^EV <= 1024, so no step below can overflow f32.
 
@@ -13,7 +13,8 @@ struct OutputParams {
     // 1: stripe the pixels a channel of which exceeds 1 after the exposure (the editor's
     // clipping overlay); 0: the picture alone.
     clip: u32,
-    _pad: f32,
+    // 1: encode sRGB here (a float target has no sRGB view); 0: written as it is.
+    encode: u32,
 }
 
 // The clipping overlay's stripes: magenta and black, this many pixels wide on the diagonal.
@@ -120,6 +121,12 @@ fn false_colour(c: vec3f) -> vec3f {
     return colours[band];
 }
 
+// The sRGB transfer function (IEC 61966-2-1) of a value in [0, 1], as an sRGB view writes it.
+fn srgb_encode(c: vec3f) -> vec3f {
+    let curve = 1.055 * pow(c, vec3f(1.0 / 2.4)) - 0.055;
+    return select(curve, c * 12.92, c <= vec3f(0.0031308));
+}
+
 @fragment
 fn fs_main(@builtin(position) p: vec4f) -> @location(0) vec4f {
     let c = textureLoad(frame, vec2u(p.xy), 0).rgb * params.scale;
@@ -137,5 +144,9 @@ fn fs_main(@builtin(position) p: vec4f) -> @location(0) vec4f {
         case 6u: { v = false_colour(c); }
         default: { v = c; }
     }
-    return vec4f(clamp(v, vec3f(0.0), vec3f(1.0)), 1.0);
+    let shown = clamp(v, vec3f(0.0), vec3f(1.0));
+    if params.encode != 0u {
+        return vec4f(srgb_encode(shown), 1.0);
+    }
+    return vec4f(shown, 1.0);
 }

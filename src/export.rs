@@ -1,9 +1,9 @@
 //! Saving frames as pictures: which kind a file name and its options ask for, and writing
 //! a GPU or reference frame as that kind.
 //!
-//! - `.png`: the picture after the output pass, 8 bits per channel as the target holds it,
-//!   or 16 (`--depth 16`): then the GPU's scene-linear frame goes through the f64 output pass
-//!   (`reference::tonemap`), since the display target holds 8 bits only.
+//! - `.png`: the picture after the output pass, 8 bits per channel as the display target
+//!   holds it, or 16 (`--depth 16`): the same output pass on the GPU into a float target,
+//!   rounded to 16 bits.
 //! - `.exr`: the scene-linear frame before exposure and view transform, half float (the
 //!   float target's own precision) or full float on request ([`crate::exr`]).
 //!
@@ -11,12 +11,12 @@
 
 use std::path::Path;
 
-use glam::DVec3;
-
 use crate::exr::Precision;
-use crate::reference::{ReferenceFrame, tonemap};
+use crate::reference::ReferenceFrame;
 use crate::render::Renderer;
-use crate::render::tools::headless::{render_image, render_linear_in_tiles, tile_side};
+use crate::render::tools::headless::{
+    render_image, render_linear_in_tiles, render_picture16_in_tiles, tile_side, to_u16,
+};
 use crate::scene::Scene;
 
 /// What a picture file holds.
@@ -76,23 +76,6 @@ impl PictureKind {
     }
 }
 
-/// A 16-bit picture of linear `pixels` through the f64 output pass of `scene`.
-#[must_use]
-pub fn png16_of_linear(
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    pixels: &[[f32; 3]],
-) -> image::ImageBuffer<image::Rgba<u16>, Vec<u16>> {
-    let out = scene.render.output;
-    image::ImageBuffer::from_fn(width, height, |x, y| {
-        let p = pixels[(y * width + x) as usize];
-        let c = tonemap::output(DVec3::new(p[0].into(), p[1].into(), p[2].into()), &out);
-        let b = |v: f64| (v.clamp(0.0, 1.0) * 65535.0).round() as u16;
-        image::Rgba([b(c.x), b(c.y), b(c.z), u16::MAX])
-    })
-}
-
 fn save_png16(
     path: &Path,
     image: &image::ImageBuffer<image::Rgba<u16>, Vec<u16>>,
@@ -125,14 +108,16 @@ pub fn save_gpu(
             let image = render_image(renderer, scene, w, h, samples, progress)?;
             crate::atomic_write::save_png(path, &image)
         }
-        PictureKind::Png16 | PictureKind::Exr(_) => {
+        PictureKind::Png16 => {
+            let side = tile_side(renderer.device());
+            let picture =
+                render_picture16_in_tiles(renderer, scene, size, samples, side, progress)?;
+            save_png16(path, &picture)
+        }
+        PictureKind::Exr(precision) => {
             let side = tile_side(renderer.device());
             let linear = render_linear_in_tiles(renderer, scene, size, samples, side, progress)?;
-            if let PictureKind::Exr(precision) = kind {
-                crate::exr::save(path, w, h, &linear, precision)
-            } else {
-                save_png16(path, &png16_of_linear(scene, w, h, &linear))
-            }
+            crate::exr::save(path, w, h, &linear, precision)
         }
     }
     .with_context(|| format!("{}: cannot save the image", path.display()))
@@ -188,17 +173,28 @@ pub fn save_refined(
             let image = target.read_rgba8(renderer.device(), renderer.queue())?;
             crate::atomic_write::save_png(path, &image)
         }
-        PictureKind::Png16 | PictureKind::Exr(_) => {
+        PictureKind::Png16 => {
+            let picture = crate::render::RenderTarget::new(
+                renderer.device(),
+                w,
+                h,
+                1,
+                crate::render::TargetKind::Float,
+            );
+            renderer.refined_picture_into(last, &picture, &scene.sanitized().render.output)?;
+            let values = picture.read_f32(renderer.device(), renderer.queue())?;
+            let channels = values.iter().flatten().map(|&v| to_u16(v)).collect();
+            let image = image::ImageBuffer::from_raw(w, h, channels)
+                .ok_or_else(|| anyhow::anyhow!("a {w}×{h} picture of the wrong size"))?;
+            save_png16(path, &image)
+        }
+        PictureKind::Exr(precision) => {
             let light: Vec<[f32; 3]> = renderer
                 .refined_light(last)?
                 .iter()
                 .map(|p| [p[0], p[1], p[2]])
                 .collect();
-            if let PictureKind::Exr(precision) = kind {
-                crate::exr::save(path, w, h, &light, precision)
-            } else {
-                save_png16(path, &png16_of_linear(scene, w, h, &light))
-            }
+            crate::exr::save(path, w, h, &light, precision)
         }
     }
     .with_context(|| format!("{}: cannot save the image", path.display()))

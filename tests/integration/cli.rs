@@ -427,3 +427,84 @@ fn without_vulkan_render_refuses_an_adapter_that_would_draw_blank_frames() {
     );
     eprintln!("{err}");
 }
+
+/// A 16-bit PNG is the GPU's own output pass, drawn into a float target and rounded to 16
+/// bits (not the light read back and tone-mapped on the CPU): within a step of the 8-bit PNG
+/// (through a view transform both come from the same pass: everywhere; at Clamp and 0 EV
+/// the 8-bit picture is shaded straight into the display target, whose MSAA resolve averages
+/// clamped samples: all but the edges of highlights), and as close to the f64 reference's
+/// 16-bit picture as the 8-bit one is. In gamma-correct output, where the pass encodes sRGB
+/// itself (a float target has no sRGB view).
+#[test]
+fn a_16_bit_png_is_the_gpus_output_pass_at_16_bits() {
+    if !has_gpu() {
+        return;
+    }
+    let classic = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/learnopengl.ron"),
+    )
+    .expect("the preset");
+    assert!(classic.contains("encoding: Classic"));
+    let preset = out("gamma-correct.ron");
+    std::fs::write(
+        &preset,
+        classic.replace("encoding: Classic", "encoding: GammaCorrect"),
+    )
+    .expect("write");
+    let preset = preset.to_str().expect("utf8").to_owned();
+    let steps = |a: u16| f64::from(a) / 257.0;
+    for (name, look) in [
+        ("gamma", &[][..]),
+        ("agx", &["--view-transform", "agx", "--exposure", "1"][..]),
+    ] {
+        let file = |what: &str| out(&format!("{name}-{what}.png"));
+        let run = |command: &str, depth: &str, what: &str| {
+            let path = file(what);
+            let mut args = vec![
+                command,
+                preset.as_str(),
+                "--size",
+                "96x72",
+                "--depth",
+                depth,
+            ];
+            args.extend_from_slice(look);
+            args.extend_from_slice(&["-o", path.to_str().expect("utf8")]);
+            let o = lightlab(&args);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            image::open(&path).expect("a PNG")
+        };
+        let gpu16 = run("render", "16", "gpu16").into_rgba16();
+        let gpu8 = run("render", "8", "gpu8").into_rgba8();
+        let reference = run("reference", "16", "reference16").into_rgba16();
+        let mut widest = 0.0_f64;
+        let mut apart = 0;
+        let (mut sq16, mut sq8) = (0.0, 0.0);
+        for ((a, b), r) in gpu16.pixels().zip(gpu8.pixels()).zip(reference.pixels()) {
+            for c in 0..3 {
+                let d = (steps(a[c]) - f64::from(b[c])).abs();
+                widest = widest.max(d);
+                apart += u32::from(d > 1.0);
+                sq16 += (steps(a[c]) - steps(r[c])).powi(2);
+                sq8 += (f64::from(b[c]) - steps(r[c])).powi(2);
+            }
+        }
+        let n = f64::from(gpu16.width() * gpu16.height() * 3);
+        let (rmse16, rmse8) = ((sq16 / n).sqrt(), (sq8 / n).sqrt());
+        let share = f64::from(apart) / n;
+        eprintln!(
+            "{name}: 16-bit within {widest:.3} steps of the 8-bit PNG ({:.2}% over 1); RMSE \
+             against the reference {rmse16:.3} (8-bit: {rmse8:.3})",
+            share * 100.0
+        );
+        if look.is_empty() {
+            assert!(
+                share < 0.01,
+                "{name}: {share} of the values over a step apart"
+            );
+        } else {
+            assert!(widest <= 1.0, "{name}: {widest} steps from the 8-bit PNG");
+        }
+        assert!(rmse16 <= rmse8 + 0.05, "{name}: {rmse16} against {rmse8}");
+    }
+}

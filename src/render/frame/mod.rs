@@ -423,6 +423,31 @@ impl Renderer {
         }
     }
 
+    /// Draws the picture of the last frame's scene-linear frame (see [`Self::linear_frame`])
+    /// through the output pass of `out` into `target` (a float target: the picture a 16-bit
+    /// PNG holds, the same pass as the display target's) and submits.
+    pub fn linear_picture_into(
+        &self,
+        target: &RenderTarget,
+        out: &crate::scene::Output,
+    ) -> Result<(), RenderError> {
+        let frame = self
+            .linear
+            .frame
+            .as_ref()
+            .filter(|_| self.linear.used)
+            .ok_or(RenderError::NoFrame)?;
+        let mut encoder = self
+            .res
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("lightlab picture"),
+            });
+        frame.encode_output(&self.res, &mut encoder, target, out, false);
+        self.res.queue.submit([encoder.finish()]);
+        Ok(())
+    }
+
     /// The scene-linear frame of the last [`Self::render`] or [`Self::encode`], where it went
     /// through one (a scene not at Clamp and 0 EV, or [`Linear::always`]).
     #[must_use]

@@ -11,7 +11,7 @@ use crate::render::error::RenderError;
 use crate::render::passes::accumulate::{Params, Refinement, jitter, jitter_transform};
 use crate::render::passes::fullscreen_pass;
 use crate::render::passes::scene::{self as scene_pass, FrameInfo, Shape};
-use crate::scene::Scene;
+use crate::scene::{Output, Scene};
 
 impl Renderer {
     /// Draws refinement sample `k` (0-based, below n²) of `scene` on an n×n grid, folds it
@@ -103,5 +103,25 @@ impl Renderer {
     pub fn refined_light(&self, k: u32) -> Result<Vec<[f32; 4]>, RenderError> {
         let r = self.refinement.as_ref().ok_or(RenderError::NoFrame)?;
         r.means[(k % 2) as usize].read_f32(&self.res.device, &self.res.queue)
+    }
+
+    /// Draws the picture of the refinement mean after sample `k` through the output pass of
+    /// `out` into `target` (a float target: the picture a 16-bit PNG holds) and submits.
+    pub fn refined_picture_into(
+        &self,
+        k: u32,
+        target: &RenderTarget,
+        out: &Output,
+    ) -> Result<(), RenderError> {
+        let r = self.refinement.as_ref().ok_or(RenderError::NoFrame)?;
+        let mut encoder = self
+            .res
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("lightlab refined picture"),
+            });
+        r.outputs[(k % 2) as usize].encode(&self.res, &mut encoder, target, out, false);
+        self.res.queue.submit([encoder.finish()]);
+        Ok(())
     }
 }

@@ -22,7 +22,8 @@ struct Params {
     scale: f32,
     white: f32,
     clip: u32,
-    pad: f32,
+    /// 1: the pass encodes sRGB itself (into a float target, which has no sRGB view).
+    encode: u32,
 }
 
 /// A renderer's scene-linear state.
@@ -124,7 +125,9 @@ impl OutputSource {
         Self { params, group }
     }
 
-    /// Records the output pass from this source into `display` under `out`.
+    /// Records the output pass from this source into `display` under `out`: a display
+    /// target (8 bits, encoded by its sRGB view where the output is sRGB) or a float one (the
+    /// picture at 16 bits or more, encoded by the pass).
     pub fn encode(
         &self,
         res: &Resources,
@@ -133,25 +136,23 @@ impl OutputSource {
         out: &Output,
         clip_overlay: bool,
     ) {
+        // False colour writes its band colours as they are; the others are encoded: by the
+        // display target's sRGB view, or by the pass into a float target (a 16-bit picture).
+        let srgb = out.is_srgb() && out.view_transform.is_encoded();
+        let srgb_view = display.srgb_view.as_ref().filter(|_| srgb);
         let params = Params {
             scale: out.exposure_scale() as f32,
             white: out.white,
             clip: u32::from(clip_overlay),
-            pad: 0.0,
+            encode: u32::from(srgb && srgb_view.is_none()),
         };
         res.queue
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
-        // False colour writes its band colours as they are; the others are encoded.
-        let srgb = out.is_srgb() && out.view_transform.is_encoded();
         let pipeline = res
             .output
             .pipeline(&res.device, display.format(srgb), out.view_transform);
         // The resolved texture itself: a single-sampled pass needs no resolve.
-        let view = if srgb {
-            display.srgb_view.as_ref().unwrap_or(&display.view)
-        } else {
-            &display.view
-        };
+        let view = srgb_view.unwrap_or(&display.view);
         super::fullscreen_pass(
             encoder,
             "lightlab output pass",

@@ -106,6 +106,69 @@ pub fn render_linear_in_tiles(
     result.map(|()| out)
 }
 
+/// A 16-bit picture of `scene`: each tile's scene-linear frame through the output pass into a
+/// float target (the pass the display target's 8 bits come from), rounded to 16 bits.
+pub fn render_picture16_in_tiles(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    (width, height): (u32, u32),
+    samples: u32,
+    side: u32,
+    progress: &mut dyn FnMut(u32, u32),
+) -> Result<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>, RenderError> {
+    let mut out = image_buffer::<u16>(renderer, width, height, 8)?;
+    let forced = renderer.linear.always;
+    renderer.linear.always = true;
+    let mut picture: Option<RenderTarget> = None;
+    let output = scene.sanitized().render.output;
+    let result = for_each_tile(
+        renderer,
+        scene,
+        (width, height),
+        (samples, side),
+        progress,
+        &mut |r, tile, x0, y0| {
+            if picture
+                .as_ref()
+                .is_none_or(|p| (p.width, p.height) != (tile.width, tile.height))
+            {
+                picture = Some(RenderTarget::new(
+                    r.device(),
+                    tile.width,
+                    tile.height,
+                    1,
+                    TargetKind::Float,
+                ));
+            }
+            let Some(p) = picture.as_ref() else {
+                return Err(RenderError::NoFrame);
+            };
+            r.linear_picture_into(p, &output)?;
+            let pixels = p.read_f32(r.device(), r.queue())?;
+            let w = p.width as usize;
+            for (row, line) in pixels.chunks(w).enumerate() {
+                let start = ((y0 as usize + row) * width as usize + x0 as usize) * 4;
+                for (o, v) in out[start..start + w * 4].chunks_mut(4).zip(line) {
+                    for c in 0..4 {
+                        o[c] = to_u16(v[c]);
+                    }
+                }
+            }
+            Ok(())
+        },
+    );
+    renderer.linear.always = forced;
+    result?;
+    image::ImageBuffer::from_raw(width, height, out)
+        .ok_or_else(|| RenderError::WrongTarget("a 16-bit picture of the wrong size".into()))
+}
+
+/// A picture's value in [0, 1] as a 16-bit channel.
+#[must_use]
+pub fn to_u16(v: f32) -> u16 {
+    (v.clamp(0.0, 1.0) * 65535.0).round() as u16
+}
+
 /// A zeroed buffer of `width`×`height` values of `bytes_per_pixel`, within the renderer's
 /// image budget.
 fn image_buffer<T: Clone + Default>(
