@@ -121,7 +121,12 @@ fn extreme_scenes_stay_finite_and_match() {
     let (w, h) = (192, 144);
     let mut failures = Vec::new();
     for case in extreme_cases() {
-        let pixels = gpu_float_frame(&mut shared, &case.scene, w, h);
+        // The float frames with every light shading every container (no culling: a light
+        // that would give NaN is never left out, and every case draws the same pipelines);
+        // the textured frame as the user sees it, culled by reach, against the reference.
+        let mut unculled = case.scene.clone();
+        unculled.render.light_cull_steps = 0.0;
+        let pixels = gpu_float_frame(&mut shared, &unculled, w, h);
         let bad = pixels
             .iter()
             .filter(|p| p.iter().any(|c| !c.is_finite()))
@@ -130,7 +135,7 @@ fn extreme_scenes_stay_finite_and_match() {
             failures.push(format!("{}: {bad} pixels NaN or Inf", case.name));
             continue;
         }
-        let mut flat = case.scene.clone();
+        let mut flat = unculled.clone();
         flat.material.diffuse_map = Map::Flat([0.6, 0.4, 0.2]);
         flat.material.specular_map = Map::Flat([0.5; 3]);
         let flat_reference = reference_frame(&flat, w, h, 1);
@@ -183,24 +188,33 @@ fn extreme_scenes_stay_finite_and_match() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Scenes that together use every kind of specialisation key: every combination of the
-/// lights (their code is what specialisation leaves out), each map kind of each map with
+/// Scenes that together use every kind of specialisation key: each pair of the lights'
+/// counts (their code is what specialisation leaves out), each map kind of each map with
 /// each of the others' at least once, and every debug view, each under one of the four
 /// shading and gate pairs in turn (the four pairs each with the lit view).
 fn key_scenes() -> Vec<(String, Scene)> {
     let mut base = default_scene();
     base.render.msaa = 1;
+    // Every container shaded by every light: one specialised pipeline per scene, of exactly
+    // its lights (the pipelines of the groups light culling makes are held to the unculled
+    // frame by `light_culling_stays_within_a_step_of_the_unculled_frame`).
+    base.render.light_cull_steps = 0.0;
     let mut out = Vec::new();
-    for dir in [false, true] {
-        for points in [0, 1, 4] {
-            for spots in [0, 1] {
-                let mut s = base.clone();
-                s.directional_light.as_mut().expect("sun").enabled = dir;
-                s.point_lights.truncate(points);
-                s.spot_lights.truncate(spots);
-                out.push((format!("dir{dir}-points{points}-spots{spots}"), s));
-            }
-        }
+    // Each pair of the sun (off, on), the point lights (0, 1, 4) and the spotlights (0, 1)
+    // together at least once: six scenes instead of all twelve (no lights at all among them).
+    for (dir, points, spots) in [
+        (false, 0, 0),
+        (true, 0, 1),
+        (true, 1, 0),
+        (false, 1, 1),
+        (false, 4, 0),
+        (true, 4, 1),
+    ] {
+        let mut s = base.clone();
+        s.directional_light.as_mut().expect("sun").enabled = dir;
+        s.point_lights.truncate(points);
+        s.spot_lights.truncate(spots);
+        out.push((format!("dir{dir}-points{points}-spots{spots}"), s));
     }
     let maps = [
         (

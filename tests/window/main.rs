@@ -104,6 +104,9 @@ fn attempt() -> Result<(), String> {
     let cache = tmp.join("window-mesa-cache");
     let _ = std::fs::remove_dir_all(&cache);
     let editor = Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        // Shaders compiled as a user's are (`cargo test` runs the tests with them unoptimised,
+        // see `.cargo/config.toml`): the compiles and frames timed here are the user's.
+        .env_remove("GALLIVM_PERF")
         .env("DISPLAY", &display)
         .env_remove("WAYLAND_DISPLAY")
         .env("MESA_SHADER_CACHE_DIR", &cache)
@@ -272,6 +275,7 @@ fn bench_with_window(display: &str) -> std::process::Output {
         // The frames and drags only: the test above follows the actions.
         .env("LIGHTLAB_SMOKE_ACTIONS", "0")
         .env("LIGHTLAB_SMOKE_FRAMES", "6")
+        .env_remove("GALLIVM_PERF")
         .env("DISPLAY", display)
         .env_remove("WAYLAND_DISPLAY")
         .output()
