@@ -92,6 +92,44 @@ fn false_colour_shows_its_legend_and_reinhard_its_white_point() {
     );
 }
 
+/// The picker's "PNG, 16-bit (as shown)": the picture the 8-bit screenshot holds, from the
+/// same output pass, at 16 bits (within a step of it; the exposure pushed so that the
+/// picture goes through the float frame in both).
+#[test]
+fn a_16_bit_screenshot_is_the_8_bit_picture_at_16_bits() {
+    let Some(mut harness) = editor() else { return };
+    let dir = super::scratch("screenshot-16");
+    slide(&mut harness, "Exposure", 1.0);
+    let mut shot = |format: &str, name: &str| {
+        let path = dir.join(name);
+        screenshot_dialog(&mut harness, (64.0, 48.0));
+        harness
+            .get_by_role_and_label(Role::ComboBox, "File")
+            .click();
+        harness.run();
+        harness.get_by_label(format).click();
+        harness.run();
+        export_as(&mut harness, &path);
+        image::open(&path).unwrap_or_else(|e| panic!("no PNG ({e}): {}", latest(&harness)))
+    };
+    let deep = shot("PNG, 16-bit (as shown)", "shot16.png");
+    let shallow = shot("PNG, 8-bit (as shown)", "shot8.png");
+    assert!(
+        matches!(deep, image::DynamicImage::ImageRgba16(_)),
+        "{:?}",
+        deep.color()
+    );
+    let (deep, shallow) = (deep.into_rgba16(), shallow.into_rgba8());
+    let widest = deep
+        .pixels()
+        .zip(shallow.pixels())
+        .flat_map(|(a, b)| (0..3).map(move |c| (f64::from(a[c]) / 257.0 - f64::from(b[c])).abs()))
+        .fold(0.0, f64::max);
+    assert!(widest <= 1.0, "{widest} steps from the 8-bit screenshot");
+    // Not the 8-bit picture widened: values between its steps.
+    assert!(deep.pixels().any(|p| p[0] % 257 != 0));
+}
+
 #[test]
 fn a_screenshot_named_exr_holds_the_scene_linear_frame() {
     let Some(mut harness) = editor() else { return };
