@@ -437,14 +437,7 @@ impl Renderer {
             .as_ref()
             .filter(|_| self.linear.used)
             .ok_or(RenderError::NoFrame)?;
-        let mut encoder = self
-            .res
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("lightlab picture"),
-            });
-        frame.encode_output(&self.res, &mut encoder, target, out, false);
-        self.res.queue.submit([encoder.finish()]);
+        frame.source().draw(&self.res, target, out);
         Ok(())
     }
 

@@ -114,14 +114,7 @@ impl Renderer {
         out: &Output,
     ) -> Result<(), RenderError> {
         let r = self.refinement.as_ref().ok_or(RenderError::NoFrame)?;
-        let mut encoder = self
-            .res
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("lightlab refined picture"),
-            });
-        r.outputs[(k % 2) as usize].encode(&self.res, &mut encoder, target, out, false);
-        self.res.queue.submit([encoder.finish()]);
+        r.outputs[(k % 2) as usize].draw(&self.res, target, out);
         Ok(())
     }
 }

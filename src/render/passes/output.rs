@@ -74,6 +74,12 @@ impl LinearFrame {
             && self.target.samples == half_samples(samples)
     }
 
+    /// The output pass over this frame.
+    #[must_use]
+    pub const fn source(&self) -> &OutputSource {
+        &self.source
+    }
+
     /// Records the output pass from this frame into `display` under `out`.
     pub fn encode_output(
         &self,
@@ -123,6 +129,18 @@ impl OutputSource {
             ],
         });
         Self { params, group }
+    }
+
+    /// Draws the output pass from this source into `display` under `out` (no clipping
+    /// overlay: a picture to keep) and submits.
+    pub fn draw(&self, res: &Resources, display: &RenderTarget, out: &Output) {
+        let mut encoder = res
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("lightlab picture"),
+            });
+        self.encode(res, &mut encoder, display, out, false);
+        res.queue.submit([encoder.finish()]);
     }
 
     /// Records the output pass from this source into `display` under `out`: a display

@@ -79,9 +79,7 @@ pub fn render_linear_in_tiles(
     progress: &mut dyn FnMut(u32, u32),
 ) -> Result<Vec<[f32; 3]>, RenderError> {
     let mut out = image_buffer::<[f32; 3]>(renderer, width, height, 12)?;
-    let forced = renderer.linear.always;
-    renderer.linear.always = true;
-    let result = for_each_tile(
+    for_each_linear_tile(
         renderer,
         scene,
         (width, height),
@@ -101,9 +99,8 @@ pub fn render_linear_in_tiles(
             }
             Ok(())
         },
-    );
-    renderer.linear.always = forced;
-    result.map(|()| out)
+    )?;
+    Ok(out)
 }
 
 /// A 16-bit picture of `scene`: each tile's scene-linear frame through the output pass into a
@@ -117,11 +114,9 @@ pub fn render_picture16_in_tiles(
     progress: &mut dyn FnMut(u32, u32),
 ) -> Result<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>, RenderError> {
     let mut out = image_buffer::<u16>(renderer, width, height, 8)?;
-    let forced = renderer.linear.always;
-    renderer.linear.always = true;
     let mut picture: Option<RenderTarget> = None;
     let output = scene.sanitized().render.output;
-    let result = for_each_tile(
+    for_each_linear_tile(
         renderer,
         scene,
         (width, height),
@@ -156,9 +151,7 @@ pub fn render_picture16_in_tiles(
             }
             Ok(())
         },
-    );
-    renderer.linear.always = forced;
-    result?;
+    )?;
     image::ImageBuffer::from_raw(width, height, out)
         .ok_or_else(|| RenderError::WrongTarget("a 16-bit picture of the wrong size".into()))
 }
@@ -193,6 +186,23 @@ fn image_buffer<T: Clone + Default>(
         .map_err(|e| RenderError::OutOfMemory(format!("a {width}×{height} image: {e}")))?;
     buffer.resize(len, T::default());
     Ok(buffer)
+}
+
+/// [`for_each_tile`] with every tile drawn through the scene-linear frame (whatever the
+/// scene's output), the renderer's own setting put back after.
+fn for_each_linear_tile(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    size: (u32, u32),
+    tiles: (u32, u32),
+    progress: &mut dyn FnMut(u32, u32),
+    take: &mut TakeTile<'_>,
+) -> Result<(), RenderError> {
+    let forced = renderer.linear.always;
+    renderer.linear.always = true;
+    let result = for_each_tile(renderer, scene, size, tiles, progress, take);
+    renderer.linear.always = forced;
+    result
 }
 
 /// What [`for_each_tile`] hands each tile to: the renderer, the tile's target, its corner.
