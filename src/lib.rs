@@ -16,7 +16,7 @@
 //! - [`raycast`]: the scene's boxes and the ray tests the reference and the editor share;
 //! - [`cube`]: the classic cube's faces and texture coordinates;
 //! - [`texels`]: decoding images with limits, sRGB, mip chains;
-//! - [`reference`]: f64 shading, ray-cast reference frames, and comparing GPU frames to them;
+//! - [`reference`](mod@reference): f64 shading, ray-cast reference frames, and comparing GPU frames to them;
 //! - [`render`]: the wgpu renderer, headless devices, benchmarks;
 //! - [`report`]: the accuracy/cost report;
 //! - [`app`]: the eframe editor;

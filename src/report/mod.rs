@@ -5,7 +5,7 @@
 //! for each configuration (MSAA counts, supersampling, shader variants, output encodings)
 //! times frames ([`crate::render::tools::bench::GpuTimer`]) and measures the last frame's error over
 //! all pixels and over edge pixels ([`crate::reference::compare`]). [`precision`] separately
-//! measures the shading arithmetic alone. [`write`] produces `report.md`, `report.json` and
+//! measures the shading arithmetic alone. [`write`](fn@write) produces `report.md`, `report.json` and
 //! `report.png` (error against time, Pareto front drawn, [`chart`]).
 
 pub mod chart;

@@ -5,7 +5,7 @@
 //! unknown fields and wrong types), then check the values ([`PresetError::Invalid`], every
 //! problem with its field path). The `version` is read first, so a file from a newer lightlab
 //! says so instead of failing on a field this build does not know, and a file of an older
-//! version goes through its migration step ([`super::migrate`]); saving writes the current
+//! version goes through its migration step (`scene::migrate`); saving writes the current
 //! version.
 //!
 //! Saving writes the whole scene except empty light sections, deterministically (the same scene

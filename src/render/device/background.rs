@@ -1,14 +1,14 @@
 //! Lighting pipelines built on a worker thread, so a structural edit (a light added, a map
 //! switched on) never stalls the editor while its specialised pipeline compiles.
 //!
-//! With [`Renderer::background_builds`] on (the editor's viewport), a frame whose pipelines
+//! With [`crate::render::Renderer::background_builds`] on (the editor's viewport), a frame whose pipelines
 //! are not all cached queues them here and is drawn with the general shader (one pipeline for
 //! every scene, counts and switches from uniforms) when that one is ready; the next frame
 //! after a build finishes uses the specialised pipeline. Only when the general pipeline is
 //! not built yet either (the first frame) does the frame build what it needs at once. A
 //! build that fails is retried in the frame, which then reports the error as before. Jobs
 //! carry the template's generation: a build from a replaced template (hot reload) is
-//! dropped. The worker belongs to the device's [`Resources`]; stopping it (or dropping the
+//! dropped. The worker belongs to the device's [`super::resources::Resources`]; stopping it (or dropping the
 //! resources) waits for the build in progress, so no compile is running in the driver when
 //! the device and the process go.
 

@@ -1,5 +1,5 @@
 //! What lives as long as the device: pipelines, textures, the sampler, the cube mesh and the
-//! background pipeline builder, shared by every [`super::Renderer`] on the device.
+//! background pipeline builder, shared by every [`crate::render::Renderer`] on the device.
 //!
 //! A renderer is one target's frames (its uniforms, instances, light lists and re-shade
 //! base); the editor has several on one device (the viewport's, the A/B drawing's, the

@@ -20,7 +20,7 @@
 //! inherit it), so compiling never takes the viewport's cores.
 //!
 //! This file is the warmer's handle, kept by the device's resources, and its thread's side
-//! ([`Worker`]); what the thread draws, with a renderer of its own, is `frame::warm`.
+//! (`Worker`); what the thread draws, with a renderer of its own, is `frame::warm`.
 
 use std::collections::HashSet;
 use std::path::PathBuf;

@@ -2,11 +2,11 @@
 //! lights reach, each with its own pipeline), then the light cubes, into a target cleared to
 //! the background with reversed depth.
 //!
-//! It reads one renderer's [`FrameData`]: the globals uniform, the lights' blocks, the
+//! It reads one renderer's `FrameData`: the globals uniform, the lights' blocks, the
 //! container and light-cube instances, and the bind groups over them. Each renderer has its
 //! own, so several targets can be prepared before one submit without sharing a per-frame
 //! buffer; the device's long-lived objects are in `device::resources`. What a pass draws is
-//! its [`Plan`], made by the frame (`frame::prepare`).
+//! its `Plan`, made by the frame (`frame::prepare`).
 
 use std::sync::Arc;
 use std::time::Duration;

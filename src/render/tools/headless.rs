@@ -1,11 +1,7 @@
-//! A GPU without a window, and whole images of any size from it.
-//!
-//! [`Gpu::new`] picks an adapter (by name when asked; otherwise the first of Vulkan, Metal,
-//! DX12, GL, preferring real GPUs over software ones), creates a device with the adapter's
-//! own limits (so 16k textures work where the adapter has them) and the timestamp feature
-//! where offered, and logs uncaptured wgpu errors. [`render_image`] draws a scene at any size
-//! by splitting it into tiles that fit the adapter's texture limit (and a memory budget),
-//! each through the same [`Renderer::encode`] with an off-centre projection.
+//! Whole images of any size, and timed frames, from a renderer (a device without a window:
+//! [`crate::render::device::gpu::Gpu`]). [`render_image`] draws a scene at any size by
+//! splitting it into tiles that fit the adapter's texture limit (and a memory budget), each
+//! through the same [`Renderer::encode`] with an off-centre projection.
 
 use std::time::Duration;
 
