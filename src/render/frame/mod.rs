@@ -431,12 +431,7 @@ impl Renderer {
         target: &RenderTarget,
         out: &crate::scene::Output,
     ) -> Result<(), RenderError> {
-        let frame = self
-            .linear
-            .frame
-            .as_ref()
-            .filter(|_| self.linear.used)
-            .ok_or(RenderError::NoFrame)?;
+        let frame = self.used_linear_frame().ok_or(RenderError::NoFrame)?;
         frame.source().draw(&self.res, target, out);
         Ok(())
     }
@@ -445,11 +440,12 @@ impl Renderer {
     /// through one (a scene not at Clamp and 0 EV, or [`Linear::always`]).
     #[must_use]
     pub fn linear_frame(&self) -> Option<&RenderTarget> {
-        self.linear
-            .frame
-            .as_ref()
-            .filter(|_| self.linear.used)
-            .map(|f| &f.target)
+        self.used_linear_frame().map(|f| &f.target)
+    }
+
+    /// The float frame, where the last frame went through it.
+    fn used_linear_frame(&self) -> Option<&LinearFrame> {
+        self.linear.frame.as_ref().filter(|_| self.linear.used)
     }
 }
 

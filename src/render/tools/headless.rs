@@ -119,20 +119,15 @@ pub fn render_picture16_in_tiles(
         (samples, side),
         progress,
         &mut |r, tile, x0, y0| {
-            if picture
-                .as_ref()
-                .is_none_or(|p| (p.width, p.height) != (tile.width, tile.height))
-            {
-                picture = Some(RenderTarget::new(
+            let p = match &mut picture {
+                Some(p) if (p.width, p.height) == (tile.width, tile.height) => p,
+                slot => slot.insert(RenderTarget::new(
                     r.device(),
                     tile.width,
                     tile.height,
                     1,
                     TargetKind::Float,
-                ));
-            }
-            let Some(p) = picture.as_ref() else {
-                return Err(RenderError::NoFrame);
+                )),
             };
             r.linear_picture_into(p, &output)?;
             let pixels = p.read_f32(r.device(), r.queue())?;
