@@ -795,6 +795,9 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
     }
     let (scene, dir) = load_preset(preset)?;
     let scene = look.apply(scene);
+    // The window first, so that its editor starts as a user's would: nothing compiled yet
+    // by this run (its figures are printed last).
+    let window_figures = window.map(window_figures).transpose()?;
     let gpu = Gpu::new(adapter)?;
     let mut renderer = gpu.renderer();
     renderer.set_asset_dir(dir);
@@ -871,15 +874,14 @@ fn bench(args: &BenchArgs<'_>) -> Result<()> {
             r.pipeline_build_ms,
         );
     }
-    if let Some(size) = window {
-        print_window_figures(size, json)?;
+    if let (Some(size), Some(figures)) = (window, window_figures) {
+        print_window_figures(size, &figures, json);
     }
     Ok(())
 }
 
-/// Measures the editor's window (see [`window_figures`]) and prints the figures.
-fn print_window_figures(size: (u32, u32), json: bool) -> Result<()> {
-    let figures = window_figures(size)?;
+/// Prints the editor window's figures (see [`window_figures`]).
+fn print_window_figures(size: (u32, u32), figures: &serde_json::Value, json: bool) {
     if json {
         println!(
             "{}",
@@ -888,7 +890,6 @@ fn print_window_figures(size: (u32, u32), json: bool) -> Result<()> {
     } else {
         println!("editor window {}x{} (smoke): {figures}", size.0, size.1);
     }
-    Ok(())
 }
 
 /// How `bench` times frames on `device`.
@@ -908,15 +909,25 @@ fn has_display() -> bool {
 }
 
 /// Runs the editor's smoke mode in a window of `size` and returns its `smoke-json` figures.
+/// Its other lines (the timeline of its actions, for a probe watching the window) go to
+/// stderr; its capture of the window is kept where `LIGHTLAB_SMOKE_CAPTURE` asks, if it does.
 fn window_figures((w, h): (u32, u32)) -> Result<serde_json::Value> {
-    let capture = std::env::temp_dir().join(format!("lightlab-bench-{}.png", std::process::id()));
+    let asked = std::env::var_os("LIGHTLAB_SMOKE_CAPTURE").map(PathBuf::from);
+    let capture = asked.clone().unwrap_or_else(|| {
+        std::env::temp_dir().join(format!("lightlab-bench-{}.png", std::process::id()))
+    });
     let output = std::process::Command::new(std::env::current_exe()?)
         .env("LIGHTLAB_SMOKE_CAPTURE", &capture)
         .env("LIGHTLAB_SMOKE_WINDOW", format!("{w}x{h}"))
         .stdin(std::process::Stdio::null())
         .output()?;
-    let _ = std::fs::remove_file(&capture);
+    if asked.is_none() {
+        let _ = std::fs::remove_file(&capture);
+    }
     let stdout = String::from_utf8_lossy(&output.stdout);
+    for line in stdout.lines().filter(|l| !l.starts_with("smoke-json: ")) {
+        eprintln!("{line}");
+    }
     let line = stdout
         .lines()
         .find_map(|l| l.strip_prefix("smoke-json: "))
@@ -927,6 +938,14 @@ fn window_figures((w, h): (u32, u32)) -> Result<serde_json::Value> {
                 String::from_utf8_lossy(&output.stderr).trim()
             )
         })?;
+    // Figures from an editor that then failed (at quitting, say) are not a measurement.
+    if !output.status.success() {
+        bail!(
+            "the editor's smoke run failed ({}): {}",
+            output.status,
+            String::from_utf8_lossy(&output.stderr).trim()
+        );
+    }
     Ok(serde_json::from_str(line)?)
 }
 

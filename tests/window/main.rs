@@ -1,6 +1,7 @@
 //! The real editor window under Xvfb: it starts, renders frames, a capture of the window
 //! shows the lit containers (not a blank or black viewport), and from a fresh start with an
-//! empty Mesa shader cache no action freezes it as the X server sees it (`x_frames`).
+//! empty Mesa shader cache no action freezes it as the X server sees it (`x_frames`). The
+//! editor is started by `lightlab bench --window`, whose figures and table are checked too.
 //!
 //! A test binary of its own: it times the window's frames, which the other tests running
 //! beside it in one binary would disturb (cargo runs test binaries one after another).
@@ -103,7 +104,14 @@ fn attempt() -> Result<(), String> {
     // A new user's machine: Mesa's shader cache empty, so every pipeline compiles.
     let cache = tmp.join("window-mesa-cache");
     let _ = std::fs::remove_dir_all(&cache);
+    // The editor as `bench --window` starts it (the bench's own table, one small
+    // configuration, measured after the window): its figures and the window's frames
+    // come from one start.
     let editor = Command::new(env!("CARGO_BIN_EXE_lightlab"))
+        .args([
+            "bench", "--config", "edit one", "--size", "64x48", "--frames", "1", "--json",
+        ])
+        .args(["--window", size.as_str()])
         // Shaders compiled as a user's are (`cargo test` runs the tests with them unoptimised,
         // see `.cargo/config.toml`): the compiles and frames timed here are the user's.
         .env_remove("GALLIVM_PERF")
@@ -112,7 +120,6 @@ fn attempt() -> Result<(), String> {
         .env("MESA_SHADER_CACHE_DIR", &cache)
         .env("LIGHTLAB_SMOKE_CAPTURE", &capture)
         .env("LIGHTLAB_SMOKE_FRAMES", "16")
-        .env("LIGHTLAB_SMOKE_WINDOW", &size)
         // One action of each kind (within the budget of `cargo test`, CI's too); every
         // action with LIGHTLAB_WINDOW_TEST_ACTIONS=all.
         .env(
@@ -144,25 +151,16 @@ fn attempt() -> Result<(), String> {
     if let Some(mut e) = editor.0.stderr.take() {
         let _ = std::io::Read::read_to_string(&mut e, &mut err);
     }
-    eprintln!("{out}");
+    // The bench's stderr holds the editor's timeline, its stdout the JSON lines.
+    eprintln!("{err}");
     assert!(
         status.is_some_and(|s| s.success()),
-        "the editor failed or hung:\n{out}\n{err}"
+        "the editor or its bench failed or hung:\n{out}\n{err}"
     );
-    let json = out
-        .lines()
-        .find_map(|l| l.strip_prefix("smoke-json: "))
-        .unwrap_or_else(|| panic!("no smoke-json line in {out}"));
-    check_smoke_figures(json);
+    check_smoke_figures(&window_figures(&out));
     assert_lit_wood(&capture);
     let frames = frames.unwrap_or_else(|e| panic!("the X server's frames: {e}"));
-    check_no_freeze(&out, &frames)?;
-    // `bench --window` runs the same smoke mode and reports its figures: a second start of
-    // the editor, under CI only (a developer's `cargo test` keeps its budget).
-    if ci() {
-        check_window_figures(&bench_with_window(&display));
-    }
-    Ok(())
+    check_no_freeze(&err, &frames)
 }
 
 /// No action's frames, as the X server got them, are further apart than twice the steady
@@ -229,9 +227,9 @@ fn check_no_freeze(out: &str, frames: &[f64]) -> Result<(), String> {
     }
 }
 
-/// Every figure of the smoke run's JSON is there and positive.
-fn check_smoke_figures(json: &str) {
-    let figures: serde_json::Value = serde_json::from_str(json).expect("json");
+/// Every figure of the smoke run is there and positive.
+fn check_smoke_figures(figures: &serde_json::Value) {
+    let json = figures;
     let positive = |what: String, v: &serde_json::Value| {
         let v = v.as_f64().unwrap_or(-1.0);
         assert!(v > 0.0 && v.is_finite(), "{what} = {v} in {json}");
@@ -265,41 +263,25 @@ fn check_smoke_figures(json: &str) {
     }
 }
 
-fn bench_with_window(display: &str) -> std::process::Output {
-    // (`display` is ":N".)
-    Command::new(env!("CARGO_BIN_EXE_lightlab"))
-        .args([
-            "bench", "--config", "edit one", "--size", "64x48", "--frames", "1",
-        ])
-        .args(["--window", "900x600", "--json"])
-        // The frames and drags only: the test above follows the actions.
-        .env("LIGHTLAB_SMOKE_ACTIONS", "0")
-        .env("LIGHTLAB_SMOKE_FRAMES", "6")
-        .env_remove("GALLIVM_PERF")
-        .env("DISPLAY", display)
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("bench runs")
-}
-
-fn check_window_figures(bench: &std::process::Output) {
-    let bench_out = String::from_utf8_lossy(&bench.stdout);
-    assert!(
-        bench.status.success(),
-        "{bench_out}{}",
-        String::from_utf8_lossy(&bench.stderr)
-    );
-    let window_line = bench_out
+/// The window's figures in `bench --json`'s output, after its table's lines.
+fn window_figures(out: &str) -> serde_json::Value {
+    let lines: Vec<serde_json::Value> = out
         .lines()
-        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-        .find(|v| v["configuration"] == "editor window (smoke)")
-        .unwrap_or_else(|| panic!("no window figures in {bench_out}"));
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .collect();
     assert!(
-        window_line["window"]["drag_updates_per_s"]["slider"]
-            .as_f64()
-            .unwrap_or(0.0)
-            > 0.0
+        lines
+            .iter()
+            .any(|v| v["median_ms"].as_f64().is_some_and(|ms| ms > 0.0)),
+        "no timed configuration in {out}"
     );
+    lines
+        .into_iter()
+        .find(|v| v["configuration"] == "editor window (smoke)")
+        .map_or_else(
+            || panic!("no window figures in {out}"),
+            |v| v["window"].clone(),
+        )
 }
 
 /// The viewport sits in the middle of the capture: most of it is lit wood.

@@ -489,6 +489,22 @@ fn after_a_device_loss_the_quality_window_runs_the_quick_report_on_the_device_th
         "the report would use the lost device"
     );
     assert_eq!(handles.adapter, v.adapter_name());
+    // The report of the sun alone: which device it draws on is the question here (the
+    // report's own figures have `report::quick_report_has_its_invariants`); the f64
+    // reference of the classic scene's six lights was two thirds of its time.
+    let mut sun_only = harness.state().scene().clone();
+    sun_only
+        .point_lights
+        .iter_mut()
+        .for_each(|l| l.enabled = false);
+    sun_only
+        .spot_lights
+        .iter_mut()
+        .for_each(|l| l.enabled = false);
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::Edit(Box::new(sun_only)));
+    harness.run();
     harness.get_by_label("Quality…").click();
     harness.run();
     harness.get_by_label("Run the quick report").click();

@@ -130,7 +130,8 @@ const DRAG_UPDATES: u64 = 24;
 /// actions of step 3.
 #[must_use]
 pub fn script(scene: &Scene, view: &Camera, steady: u64, actions: Actions) -> Vec<Task> {
-    let part = steady.clamp(6, 20);
+    // The parts' frames (each a median) are half the steady ones.
+    let part = (steady / 2).clamp(6, 20);
     let frames = |name, parts| Task::Frames {
         name,
         parts,
