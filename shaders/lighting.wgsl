@@ -128,7 +128,8 @@ struct VertexIn {
     @location(4) m1: vec4f,
     @location(5) m2: vec4f,
     @location(6) m3: vec4f,
-    // The normal matrix (inverse transpose of world_from_model), by columns (xyz used).
+    // The normal matrix (inverse transpose of world_from_model), by columns (xyz); n0.w and
+    // n1.w the texture's repeats along u and v (a plane's tiling, else 1).
     @location(7) n0: vec4f,
     @location(8) n1: vec4f,
     @location(9) n2: vec4f,
@@ -152,7 +153,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
     out.clip = globals.clip_from_rel * pos_rel;
     out.pos_rel = pos_rel.xyz;
     out.normal = normal_matrix * in.normal;
-    out.uv = in.uv;
+    out.uv = in.uv * vec2f(in.n0.w, in.n1.w);
     return out;
 }
 

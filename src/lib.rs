@@ -13,8 +13,10 @@
 //!   AgX's and Neutral's), shared by its WGSL, the reference and the editor;
 //! - [`numbers`]: numbers as a person typed them (no float noise in printed values);
 //! - [`lights`]: the lights as the shaders take them (the one conversion from user units);
-//! - [`raycast`]: the scene's boxes and the ray tests the reference and the editor share;
-//! - [`cube`]: the classic cube's faces and texture coordinates;
+//! - [`raycast`]: the scene's objects and light cubes and the ray tests the reference and the
+//!   editor share;
+//! - [`shapes`]: the box, plane and sphere: their meshes, ray tests, normals and texture
+//!   coordinates;
 //! - [`texels`]: decoding images with limits, sRGB, mip chains;
 //! - [`reference`](mod@reference): f64 shading, ray-cast reference frames, and comparing GPU frames to them;
 //! - [`render`]: the wgpu renderer, headless devices, benchmarks;
@@ -27,7 +29,6 @@ pub mod app;
 pub mod atomic_write;
 pub mod attenuation;
 pub mod check;
-pub mod cube;
 pub mod export;
 pub mod exr;
 pub mod fuzz;
@@ -39,5 +40,6 @@ pub mod reference;
 pub mod render;
 pub mod report;
 pub mod scene;
+pub mod shapes;
 pub mod texels;
 pub mod tone;

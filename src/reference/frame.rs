@@ -1,4 +1,5 @@
-//! A whole reference frame: ray-cast the scene's boxes from the camera, shade in f64.
+//! A whole reference frame: ray-cast the scene's objects (boxes, planes, spheres) and light
+//! cubes from the camera, shade in f64.
 //!
 //! Each pixel is n×n rays through the sub-pixel centres ((i + 0.5)/n), the GPU's pixel centre
 //! for n = 1. Each ray filters textures over its own share of the pixel (1/n of it across),
@@ -20,9 +21,8 @@ use rayon::prelude::*;
 use super::Materials;
 use super::shading::{Fragment, shade};
 use super::tonemap;
-use crate::cube::{face_normal, face_uv};
 use crate::lights::{Lights, SpecularParams, specular_params};
-use crate::raycast::{BoxKind, Hit, SceneBox, intersect_box, scene_boxes};
+use crate::raycast::{BoxKind, Hit, SceneBox, scene_boxes};
 use crate::scene::{Output, Scene};
 
 /// What a reference frame needs besides the scene.
@@ -208,7 +208,7 @@ impl Tracer<'_> {
             let o = seen.eye;
             let dm = b.model_from_world.transform_vector3(d);
             let culled = matches!(b.kind, BoxKind::LightCube(_));
-            if let Some((t, face)) = intersect_box(o, dm, self.near, culled)
+            if let Some((t, face)) = crate::shapes::intersect(&b.shape, o, dm, self.near, culled)
                 && t <= self.far
                 && best.is_none_or(|h| t < h.t)
             {
@@ -222,18 +222,13 @@ impl Tracer<'_> {
         hit.map_or(BACKGROUND_ID, |h| 1 + (h.box_index * 6 + h.face) as u32)
     }
 
-    /// The uv where the ray `d` meets the plane of `hit`'s face (for footprints).
-    fn uv_on_face(&self, hit: &Hit, d: DVec3) -> Option<DVec2> {
+    /// The uv where the ray `d` meets the plane tangent to `hit`'s surface at the hit point
+    /// `p_model` (for footprints).
+    fn uv_on_face(&self, hit: &Hit, p_model: DVec3, d: DVec3) -> Option<DVec2> {
         let b = &self.boxes[hit.box_index];
         let o = b.model_from_world.transform_point3(self.rays.eye);
         let dm = b.model_from_world.transform_vector3(d);
-        let axis = hit.face / 2;
-        let plane = if hit.face % 2 == 1 { 0.5 } else { -0.5 };
-        if dm[axis].abs() < 1e-300 {
-            return None;
-        }
-        let t = (plane - o[axis]) / dm[axis];
-        Some(face_uv(hit.face, o + dm * t))
+        crate::shapes::uv_on_tangent_plane(&b.shape, hit.face, p_model, o, dm)
     }
 
     /// The colour seen along the ray through (x, y), whose footprint (for texture filtering)
@@ -252,10 +247,10 @@ impl Tracer<'_> {
         let o = b.model_from_world.transform_point3(self.rays.eye);
         let dm = b.model_from_world.transform_vector3(d);
         let p_model = o + dm * hit.t;
-        let uv = face_uv(hit.face, p_model);
+        let (model_normal, uv) = crate::shapes::surface(&b.shape, hit.face, p_model);
         let footprint = |dx: f64, dy: f64| {
-            let a = self.uv_on_face(&hit, self.rays.dir(x - dx, y - dy));
-            let b = self.uv_on_face(&hit, self.rays.dir(x + dx, y + dy));
+            let a = self.uv_on_face(&hit, p_model, self.rays.dir(x - dx, y - dy));
+            let b = self.uv_on_face(&hit, p_model, self.rays.dir(x + dx, y + dy));
             match (a, b) {
                 (Some(a), Some(b)) => b - a,
                 _ => DVec2::splat(1.0e6),
@@ -263,7 +258,7 @@ impl Tracer<'_> {
         };
         let half = side / 2.0;
         let (duv_dx, duv_dy) = (footprint(half, 0.0), footprint(0.0, half));
-        let n4 = b.normal_from_model * DVec4::from((face_normal(hit.face), 0.0));
+        let n4 = b.normal_from_model * DVec4::from((model_normal, 0.0));
         let fragment = Fragment {
             normal: n4.truncate(),
             position: self.rays.eye + d * hit.t,
@@ -502,19 +497,24 @@ mod tests {
     fn slab_test_enters_through_the_facing_side() {
         for culled in [false, true] {
             let (t, face) =
-                intersect_box(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, 0.1, culled).expect("hit");
+                crate::raycast::intersect_box(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, 0.1, culled)
+                    .expect("hit");
             assert!((t - 2.5).abs() < 1e-12);
             assert_eq!(face, 5); // +Z
-            assert!(intersect_box(DVec3::new(2.0, 0.0, 3.0), DVec3::NEG_Z, 0.1, culled).is_none());
+            assert!(
+                crate::raycast::intersect_box(DVec3::new(2.0, 0.0, 3.0), DVec3::NEG_Z, 0.1, culled)
+                    .is_none()
+            );
         }
     }
 
     #[test]
     fn from_inside_the_far_side_is_seen() {
-        let (t, face) = intersect_box(DVec3::ZERO, DVec3::X, 0.1, false).expect("hit");
+        let (t, face) =
+            crate::raycast::intersect_box(DVec3::ZERO, DVec3::X, 0.1, false).expect("hit");
         assert!((t - 0.5).abs() < 1e-12);
         assert_eq!(face, 1); // +X, seen from inside
         // A culled box (a light cube) is not seen from inside.
-        assert!(intersect_box(DVec3::ZERO, DVec3::X, 0.1, true).is_none());
+        assert!(crate::raycast::intersect_box(DVec3::ZERO, DVec3::X, 0.1, true).is_none());
     }
 }

@@ -8,7 +8,8 @@
 //! under the keys `dir_light`, `point_lights` and `spot_lights`, and no names or enable flags.
 //! Version 1 groups the colours (`colors`) and the terms (`attenuation`) and names every light.
 //! Version 2 makes `render.output` a struct: the encoding (version 1's whole `output`), the
-//! exposure and the view transform.
+//! exposure and the view transform. Version 3 gives each object a `shape` (box, plane,
+//! sphere); an older file's objects read as boxes (the default), so it needs no step.
 
 use serde::Deserialize;
 

@@ -16,6 +16,7 @@ mod migrate;
 mod output;
 pub mod preset;
 mod sanitize;
+mod shape;
 pub mod validate;
 
 pub use camera::{
@@ -29,12 +30,13 @@ pub use light::{
 pub use limits::{Bound, Limit};
 pub use material::{BuiltinTexture, Map, MapSlot, Material, SHININESS};
 pub use output::{EXPOSURE_EV, Output, OutputEncoding, ViewTransform, WHITE_POINT};
+pub use shape::{DEFAULT_SEGMENTS, MeshKind, SEGMENTS, Shape, TILING};
 
 use glam::{DMat4, DVec3, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 /// The preset format's version that this build writes.
-pub const SCENE_VERSION: u32 = 2;
+pub const SCENE_VERSION: u32 = 3;
 /// The most point lights a scene may hold (the shader's uniform array size).
 pub const MAX_POINT_LIGHTS: usize = 128;
 /// The most spotlights a scene may hold.
@@ -91,7 +93,7 @@ pub struct Scene {
     /// Spotlights, 0 to [`MAX_SPOT_LIGHTS`]; left out of the file when empty.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub spot_lights: Vec<SpotLight>,
-    /// The containers, 0 to [`MAX_OBJECTS`].
+    /// The objects (containers, planes, spheres), 0 to [`MAX_OBJECTS`].
     pub objects: Vec<Object>,
     /// Clear colour behind everything, each channel in [`BACKGROUND`]. Default 0.1 grey. Like
     /// every colour it is linear: the classic output writes it as it is (0.1 is byte 26),
@@ -101,23 +103,28 @@ pub struct Scene {
     pub render: RenderOptions,
 }
 
-/// One container placement: model = translate(position) · rotate(axis, angle) · scale.
+/// One object: a shape placed by model = translate(position) · rotate(axis, angle) · scale.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Object {
+    /// What it is (version 3; a file of an older version holds only boxes). Default the
+    /// container box, left out of the file.
+    #[serde(skip_serializing_if = "Shape::is_box")]
+    pub shape: Shape,
     /// Centre in world units. Default the origin.
     pub position: [f32; 3],
     /// Rotation axis, any non-zero length (normalised on use). Default (1, 0.3, 0.5).
     pub rotation_axis: [f32; 3],
     /// Rotation about the axis in degrees, counter-clockwise looking down the axis. Default 0.
     pub rotation_deg: f32,
-    /// Scale per axis of the unit cube (±0.5), each non-zero. Default 1.
+    /// Scale per axis of the unit cube (±0.5) the shape fills, each non-zero. Default 1.
     pub scale: [f32; 3],
 }
 
 impl Default for Object {
     fn default() -> Self {
         Self {
+            shape: Shape::Box,
             position: [0.0; 3],
             rotation_axis: [1.0, 0.3, 0.5],
             rotation_deg: 0.0,

@@ -107,11 +107,21 @@ pub struct BuiltinPreset {
 }
 
 /// The shipped presets, the classic scene first.
-pub const BUILTIN_PRESETS: [BuiltinPreset; 6] = [
+pub const BUILTIN_PRESETS: [BuiltinPreset; 8] = [
     BuiltinPreset {
         name: "learnopengl",
         label: "Classic (LearnOpenGL)",
         text: include_str!("../../presets/learnopengl.ron"),
+    },
+    BuiltinPreset {
+        name: "floor",
+        label: "Floor (the classic containers on a floor)",
+        text: include_str!("../../presets/floor.ron"),
+    },
+    BuiltinPreset {
+        name: "material_ball",
+        label: "Material ball (sphere, box, plane)",
+        text: include_str!("../../presets/material_ball.ron"),
     },
     BuiltinPreset {
         name: "desert",
@@ -252,6 +262,11 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, PresetError> {
         super::migrate::v1_to_v2(v1)
     } else {
         options.from_str(text).map_err(|e| syntax_error(path, &e))?
+    };
+    // Version 3 added the objects' shapes: a version 2 scene holds boxes, as it reads.
+    let scene = Scene {
+        version: SCENE_VERSION,
+        ..scene
     };
     let problems = validate(&scene);
     if problems.is_empty() {

@@ -85,6 +85,15 @@ impl Scene {
             o.position = coords(o.position);
             o.rotation_axis = coords(o.rotation_axis);
             o.rotation_deg = YAW_DEG.with_default(0.0).sanitize(o.rotation_deg);
+            match &mut o.shape {
+                super::Shape::Box => {}
+                super::Shape::Plane { tiling } => {
+                    *tiling = tiling.map(|t| super::TILING.sanitize(t));
+                }
+                super::Shape::Sphere { segments } => {
+                    *segments = (*segments).clamp(super::SEGMENTS.0, super::SEGMENTS.1);
+                }
+            }
             o.scale = o.scale.map(|x| {
                 let x = COORDINATE.with_default(1.0).sanitize(x);
                 if x.abs() < MIN_SCALE {

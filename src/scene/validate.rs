@@ -54,6 +54,27 @@ impl Checker {
     }
 
     /// Within the field's [`Limit`]; returns whether it was.
+    /// A plane's tiling and a sphere's segments.
+    fn shape(&mut self, f: &str, shape: &super::Shape) {
+        match *shape {
+            super::Shape::Box => {}
+            super::Shape::Plane { tiling } => {
+                for (axis, &t) in ["x", "z"].iter().zip(&tiling) {
+                    self.limit(&format!("{f}.shape.tiling.{axis}"), t, &super::TILING);
+                }
+            }
+            super::Shape::Sphere { segments } => {
+                let (lo, hi) = super::SEGMENTS;
+                if !(lo..=hi).contains(&segments) {
+                    self.fail(
+                        format!("{f}.shape.segments"),
+                        format!("must be {lo} to {hi}, got {segments}"),
+                    );
+                }
+            }
+        }
+    }
+
     fn limit(&mut self, field: &str, x: f32, limit: &Limit) -> bool {
         match limit.problem(x) {
             Some(message) => {
@@ -223,6 +244,7 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
         c.position(&format!("{f}.position"), o.position);
         c.direction(&format!("{f}.rotation_axis"), o.rotation_axis);
         c.finite(&format!("{f}.rotation_deg"), o.rotation_deg);
+        c.shape(&f, &o.shape);
         for (axis, &s) in ["x", "y", "z"].iter().zip(&o.scale) {
             let field = format!("{f}.scale.{axis}");
             if c.finite(&field, s) && (s.abs() < MIN_SCALE || s.abs() > MAX_COORDINATE) {

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use lightlab::check::check_preset;
 use lightlab::scene::preset::{self, BUILTIN_PRESETS, PresetError};
 use lightlab::scene::{
-    Attenuation, DirectionalLight, LightColors, Map, Object, PointLight, Scene, SpotLight,
+    Attenuation, DirectionalLight, LightColors, Map, Object, PointLight, Scene, Shape, SpotLight,
 };
 use proptest::prelude::*;
 
@@ -187,7 +187,17 @@ fn scene() -> impl Strategy<Value = Scene> {
                     spot_lights,
                     objects: objects
                         .into_iter()
-                        .map(|(position, rotation_axis, rotation_deg)| Object {
+                        .enumerate()
+                        .map(|(i, (position, rotation_axis, rotation_deg))| Object {
+                            // Every shape round-trips, a plane's tiling and a sphere's
+                            // segments with it.
+                            shape: [
+                                Shape::Box,
+                                Shape::Plane {
+                                    tiling: [0.5, 12.0],
+                                },
+                                Shape::Sphere { segments: 24 },
+                            ][i % 3],
                             position,
                             rotation_axis,
                             rotation_deg,
@@ -239,7 +249,14 @@ fn broken_presets_give_precise_messages() {
         let one = "(position: (0.0, 0.0, 0.0)),";
         format!("(point_lights: [{}])", one.repeat(129))
     };
-    let unknown_field = classic_with("    version: 2,\n", "    version: 2,\n    colour: 3,\n");
+    let unknown_field = classic_with("    version: 3,\n", "    version: 3,\n    colour: 3,\n");
+    let first_object = "    objects: [\n        (\n";
+    let shaped = |shape: &str| {
+        classic_with(
+            first_object,
+            &format!("{first_object}            shape: {shape},\n"),
+        )
+    };
     let unknown_line = line_of(&unknown_field, "colour: 3");
     let wrong_type = classic_with("shininess: 32.0", "shininess: \"shiny\"");
     let wrong_type_line = line_of(&wrong_type, "shiny");
@@ -249,6 +266,9 @@ fn broken_presets_give_precise_messages() {
         ("unknown_field", unknown_field.into(), vec![format!("unknown_field.ron:{unknown_line}:"), "colour".into()]),
         ("wrong_type", wrong_type.into(), vec![format!("wrong_type.ron:{wrong_type_line}:")]),
         ("nan", classic_with("shininess: 32.0", "shininess: NaN").into(), vec!["material.shininess: must be a finite number, got NaN".into()]),
+        ("few_segments", shaped("Sphere(segments: 3)").into(), vec!["objects[0].shape.segments: must be 8 to 512, got 3".into()]),
+        ("flat_tiling", shaped("Plane(tiling: (0.0, 2.0))").into(), vec!["objects[0].shape.tiling.x: ".into()]),
+        ("unknown_shape", shaped("Cone(height: 2.0)").into(), vec!["unknown_shape.ron:".into(), "Cone".into()]),
         ("inf", classic_with("position: (0.7, 0.2, 2.0)", "position: (inf, 0.2, 2.0)").into(), vec!["point_lights[0].position.x: must be a finite number, got inf".into()]),
         ("negative_quadratic", classic_with("quadratic: 0.032", "quadratic: -1.0").into(), vec!["point_lights[0].attenuation.quadratic: must be >= 0, got -1".into()]),
         ("zero_attenuation", classic_with("constant: 1.0,\n                linear: 0.09,\n                quadratic: 0.032", "constant: 0.0,\n                linear: 0.0,\n                quadratic: 0.0").into(), vec!["point_lights[0].attenuation: the constant, linear and quadratic terms must not all be 0".into()]),
@@ -365,4 +385,21 @@ fn the_readme_names_every_built_in_preset() {
             p.name
         );
     }
+}
+
+#[test]
+fn a_version_2_file_holds_boxes_and_saves_as_version_3() {
+    let v2 = "(version: 2, objects: [(position: (1.0, 2.0, 3.0)), ()])";
+    let scene = preset::parse(v2, Path::new("v2.ron")).expect("parses");
+    assert_eq!(scene.version, lightlab::scene::SCENE_VERSION);
+    assert_eq!(lightlab::scene::SCENE_VERSION, 3);
+    assert!(scene.objects.iter().all(|o| o.shape == Shape::Box));
+    let text = preset::to_ron(&scene);
+    assert!(text.contains("version: 3"), "{text}");
+    // A box is the default shape: left out of the file, as before.
+    assert!(!text.contains("shape"), "{text}");
+    // A version 3 file names its shapes.
+    let sphere = "(version: 3, objects: [(shape: Sphere(segments: 32))])";
+    let scene = preset::parse(sphere, Path::new("v3.ron")).expect("parses");
+    assert_eq!(scene.objects[0].shape, Shape::Sphere { segments: 32 });
 }

@@ -70,6 +70,8 @@ impl Ui {
             .show(ui, |ui| {
                 scroll(ui, "lights scroll", |ui| {
                     panels::lights::ui(ui, doc, &nav.view, actions);
+                    ui.separator();
+                    panels::objects::ui(ui, doc.scene(), &nav.view, actions);
                 });
             });
         let renderer = viewport.frame.as_ref().map(|v| &v.renderer);

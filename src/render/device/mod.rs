@@ -1,5 +1,5 @@
 //! What lives as long as the device: the device itself ([`gpu`]), its shared resources
-//! ([`resources`]: the pipeline caches, textures, sampler, the cube mesh), the targets frames
+//! ([`resources`]: the pipeline caches, textures, sampler, the shapes' [`meshes`]), the targets frames
 //! are drawn into ([`target`]), the background pipeline builder ([`background`]) and the
 //! warmer's handle ([`warmer`]), with the lock they all share ([`lock`]).
 
@@ -7,6 +7,7 @@ pub mod background;
 pub mod fullscreen;
 pub mod gpu;
 pub mod lock;
+pub mod meshes;
 pub mod output_pipelines;
 pub mod pipeline;
 pub mod resources;

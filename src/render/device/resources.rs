@@ -21,6 +21,7 @@ use super::warmer::{WarmKey, Warmer};
 use crate::render::error::RenderError;
 use crate::render::shaders::compose::ShaderSources;
 use crate::render::shaders::gpu_types;
+use crate::scene::MeshKind;
 
 /// The device's long-lived objects.
 #[derive(Debug)]
@@ -33,7 +34,10 @@ pub struct Resources {
     pipelines: Mutex<Pipelines>,
     textures: Mutex<TextureCache>,
     pub(crate) sampler: wgpu::Sampler,
+    /// The box's mesh (the light cubes').
     pub(crate) vertices: wgpu::Buffer,
+    /// Every shape's mesh.
+    pub(crate) meshes: super::meshes::Meshes,
     background: Mutex<Background>,
     /// Where the driver compiles at the first draw: the private device that draws first.
     warmer: Mutex<Option<Warmer>>,
@@ -49,7 +53,7 @@ impl Resources {
         let pipelines = Pipelines::new(&device);
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("lightlab cube vertices"),
-            contents: bytemuck::cast_slice(&gpu_types::cube_vertices()),
+            contents: bytemuck::cast_slice(&gpu_types::mesh_vertices(MeshKind::Box)),
             usage: wgpu::BufferUsages::VERTEX,
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -78,6 +82,7 @@ impl Resources {
             sample_counts,
             sampler,
             vertices,
+            meshes: super::meshes::Meshes::default(),
         })
     }
 

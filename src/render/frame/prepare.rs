@@ -134,6 +134,11 @@ impl Renderer {
                 prepare_time: start.elapsed().saturating_sub(pipeline_build_time),
                 pipeline_build_time,
             },
+            meshes: grouped
+                .groups
+                .iter()
+                .map(|g| self.res.meshes.get(&self.res.device, g.mesh))
+                .collect(),
             grouped,
             draws,
             cube_pipeline,
@@ -276,7 +281,7 @@ impl Renderer {
             };
             vec![all; order.objects.len()]
         };
-        let grouped = light_lists::group(order, &lists);
+        let grouped = light_lists::group(scene, order, &lists);
         (prepared, grouped)
     }
 

@@ -13,6 +13,7 @@ use std::time::Duration;
 
 use eframe::egui_wgpu::wgpu;
 
+use crate::render::device::meshes::Mesh;
 use crate::render::device::pipeline::{self, PipelineKey};
 use crate::render::device::resources::Resources;
 use crate::render::device::target::RenderTarget;
@@ -181,6 +182,8 @@ pub(crate) struct Plan {
     pub info: FrameInfo,
     pub(crate) grouped: light_lists::Grouped,
     pub(crate) draws: Vec<(Arc<pipeline::LightingPipeline>, u32, usize)>,
+    /// Each of `grouped`'s groups' mesh.
+    pub(crate) meshes: Vec<Arc<Mesh>>,
     pub(crate) cube_pipeline: Arc<wgpu::RenderPipeline>,
     pub(crate) containers: usize,
     pub(crate) cubes: usize,
@@ -279,17 +282,18 @@ pub(crate) fn record(
         if let Some(maps) = &data.maps {
             pass.set_bind_group(1, &maps.group, &[]);
         }
-        pass.set_vertex_buffer(0, vertices.slice(..));
         pass.set_vertex_buffer(1, data.containers.buffer.slice(..));
         for (pipeline, offset, g) in &plan.draws {
             let group = &plan.grouped.groups[*g];
+            let mesh = &plan.meshes[*g];
             pass.set_bind_group(0, &data.frame_group, &[*offset]);
             pass.set_pipeline(if group.two_sided {
                 &pipeline.pipeline
             } else {
                 &pipeline.culled
             });
-            pass.draw(0..36, group.first..group.first + group.count);
+            pass.set_vertex_buffer(0, mesh.buffer.slice(..));
+            pass.draw(0..mesh.count, group.first..group.first + group.count);
         }
     }
     if cubes {

@@ -111,7 +111,8 @@ pub struct SpotLight {
 pub struct ContainerInstance {
     /// `rel_from_model` by columns.
     pub rel_from_model: [[f32; 4]; 4],
-    /// The normal matrix by columns (w unused).
+    /// The normal matrix by columns; the first two columns' w the texture's repeats along u
+    /// and v (a plane's tiling, 1 for other shapes).
     pub normal_matrix: [[f32; 4]; 3],
 }
 
@@ -328,10 +329,14 @@ pub fn container_instances(scene: &Scene, order: &[usize]) -> Vec<ContainerInsta
             let world_from_model = o.world_from_model_f64();
             let rel_from_model = DMat4::from_translation(-eye) * world_from_model;
             let normal = DMat3::from_mat4(world_from_model).inverse().transpose();
-            let col = |v: DVec3| v4(v, 0.0);
+            let [tile_u, tile_v] = o.shape.uv_scale();
             ContainerInstance {
                 rel_from_model: rel_from_model.as_mat4().to_cols_array_2d(),
-                normal_matrix: [col(normal.x_axis), col(normal.y_axis), col(normal.z_axis)],
+                normal_matrix: [
+                    v4(normal.x_axis, tile_u),
+                    v4(normal.y_axis, tile_v),
+                    v4(normal.z_axis, 0.0),
+                ],
             }
         })
         .collect()
@@ -372,10 +377,10 @@ pub fn cube_instances(scene: &Scene, near_share: Option<f64>) -> Vec<CubeInstanc
         .collect()
 }
 
-/// The mesh vertices of the classic cube.
+/// The vertices of a mesh.
 #[must_use]
-pub fn cube_vertices() -> Vec<Vertex> {
-    crate::cube::vertices()
+pub fn mesh_vertices(mesh: crate::scene::MeshKind) -> Vec<Vertex> {
+    crate::shapes::vertices(mesh)
         .into_iter()
         .map(|v| Vertex {
             position: v.position,

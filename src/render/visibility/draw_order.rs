@@ -1,11 +1,12 @@
-//! The order and sidedness the containers are drawn in: work saved without changing a pixel.
+//! The order and sidedness the objects are drawn in: work saved without changing a pixel.
 //!
-//! A container is a closed box, so from outside it only its front faces can be seen: its
+//! A box or a sphere is closed, so from outside only its front faces can be seen: its
 //! back faces are culled (on lavapipe a hidden face drawn before the face in front of it is
 //! shaded in full, and masked-off work is not skipped, so culling is the way to save it). A
 //! container the eye is inside of, or so close to that the near plane cuts its front face
 //! (then the far side shows, as in the reference), or mirrored (negative scale turns its
-//! winding), is drawn two-sided, as the classic program draws every box. The culled ones go
+//! winding), is drawn two-sided, as the classic program draws every box; so is every plane
+//! (seen from both sides, and it cannot hide itself). The culled ones go
 //! front to back, so the depth test rejects what lies behind before it is shaded.
 
 use glam::{DMat3, DVec3};
@@ -29,9 +30,12 @@ fn near_reach(scene: &Scene, aspect: f64) -> f64 {
     f64::from(c.near) * (1.0 + tan_y * tan_y + tan_x * tan_x).sqrt()
 }
 
-/// Whether the box of `world_from_model` (a unit cube) must be drawn two-sided for an eye at
-/// `eye`: mirrored, or within `reach` of the eye (inside it included).
+/// Whether `object` must be drawn two-sided for an eye at `eye`: a plane, mirrored, or its
+/// unit cube (which bounds every shape) within `reach` of the eye (inside it included).
 fn two_sided(object: &crate::scene::Object, eye: DVec3, reach: f64) -> bool {
+    if crate::shapes::open(&object.shape) {
+        return true;
+    }
     let m = object.world_from_model_f64();
     let linear = DMat3::from_mat4(m);
     if linear.determinant() <= 0.0 {

@@ -18,7 +18,7 @@ use glam::DVec3;
 
 use crate::attenuation::f_att;
 use crate::lights::Lights;
-use crate::scene::Scene;
+use crate::scene::{MeshKind, Scene};
 
 /// The lights that can reach one container: indices into the scene's enabled point lights
 /// and spotlights (as [`Lights::prepare`] lists them).
@@ -30,13 +30,15 @@ pub struct LightList {
     pub spots: Vec<u32>,
 }
 
-/// One draw: a run of container instances that share their sidedness and their lights, so
-/// one specialised shader with exactly those lights (constant counts, constant indices: the
-/// loops lavapipe runs fastest) draws them all.
+/// One draw: a run of object instances of one mesh that share their sidedness and their
+/// lights, so one specialised shader with exactly those lights (constant counts, constant
+/// indices: the loops lavapipe runs fastest) draws them all.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct DrawGroup {
     /// Drawn with both faces (see `draw_order`).
     pub two_sided: bool,
+    /// The mesh its instances are drawn with.
+    pub mesh: MeshKind,
     /// Its lights.
     pub lights: LightList,
     /// Its first instance.
@@ -45,38 +47,44 @@ pub struct DrawGroup {
     pub count: u32,
 }
 
-/// The containers regrouped into draws: the objects in instance order, and the draws.
+/// The objects regrouped into draws: the objects in instance order, and the draws.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Grouped {
     /// Indices into `scene.objects`, in instance order.
     pub objects: Vec<usize>,
     /// The draws, in the order they are made (each group where its nearest member was in the
-    /// draw order, so near containers still come first).
+    /// draw order, so near objects still come first).
     pub groups: Vec<DrawGroup>,
 }
 
-/// Groups `order`'s containers by sidedness and light list (`lists`, one per entry of
-/// `order.objects`).
+/// Groups `order`'s objects of `scene` by sidedness, mesh and light list (`lists`, one per
+/// entry of `order.objects`).
 #[must_use]
 pub fn group(
+    scene: &Scene,
     order: &crate::render::visibility::draw_order::DrawOrder,
     lists: &[LightList],
 ) -> Grouped {
-    let mut index: std::collections::HashMap<(bool, &LightList), usize> =
-        std::collections::HashMap::new();
-    let mut members: Vec<(bool, &LightList, Vec<usize>)> = Vec::new();
+    type Key<'a> = (bool, MeshKind, &'a LightList);
+    let mut index: std::collections::HashMap<Key<'_>, usize> = std::collections::HashMap::new();
+    let mut members: Vec<(Key<'_>, Vec<usize>)> = Vec::new();
     for (k, (&object, list)) in order.objects.iter().zip(lists).enumerate() {
-        let two_sided = k < order.two_sided;
-        let g = *index.entry((two_sided, list)).or_insert_with(|| {
-            members.push((two_sided, list, Vec::new()));
+        let key = (
+            k < order.two_sided,
+            scene.objects[object].shape.mesh(),
+            list,
+        );
+        let g = *index.entry(key).or_insert_with(|| {
+            members.push((key, Vec::new()));
             members.len() - 1
         });
-        members[g].2.push(object);
+        members[g].1.push(object);
     }
     let mut out = Grouped::default();
-    for (two_sided, list, objects) in members {
+    for ((two_sided, mesh, list), objects) in members {
         out.groups.push(DrawGroup {
             two_sided,
+            mesh,
             lights: list.clone(),
             first: out.objects.len() as u32,
             count: objects.len() as u32,
@@ -226,7 +234,7 @@ mod tests {
             objects: order,
             two_sided: 0,
         };
-        let grouped = group(&order, &lists);
+        let grouped = group(&s, &order, &lists);
         assert_eq!(grouped.groups.len(), 2);
         assert_eq!(grouped.groups[0].count, 7);
         assert_eq!(grouped.objects[7..], [2, 6, 7, 10]);

@@ -13,6 +13,7 @@ mod exposure;
 mod lights_in_view;
 mod look_dev;
 mod new_user;
+mod objects;
 mod quit;
 mod viewport;
 mod viewport_tools;

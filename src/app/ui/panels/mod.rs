@@ -1,4 +1,5 @@
-//! The editor's side panels: lights (and their attenuation), material, rendering and camera.
+//! The editor's side panels: lights (and their attenuation), objects, material, rendering and
+//! camera.
 //!
 //! A panel reads the document and returns actions: the value widgets edit a copy of the
 //! scene, which becomes one `Action::Edit`; buttons and selections are actions of their own.
@@ -9,5 +10,6 @@ pub mod attenuation;
 pub mod light_range;
 pub mod lights;
 pub mod material;
+pub mod objects;
 pub mod render_options;
 pub mod scene_info;

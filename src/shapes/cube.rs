@@ -1,11 +1,13 @@
 //! The classic unit cube: six faces of ±0.5, flat normals, and its texture coordinates.
 //!
-//! One definition for both renderers: the GPU mesh (`render::mesh`) is built from
-//! [`vertices`], and the reference's ray caster maps a hit on face `f` with [`face_uv`], so
+//! One definition for both renderers: the GPU mesh is built from [`vertices`], and the
+//! reference's ray caster maps a hit on face `f` with [`face_uv`], so
 //! the two can never disagree on which texel lands where. Faces are numbered
 //! axis·2 + (1 if the outward normal points along +axis): 0 −X, 1 +X, 2 −Y, 3 +Y, 4 −Z, 5 +Z.
 
 use glam::{DVec2, DVec3};
+
+use super::MeshVertex;
 
 /// The outward normal of a face.
 #[must_use]
@@ -27,20 +29,9 @@ pub fn face_uv(face: usize, p: DVec3) -> DVec2 {
     }
 }
 
-/// One vertex of the mesh.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CubeVertex {
-    /// Model-space position.
-    pub position: [f32; 3],
-    /// Outward face normal.
-    pub normal: [f32; 3],
-    /// Texture coordinates.
-    pub uv: [f32; 2],
-}
-
 /// The 36 vertices of the cube: 6 faces × 2 triangles, no index buffer.
 #[must_use]
-pub fn vertices() -> Vec<CubeVertex> {
+pub fn vertices() -> Vec<MeshVertex> {
     let mut out = Vec::with_capacity(36);
     for face in 0..6 {
         let n = face_normal(face);
@@ -51,7 +42,7 @@ pub fn vertices() -> Vec<CubeVertex> {
             p[a] = sa * 0.5;
             p[b] = sb * 0.5;
             let uv = face_uv(face, p);
-            CubeVertex {
+            MeshVertex {
                 position: p.as_vec3().to_array(),
                 normal: n.as_vec3().to_array(),
                 uv: uv.as_vec2().to_array(),
@@ -72,6 +63,52 @@ pub fn vertices() -> Vec<CubeVertex> {
         }
     }
     out
+}
+
+/// Slab test of the unit box ±0.5 in model space; returns the visible (t, face) at t >= near.
+/// A `culled` box is only seen through its front faces (where the ray enters it).
+#[must_use]
+pub fn intersect(o: DVec3, d: DVec3, near: f64, culled: bool) -> Option<(f64, usize)> {
+    let mut t_enter = f64::NEG_INFINITY;
+    let mut t_exit = f64::INFINITY;
+    let mut enter_face = 0;
+    let mut exit_face = 0;
+    for axis in 0..3 {
+        let (oa, da) = (o[axis], d[axis]);
+        if da.abs() < 1e-300 {
+            if oa.abs() > 0.5 {
+                return None;
+            }
+            continue;
+        }
+        let t1 = (-0.5 - oa) / da;
+        let t2 = (0.5 - oa) / da;
+        // Entering through the face whose normal opposes the ray.
+        let (t_in, t_out) = if da > 0.0 { (t1, t2) } else { (t2, t1) };
+        let (in_face, out_face) = if da > 0.0 {
+            (axis * 2, axis * 2 + 1)
+        } else {
+            (axis * 2 + 1, axis * 2)
+        };
+        if t_in > t_enter {
+            t_enter = t_in;
+            enter_face = in_face;
+        }
+        if t_out < t_exit {
+            t_exit = t_out;
+            exit_face = out_face;
+        }
+    }
+    if t_enter > t_exit {
+        return None;
+    }
+    if t_enter >= near {
+        Some((t_enter, enter_face))
+    } else if t_exit >= near && !culled {
+        Some((t_exit, exit_face))
+    } else {
+        None
+    }
 }
 
 #[cfg(test)]

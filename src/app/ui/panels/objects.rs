@@ -1,0 +1,191 @@
+//! The objects panel: the scene's objects listed, one picked for the editor below (a row of
+//! the list), each added, duplicated or removed by a button, and the picked one's shape
+//! (box, plane with its tiling, sphere with its segments), position, rotation and scale.
+//! Every change is one edit of the scene (one undo step).
+
+use egui::Ui;
+
+use crate::app::action::Action;
+use crate::app::ui::widgets::{drag_row, grid, note, push_edit, row, vec3_row};
+use crate::scene::{
+    COORDINATE, Camera, DEFAULT_SEGMENTS, Limit, MAX_OBJECTS, MIN_SCALE, Object, SEGMENTS, Scene,
+    Shape, TILING,
+};
+
+/// A rotation axis's component (only its direction matters).
+const AXIS: Limit = Limit::closed(0.0, -1.0e3, 1.0e3);
+/// An angle in degrees as the editor offers it.
+const ANGLE_DEG: Limit = Limit::closed(0.0, -1.0e6, 1.0e6).with_ui(-360.0, 360.0);
+/// A scale as the editor offers it (negative mirrors).
+const SCALE: Limit = Limit::closed(1.0, -1.0e7, 1.0e7).with_ui(-100.0, 100.0);
+/// How far ahead of the view a new object is placed.
+const AHEAD: f64 = 3.0;
+
+/// The object the panel edits, kept by the panel (the scene's selection holds lights).
+fn picked_id() -> egui::Id {
+    egui::Id::unique("lightlab picked object")
+}
+
+/// The whole panel. `view` is the camera the user looks through (new objects go where its
+/// centre meets the scene).
+pub fn ui(ui: &mut Ui, scene: &Scene, view: &Camera, actions: &mut Vec<Action>) {
+    let mut edited = scene.clone();
+    let count = scene.objects.len();
+    let picked = ui
+        .data(|d| d.get_temp::<usize>(picked_id()))
+        .filter(|&i| i < count);
+    ui.heading(format!("Objects ({count})"));
+    let mut pick = picked;
+    for (i, o) in scene.objects.iter().enumerate() {
+        let label = format!("Object {}: {}", i + 1, o.shape.label());
+        if ui.selectable_label(picked == Some(i), label).clicked() {
+            pick = Some(i);
+        }
+    }
+    let full = count >= MAX_OBJECTS;
+    ui.horizontal_wrapped(|ui| {
+        for (name, shape) in [
+            ("box", Shape::Box),
+            ("plane", Shape::PLANE),
+            ("sphere", Shape::SPHERE),
+        ] {
+            if ui
+                .add_enabled(!full, egui::Button::new(format!("+ {}", shape.label())))
+                .on_hover_text(format!(
+                    "Add a {name} where the view's centre meets the scene"
+                ))
+                .accessible_name(format!("Add a {name}"))
+                .clicked()
+            {
+                edited.objects.push(new_object(shape, scene, view));
+                pick = Some(edited.objects.len() - 1);
+            }
+        }
+        if let Some(i) = picked {
+            if ui
+                .add_enabled(!full, egui::Button::new("Duplicate"))
+                .on_hover_text("A copy of the picked object, a little to the side")
+                .accessible_name("Duplicate the object")
+                .clicked()
+            {
+                let mut copy = scene.objects[i].clone();
+                copy.position[0] += 1.0;
+                edited.objects.push(copy);
+                pick = Some(edited.objects.len() - 1);
+            }
+            if ui
+                .button("Remove")
+                .on_hover_text("Remove the picked object")
+                .accessible_name("Remove the object")
+                .clicked()
+            {
+                edited.objects.remove(i);
+                pick = None;
+            }
+        }
+    });
+    if full {
+        note(ui, &format!("A scene holds at most {MAX_OBJECTS} objects."));
+    }
+    if let Some(i) = picked
+        && let Some(object) = edited.objects.get_mut(i)
+        && pick == Some(i)
+    {
+        ui.separator();
+        object_ui(ui, object);
+    }
+    if pick != picked {
+        ui.data_mut(|d| d.insert_temp(picked_id(), pick.unwrap_or(usize::MAX)));
+    }
+    push_edit(scene, edited, actions);
+}
+
+/// A new object of `shape` where the view's centre meets the scene, resting on that surface
+/// (its unit cube's half out along the surface's normal; a plane, 4 units wide, lying on it
+/// just above), or 3 units ahead of `view` where nothing is there.
+fn new_object(shape: Shape, scene: &Scene, view: &Camera) -> Object {
+    let b = view.basis_f64();
+    let lift = if crate::shapes::open(&shape) {
+        0.01
+    } else {
+        0.5
+    };
+    let hit = crate::raycast::first_container_surface(scene, b.eye, b.front);
+    let at = hit.map_or_else(
+        || b.eye + b.front * AHEAD,
+        |(t, normal)| b.eye + b.front * t + normal * lift,
+    );
+    // A plane lies on the surface: its +Y turned onto the surface's normal.
+    let up = glam::DVec3::Y;
+    let (axis, angle) = match hit {
+        Some((_, n)) if crate::shapes::open(&shape) && up.cross(n).length() > 1e-9 => {
+            (up.cross(n).normalize(), up.angle_between(n).to_degrees())
+        }
+        _ => (up, 0.0),
+    };
+    let scale = match shape {
+        Shape::Plane { .. } => [4.0, 1.0, 4.0],
+        Shape::Box | Shape::Sphere { .. } => [1.0; 3],
+    };
+    Object {
+        shape,
+        position: at.as_vec3().to_array(),
+        rotation_axis: axis.as_vec3().to_array(),
+        rotation_deg: angle as f32,
+        scale,
+    }
+}
+
+/// The picked object's editor.
+fn object_ui(ui: &mut Ui, o: &mut Object) {
+    grid(ui, "object", |ui| {
+        row(ui, "Shape", |ui| {
+            let mut shape = o.shape;
+            let r = egui::ComboBox::from_id_salt("object shape")
+                .selected_text(shape.label())
+                .show_ui(ui, |ui| {
+                    for choice in [Shape::Box, Shape::PLANE, Shape::SPHERE] {
+                        // The plane keeps its tiling, the sphere its segments, when picked again.
+                        let same =
+                            std::mem::discriminant(&choice) == std::mem::discriminant(&shape);
+                        if ui.selectable_label(same, choice.label()).clicked() && !same {
+                            shape = choice;
+                        }
+                    }
+                })
+                .response;
+            o.shape = shape;
+            r
+        });
+        match &mut o.shape {
+            Shape::Box => {}
+            Shape::Plane { tiling } => {
+                drag_row(ui, "Tiling x", &mut tiling[0], 0.05, &TILING);
+                drag_row(ui, "Tiling z", &mut tiling[1], 0.05, &TILING);
+            }
+            Shape::Sphere { segments } => {
+                row(ui, "Segments", |ui| {
+                    ui.add(
+                        egui::Slider::new(segments, SEGMENTS.0..=SEGMENTS.1)
+                            .logarithmic(true)
+                            .update_while_editing(false),
+                    )
+                    .on_hover_text(format!(
+                        "Facets around the equator (half as many pole to pole); {DEFAULT_SEGMENTS} \
+                         keeps the silhouette within 0.12 % of the true sphere's"
+                    ))
+                });
+            }
+        }
+        vec3_row(ui, "Position", &mut o.position, 0.05, &COORDINATE);
+        vec3_row(ui, "Rotation axis", &mut o.rotation_axis, 0.05, &AXIS);
+        drag_row(ui, "Rotation °", &mut o.rotation_deg, 1.0, &ANGLE_DEG);
+        vec3_row(ui, "Scale", &mut o.scale, 0.02, &SCALE);
+    });
+    // A scale typed as 0 would flatten the object away: the smallest allowed instead.
+    for s in &mut o.scale {
+        if s.abs() < MIN_SCALE {
+            *s = MIN_SCALE.copysign(*s);
+        }
+    }
+}

@@ -1,0 +1,89 @@
+//! What an object is: the container box, a plane or a sphere, each filling the unit cube
+//! (±0.5) of its model space, which the object's transform places and sizes.
+
+use serde::{Deserialize, Serialize};
+
+use super::Limit;
+
+/// An object's surface in model space.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Shape {
+    /// The classic container: the unit cube, its texture once on each face.
+    #[default]
+    Box,
+    /// A square of side 1 in the model's XZ plane, facing +Y (a floor; turned, a wall),
+    /// its texture repeated `tiling` times along X and Z. Seen from both sides.
+    Plane {
+        /// Repeats of the texture along the model's X and Z.
+        tiling: [f32; 2],
+    },
+    /// A sphere of diameter 1, its texture wrapped once around (u along the longitude from
+    /// +X towards +Z, v from the north pole at +Y), drawn as `segments` around by
+    /// `segments / 2` from pole to pole.
+    Sphere {
+        /// Facets around the equator.
+        segments: u32,
+    },
+}
+
+/// A plane's texture repeats: more than 0, at most 10⁴; the editor offers up to 64.
+pub const TILING: Limit = Limit::closed(1.0, 1.0e-3, 1.0e4).with_ui(0.05, 64.0);
+/// A sphere's segments around its equator.
+pub const SEGMENTS: (u32, u32) = (8, 512);
+/// The segments a new sphere gets: a silhouette within 0.1 % of the true sphere's.
+pub const DEFAULT_SEGMENTS: u32 = 64;
+
+impl Shape {
+    /// A plane with its texture once across.
+    pub const PLANE: Self = Self::Plane { tiling: [1.0, 1.0] };
+    /// A sphere of [`DEFAULT_SEGMENTS`].
+    pub const SPHERE: Self = Self::Sphere {
+        segments: DEFAULT_SEGMENTS,
+    };
+
+    /// Whether it is the container box (left out of a preset file: the default).
+    #[must_use]
+    pub fn is_box(&self) -> bool {
+        *self == Self::Box
+    }
+
+    /// Its name in the editor.
+    #[must_use]
+    pub const fn label(&self) -> &'static str {
+        match self {
+            Self::Box => "Box",
+            Self::Plane { .. } => "Plane",
+            Self::Sphere { .. } => "Sphere",
+        }
+    }
+
+    /// How many times its texture repeats along its u and v.
+    #[must_use]
+    pub const fn uv_scale(&self) -> [f32; 2] {
+        match self {
+            Self::Plane { tiling } => *tiling,
+            Self::Box | Self::Sphere { .. } => [1.0, 1.0],
+        }
+    }
+
+    /// The mesh that draws it (shapes differing only by tiling share one).
+    #[must_use]
+    pub const fn mesh(&self) -> MeshKind {
+        match self {
+            Self::Box => MeshKind::Box,
+            Self::Plane { .. } => MeshKind::Plane,
+            Self::Sphere { segments } => MeshKind::Sphere(*segments),
+        }
+    }
+}
+
+/// One GPU mesh: what a group of instances draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MeshKind {
+    /// The unit cube's 36 vertices.
+    Box,
+    /// The unit square facing +Y.
+    Plane,
+    /// The UV sphere of this many segments around.
+    Sphere(u32),
+}

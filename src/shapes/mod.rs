@@ -1,0 +1,206 @@
+//! The shapes' geometry, one definition for both renderers: the GPU's meshes are built from
+//! [`vertices`], and the f64 reference's rays meet the same shapes ([`intersect`]) and read
+//! their normals and texture coordinates ([`surface`]) from the exact surface. Every shape
+//! fills the unit cube ±0.5 of its model space (so a bounding sphere of that cube bounds it).
+//!
+//! Where the two differ, they differ by design: the GPU's sphere is the inscribed polyhedron
+//! of its segments, the reference's the true sphere (a silhouette within 1 − cos(π/segments)
+//! of the radius, 0.12 % at 64).
+
+pub mod cube;
+pub mod plane;
+pub mod sphere;
+
+use glam::{DVec2, DVec3};
+
+use crate::scene::{MeshKind, Shape};
+
+/// One vertex of a mesh: what every shape's mesh is made of (one vertex layout for all).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshVertex {
+    /// Model-space position.
+    pub position: [f32; 3],
+    /// Outward unit normal.
+    pub normal: [f32; 3],
+    /// Texture coordinates (before a plane's tiling).
+    pub uv: [f32; 2],
+}
+
+/// The triangles of a mesh, three vertices each (no index buffer), counter-clockwise seen
+/// from outside.
+#[must_use]
+pub fn vertices(mesh: MeshKind) -> Vec<MeshVertex> {
+    match mesh {
+        MeshKind::Box => cube::vertices(),
+        MeshKind::Plane => plane::vertices(),
+        MeshKind::Sphere(segments) => sphere::vertices(segments),
+    }
+}
+
+/// Whether a shape is seen from both sides whatever the view (a plane has no inside to hide
+/// its back: the GPU draws it without culling, as the reference sees it).
+#[must_use]
+pub const fn open(shape: &Shape) -> bool {
+    matches!(shape, Shape::Plane { .. })
+}
+
+/// Where the model-space ray `o + t·d` first meets `shape` at t >= near: (t, face), the face
+/// 0 for the plane and the sphere. A `culled` closed shape is only seen from outside.
+#[must_use]
+pub fn intersect(
+    shape: &Shape,
+    o: DVec3,
+    d: DVec3,
+    near: f64,
+    culled: bool,
+) -> Option<(f64, usize)> {
+    match shape {
+        Shape::Box => cube::intersect(o, d, near, culled),
+        Shape::Plane { .. } => plane::intersect(o, d, near).map(|t| (t, 0)),
+        Shape::Sphere { .. } => sphere::intersect(o, d, near, culled).map(|t| (t, 0)),
+    }
+}
+
+/// The outward unit normal (model space) and the texture coordinates (tiling applied) at the
+/// model-space point `p` of `face`.
+#[must_use]
+pub fn surface(shape: &Shape, face: usize, p: DVec3) -> (DVec3, DVec2) {
+    match shape {
+        Shape::Box => (cube::face_normal(face), cube::face_uv(face, p)),
+        Shape::Plane { tiling } => (
+            DVec3::Y,
+            plane::uv(p) * DVec2::new(f64::from(tiling[0]), f64::from(tiling[1])),
+        ),
+        Shape::Sphere { .. } => (p.normalize_or(DVec3::Y), sphere::uv(p)),
+    }
+}
+
+/// The texture coordinates where the model-space ray `o + t·d` meets the plane tangent to
+/// `shape` at its point `p` of `face` (the footprint of a ray beside it, for filtering):
+/// None where the ray runs along that plane. A sphere's u is unwrapped to lie within ½ of
+/// `p`'s, as the GPU's facets interpolate it.
+#[must_use]
+pub fn uv_on_tangent_plane(
+    shape: &Shape,
+    face: usize,
+    p: DVec3,
+    o: DVec3,
+    d: DVec3,
+) -> Option<DVec2> {
+    let (n, at_p) = surface(shape, face, p);
+    let along = n.dot(d);
+    if along.abs() < 1e-300 {
+        return None;
+    }
+    let q = o + d * (n.dot(p - o) / along);
+    let (_, mut uv) = surface(shape, face, q);
+    if matches!(shape, Shape::Sphere { .. }) {
+        uv.x -= (uv.x - at_p.x).round();
+    }
+    Some(uv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn triangles_wind_outwards(mesh: MeshKind) {
+        let v = vertices(mesh);
+        assert_eq!(v.len() % 3, 0);
+        for (t, tri) in v.chunks_exact(3).enumerate() {
+            let p: Vec<glam::Vec3> = tri.iter().map(|x| glam::Vec3::from(x.position)).collect();
+            let winding = (p[1] - p[0]).cross(p[2] - p[0]);
+            let n: glam::Vec3 = tri.iter().map(|x| glam::Vec3::from(x.normal)).sum();
+            assert!(winding.dot(n) > 0.0, "{mesh:?} triangle {t} winds inwards");
+        }
+    }
+
+    #[test]
+    fn every_mesh_winds_counter_clockwise_seen_from_outside() {
+        for mesh in [
+            MeshKind::Box,
+            MeshKind::Plane,
+            MeshKind::Sphere(8),
+            MeshKind::Sphere(64),
+        ] {
+            triangles_wind_outwards(mesh);
+        }
+    }
+
+    #[test]
+    fn the_meshes_vertices_lie_on_the_exact_surface_with_its_normal_and_uv() {
+        for shape in [Shape::PLANE, Shape::SPHERE, Shape::Sphere { segments: 12 }] {
+            for v in vertices(shape.mesh()) {
+                let p = glam::Vec3::from(v.position).as_dvec3();
+                let (n, uv) = surface(&shape, 0, p);
+                assert!(
+                    (n - glam::Vec3::from(v.normal).as_dvec3()).length() < 1e-6,
+                    "{shape:?} {v:?}"
+                );
+                let mesh_uv = glam::Vec2::from(v.uv).as_dvec2();
+                // A pole's u is its segment's middle, the seam's 1 is the reference's 0.
+                let pole = p.y.abs() > 0.5 - 1e-6;
+                let du = (uv.x - mesh_uv.x) - (uv.x - mesh_uv.x).round();
+                assert!(pole || du.abs() < 1e-6, "{shape:?} {v:?}: {uv}");
+                assert!((uv.y - mesh_uv.y).abs() < 1e-6, "{shape:?} {v:?}: {uv}");
+                if let Shape::Sphere { .. } = shape {
+                    assert!((p.length() - sphere::RADIUS).abs() < 1e-6);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rays_meet_the_plane_from_both_sides_and_the_sphere_at_its_radius() {
+        let plane = Shape::Plane { tiling: [4.0, 2.0] };
+        let down = intersect(&plane, DVec3::new(0.1, 2.0, 0.2), DVec3::NEG_Y, 0.0, true);
+        assert_eq!(down, Some((2.0, 0)));
+        let up = intersect(&plane, DVec3::new(0.1, -1.0, 0.2), DVec3::Y, 0.0, true);
+        assert_eq!(up, Some((1.0, 0)));
+        assert!(intersect(&plane, DVec3::new(0.6, 1.0, 0.0), DVec3::NEG_Y, 0.0, false).is_none());
+        // Tiling repeats the texture: the far corner's uv is (4, 2).
+        let (n, uv) = surface(&plane, 0, DVec3::new(0.5, 0.0, -0.5));
+        assert_eq!((n, uv), (DVec3::Y, DVec2::new(4.0, 2.0)));
+
+        let ball = Shape::SPHERE;
+        let (t, _) =
+            intersect(&ball, DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, 0.1, true).expect("hit");
+        assert!((t - 2.5).abs() < 1e-12);
+        // From inside, only an unculled sphere is seen (its far side).
+        let (t, _) = intersect(&ball, DVec3::ZERO, DVec3::X, 0.1, false).expect("inside");
+        assert!((t - 0.5).abs() < 1e-12);
+        assert!(intersect(&ball, DVec3::ZERO, DVec3::X, 0.1, true).is_none());
+        // A grazing ray just outside misses, just inside hits.
+        assert!(
+            intersect(
+                &ball,
+                DVec3::new(0.5 + 1e-9, 0.0, 3.0),
+                DVec3::NEG_Z,
+                0.0,
+                true
+            )
+            .is_none()
+        );
+        assert!(
+            intersect(
+                &ball,
+                DVec3::new(0.5 - 1e-9, 0.0, 3.0),
+                DVec3::NEG_Z,
+                0.0,
+                true
+            )
+            .is_some()
+        );
+    }
+
+    #[test]
+    fn a_footprint_across_the_spheres_seam_stays_small() {
+        let ball = Shape::SPHERE;
+        // On the seam (u = 0 at +X), rays a little above and below along z.
+        let p = DVec3::new(0.5, 0.0, 0.0);
+        let o = DVec3::new(3.0, 0.0, 0.0);
+        let a = uv_on_tangent_plane(&ball, 0, p, o, DVec3::new(-1.0, 0.0, 0.01)).expect("a");
+        let b = uv_on_tangent_plane(&ball, 0, p, o, DVec3::new(-1.0, 0.0, -0.01)).expect("b");
+        assert!((a - b).length() < 0.05, "{a} {b}");
+    }
+}

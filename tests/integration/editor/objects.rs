@@ -1,0 +1,84 @@
+//! The Objects panel from a user's steps: add a sphere where the view looks, see it, turn it
+//! into a plane, undo each step, remove it.
+
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use lightlab::scene::Shape;
+
+use super::{editor, frame};
+
+fn changed_share(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let changed = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    changed as f64 / f64::from(a.width() * a.height())
+}
+
+#[test]
+fn a_sphere_added_where_the_view_looks_shows_turns_into_a_plane_and_each_step_undoes() {
+    let Some(mut harness) = editor() else { return };
+    let classic = harness.state().scene().clone();
+    let before = frame(&harness);
+    harness.get_by_label("Add a sphere").click();
+    harness.run();
+    let scene = harness.state().scene().clone();
+    assert_eq!(scene.objects.len(), classic.objects.len() + 1);
+    let sphere = scene.objects.last().expect("the new object");
+    assert_eq!(sphere.shape, Shape::SPHERE);
+    // The view looks from (0, 0, 3) down −Z at the first container's face (z = 0.5): the
+    // sphere (diameter 1) rests on it, its centre half a unit out.
+    let centre = glam::Vec3::from(sphere.position);
+    assert!(
+        (centre - glam::Vec3::new(0.0, 0.0, 1.0)).length() < 1e-4,
+        "{centre}"
+    );
+    // It fills the middle of the view: a quarter of the frame or more changed.
+    let with_sphere = frame(&harness);
+    let share = changed_share(&before, &with_sphere);
+    assert!(
+        share > 0.2,
+        "only {:.1}% of the frame changed",
+        share * 100.0
+    );
+    assert!(harness.query_by_label("Object 11: Sphere").is_some());
+
+    // Its shape, picked in the editor below the list: a plane (seen edge-on from the eye's
+    // height, so most of the sphere's pixels go back to what they were).
+    // Below the list, where the user scrolls the panel to.
+    harness
+        .get_by_role_and_label(Role::ComboBox, "Shape")
+        .scroll_to_me();
+    harness.run();
+    harness
+        .get_by_role_and_label(Role::ComboBox, "Shape")
+        .click();
+    harness.run();
+    harness.get_by_label("Plane").click();
+    harness.run();
+    assert_eq!(
+        harness.state().scene().objects.last().map(|o| o.shape),
+        Some(Shape::PLANE)
+    );
+    assert!(harness.query_by_label("Tiling x").is_some());
+    let with_plane = frame(&harness);
+    assert!(changed_share(&before, &with_plane) < share / 4.0);
+
+    // One undo step each: the sphere again, then the classic scene.
+    harness.state_mut().apply(lightlab::app::Action::Undo);
+    harness.run();
+    assert_eq!(
+        harness.state().scene().objects.last().map(|o| o.shape),
+        Some(Shape::SPHERE)
+    );
+    harness.state_mut().apply(lightlab::app::Action::Undo);
+    harness.run();
+    assert_eq!(harness.state().scene(), &classic);
+    assert_eq!(frame(&harness), before);
+
+    // Redo brings it back; Remove takes the picked one away (one step).
+    harness.state_mut().apply(lightlab::app::Action::Redo);
+    harness.run();
+    harness.get_by_label("Object 11: Sphere").click();
+    harness.run();
+    harness.get_by_label("Remove the object").click();
+    harness.run();
+    assert_eq!(harness.state().scene().objects, classic.objects);
+}
