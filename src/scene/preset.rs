@@ -106,22 +106,13 @@ pub struct BuiltinPreset {
     pub text: &'static str,
 }
 
-/// The shipped presets, the classic scene first.
+/// The shipped presets, the classic scene first (the shapes' scenes last: the tests alternate
+/// the encodings over this order).
 pub const BUILTIN_PRESETS: [BuiltinPreset; 8] = [
     BuiltinPreset {
         name: "learnopengl",
         label: "Classic (LearnOpenGL)",
         text: include_str!("../../presets/learnopengl.ron"),
-    },
-    BuiltinPreset {
-        name: "floor",
-        label: "Floor (the classic containers on a floor)",
-        text: include_str!("../../presets/floor.ron"),
-    },
-    BuiltinPreset {
-        name: "material_ball",
-        label: "Material ball (sphere, box, plane)",
-        text: include_str!("../../presets/material_ball.ron"),
     },
     BuiltinPreset {
         name: "desert",
@@ -147,6 +138,16 @@ pub const BUILTIN_PRESETS: [BuiltinPreset; 8] = [
         name: "many_lights",
         label: "Many lights (128 lamps)",
         text: include_str!("../../presets/many_lights.ron"),
+    },
+    BuiltinPreset {
+        name: "floor",
+        label: "Floor (the classic containers on a floor)",
+        text: include_str!("../../presets/floor.ron"),
+    },
+    BuiltinPreset {
+        name: "material_ball",
+        label: "Material ball (sphere, box, plane)",
+        text: include_str!("../../presets/material_ball.ron"),
     },
 ];
 

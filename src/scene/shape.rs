@@ -30,8 +30,10 @@ pub enum Shape {
 pub const TILING: Limit = Limit::closed(1.0, 1.0e-3, 1.0e4).with_ui(0.05, 64.0);
 /// A sphere's segments around its equator.
 pub const SEGMENTS: (u32, u32) = (8, 512);
-/// The segments a new sphere gets: a silhouette within 0.1 % of the true sphere's.
-pub const DEFAULT_SEGMENTS: u32 = 64;
+/// The segments a new sphere gets: a silhouette within 0.03 % of the true sphere's radius
+/// (at 64 the texture's details near the silhouette moved by up to 12 steps against the f64
+/// reference's true sphere, at 128 by 3.4: `material_ball`, 512×384).
+pub const DEFAULT_SEGMENTS: u32 = 128;
 
 impl Shape {
     /// A plane with its texture once across.

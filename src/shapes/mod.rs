@@ -5,7 +5,7 @@
 //!
 //! Where the two differ, they differ by design: the GPU's sphere is the inscribed polyhedron
 //! of its segments, the reference's the true sphere (a silhouette within 1 − cos(π/segments)
-//! of the radius, 0.12 % at 64).
+//! of the radius, 0.12 % at 64 segments, 0.03 % at 128).
 
 pub mod cube;
 pub mod plane;

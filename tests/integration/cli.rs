@@ -188,6 +188,7 @@ fn bad_arguments_are_refused_with_what_would_be_right() {
     assert!(!o.status.success());
     assert!(err.contains("nosuchpreset"), "{err}");
     assert!(err.contains("learnopengl, desert"), "{err}");
+    assert!(err.contains("many_lights, floor, material_ball"), "{err}");
     assert_eq!(err.matches("os error").count(), 0, "{err}");
     // A real file that cannot be read names its cause once.
     let dir = out("a-folder.ron");

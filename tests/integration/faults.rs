@@ -214,7 +214,7 @@ fn version_0_presets_migrate_and_newer_ones_are_refused() {
     assert!(
         std::fs::read_to_string(&new)
             .expect("read")
-            .contains("version: 2,")
+            .contains("version: 3,")
     );
     assert_eq!(preset::load(&new).expect("reload"), scene);
 

@@ -164,6 +164,7 @@ fn object_ui(ui: &mut Ui, o: &mut Object) {
                 drag_row(ui, "Tiling z", &mut tiling[1], 0.05, &TILING);
             }
             Shape::Sphere { segments } => {
+                let gap = 100.0 * (1.0 - (std::f64::consts::PI / f64::from(*segments)).cos());
                 row(ui, "Segments", |ui| {
                     ui.add(
                         egui::Slider::new(segments, SEGMENTS.0..=SEGMENTS.1)
@@ -171,8 +172,9 @@ fn object_ui(ui: &mut Ui, o: &mut Object) {
                             .update_while_editing(false),
                     )
                     .on_hover_text(format!(
-                        "Facets around the equator (half as many pole to pole); {DEFAULT_SEGMENTS} \
-                         keeps the silhouette within 0.12 % of the true sphere's"
+                        "Facets around the equator, half as many pole to pole: the silhouette \
+                         within {gap:.2} % of the true sphere's radius (a new sphere has \
+                         {DEFAULT_SEGMENTS})"
                     ))
                 });
             }
