@@ -274,7 +274,20 @@ fn the_discard_prompt_names_the_document_without_its_unsaved_mark() {
 #[test]
 fn showing_any_control_never_edits_the_scene() {
     let Some(mut harness) = editor() else { return };
+    let mut shown = Vec::new();
     for preset in lightlab::scene::preset::BUILTIN_PRESETS {
+        let scene = preset.scene().expect("parses");
+        // A preset with another's lights (the floor has the classic scene's) shows the same
+        // editors again.
+        let lights = (
+            scene.directional_light.clone(),
+            scene.point_lights.clone(),
+            scene.spot_lights.clone(),
+        );
+        if shown.contains(&lights) {
+            continue;
+        }
+        shown.push(lights);
         harness
             .state_mut()
             .apply(lightlab::app::Action::OpenBuiltin(preset.name));
