@@ -1,6 +1,7 @@
-//! The shapes' meshes on the device: one vertex buffer per kind of mesh (the box, the plane,
-//! a sphere of each segment count in use), made the first time a frame draws it and kept as
-//! long as the device.
+//! The shapes' meshes on the device: one indexed vertex buffer per kind of mesh (the box, the
+//! plane, a sphere of each segment count in use), made the first time a frame draws it and
+//! kept as long as the device. Indexed, each vertex a sphere's triangles share is shaded once
+//! per batch rather than six times (lavapipe reuses the vertices an index names again).
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -12,13 +13,35 @@ use super::lock::lock;
 use crate::render::shaders::gpu_types;
 use crate::scene::MeshKind;
 
-/// One mesh's vertices (three per triangle, the layout of `gpu_types::Vertex`).
+/// One mesh: its distinct vertices (the layout of `gpu_types::Vertex`) and three indices
+/// per triangle.
 #[derive(Debug)]
 pub struct Mesh {
     /// The vertex buffer.
     pub buffer: wgpu::Buffer,
-    /// How many vertices.
+    /// The index buffer (u32).
+    pub indices: wgpu::Buffer,
+    /// How many indices.
     pub count: u32,
+}
+
+/// The distinct vertices of a triangle list (equal in every bit) and the indices that name
+/// them, in the list's order.
+#[must_use]
+pub fn indexed(list: &[gpu_types::Vertex]) -> (Vec<gpu_types::Vertex>, Vec<u32>) {
+    let mut seen: HashMap<[u32; 8], u32> = HashMap::new();
+    let mut vertices = Vec::new();
+    let indices = list
+        .iter()
+        .map(|v| {
+            let key: [u32; 8] = bytemuck::cast(*v);
+            *seen.entry(key).or_insert_with(|| {
+                vertices.push(*v);
+                vertices.len() as u32 - 1
+            })
+        })
+        .collect();
+    (vertices, indices)
 }
 
 /// The meshes made so far.
@@ -29,15 +52,50 @@ impl Meshes {
     /// The mesh of `kind`, made on `device` if it is new.
     pub fn get(&self, device: &wgpu::Device, kind: MeshKind) -> Arc<Mesh> {
         Arc::clone(lock(&self.0).entry(kind).or_insert_with(|| {
-            let vertices = gpu_types::mesh_vertices(kind);
+            let (vertices, indices) = indexed(&gpu_types::mesh_vertices(kind));
             Arc::new(Mesh {
                 buffer: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some(&format!("lightlab {kind:?} vertices")),
                     contents: bytemuck::cast_slice(&vertices),
                     usage: wgpu::BufferUsages::VERTEX,
                 }),
-                count: vertices.len() as u32,
+                indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(&format!("lightlab {kind:?} indices")),
+                    contents: bytemuck::cast_slice(&indices),
+                    usage: wgpu::BufferUsages::INDEX,
+                }),
+                count: indices.len() as u32,
             })
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indexing_keeps_every_triangle_and_shares_the_spheres_vertices() {
+        for kind in [MeshKind::Box, MeshKind::Plane, MeshKind::Sphere(32)] {
+            let list = gpu_types::mesh_vertices(kind);
+            let (vertices, indices) = indexed(&list);
+            assert_eq!(indices.len(), list.len());
+            for (i, v) in indices.iter().zip(&list) {
+                let a: [u32; 8] = bytemuck::cast(vertices[*i as usize]);
+                let b: [u32; 8] = bytemuck::cast(*v);
+                assert_eq!(a, b);
+            }
+            if kind == MeshKind::Box {
+                assert_eq!(vertices.len(), 24, "four corners per face");
+            }
+            if let MeshKind::Sphere(_) = kind {
+                assert!(
+                    vertices.len() * 5 < list.len(),
+                    "{} of {}",
+                    vertices.len(),
+                    list.len()
+                );
+            }
+        }
     }
 }

@@ -293,7 +293,8 @@ pub(crate) fn record(
                 &pipeline.culled
             });
             pass.set_vertex_buffer(0, mesh.buffer.slice(..));
-            pass.draw(0..mesh.count, group.first..group.first + group.count);
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, group.first..group.first + group.count);
         }
     }
     if cubes {

@@ -203,9 +203,21 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
         .into_iter()
         .find(|c| c.name == "thousand_containers")
         .map_or_else(|| scene.clone(), |c| c.scene);
+    // The same crowd as spheres of 32 segments: 992 triangles each, a million in all.
+    let mut spheres = crowd.clone();
+    for o in &mut spheres.objects {
+        o.shape = crate::scene::Shape::Sphere { segments: 32 };
+    }
     out.push(config(
         "1000 containers (instanced)".into(),
         crowd,
+        (w, h),
+        1,
+        ShaderMode::Specialized,
+    ));
+    out.push(config(
+        "1000 spheres of 1k triangles (instanced)".into(),
+        spheres,
         (w, h),
         1,
         ShaderMode::Specialized,
