@@ -199,30 +199,37 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
         ShaderMode::Specialized,
     ));
     out.extend(many_light_configs((w, h)));
+    out.extend(crowd_configs(scene, (w, h)));
+    out
+}
+
+/// A thousand containers, and the same crowd as spheres of 32 segments (992 triangles each,
+/// a million in all), all instanced.
+fn crowd_configs(scene: &Scene, (width, height): (u32, u32)) -> Vec<BenchConfig> {
     let crowd = crate::scene::extremes::extreme_cases()
         .into_iter()
         .find(|c| c.name == "thousand_containers")
         .map_or_else(|| scene.clone(), |c| c.scene);
-    // The same crowd as spheres of 32 segments: 992 triangles each, a million in all.
     let mut spheres = crowd.clone();
     for o in &mut spheres.objects {
         o.shape = crate::scene::Shape::Sphere { segments: 32 };
     }
-    out.push(config(
-        "1000 containers (instanced)".into(),
-        crowd,
-        (w, h),
-        1,
-        ShaderMode::Specialized,
-    ));
-    out.push(config(
-        "1000 spheres of 1k triangles (instanced)".into(),
-        spheres,
-        (w, h),
-        1,
-        ShaderMode::Specialized,
-    ));
-    out
+    [
+        ("1000 containers (instanced)", crowd),
+        ("1000 spheres of 1k triangles (instanced)", spheres),
+    ]
+    .map(|(label, scene)| BenchConfig {
+        label: label.into(),
+        scene,
+        width,
+        height,
+        samples: 1,
+        mode: ShaderMode::Specialized,
+        cull_and_sort: true,
+        edit_light: false,
+        target: TargetKind::Display,
+    })
+    .into()
 }
 
 /// "Edit one light" at each size, without MSAA and with 4 samples (the editor's default): a
