@@ -167,6 +167,9 @@ struct Spec {
     float_path: bool,
     /// Refinement: this many jittered frames on the 8×8 grid, timed together (0: none).
     refine: u32,
+    /// Every sphere drawn with this many segments (None: its own), against the reference's
+    /// true spheres.
+    segments: Option<u32>,
 }
 
 impl Spec {
@@ -177,12 +180,21 @@ impl Spec {
             output.view_transform = t;
             output.exposure_ev = ev;
         }
+        let mut objects = scene.objects.clone();
+        if let Some(n) = self.segments {
+            for o in &mut objects {
+                if let crate::scene::Shape::Sphere { segments } = &mut o.shape {
+                    *segments = n;
+                }
+            }
+        }
         Scene {
             render: crate::scene::RenderOptions {
                 output,
                 light_cull_steps: self.cull_steps.unwrap_or(scene.render.light_cull_steps),
                 ..scene.render.clone()
             },
+            objects,
             ..scene.clone()
         }
     }
@@ -218,6 +230,7 @@ fn linear_specs(sample_counts: &[u32]) -> Vec<Spec> {
         look: None,
         float_path: false,
         refine: 0,
+        segments: None,
     };
     let agx = Some((ViewTransform::Agx, 1.0));
     let mut out = vec![
@@ -242,7 +255,7 @@ fn linear_specs(sample_counts: &[u32]) -> Vec<Spec> {
     out
 }
 
-fn specs(sample_counts: &[u32]) -> Vec<Spec> {
+fn specs(sample_counts: &[u32], scene: &Scene, quick: bool) -> Vec<Spec> {
     let spec = |label: String, msaa, supersample, mode, output| Spec {
         label,
         msaa,
@@ -253,6 +266,7 @@ fn specs(sample_counts: &[u32]) -> Vec<Spec> {
         look: None,
         float_path: false,
         refine: 0,
+        segments: None,
     };
     let classic = OutputEncoding::Classic;
     let mut out: Vec<Spec> = [1, 2, 4, 8]
@@ -310,6 +324,31 @@ fn specs(sample_counts: &[u32]) -> Vec<Spec> {
         ));
     }
     out.extend(linear_specs(sample_counts));
+    // A scene with spheres: their tessellation, segments against error and cost (the
+    // reference's spheres are exact).
+    let spheres = scene
+        .objects
+        .iter()
+        .any(|o| matches!(o.shape, crate::scene::Shape::Sphere { .. }));
+    if spheres {
+        let counts: &[u32] = if quick {
+            &[16, 64, 256]
+        } else {
+            &[16, 32, 64, 128, 256]
+        };
+        for &n in counts {
+            out.push(Spec {
+                segments: Some(n),
+                ..spec(
+                    format!("spheres of {n} segments, MSAA 1"),
+                    1,
+                    1,
+                    ShaderMode::Specialized,
+                    classic,
+                )
+            });
+        }
+    }
     out
 }
 
@@ -438,7 +477,7 @@ pub fn run(
             Ok(())
         }
     };
-    let specs = specs(renderer.sample_counts());
+    let specs = specs(renderer.sample_counts(), scene, options.quick);
     // The stages' shares of the progress bar, roughly their shares of the time on lavapipe.
     let (reference_share, configs_share) = (0.45_f32, 0.45_f32);
     let (mut references, frames) = reference_frames(
@@ -817,4 +856,40 @@ pub fn write(report: &Report, dir: &Path) -> Result<(), ReportError> {
         crate::atomic_write::save_png(&png, &image).map_err(err(&png))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sphere_rows(scene: &Scene, quick: bool) -> Vec<(String, Scene)> {
+        specs(&[1, 4], scene, quick)
+            .into_iter()
+            .filter(|s| s.segments.is_some())
+            .map(|s| (s.label.clone(), s.scene(scene)))
+            .collect()
+    }
+
+    #[test]
+    fn a_scene_with_spheres_gets_a_row_per_tessellation_and_one_without_none() {
+        let classic = Scene::classic();
+        assert!(sphere_rows(&classic, false).is_empty());
+        let ball = crate::scene::preset::builtin("material_ball")
+            .and_then(|p| p.scene().ok())
+            .expect("the material ball");
+        let rows = sphere_rows(&ball, true);
+        assert_eq!(rows.len(), 3);
+        assert_eq!(sphere_rows(&ball, false).len(), 5);
+        for (label, scene) in rows {
+            for (o, before) in scene.objects.iter().zip(&ball.objects) {
+                match o.shape {
+                    // Each sphere at the row's count, every other object as it was.
+                    crate::scene::Shape::Sphere { segments } => {
+                        assert!(label.contains(&format!("{segments} segments")), "{label}");
+                    }
+                    _ => assert_eq!(o, before),
+                }
+            }
+        }
+    }
 }
