@@ -73,7 +73,9 @@ pub fn measure(
     let params = crate::lights::specular_params(&s);
     let eye = s.camera.basis_f64().eye;
     let errors: Vec<[f64; 3]> = (0..color.len())
-        .filter(|&i| v3(normal[i]).length() > 0.5)
+        // Where a surface was drawn (the cleared target's normal is 0; a drawn one is the
+        // interpolated normal before normalising, 1/4 long on a sphere scaled 4).
+        .filter(|&i| v3(normal[i]).length_squared() > 0.0)
         .map(|i| {
             let fragment = Fragment {
                 normal: v3(normal[i]),

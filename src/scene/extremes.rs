@@ -5,7 +5,7 @@
 //! would reject in a file). The reference, the GPU renderer and the precision report all run
 //! this same table, so a new hazard is added once, here.
 
-use super::{Attenuation, Object, PointLight, Scene, SpotLight};
+use super::{Attenuation, Object, PointLight, Scene, Shape, SpotLight};
 
 /// One row of the stability table.
 #[derive(Clone, Debug)]
@@ -195,6 +195,18 @@ pub fn extreme_cases() -> Vec<ExtremeCase> {
             crowd,
         ),
         case(
+            "eye_inside_sphere",
+            "a sphere of diameter 4 around the eye: its inside seen, normals pointing away",
+            true,
+            eye_inside_sphere(),
+        ),
+        case(
+            "plane_edge_on_flat_sphere",
+            "a plane edge-on at the eye's height and a sphere squashed to a disc (X scale 1e-3)",
+            true,
+            plane_and_disc(),
+        ),
+        case(
             "depth_range_1e13",
             "near 1e-6, far 1e7: a depth range of 13 decades, no surfaces fighting",
             true,
@@ -254,4 +266,42 @@ mod tests {
             assert_eq!(problems.is_empty(), c.valid, "{}: {problems:?}", c.name);
         }
     }
+}
+
+/// The classic scene with a sphere (diameter 4) around its eye.
+fn eye_inside_sphere() -> Scene {
+    let mut s = base();
+    s.objects.push(Object {
+        shape: Shape::SPHERE,
+        position: s.camera.position,
+        scale: [4.0; 3],
+        ..Object::default()
+    });
+    s
+}
+
+/// The classic scene with a floor-sized plane through the eye's height, seen exactly
+/// edge-on, and a sphere flattened to a disc in front of the containers (a thousandth of its
+/// width thick: at a millionth its two halves lie closer than the depth buffer resolves, and
+/// drawn two-sided, as the classic program would, they fight). Its poles lie on its rim: a
+/// pole seen face-on is where the GPU's facets and the true sphere's mapping part most (the
+/// texture pinches there; 88 steps in a few pixels of a disc facing the eye).
+fn plane_and_disc() -> Scene {
+    let mut s = base();
+    let [x, y, z] = s.camera.position;
+    s.objects.push(Object {
+        shape: Shape::Plane { tiling: [8.0, 8.0] },
+        position: [x, y, z - 10.0],
+        rotation_axis: [0.0, 1.0, 0.0],
+        scale: [20.0, 1.0, 20.0],
+        ..Object::default()
+    });
+    s.objects.push(Object {
+        shape: Shape::SPHERE,
+        position: [0.6, 0.4, 1.2],
+        rotation_axis: [0.0, 1.0, 0.0],
+        rotation_deg: 60.0,
+        scale: [1.0e-3, 1.0, 1.0],
+    });
+    s
 }

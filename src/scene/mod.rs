@@ -30,7 +30,9 @@ pub use light::{
 pub use limits::{Bound, Limit};
 pub use material::{BuiltinTexture, Map, MapSlot, Material, SHININESS};
 pub use output::{EXPOSURE_EV, Output, OutputEncoding, ViewTransform, WHITE_POINT};
-pub use shape::{DEFAULT_SEGMENTS, MeshKind, SEGMENTS, Shape, TILING};
+pub use shape::{
+    DEFAULT_SEGMENTS, MAX_MESH_TRIANGLES, MeshKind, SEGMENTS, Shape, TILING, mesh_triangles,
+};
 
 use glam::{DMat4, DVec3, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};

@@ -103,6 +103,13 @@ impl Scene {
                 }
             });
         }
+        if super::mesh_triangles(s.objects.iter().map(|o| &o.shape)) > super::MAX_MESH_TRIANGLES {
+            for o in &mut s.objects {
+                if let super::Shape::Sphere { segments } = &mut o.shape {
+                    *segments = super::DEFAULT_SEGMENTS;
+                }
+            }
+        }
         s.background = color(s.background);
         s.render.light_cull_steps = super::LIGHT_CULL_STEPS.sanitize(s.render.light_cull_steps);
         let out = &mut s.render.output;

@@ -35,6 +35,28 @@ pub const SEGMENTS: (u32, u32) = (8, 512);
 /// reference's true sphere, at 128 by 3.4: `material_ball`, 512×384).
 pub const DEFAULT_SEGMENTS: u32 = 128;
 
+/// The most triangles the distinct meshes of a scene's shapes may hold together (each sphere
+/// segment count in use is a mesh of its own: 4096 spheres of different counts would
+/// otherwise ask for gigabytes).
+pub const MAX_MESH_TRIANGLES: u64 = 1 << 22;
+
+/// The triangles of the distinct meshes `shapes` draw with.
+#[must_use]
+pub fn mesh_triangles<'a>(shapes: impl IntoIterator<Item = &'a Shape>) -> u64 {
+    let mut meshes: Vec<MeshKind> = shapes.into_iter().map(Shape::mesh).collect();
+    meshes.sort_unstable();
+    meshes.dedup();
+    meshes
+        .iter()
+        .map(|m| match *m {
+            MeshKind::Box => 12,
+            MeshKind::Plane => 2,
+            // Two per quad, one per segment at each pole.
+            MeshKind::Sphere(s) => u64::from(s) * u64::from(s / 2) * 2 - 2 * u64::from(s),
+        })
+        .sum()
+}
+
 impl Shape {
     /// A plane with its texture once across.
     pub const PLANE: Self = Self::Plane { tiling: [1.0, 1.0] };

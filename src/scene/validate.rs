@@ -258,6 +258,18 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
         }
     }
 
+    let triangles = super::mesh_triangles(scene.objects.iter().map(|o| &o.shape));
+    if triangles > super::MAX_MESH_TRIANGLES {
+        c.fail(
+            "objects",
+            format!(
+                "the shapes' meshes (one per sphere segment count in use) need {triangles} \
+                 triangles; at most {} (give the spheres fewer different segment counts)",
+                super::MAX_MESH_TRIANGLES
+            ),
+        );
+    }
+
     c.color("background", scene.background, &BACKGROUND);
     c.limit(
         "render.light_cull_steps",

@@ -194,6 +194,40 @@ mod tests {
     }
 
     #[test]
+    fn a_scenes_mesh_budget_counts_each_distinct_mesh_once() {
+        for shape in [
+            Shape::Box,
+            Shape::PLANE,
+            Shape::Sphere { segments: 8 },
+            Shape::SPHERE,
+        ] {
+            let n = crate::scene::mesh_triangles([&shape, &shape]);
+            assert_eq!(n as usize, vertices(shape.mesh()).len() / 3, "{shape:?}");
+        }
+        // Every count from 8 to 512 at once is over the budget; the largest alone is not.
+        let all: Vec<Shape> = (8..=512)
+            .map(|segments| Shape::Sphere { segments })
+            .collect();
+        assert!(crate::scene::mesh_triangles(&all) > crate::scene::MAX_MESH_TRIANGLES);
+        let largest = Shape::Sphere { segments: 512 };
+        assert!(crate::scene::mesh_triangles([&largest]) < crate::scene::MAX_MESH_TRIANGLES);
+        let mut scene = crate::scene::Scene::classic();
+        scene.objects = all
+            .into_iter()
+            .map(|shape| crate::scene::Object {
+                shape,
+                ..crate::scene::Object::default()
+            })
+            .collect();
+        let problems = crate::scene::validate::validate(&scene);
+        assert!(
+            problems.iter().any(|p| p.field == "objects"),
+            "{problems:?}"
+        );
+        assert!(crate::scene::validate::validate(&scene.sanitized()).is_empty());
+    }
+
+    #[test]
     fn a_footprint_across_the_spheres_seam_stays_small() {
         let ball = Shape::SPHERE;
         // On the seam (u = 0 at +X), rays a little above and below along z.
