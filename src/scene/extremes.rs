@@ -254,20 +254,6 @@ pub fn extreme_cases() -> Vec<ExtremeCase> {
     ]
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scene::validate::validate;
-
-    #[test]
-    fn validity_flags_are_true() {
-        for c in extreme_cases() {
-            let problems = validate(&c.scene);
-            assert_eq!(problems.is_empty(), c.valid, "{}: {problems:?}", c.name);
-        }
-    }
-}
-
 /// The classic scene with a sphere (diameter 4) around its eye.
 fn eye_inside_sphere() -> Scene {
     let mut s = base();
@@ -304,4 +290,18 @@ fn plane_and_disc() -> Scene {
         scale: [1.0e-3, 1.0, 1.0],
     });
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::validate::validate;
+
+    #[test]
+    fn validity_flags_are_true() {
+        for c in extreme_cases() {
+            let problems = validate(&c.scene);
+            assert_eq!(problems.is_empty(), c.valid, "{}: {problems:?}", c.name);
+        }
+    }
 }

@@ -54,6 +54,41 @@ impl Checker {
     }
 
     /// Within the field's [`Limit`]; returns whether it was.
+    /// The objects: their count, transforms and shapes, and their meshes' size.
+    fn objects(&mut self, objects: &[super::Object]) {
+        self.count("objects", objects.len(), MAX_OBJECTS);
+        for (i, o) in objects.iter().enumerate() {
+            let f = format!("objects[{i}]");
+            self.position(&format!("{f}.position"), o.position);
+            self.direction(&format!("{f}.rotation_axis"), o.rotation_axis);
+            self.finite(&format!("{f}.rotation_deg"), o.rotation_deg);
+            self.shape(&f, &o.shape);
+            for (axis, &s) in ["x", "y", "z"].iter().zip(&o.scale) {
+                let field = format!("{f}.scale.{axis}");
+                if self.finite(&field, s) && (s.abs() < MIN_SCALE || s.abs() > MAX_COORDINATE) {
+                    self.fail(
+                        field,
+                        format!(
+                            "must be non-zero (|s| >= {MIN_SCALE:e}) and |s| <= {MAX_COORDINATE}, got {s}"
+                        ),
+                    );
+                }
+            }
+        }
+
+        let triangles = super::mesh_triangles(objects.iter().map(|o| &o.shape));
+        if triangles > super::MAX_MESH_TRIANGLES {
+            self.fail(
+                "objects",
+                format!(
+                    "the shapes' meshes (one per sphere segment count in use) need {triangles} \
+                     triangles; at most {} (give the spheres fewer different segment counts)",
+                    super::MAX_MESH_TRIANGLES
+                ),
+            );
+        }
+    }
+
     /// A plane's tiling and a sphere's segments.
     fn shape(&mut self, f: &str, shape: &super::Shape) {
         match *shape {
@@ -238,37 +273,7 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
         c.attenuation(&f, &s.attenuation);
     }
 
-    c.count("objects", scene.objects.len(), MAX_OBJECTS);
-    for (i, o) in scene.objects.iter().enumerate() {
-        let f = format!("objects[{i}]");
-        c.position(&format!("{f}.position"), o.position);
-        c.direction(&format!("{f}.rotation_axis"), o.rotation_axis);
-        c.finite(&format!("{f}.rotation_deg"), o.rotation_deg);
-        c.shape(&f, &o.shape);
-        for (axis, &s) in ["x", "y", "z"].iter().zip(&o.scale) {
-            let field = format!("{f}.scale.{axis}");
-            if c.finite(&field, s) && (s.abs() < MIN_SCALE || s.abs() > MAX_COORDINATE) {
-                c.fail(
-                    field,
-                    format!(
-                        "must be non-zero (|s| >= {MIN_SCALE:e}) and |s| <= {MAX_COORDINATE}, got {s}"
-                    ),
-                );
-            }
-        }
-    }
-
-    let triangles = super::mesh_triangles(scene.objects.iter().map(|o| &o.shape));
-    if triangles > super::MAX_MESH_TRIANGLES {
-        c.fail(
-            "objects",
-            format!(
-                "the shapes' meshes (one per sphere segment count in use) need {triangles} \
-                 triangles; at most {} (give the spheres fewer different segment counts)",
-                super::MAX_MESH_TRIANGLES
-            ),
-        );
-    }
+    c.objects(&scene.objects);
 
     c.color("background", scene.background, &BACKGROUND);
     c.limit(
