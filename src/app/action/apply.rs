@@ -62,6 +62,7 @@ impl Editor {
             | Action::AllLightsOn
             | Action::MoveLightToView => self.change_list(&action),
             Action::FrameSelected => self.frame_selected(),
+            Action::FrameObject(i) => self.frame_object(i),
             Action::FrameAll => self.frame_all(),
             Action::Notice(text) => self.messages.warn(text),
             Action::ShowHelpers(on) => self.nav.show_helpers = on,
@@ -247,6 +248,28 @@ impl Editor {
             let front = self.nav.view.basis_f64().front;
             self.nav.view.position = (target - front * distance).as_vec3().to_array();
         }
+        self.nav.control.target = target.as_vec3().to_array();
+    }
+
+    /// Turns the view to object `i` and moves the eye to where its bounding sphere (of its
+    /// unit cube) fills the view's height with a tenth to spare; the orbit turns around it.
+    fn frame_object(&mut self, i: usize) {
+        let Some(o) = self.doc.scene().objects.get(i) else {
+            return;
+        };
+        let v = |p: [f32; 3]| glam::DVec3::from(p.map(f64::from));
+        let target = v(o.position);
+        let radius = (v(o.scale).abs() * 0.5).length().max(1e-3);
+        let eye = self.nav.view.basis_f64().eye;
+        if let Some((yaw, pitch)) = crate::scene::look_at(eye, target) {
+            self.nav.view.yaw_deg = yaw;
+            self.nav.view.pitch_deg =
+                pitch.clamp(crate::scene::PITCH_DEG.ui.0, crate::scene::PITCH_DEG.ui.1);
+        }
+        let half = (f64::from(self.nav.view.fov_deg) / 2.0).to_radians();
+        let distance = 1.1 * radius / half.sin().max(1e-3);
+        let front = self.nav.view.basis_f64().front;
+        self.nav.view.position = (target - front * distance).as_vec3().to_array();
         self.nav.control.target = target.as_vec3().to_array();
     }
 

@@ -78,7 +78,41 @@ fn a_sphere_added_where_the_view_looks_shows_turns_into_a_plane_and_each_step_un
     harness.run();
     harness.get_by_label("Object 11: Sphere").click();
     harness.run();
+    harness.get_by_label("Remove the object").scroll_to_me();
+    harness.run();
     harness.get_by_label("Remove the object").click();
     harness.run();
     assert_eq!(harness.state().scene().objects, classic.objects);
+}
+
+#[test]
+fn frame_turns_the_view_to_the_picked_object_and_edits_nothing() {
+    let Some(mut harness) = editor() else { return };
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::OpenBuiltin("material_ball"));
+    harness.run();
+    let scene = harness.state().scene().clone();
+    harness.get_by_label("Object 2: Box").click();
+    harness.run();
+    harness.get_by_label("Frame the object").click();
+    harness.run();
+    let view = harness.state().editor().navigation().view.clone();
+    let b = view.basis_f64();
+    let box_centre = glam::DVec3::from(scene.objects[1].position.map(f64::from));
+    let to = box_centre - b.eye;
+    // Straight ahead, with its bounding sphere filling the view's height and a tenth more.
+    assert!(
+        to.normalize().dot(b.front) > (0.1_f64).to_radians().cos(),
+        "{to} {}",
+        b.front
+    );
+    let radius = (glam::DVec3::from(scene.objects[1].scale.map(f64::from)) * 0.5).length();
+    let want = 1.1 * radius / (f64::from(view.fov_deg) / 2.0).to_radians().sin();
+    assert!(
+        (to.length() - want).abs() < 1e-3,
+        "{} against {want}",
+        to.length()
+    );
+    assert!(!harness.state().is_dirty() && !harness.state().document().can_undo());
 }

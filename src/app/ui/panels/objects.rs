@@ -1,5 +1,5 @@
 //! The objects panel: the scene's objects listed, one picked for the editor below (a row of
-//! the list), each added, duplicated or removed by a button, and the picked one's shape
+//! the list), each added, duplicated, framed or removed by a button, and the picked one's shape
 //! (box, plane with its tiling, sphere with its segments), position, rotation and scale.
 //! Every change is one edit of the scene (one undo step).
 
@@ -72,6 +72,14 @@ pub fn ui(ui: &mut Ui, scene: &Scene, view: &Camera, actions: &mut Vec<Action>) 
                 copy.position[0] += 1.0;
                 edited.objects.push(copy);
                 pick = Some(edited.objects.len() - 1);
+            }
+            if ui
+                .button("Frame")
+                .on_hover_text("Turn the view to the picked object and move to see all of it")
+                .accessible_name("Frame the object")
+                .clicked()
+            {
+                actions.push(Action::FrameObject(i));
             }
             if ui
                 .button("Remove")
