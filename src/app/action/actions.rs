@@ -46,6 +46,8 @@ pub enum Action {
     /// Frame the selected light: turn the view to it and move it back so the light and its
     /// near reach fill a third of the view (navigation, not an edit).
     FrameSelected,
+    /// Pick object i for the Objects panel (None: none); navigation, not an edit.
+    PickObject(Option<usize>),
     /// Frame object i: turn the view to it and move back until its bounding sphere fills
     /// the view's height with a tenth to spare (navigation, not an edit).
     FrameObject(usize),

@@ -63,6 +63,7 @@ impl Editor {
             | Action::MoveLightToView => self.change_list(&action),
             Action::FrameSelected => self.frame_selected(),
             Action::FrameObject(i) => self.frame_object(i),
+            Action::PickObject(i) => self.nav.picked_object = i,
             Action::FrameAll => self.frame_all(),
             Action::Notice(text) => self.messages.warn(text),
             Action::ShowHelpers(on) => self.nav.show_helpers = on,

@@ -281,7 +281,8 @@ fn paint_grid(
 }
 
 /// A click on a light's cube selects it (Ctrl or Shift+click adds it to the selection or
-/// takes it out); hovering one shows its name.
+/// takes it out), a click elsewhere on an object picks it for the Objects panel; hovering a
+/// light shows its name.
 fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &mut Vec<Action>) {
     let clicked = response.clicked();
     let hovering = response.hover_pos().filter(|_| !response.dragged());
@@ -293,18 +294,23 @@ fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &
         camera: &scene.camera,
         rect,
     };
-    if clicked
-        && let Some(pos) = response.interact_pointer_pos()
-        && let Some(light) = icons::light_at(&view, &scene, pos)
-    {
-        let adding = response
-            .ctx
-            .input(|i| i.modifiers.shift || i.modifiers.command);
-        actions.push(if adding {
-            Action::ToggleSelected(light)
-        } else {
-            Action::Select(light.into())
-        });
+    if clicked && let Some(pos) = response.interact_pointer_pos() {
+        if let Some(light) = icons::light_at(&view, &scene, pos) {
+            let adding = response
+                .ctx
+                .input(|i| i.modifiers.shift || i.modifiers.command);
+            actions.push(if adding {
+                Action::ToggleSelected(light)
+            } else {
+                Action::Select(light.into())
+            });
+        } else if let Some((_, object)) =
+            crate::raycast::first_container_hit(&scene, scene.camera.basis_f64().eye, view.ray(pos))
+        {
+            // Where no light's icon is, the object under the pointer is picked for the
+            // Objects panel (the lights' selection stays).
+            actions.push(Action::PickObject(Some(object)));
+        }
     }
     if let Some(pos) = hovering
         && let Some(name) = icons::light_at(&view, &scene, pos).and_then(|l| l.name(&scene))

@@ -116,3 +116,34 @@ fn frame_turns_the_view_to_the_picked_object_and_edits_nothing() {
     );
     assert!(!harness.state().is_dirty() && !harness.state().document().can_undo());
 }
+
+#[test]
+fn a_click_on_an_object_in_the_view_picks_it_for_the_panel() {
+    let Some(mut harness) = editor() else { return };
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::OpenBuiltin("material_ball"));
+    harness.run();
+    let scene = harness.state().render_scene();
+    let view = lightlab::app::viewport::picking::View {
+        camera: &scene.camera,
+        rect: super::lights_in_view::viewport_rect(&harness),
+    };
+    // Where the user sees the sphere (object 1) and the box (object 2).
+    let at = |i: usize| {
+        view.project(glam::DVec3::from(scene.objects[i].position.map(f64::from)))
+            .expect("in view")
+    };
+    let (sphere, cube) = (at(0), at(1));
+    super::lights_in_view::click(&mut harness, sphere);
+    assert_eq!(harness.state().editor().navigation().picked_object, Some(0));
+    let segments = |h: &egui_kittest::Harness<'_, lightlab::app::LightlabApp>| {
+        h.query_all_by_label("Segments").count()
+    };
+    assert!(segments(&harness) > 0, "the sphere's editor shows");
+    super::lights_in_view::click(&mut harness, cube);
+    assert_eq!(harness.state().editor().navigation().picked_object, Some(1));
+    assert_eq!(segments(&harness), 0, "the box's editor has no segments");
+    // Picking is not an edit.
+    assert!(!harness.state().is_dirty() && !harness.state().document().can_undo());
+}

@@ -5,7 +5,7 @@
 
 use egui::Ui;
 
-use crate::app::action::Action;
+use crate::app::action::{Action, Navigation};
 use crate::app::ui::widgets::{drag_row, grid, note, push_edit, row, vec3_row};
 use crate::scene::{
     COORDINATE, Camera, DEFAULT_SEGMENTS, Limit, MAX_OBJECTS, MIN_SCALE, Object, SEGMENTS, Scene,
@@ -21,19 +21,13 @@ const SCALE: Limit = Limit::closed(1.0, -1.0e7, 1.0e7).with_ui(-100.0, 100.0);
 /// How far ahead of the view a new object is placed.
 const AHEAD: f64 = 3.0;
 
-/// The object the panel edits, kept by the panel (the scene's selection holds lights).
-fn picked_id() -> egui::Id {
-    egui::Id::unique("lightlab picked object")
-}
-
-/// The whole panel. `view` is the camera the user looks through (new objects go where its
-/// centre meets the scene).
-pub fn ui(ui: &mut Ui, scene: &Scene, view: &Camera, actions: &mut Vec<Action>) {
+/// The whole panel. `nav` holds the picked object and the view the user looks through (new
+/// objects go where its centre meets the scene).
+pub fn ui(ui: &mut Ui, scene: &Scene, nav: &Navigation, actions: &mut Vec<Action>) {
+    let view = &nav.view;
     let mut edited = scene.clone();
     let count = scene.objects.len();
-    let picked = ui
-        .data(|d| d.get_temp::<usize>(picked_id()))
-        .filter(|&i| i < count);
+    let picked = nav.picked_object.filter(|&i| i < count);
     ui.heading(format!("Objects ({count})"));
     let mut pick = picked;
     for (i, o) in scene.objects.iter().enumerate() {
@@ -102,10 +96,10 @@ pub fn ui(ui: &mut Ui, scene: &Scene, view: &Camera, actions: &mut Vec<Action>) 
         ui.separator();
         object_ui(ui, object);
     }
-    if pick != picked {
-        ui.data_mut(|d| d.insert_temp(picked_id(), pick.unwrap_or(usize::MAX)));
-    }
     push_edit(scene, edited, actions);
+    if pick != picked {
+        actions.push(Action::PickObject(pick));
+    }
 }
 
 /// A new object of `shape` where the view's centre meets the scene, resting on that surface
