@@ -156,7 +156,24 @@ fn bench_prints_a_table() {
     if !has_gpu() {
         return;
     }
-    let o = lightlab(&["bench", "learnopengl", "--size", "64x48", "--frames", "1"]);
+    // The configurations the table's kinds of row need (every configuration, crowds and
+    // 128 lights included, took twice as long and proves no more about the table).
+    let o = lightlab(&[
+        "bench",
+        "learnopengl",
+        "--size",
+        "64x48",
+        "--frames",
+        "1",
+        "--config",
+        "shader:",
+        "--config",
+        "64 point lights",
+        "--config",
+        "MSAA 4",
+        "--config",
+        "scene into",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     for needle in [
