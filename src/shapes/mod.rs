@@ -44,6 +44,30 @@ pub const fn open(shape: &Shape) -> bool {
     matches!(shape, Shape::Plane { .. })
 }
 
+/// The lowest world height of `shape` placed by `world_from_model` (where a floor under it
+/// lies): a box's or a plane's lowest corner, an ellipsoid's exact bottom.
+#[must_use]
+pub fn lowest_y(shape: &Shape, world_from_model: &glam::DMat4) -> f64 {
+    let m = world_from_model;
+    match shape {
+        Shape::Sphere { .. } => {
+            // y = t.y + row_y · p over |p| = r: at least t.y − r·|row_y|.
+            let row = glam::DVec3::new(m.x_axis.y, m.y_axis.y, m.z_axis.y);
+            m.w_axis.y - sphere::RADIUS * row.length()
+        }
+        Shape::Box | Shape::Plane { .. } => {
+            let ys: &[f64] = if open(shape) { &[0.0] } else { &[-0.5, 0.5] };
+            let mut lowest = f64::INFINITY;
+            for &y in ys {
+                for (x, z) in [(-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5)] {
+                    lowest = lowest.min(m.transform_point3(DVec3::new(x, y, z)).y);
+                }
+            }
+            lowest
+        }
+    }
+}
+
 /// Where the model-space ray `o + t·d` first meets `shape` at t >= near: (t, face), the face
 /// 0 for the plane and the sphere. A `culled` closed shape is only seen from outside.
 #[must_use]
@@ -225,6 +249,32 @@ mod tests {
             "{problems:?}"
         );
         assert!(crate::scene::validate::validate(&scene.sanitized()).is_empty());
+    }
+
+    #[test]
+    fn the_lowest_point_is_the_shapes_own() {
+        let m = glam::DMat4::from_scale_rotation_translation(
+            DVec3::new(8.0, 1.0, 8.0),
+            glam::DQuat::IDENTITY,
+            DVec3::new(0.0, -0.75, 0.0),
+        );
+        assert_eq!(lowest_y(&Shape::PLANE, &m), -0.75);
+        assert_eq!(lowest_y(&Shape::Box, &m), -1.25);
+        // A sphere of diameter 1.5 at height 0, turned: its bottom at −0.75.
+        let ball = glam::DMat4::from_scale_rotation_translation(
+            DVec3::splat(1.5),
+            glam::DQuat::from_rotation_x(0.7),
+            DVec3::ZERO,
+        );
+        assert!((lowest_y(&Shape::SPHERE, &ball) + 0.75).abs() < 1e-12);
+        // Squashed to half its height and turned a quarter about X: its Z radius is its
+        // height now.
+        let squashed = glam::DMat4::from_scale_rotation_translation(
+            DVec3::new(1.0, 0.5, 2.0),
+            glam::DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2),
+            DVec3::ZERO,
+        );
+        assert!((lowest_y(&Shape::SPHERE, &squashed) + 1.0).abs() < 1e-12);
     }
 
     #[test]

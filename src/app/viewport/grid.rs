@@ -30,23 +30,13 @@ pub struct Grid {
     pub centre: [f64; 2],
 }
 
-/// The floor under `scene`: the lowest point of its containers (0 without any).
+/// The floor under `scene`: the lowest point of its objects (0 without any).
 #[must_use]
 pub fn floor(scene: &Scene) -> f64 {
     let lowest = scene
         .objects
         .iter()
-        .flat_map(|o| {
-            let m = o.world_from_model_f64();
-            (0..8).map(move |k| {
-                let corner = DVec3::new(
-                    if k & 1 == 0 { -0.5 } else { 0.5 },
-                    if k & 2 == 0 { -0.5 } else { 0.5 },
-                    if k & 4 == 0 { -0.5 } else { 0.5 },
-                );
-                m.transform_point3(corner).y
-            })
-        })
+        .map(|o| crate::shapes::lowest_y(&o.shape, &o.world_from_model_f64()))
         .fold(f64::INFINITY, f64::min);
     if lowest.is_finite() { lowest } else { 0.0 }
 }
