@@ -44,6 +44,18 @@ pub const fn open(shape: &Shape) -> bool {
     matches!(shape, Shape::Plane { .. })
 }
 
+/// The radius of the smallest sphere about the model's origin that holds `shape` scaled by
+/// `scale` (per model axis), whatever its rotation.
+#[must_use]
+pub fn bounding_radius(shape: &Shape, scale: [f32; 3]) -> f64 {
+    let [x, y, z] = scale.map(|s| f64::from(s).abs());
+    match shape {
+        Shape::Box => 0.5 * (x * x + y * y + z * z).sqrt(),
+        Shape::Plane { .. } => 0.5 * (x * x + z * z).sqrt(),
+        Shape::Sphere { .. } => sphere::RADIUS * x.max(y).max(z),
+    }
+}
+
 /// The lowest world height of `shape` placed by `world_from_model` (where a floor under it
 /// lies): a box's or a plane's lowest corner, an ellipsoid's exact bottom.
 #[must_use]
@@ -275,6 +287,27 @@ mod tests {
             DVec3::ZERO,
         );
         assert!((lowest_y(&Shape::SPHERE, &squashed) + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_bounding_radius_holds_every_vertex_of_the_mesh() {
+        let scale = [1.5, 0.5, 2.0];
+        for shape in [Shape::Box, Shape::PLANE, Shape::SPHERE] {
+            let r = bounding_radius(&shape, scale);
+            let farthest = vertices(shape.mesh())
+                .iter()
+                .map(|v| (glam::Vec3::from(v.position) * glam::Vec3::from(scale)).length())
+                .fold(0.0_f32, f32::max);
+            assert!(
+                f64::from(farthest) <= r + 1e-6,
+                "{shape:?}: {farthest} > {r}"
+            );
+            // Tight: a vertex lies within a hundredth of it.
+            assert!(
+                f64::from(farthest) > r * 0.99,
+                "{shape:?}: {farthest} of {r}"
+            );
+        }
     }
 
     #[test]

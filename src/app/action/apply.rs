@@ -252,15 +252,15 @@ impl Editor {
         self.nav.control.target = target.as_vec3().to_array();
     }
 
-    /// Turns the view to object `i` and moves the eye to where its bounding sphere (of its
-    /// unit cube) fills the view's height with a tenth to spare; the orbit turns around it.
+    /// Turns the view to object `i` and moves the eye to where its bounding sphere fills the
+    /// view's height with a tenth to spare; the orbit turns around it.
     fn frame_object(&mut self, i: usize) {
         let Some(o) = self.doc.scene().objects.get(i) else {
             return;
         };
         let v = |p: [f32; 3]| glam::DVec3::from(p.map(f64::from));
         let target = v(o.position);
-        let radius = (v(o.scale).abs() * 0.5).length().max(1e-3);
+        let radius = crate::shapes::bounding_radius(&o.shape, o.scale).max(1e-3);
         let eye = self.nav.view.basis_f64().eye;
         if let Some((yaw, pitch)) = crate::scene::look_at(eye, target) {
             self.nav.view.yaw_deg = yaw;

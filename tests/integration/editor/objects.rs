@@ -107,6 +107,7 @@ fn frame_turns_the_view_to_the_picked_object_and_edits_nothing() {
         "{to} {}",
         b.front
     );
+    // The box's half-diagonal.
     let radius = (glam::DVec3::from(scene.objects[1].scale.map(f64::from)) * 0.5).length();
     let want = 1.1 * radius / (f64::from(view.fov_deg) / 2.0).to_radians().sin();
     assert!(
