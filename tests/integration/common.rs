@@ -15,6 +15,7 @@ use lightlab::render::device::gpu::Gpu;
 use lightlab::render::tools::headless::render_image;
 use lightlab::render::{RenderTarget, Renderer, TargetKind};
 use lightlab::scene::Scene;
+use lightlab::scene::preset::{BUILTIN_PRESETS, BuiltinPreset};
 
 /// The test binary's GPU and renderer, shared by its tests one at a time.
 pub struct Shared {
@@ -179,4 +180,15 @@ pub fn check_interior(
     } else {
         Err(text)
     }
+}
+
+/// The built-in presets with their place in the list, but for the floor: the classic scene's
+/// lights and material over a plane, which `material_ball` has too. For tests that go over
+/// every preset for its lights and maps at a cost per preset (`every_shipped_preset_…` keeps
+/// the floor).
+pub fn presets_of_their_own() -> impl Iterator<Item = (usize, &'static BuiltinPreset)> {
+    BUILTIN_PRESETS
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.name != "floor")
 }

@@ -435,7 +435,7 @@ fn max_step(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
 fn light_culling_stays_within_a_step_of_the_unculled_frame() {
     let Some(mut shared) = gpu() else { return };
     let (w, h) = (160, 120);
-    for preset in &BUILTIN_PRESETS {
+    for (_, preset) in common::presets_of_their_own() {
         for output in [OutputEncoding::Classic, OutputEncoding::GammaCorrect] {
             let mut scene = preset.scene().expect("parses");
             scene.render.output.encoding = output;
@@ -506,7 +506,7 @@ fn reshading_one_light_equals_a_full_frame() {
     let device = shared.gpu.device.clone();
     let queue = shared.gpu.queue.clone();
     let mut reshaded_frames = 0;
-    for preset in &BUILTIN_PRESETS {
+    for (_, preset) in common::presets_of_their_own() {
         let scene = preset.scene().expect("parses");
 
         for samples in [1, 4] {
@@ -597,7 +597,7 @@ fn reshading_onto_a_float_base_equals_a_full_float_frame() {
     );
     let mut exact = 0;
     let mut frames = 0;
-    for preset in &BUILTIN_PRESETS {
+    for (_, preset) in common::presets_of_their_own() {
         let mut scene = preset.scene().expect("parses");
         scene.render.output.view_transform = lightlab::scene::ViewTransform::Agx;
         scene.render.output.exposure_ev = 1.0;

@@ -7,7 +7,7 @@ use crate::common;
 use common::{gpu, gpu_frame, out_dir, reference_frame, save_pictures};
 use lightlab::reference::compare::{Region, compare_rgba8};
 use lightlab::render::{RenderTarget, TargetKind};
-use lightlab::scene::preset::{BUILTIN_PRESETS, default_scene};
+use lightlab::scene::preset::default_scene;
 use lightlab::scene::{OutputEncoding, ViewTransform};
 
 /// The frame size of these comparisons (the classic comparisons' size: smaller frames put
@@ -23,7 +23,7 @@ fn every_transform_matches_the_reference_on_every_preset() {
     // Each preset in one encoding, alternately. Exposure scales the shading's error by 2^EV
     // where a transform is linear (Clamp), so the classic presets are compared at 0 EV (Clamp
     // then forced through the float frame) and the gamma-correct ones at −0.5 EV.
-    for (k, preset) in BUILTIN_PRESETS.iter().enumerate() {
+    for (k, preset) in crate::common::presets_of_their_own() {
         let (encoding, ev) = if k % 2 == 0 {
             (OutputEncoding::Classic, 0.0)
         } else {
