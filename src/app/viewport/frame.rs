@@ -191,6 +191,10 @@ pub struct Viewport {
     waiting_for: Vec<crate::render::device::warmer::WarmKey>,
     /// Their first draw on this device was this frame's: the full frame is the next one's.
     full_next: bool,
+    /// A scene drawn through the float frame had its lighting pipelines' first draw this
+    /// frame: the output pass's first draw is the next frame's, the full frame the one after
+    /// (each first draw loads a pipeline, about 100 ms here: one a window frame).
+    output_next: bool,
     /// The general pipelines drawn once while idle (see `Renderer::prime_general`).
     pub priming: Priming,
     /// Where the frame was last shown, in points.
@@ -308,6 +312,7 @@ impl Viewport {
             last_drawn: DrawnWith::Own,
             waiting_for: Vec::new(),
             full_next: false,
+            output_next: false,
             priming: Priming::default(),
             drawn: None,
             adapter: crate::render::device::gpu::describe(&render_state.adapter.get_info()),
@@ -684,6 +689,30 @@ impl Viewport {
             return false;
         }
         self.waiting_for.clear();
+        // Through the float frame: its lighting pipelines first, into a tiny float target
+        // (no output pass); the output pass in the next frame (`warm_up_output`).
+        let linear = scene.render.output.is_linear() || self.renderer.linear.always;
+        let kind = if linear {
+            TargetKind::Half
+        } else {
+            TargetKind::Display
+        };
+        let drew = self.draw_tiny(scene, kind);
+        self.output_next = drew && linear;
+        ctx.request_repaint();
+        drew
+    }
+
+    /// The second step of a float frame's warm-up: the whole tiny frame, its output pass's
+    /// first draw on this device.
+    fn warm_up_output(&mut self, ctx: &egui::Context, scene: &Scene) {
+        let _ = self.draw_tiny(scene, TargetKind::Display);
+        ctx.request_repaint();
+    }
+
+    /// Draws `scene` once into a tiny target of `kind` with the frame's samples (only what
+    /// the frame waited for: everything in it is ready, so nothing compiles). Whether it drew.
+    fn draw_tiny(&self, scene: &Scene, kind: TargetKind) -> bool {
         let Some(full) = &self.target else {
             return false;
         };
@@ -692,14 +721,11 @@ impl Viewport {
             WARM_UP_SIDE,
             WARM_UP_SIDE,
             full.target.samples,
-            TargetKind::Display,
+            kind,
         );
         let mut r = self.renderer.sibling();
         r.linear.always = self.renderer.linear.always;
-        // (Only what the frame waited for: everything in it is ready, so nothing compiles.)
-        let drew = r.render(scene, &tiny).is_ok();
-        ctx.request_repaint();
-        drew
+        r.render(scene, &tiny).is_ok()
     }
 
     /// Renders (when needed) and shows `scene` in `rect`; `gesture` says a drag is going on.
@@ -723,7 +749,9 @@ impl Viewport {
         // Without waiting: fires finished callbacks (timings, a device loss).
         let _ = self.render_state.device.poll(wgpu::PollType::Poll);
         self.poll_timer();
-        if std::mem::take(&mut self.full_next) {
+        if std::mem::take(&mut self.output_next) {
+            self.warm_up_output(ui.ctx(), scene);
+        } else if std::mem::take(&mut self.full_next) {
             self.needs_render = true;
         }
         if self.renderer.take_background_ready()
