@@ -166,6 +166,19 @@ struct Fallback {
     image: Option<image::RgbaImage>,
 }
 
+/// The window frames after the pipelines a frame waited for became ready: each first draw on
+/// this device loads a pipeline (about 100 ms here), so one a window frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum WarmUp {
+    /// Nothing pending.
+    Done,
+    /// The lighting pipelines of a float-frame scene were drawn first: the output pass's
+    /// first draw next, then the full frame.
+    Output,
+    /// The pipelines were drawn once: the full frame next.
+    Full,
+}
+
 /// The viewport's renderer, targets and frame timer.
 pub struct Viewport {
     render_state: egui_wgpu::RenderState,
@@ -189,12 +202,8 @@ pub struct Viewport {
     /// The pipelines the frame on screen waits for (drawn with a stand-in until they are
     /// ready).
     waiting_for: Vec<crate::render::device::warmer::WarmKey>,
-    /// Their first draw on this device was this frame's: the full frame is the next one's.
-    full_next: bool,
-    /// A scene drawn through the float frame had its lighting pipelines' first draw this
-    /// frame: the output pass's first draw is the next frame's, the full frame the one after
-    /// (each first draw loads a pipeline, about 100 ms here: one a window frame).
-    output_next: bool,
+    /// What the next window frame draws after a warm-up (see [`WarmUp`]).
+    after_warm_up: WarmUp,
     /// The general pipelines drawn once while idle (see `Renderer::prime_general`).
     pub priming: Priming,
     /// Where the frame was last shown, in points.
@@ -311,8 +320,7 @@ impl Viewport {
             shown_rect: None,
             last_drawn: DrawnWith::Own,
             waiting_for: Vec::new(),
-            full_next: false,
-            output_next: false,
+            after_warm_up: WarmUp::Done,
             priming: Priming::default(),
             drawn: None,
             adapter: crate::render::device::gpu::describe(&render_state.adapter.get_info()),
@@ -698,7 +706,9 @@ impl Viewport {
             TargetKind::Display
         };
         let drew = self.draw_tiny(scene, kind);
-        self.output_next = drew && linear;
+        if drew {
+            self.after_warm_up = if linear { WarmUp::Output } else { WarmUp::Full };
+        }
         ctx.request_repaint();
         drew
     }
@@ -749,11 +759,19 @@ impl Viewport {
         // Without waiting: fires finished callbacks (timings, a device loss).
         let _ = self.render_state.device.poll(wgpu::PollType::Poll);
         self.poll_timer();
-        if std::mem::take(&mut self.output_next) {
-            self.warm_up_output(ui.ctx(), scene);
-        } else if std::mem::take(&mut self.full_next) {
-            self.needs_render = true;
-        }
+        // This frame loads the output pass: the full frame waits for the next.
+        let hold = match std::mem::replace(&mut self.after_warm_up, WarmUp::Done) {
+            WarmUp::Output => {
+                self.warm_up_output(ui.ctx(), scene);
+                self.after_warm_up = WarmUp::Full;
+                true
+            }
+            WarmUp::Full => {
+                self.needs_render = true;
+                false
+            }
+            WarmUp::Done => false,
+        };
         if self.renderer.take_background_ready()
             && matches!(
                 self.last_drawn,
@@ -763,9 +781,7 @@ impl Viewport {
         {
             // The frame on screen is the general shader's: draw it with its own pipelines,
             // after their first draw on this device in a frame of its own.
-            if self.warm_up(ui.ctx(), scene) {
-                self.full_next = true;
-            } else {
+            if !self.warm_up(ui.ctx(), scene) {
                 self.needs_render = true;
             }
         }
@@ -780,9 +796,10 @@ impl Viewport {
         // A stand-in on screen for this very scene stays until its own pipelines are ready
         // (the warmer wakes the window and `needs_render` says so).
         let standing_in = self.standing_in() && self.drawn.as_ref() == Some(scene);
-        let stale = self.needs_render
-            || self.drawn.as_ref() != Some(scene)
-            || (self.showing_reduced != reduce && !standing_in);
+        let stale = !hold
+            && (self.needs_render
+                || self.drawn.as_ref() != Some(scene)
+                || (self.showing_reduced != reduce && !standing_in));
         let mut error = if stale {
             self.draw(ui.ctx(), scene, (reduce, scale))
         } else {
@@ -792,7 +809,7 @@ impl Viewport {
             // After the frame, so the first frame does not share the CPU with these builds.
             self.renderer.prewarm_general(&shown.target);
         }
-        let idle = !gesture && !stale && !ui.ctx().input(|i| i.pointer.any_down());
+        let idle = !hold && !gesture && !stale && !ui.ctx().input(|i| i.pointer.any_down());
         if let Some(e) = self.use_idle(ui.ctx(), scene, samples, idle) {
             error = error.or(Some(e));
         }
