@@ -697,14 +697,14 @@ pub fn scene_bounds(scene: &crate::scene::Scene) -> Option<(glam::DVec3, f64)> {
     Some((centre, radius))
 }
 
-/// The points that bound the scene: the corners of a cube around each container (its
-/// half-diagonal bounds it whatever its rotation) and each light with a place.
+/// The points that bound the scene: the corners of a cube around each object (its bounding
+/// sphere's radius, whatever its rotation) and each light with a place.
 fn scene_points(scene: &crate::scene::Scene) -> Vec<glam::DVec3> {
     let v = |p: [f32; 3]| glam::DVec3::from(p.map(f64::from));
     let mut points = Vec::new();
     for o in &scene.objects {
         let centre = v(o.position);
-        let r = (v(o.scale).abs() * 0.5).length();
+        let r = crate::shapes::bounding_radius(&o.shape, o.scale);
         for corner in 0..8 {
             let sign = |bit: u32| if corner & bit == 0 { -r } else { r };
             points.push(centre + glam::DVec3::new(sign(1), sign(2), sign(4)));

@@ -40,6 +40,25 @@ pub struct BenchConfig {
     pub target: TargetKind,
 }
 
+impl BenchConfig {
+    /// `scene` at `width`×`height`, one sample, specialised, culled and sorted, into the
+    /// display target: the configuration every other varies one thing of.
+    #[must_use]
+    pub fn plain(label: String, scene: Scene, (width, height): (u32, u32)) -> Self {
+        Self {
+            label,
+            scene,
+            width,
+            height,
+            samples: 1,
+            mode: ShaderMode::Specialized,
+            cull_and_sort: true,
+            edit_light: false,
+            target: TargetKind::Display,
+        }
+    }
+}
+
 /// Per-frame times of one configuration, in milliseconds.
 #[derive(Clone, Debug)]
 pub struct BenchResult {
@@ -116,18 +135,11 @@ pub fn with_point_lights(scene: &Scene, n: usize) -> Scene {
 pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchConfig> {
     let sizes = size.map_or_else(|| vec![(800, 600), (1280, 720), (1920, 1080)], |s| vec![s]);
     let (w, h) = size.unwrap_or((1280, 720));
-    let config =
-        |label: String, scene: Scene, (width, height): (u32, u32), samples, mode| BenchConfig {
-            label,
-            scene,
-            width,
-            height,
-            samples,
-            mode,
-            cull_and_sort: true,
-            edit_light: false,
-            target: TargetKind::Display,
-        };
+    let config = |label: String, scene: Scene, size: (u32, u32), samples, mode| BenchConfig {
+        samples,
+        mode,
+        ..BenchConfig::plain(label, scene, size)
+    };
     let mut out: Vec<BenchConfig> = sizes
         .iter()
         .map(|&sz| {
@@ -205,7 +217,7 @@ pub fn standard_configs(scene: &Scene, size: Option<(u32, u32)>) -> Vec<BenchCon
 
 /// A thousand containers, and the same crowd as spheres of 32 segments (992 triangles each,
 /// a million in all), all instanced.
-fn crowd_configs(scene: &Scene, (width, height): (u32, u32)) -> Vec<BenchConfig> {
+fn crowd_configs(scene: &Scene, size: (u32, u32)) -> Vec<BenchConfig> {
     let crowd = crate::scene::extremes::extreme_cases()
         .into_iter()
         .find(|c| c.name == "thousand_containers")
@@ -218,17 +230,7 @@ fn crowd_configs(scene: &Scene, (width, height): (u32, u32)) -> Vec<BenchConfig>
         ("1000 containers (instanced)", crowd),
         ("1000 spheres of 1k triangles (instanced)", spheres),
     ]
-    .map(|(label, scene)| BenchConfig {
-        label: label.into(),
-        scene,
-        width,
-        height,
-        samples: 1,
-        mode: ShaderMode::Specialized,
-        cull_and_sort: true,
-        edit_light: false,
-        target: TargetKind::Display,
-    })
+    .map(|(label, scene)| BenchConfig::plain(label.into(), scene, size))
     .into()
 }
 
@@ -237,24 +239,22 @@ fn crowd_configs(scene: &Scene, (width, height): (u32, u32)) -> Vec<BenchConfig>
 fn edit_configs(scene: &Scene, sizes: &[(u32, u32)]) -> Vec<BenchConfig> {
     sizes
         .iter()
-        .flat_map(|&(width, height)| {
+        .flat_map(|&size| {
             [(1, ""), (4, ", MSAA 4")].map(|(samples, label)| BenchConfig {
-                label: format!("edit one light (re-shade){label}"),
-                scene: scene.clone(),
-                width,
-                height,
                 samples,
-                mode: ShaderMode::Specialized,
-                cull_and_sort: true,
                 edit_light: true,
-                target: TargetKind::Display,
+                ..BenchConfig::plain(
+                    format!("edit one light (re-shade){label}"),
+                    scene.clone(),
+                    size,
+                )
             })
         })
         .collect()
 }
 
 /// The many-lights preset with light culling off and at its default.
-fn many_light_configs((width, height): (u32, u32)) -> Vec<BenchConfig> {
+fn many_light_configs(size: (u32, u32)) -> Vec<BenchConfig> {
     let Some(many) = crate::scene::preset::builtin("many_lights").and_then(|p| p.scene().ok())
     else {
         return Vec::new();
@@ -272,17 +272,7 @@ fn many_light_configs((width, height): (u32, u32)) -> Vec<BenchConfig> {
         ),
     ]
     .into_iter()
-    .map(|(label, scene)| BenchConfig {
-        label: label.into(),
-        scene,
-        width,
-        height,
-        samples: 1,
-        mode: ShaderMode::Specialized,
-        cull_and_sort: true,
-        edit_light: false,
-        target: TargetKind::Display,
-    })
+    .map(|(label, scene)| BenchConfig::plain(label.into(), scene, size))
     .collect()
 }
 

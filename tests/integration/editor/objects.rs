@@ -7,6 +7,16 @@ use lightlab::scene::Shape;
 
 use super::{editor, frame};
 
+/// The editor with the material-ball preset open (a sphere, a box and a plane).
+fn material_ball() -> Option<egui_kittest::Harness<'static, lightlab::app::LightlabApp>> {
+    let mut harness = editor()?;
+    harness
+        .state_mut()
+        .apply(lightlab::app::Action::OpenBuiltin("material_ball"));
+    harness.run();
+    Some(harness)
+}
+
 fn changed_share(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
     let changed = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
     changed as f64 / f64::from(a.width() * a.height())
@@ -87,11 +97,9 @@ fn a_sphere_added_where_the_view_looks_shows_turns_into_a_plane_and_each_step_un
 
 #[test]
 fn frame_turns_the_view_to_the_picked_object_and_edits_nothing() {
-    let Some(mut harness) = editor() else { return };
-    harness
-        .state_mut()
-        .apply(lightlab::app::Action::OpenBuiltin("material_ball"));
-    harness.run();
+    let Some(mut harness) = material_ball() else {
+        return;
+    };
     let scene = harness.state().scene().clone();
     harness.get_by_label("Object 2: Box").click();
     harness.run();
@@ -120,11 +128,9 @@ fn frame_turns_the_view_to_the_picked_object_and_edits_nothing() {
 
 #[test]
 fn a_click_on_an_object_in_the_view_picks_it_for_the_panel() {
-    let Some(mut harness) = editor() else { return };
-    harness
-        .state_mut()
-        .apply(lightlab::app::Action::OpenBuiltin("material_ball"));
-    harness.run();
+    let Some(mut harness) = material_ball() else {
+        return;
+    };
     let scene = harness.state().render_scene();
     let view = lightlab::app::viewport::picking::View {
         camera: &scene.camera,
