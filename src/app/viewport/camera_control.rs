@@ -99,16 +99,19 @@ const fn button(b: Button) -> PointerButton {
     }
 }
 
-/// WASD/QE movement; returns whether any key is held.
+/// WASD/QE movement; returns whether any key is held. Not with Ctrl or Shift held: those
+/// are shortcuts (Ctrl+S saves, Shift+S scales, Shift+D duplicates).
 fn fly_keys(camera: &mut Camera, response: &egui::Response, dt: f32) -> bool {
     let (fwd, back, left, right, down, up) = response.ctx.input(|i| {
+        let plain = !(i.modifiers.command || i.modifiers.shift);
+        let down = |k| plain && i.key_down(k);
         (
-            i.key_down(Key::W),
-            i.key_down(Key::S),
-            i.key_down(Key::A),
-            i.key_down(Key::D),
-            i.key_down(Key::Q),
-            i.key_down(Key::E),
+            down(Key::W),
+            down(Key::S),
+            down(Key::A),
+            down(Key::D),
+            down(Key::Q),
+            down(Key::E),
         )
     });
     let f = camera.front();
