@@ -408,6 +408,27 @@ impl Object {
         )
     }
 
+    /// The rotation, in f64 (an axis without a usable length turns about +Y, as drawn).
+    #[must_use]
+    pub fn rotation_f64(&self) -> glam::DQuat {
+        let axis = DVec3::from(self.rotation_axis.map(f64::from))
+            .try_normalize()
+            .unwrap_or(DVec3::Y);
+        glam::DQuat::from_axis_angle(axis, f64::from(self.rotation_deg).to_radians())
+    }
+
+    /// Sets the rotation to `q` as an axis and an angle in degrees (none: the axis kept).
+    pub fn set_rotation(&mut self, q: glam::DQuat) {
+        let (axis, angle) = q.normalize().to_axis_angle();
+        let deg = angle.to_degrees();
+        if deg.abs() < 1e-9 || !axis.is_finite() {
+            self.rotation_deg = 0.0;
+        } else {
+            self.rotation_axis = axis.as_vec3().to_array();
+            self.rotation_deg = deg as f32;
+        }
+    }
+
     /// `world_from_model` in f64, for the reference.
     #[must_use]
     pub fn world_from_model_f64(&self) -> DMat4 {

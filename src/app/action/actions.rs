@@ -35,6 +35,8 @@ pub enum Action {
     AddSun,
     /// Copy the selected lights.
     DuplicateLight,
+    /// Copy object i in its place and select the copy (one undo step).
+    DuplicateObject(usize),
     /// Remove the selected lights.
     RemoveLight,
     /// Enable only the selected lights.
@@ -46,7 +48,8 @@ pub enum Action {
     /// Frame the selected light: turn the view to it and move it back so the light and its
     /// near reach fill a third of the view (navigation, not an edit).
     FrameSelected,
-    /// Pick object i for the Objects panel (None: none); navigation, not an edit.
+    /// Select object i alone (None: nothing); the lights drop out of the selection. Not an
+    /// edit.
     PickObject(Option<usize>),
     /// Frame object i: turn the view to it and move back until its bounding sphere fills
     /// the view's height with a tenth to spare (navigation, not an edit).

@@ -61,9 +61,25 @@ impl Editor {
             | Action::SoloLight
             | Action::AllLightsOn
             | Action::MoveLightToView => self.change_list(&action),
-            Action::FrameSelected => self.frame_selected(),
+            Action::DuplicateObject(i) => {
+                let mut scene = self.doc.scene().clone();
+                if let Some(o) = scene.objects.get(i).cloned()
+                    && scene.objects.len() < crate::scene::MAX_OBJECTS
+                {
+                    scene.objects.push(o);
+                    let copy = Selection::object_at(scene.objects.len() - 1);
+                    self.doc.step(scene, copy);
+                }
+            }
+            Action::FrameSelected => match self.doc.selection().object() {
+                Some(i) => self.frame_object(i),
+                None => self.frame_selected(),
+            },
             Action::FrameObject(i) => self.frame_object(i),
-            Action::PickObject(i) => self.nav.picked_object = i,
+            Action::PickObject(i) => self.doc.select(
+                i.map_or_else(Selection::none, Selection::object_at)
+                    .within(self.doc.scene()),
+            ),
             Action::FrameAll => self.frame_all(),
             Action::Notice(text) => self.messages.warn(text),
             Action::ShowHelpers(on) => self.nav.show_helpers = on,

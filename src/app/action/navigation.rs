@@ -213,9 +213,6 @@ pub struct Navigation {
     pub show_grid: bool,
     /// The light's range: histogram, clipping overlay, Meter (View menu; all off).
     pub light_range: LightRange,
-    /// The object the Objects panel edits (picked in its list or clicked in the view; an
-    /// index past the scene's objects picks none).
-    pub picked_object: Option<usize>,
 }
 
 /// What the editor shows of the light's range (none of it by default: the viewport then
@@ -254,7 +251,6 @@ impl Navigation {
                 clipping: false,
                 continuous_meter: false,
             },
-            picked_object: None,
         }
     }
 

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use crate::scene::Scene;
 use crate::scene::preset::{self, BuiltinPreset};
 use history::History;
-pub use selection::{LightId, Selection};
+pub use selection::{LightId, Selection, Subject};
 
 /// Where a document came from.
 #[derive(Clone, Debug, PartialEq, Eq)]

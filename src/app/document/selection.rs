@@ -1,9 +1,11 @@
-//! What the editor works on: no light, one light, or several.
+//! What the editor works on: nothing, one light or several, or one object.
 //!
 //! A [`LightId`] names one light of a scene by kind and index. A [`Selection`] is the lights
 //! picked, in the order they were picked; the last one is the *active* light, whose editor
 //! the lights panel shows and whose gizmo the viewport draws. List operations (remove,
-//! duplicate, solo) act on every selected light.
+//! duplicate, solo) act on every selected light. Or it is one object (by index), which the
+//! objects panel edits and the viewport's gizmo and keys move, turn and scale: picking a
+//! light drops the object and picking an object drops the lights.
 
 use serde::{Deserialize, Serialize};
 
@@ -62,18 +64,38 @@ impl LightId {
     }
 }
 
-/// The selected lights, oldest pick first; the last is the active one.
+/// What the viewport's gizmo and the keys G, R and S act on first: the active light, or the
+/// selected object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Subject {
+    /// A light.
+    Light(LightId),
+    /// An object by index.
+    Object(usize),
+}
+
+impl From<LightId> for Subject {
+    fn from(light: LightId) -> Self {
+        Self::Light(light)
+    }
+}
+
+/// The selected lights, oldest pick first (the last is the active one), or one object.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Selection {
     lights: Vec<LightId>,
+    object: Option<usize>,
 }
 
 impl Selection {
     /// Nothing selected.
     #[must_use]
     pub const fn none() -> Self {
-        Self { lights: Vec::new() }
+        Self {
+            lights: Vec::new(),
+            object: None,
+        }
     }
 
     /// Only `light`.
@@ -81,7 +103,40 @@ impl Selection {
     pub fn one(light: LightId) -> Self {
         Self {
             lights: vec![light],
+            object: None,
         }
+    }
+
+    /// Only the object at index `i` of the scene's objects.
+    #[must_use]
+    pub const fn object_at(i: usize) -> Self {
+        Self {
+            lights: Vec::new(),
+            object: Some(i),
+        }
+    }
+
+    /// What the gizmo shows: the active light or the object.
+    #[must_use]
+    pub fn subject(&self) -> Option<Subject> {
+        self.object
+            .map(Subject::Object)
+            .or_else(|| self.active().map(Subject::Light))
+    }
+
+    /// Whether `subject` is selected.
+    #[must_use]
+    pub fn has(&self, subject: Subject) -> bool {
+        match subject {
+            Subject::Light(l) => self.contains(l),
+            Subject::Object(i) => self.object == Some(i),
+        }
+    }
+
+    /// The selected object's index, if an object is selected.
+    #[must_use]
+    pub const fn object(&self) -> Option<usize> {
+        self.object
     }
 
     /// `lights`, in that order (the last one active), each once.
@@ -119,7 +174,7 @@ impl Selection {
     /// Whether nothing is selected.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.lights.is_empty()
+        self.lights.is_empty() && self.object.is_none()
     }
 
     /// How many lights are selected.
@@ -133,8 +188,10 @@ impl Selection {
         self.lights.iter().copied()
     }
 
-    /// Adds `light` as the active one, or takes it out if it was selected (Ctrl/Shift+click).
+    /// Adds `light` as the active one, or takes it out if it was selected (Ctrl/Shift+click);
+    /// either way no object stays selected.
     pub fn toggle(&mut self, light: LightId) {
+        self.object = None;
         if self.contains(light) {
             self.lights.retain(|&l| l != light);
         } else {
@@ -142,11 +199,12 @@ impl Selection {
         }
     }
 
-    /// The selected lights that `scene` has (a session or a removed light can leave an index
-    /// behind).
+    /// The selected lights and object that `scene` has (a session or a removed light or
+    /// object can leave an index behind).
     #[must_use]
     pub fn within(mut self, scene: &Scene) -> Self {
         self.lights.retain(|l| l.exists_in(scene));
+        self.object = self.object.filter(|&i| i < scene.objects.len());
         self
     }
 }
@@ -186,6 +244,21 @@ mod tests {
         assert!(Selection::one(LightId::Sun).within(&no_sun).is_empty());
         assert_eq!(Selection::first(&no_sun), Selection::one(LightId::Point(0)));
         assert_eq!(Selection::first(&scene), Selection::one(LightId::Sun));
+    }
+
+    #[test]
+    fn an_object_and_lights_are_never_selected_together() {
+        let scene = default_scene();
+        let mut s = Selection::object_at(2);
+        assert_eq!(
+            (s.object(), s.active(), s.is_empty()),
+            (Some(2), None, false)
+        );
+        s.toggle(LightId::Sun);
+        assert_eq!((s.object(), s.active()), (None, Some(LightId::Sun)));
+        // The classic scene has ten objects.
+        assert_eq!(Selection::object_at(9).within(&scene).object(), Some(9));
+        assert_eq!(Selection::object_at(10).within(&scene), Selection::none());
     }
 
     #[test]

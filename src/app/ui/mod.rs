@@ -71,7 +71,7 @@ impl Ui {
                 scroll(ui, "lights scroll", |ui| {
                     panels::lights::ui(ui, doc, &nav.view, actions);
                     ui.separator();
-                    panels::objects::ui(ui, doc.scene(), nav, actions);
+                    panels::objects::ui(ui, doc, &nav.view, actions);
                 });
             });
         let renderer = viewport.frame.as_ref().map(|v| &v.renderer);

@@ -78,7 +78,7 @@ pub const ALL: [Binding; 14] = [
     (
         FRAME_SELECTED,
         || Action::FrameSelected,
-        "frame the selected light (turn to it, move to see it and its reach)",
+        "frame the selected light (turn to it, move to see it and its reach) or object",
     ),
     (
         FRAME_ALL,

@@ -1,5 +1,5 @@
-//! The translate gizmo of the selected point light or spotlight: three axis handles (x red,
-//! y green, z blue) from the light's centre. Dragging one moves the light along that axis
+//! The translate gizmo of the selected object, point light or spotlight: three axis handles
+//! (x red, y green, z blue) from its centre (an object's: its position). Dragging one moves the light along that axis
 //! only, by the distance the pointer moved in the scene (the point of the axis nearest the
 //! pointer's ray); holding Ctrl snaps the coordinate to 0.25 units. A spotlight also has an
 //! aim handle (white, along its direction): dragging it points the light at the pointer (on
@@ -16,7 +16,7 @@ use glam::DVec3;
 
 use super::picking::View;
 use crate::app::action::{Action, Editor};
-use crate::app::document::LightId;
+use crate::app::document::{LightId, Subject};
 use crate::scene::Scene;
 
 /// A handle's length on screen, in points.
@@ -50,8 +50,8 @@ const COLOURS: [egui::Color32; 3] = [
 /// A drag of one axis handle in progress.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Drag {
-    /// The light being moved.
-    pub light: LightId,
+    /// The light or object being moved.
+    pub subject: Subject,
     /// 0, 1, 2: x, y, z; [`AIM`]: the spotlight's aim handle.
     pub axis: usize,
     /// Its position when the drag began.
@@ -81,10 +81,20 @@ pub struct Target {
     pub moves: bool,
 }
 
-/// The gizmo of `selection` in `view`, if it has one: a point light (move), a detached
-/// spotlight (move and aim), the sun (aim, from a point ahead of the eye).
+/// The gizmo of `subject` in `view`, if it has one: an object or a point light (move), a
+/// detached spotlight (move and aim), the sun (aim, from a point ahead of the eye).
 #[must_use]
-pub fn target(view: &View<'_>, scene: &Scene, light: LightId) -> Option<Target> {
+pub fn target(view: &View<'_>, scene: &Scene, subject: impl Into<Subject>) -> Option<Target> {
+    let light = match subject.into() {
+        Subject::Object(i) => {
+            return scene.objects.get(i).map(|o| Target {
+                at: DVec3::from(o.position.map(f64::from)),
+                aim: None,
+                moves: true,
+            });
+        }
+        Subject::Light(light) => light,
+    };
     if light == LightId::Sun {
         let d = DVec3::from(scene.directional_light.as_ref()?.direction.map(f64::from))
             .try_normalize()?;
@@ -357,8 +367,12 @@ pub fn paint(painter: &egui::Painter, view: &View<'_>, t: &Target, active: Optio
     }
 }
 
-/// What a drag of `axis` changes on `light`, as the scene holds it.
-fn changed_value(scene: &Scene, light: LightId, axis: usize) -> Option<[f32; 3]> {
+/// What a drag of `axis` changes on `subject`, as the scene holds it.
+fn changed_value(scene: &Scene, subject: Subject, axis: usize) -> Option<[f32; 3]> {
+    let light = match subject {
+        Subject::Object(i) => return scene.objects.get(i).map(|o| o.position),
+        Subject::Light(light) => light,
+    };
     match (light, axis == AIM) {
         (LightId::Point(i), false) => scene.point_lights.get(i).map(|l| l.position),
         (LightId::Spot(i), false) => scene.spot_lights.get(i).map(|l| l.position),
@@ -368,8 +382,17 @@ fn changed_value(scene: &Scene, light: LightId, axis: usize) -> Option<[f32; 3]>
     }
 }
 
-/// `scene` with what a drag of `axis` changes on `light` set to `value`.
-fn set_value(scene: &mut Scene, light: LightId, axis: usize, value: [f32; 3]) {
+/// `scene` with what a drag of `axis` changes on `subject` set to `value`.
+fn set_value(scene: &mut Scene, subject: Subject, axis: usize, value: [f32; 3]) {
+    let light = match subject {
+        Subject::Object(i) => {
+            if let Some(o) = scene.objects.get_mut(i) {
+                o.position = value;
+            }
+            return;
+        }
+        Subject::Light(light) => light,
+    };
     match (light, axis == AIM) {
         (LightId::Point(i), false) => scene.point_lights[i].position = value,
         (LightId::Spot(i), false) => scene.spot_lights[i].position = value,
@@ -388,7 +411,7 @@ fn start(
     view: &View<'_>,
     scene: &Scene,
     t: &Target,
-    light: LightId,
+    subject: Subject,
     origin: egui::Pos2,
 ) -> Option<Drag> {
     let axis = grab(view, t, origin)?;
@@ -403,17 +426,17 @@ fn start(
         on_view_plane(view, t.at, origin)
     }?;
     Some(Drag {
-        light,
+        subject,
         axis,
         start: t.at,
         t0,
         grip,
-        before: changed_value(scene, light, axis)?,
+        before: changed_value(scene, subject, axis)?,
         cancelled: false,
     })
 }
 
-/// Starts, continues or ends a drag of the active light's gizmo (`drag` is the one in
+/// Starts, continues or ends a drag of the selected object's or active light's gizmo (`drag` is the one in
 /// progress), and carries out an Alt+click aim; true while a drag is on (the camera then
 /// stays put). `icon`: the light whose icon is under the press, when a drag starts there and
 /// on no handle: it is selected and moves in the plane facing the view (the sun, which has
@@ -439,6 +462,7 @@ pub fn input(
     }
     let selected = editor.document().selection();
     let active = selected.active();
+    let subject = selected.subject();
     let scene = editor.render_scene();
     let view = View {
         camera: &scene.camera,
@@ -459,7 +483,7 @@ pub fn input(
             i.modifiers.alt,
         )
     });
-    let target = active.and_then(|l| target(&view, &scene, l));
+    let target = subject.and_then(|s| target(&view, &scene, s));
     if alt && response.clicked() {
         if let Some(light) = active {
             alt_click_aim(&view, &scene, light, target, response, &edit_light, actions);
@@ -471,8 +495,8 @@ pub fn input(
         && let Some(origin) = origin
     {
         let on_handle = target
-            .zip(active)
-            .and_then(|(t, light)| start(&view, editor.scene(), &t, light, origin));
+            .zip(subject)
+            .and_then(|(t, s)| start(&view, editor.scene(), &t, s, origin));
         let on_icon = || {
             let light = icon?;
             if !selected.contains(light) {
@@ -489,7 +513,7 @@ pub fn input(
         return false;
     };
     // The dragged light stays selected (on the first frame, its selection is on its way).
-    let still_selected = started_now || selected.contains(drag_now.light);
+    let still_selected = started_now || selected.has(drag_now.subject);
     // Esc (egui ends the drag itself on Esc) or a right click: back exactly as it was; the
     // gesture then changed nothing and leaves no undo step.
     let cancel = response.ctx.input(|i| {
@@ -497,7 +521,7 @@ pub fn input(
     });
     if cancel && !drag_now.cancelled && still_selected {
         edit_light(actions, &|s| {
-            set_value(s, drag_now.light, drag_now.axis, drag_now.before);
+            set_value(s, drag_now.subject, drag_now.axis, drag_now.before);
         });
         *drag = Some(Drag {
             cancelled: true,
@@ -525,7 +549,7 @@ pub fn input(
     };
     if let Some(v) = value.filter(|v| v.is_finite()) {
         let v = v.as_vec3().to_array();
-        edit_light(actions, &|s| set_value(s, drag.light, drag.axis, v));
+        edit_light(actions, &|s| set_value(s, drag.subject, drag.axis, v));
     }
     true
 }
@@ -538,7 +562,7 @@ fn start_on_icon(view: &View<'_>, scene: &Scene, light: LightId, origin: egui::P
     let before = movable_position(scene, light);
     match (at, grip, before) {
         (Some(start), Some(grip), Some(before)) => Drag {
-            light,
+            subject: Subject::Light(light),
             axis: FREE,
             start,
             t0: 0.0,
@@ -547,7 +571,7 @@ fn start_on_icon(view: &View<'_>, scene: &Scene, light: LightId, origin: egui::P
             cancelled: false,
         },
         _ => Drag {
-            light,
+            subject: Subject::Light(light),
             axis: FREE,
             start: DVec3::ZERO,
             t0: 0.0,

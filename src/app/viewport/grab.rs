@@ -13,14 +13,19 @@
 //! around the active light's point on screen (the sun's: its icon), or about a locked world
 //! axis; a typed number turns by exactly that many degrees (counter-clockwise seen from the
 //! axis's tip).
+//!
+//! A selected object is grabbed (G) and rotated (R) the same way, about its centre, and
+//! scaled by **S** (in Fly mode, where S flies back, **Shift+S**): by the pointer's distance
+//! from its centre on screen over the distance where it began, or by a typed factor; X, Y or
+//! Z scales only along the object's own axis, Shift+X/Y/Z along the other two.
 
 use glam::{DQuat, DVec3};
 
 use super::gizmo::{movable, movable_position, on_axis_plane, on_view_plane};
 use super::picking::View;
-use crate::app::action::{Action, Editor};
+use crate::app::action::{Action, CameraMode, Editor};
 use crate::app::document::LightId;
-use crate::scene::Scene;
+use crate::scene::{MAX_COORDINATE, MIN_SCALE, Object, Scene};
 
 const AXES: [DVec3; 3] = [DVec3::X, DVec3::Y, DVec3::Z];
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
@@ -51,22 +56,45 @@ pub enum Lock {
 /// What a keyboard transform changes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
-    /// G: the lights' positions.
+    /// G: the positions.
     Move,
-    /// R: the lights' directions.
+    /// R: the lights' directions, an object's rotation.
     Rotate,
+    /// S: an object's scale.
+    Scale,
+}
+
+/// What a grab holds, exactly as the scene held it when it began.
+#[derive(Clone, Debug, PartialEq)]
+enum Grabbed {
+    /// Lights and their positions (rotating: directions).
+    Lights(Vec<(LightId, [f32; 3])>),
+    /// An object by index, as it was.
+    Object(usize, Box<Object>),
+}
+
+/// What the pointer or the typed number asks of the grabbed things so far.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Change {
+    /// Back exactly as they were.
+    Back,
+    /// Moved by this much (world units).
+    By(DVec3),
+    /// Turned by this (world axes).
+    Turn(DQuat),
+    /// An object's scale times this, per own axis.
+    Times(DVec3),
 }
 
 /// A keyboard grab in progress.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grab {
-    /// Moving or rotating.
+    /// Moving, rotating or scaling.
     pub mode: Mode,
-    /// The grabbed lights and their positions (rotating: directions) when it began, exactly
-    /// as the scene held them.
-    lights: Vec<(LightId, [f32; 3])>,
-    /// Where the active light was when it began (the plane and axes go through it; a
-    /// rotation turns around it on screen).
+    /// What is grabbed, as it was when the grab began.
+    grabbed: Grabbed,
+    /// Where the active light (the object) was when it began (the plane and axes go through
+    /// it; a rotation turns around it on screen, a scale measures from it).
     pivot: DVec3,
     /// Where the pointer was when it began.
     anchor: egui::Pos2,
@@ -85,10 +113,35 @@ enum Step {
 }
 
 impl Grab {
-    /// A grab of the selection's movable lights, with the pointer at `anchor`; None when
-    /// nothing selected can move.
+    /// A grab of what is selected, in `mode`, with the pointer at `anchor`, when it is an
+    /// object.
+    fn object(editor: &Editor, mode: Mode, anchor: egui::Pos2) -> Option<Self> {
+        let i = editor.document().selection().object()?;
+        let o = editor.scene().objects.get(i)?;
+        Some(Self {
+            mode,
+            grabbed: Grabbed::Object(i, Box::new(o.clone())),
+            pivot: DVec3::from(o.position.map(f64::from)),
+            anchor,
+            lock: None,
+            typed: String::new(),
+        })
+    }
+
+    /// A scale of the selected object with the pointer at `anchor`; None when no object is
+    /// selected.
+    #[must_use]
+    pub fn scale(editor: &Editor, anchor: egui::Pos2) -> Option<Self> {
+        Self::object(editor, Mode::Scale, anchor)
+    }
+
+    /// A grab of the selected object or the selection's movable lights, with the pointer at
+    /// `anchor`; None when nothing selected can move.
     #[must_use]
     pub fn start(editor: &Editor, anchor: egui::Pos2) -> Option<Self> {
+        if let Some(g) = Self::object(editor, Mode::Move, anchor) {
+            return Some(g);
+        }
         let scene = editor.scene();
         let selection = editor.document().selection();
         let lights: Vec<_> = selection
@@ -100,7 +153,7 @@ impl Grab {
             active.or_else(|| lights.first().map(|(_, p)| DVec3::from(p.map(f64::from))))?;
         Some(Self {
             mode: Mode::Move,
-            lights,
+            grabbed: Grabbed::Lights(lights),
             pivot,
             anchor,
             lock: None,
@@ -108,10 +161,14 @@ impl Grab {
         })
     }
 
-    /// A rotation of the selection's directed lights (detached spotlights, the sun) with the
-    /// pointer at `anchor`; None when nothing selected has a direction to turn.
+    /// A rotation of the selected object or the selection's directed lights (detached
+    /// spotlights, the sun) with the pointer at `anchor`; None when nothing selected has a
+    /// direction to turn.
     #[must_use]
     pub fn rotate(editor: &Editor, view: &View<'_>, anchor: egui::Pos2) -> Option<Self> {
+        if let Some(g) = Self::object(editor, Mode::Rotate, anchor) {
+            return Some(g);
+        }
         let scene = editor.scene();
         let selection = editor.document().selection();
         let lights: Vec<_> = selection
@@ -129,7 +186,7 @@ impl Grab {
         };
         Some(Self {
             mode: Mode::Rotate,
-            lights,
+            grabbed: Grabbed::Lights(lights),
             pivot,
             anchor,
             lock: None,
@@ -195,15 +252,43 @@ impl Grab {
         }
     }
 
-    /// `scene` with every grabbed light moved by `offset` from where it began (rotating:
-    /// turned by `turn`); None of either: put back exactly.
-    fn moved(&self, scene: &Scene, offset: Option<DVec3>, turn: Option<DQuat>) -> Scene {
+    /// The scale so far for the pointer at `pos`, per own axis of the object.
+    fn factor(&self, view: &View<'_>, pos: egui::Pos2) -> Option<DVec3> {
+        let f = if let Ok(f) = self.typed.parse::<f64>() {
+            f
+        } else {
+            let c = view.project(self.pivot)?;
+            let (from, to) = (
+                f64::from((self.anchor - c).length()),
+                f64::from((pos - c).length()),
+            );
+            if from < 2.0 { 1.0 } else { to / from }
+        };
+        Some(match self.lock {
+            None => DVec3::splat(f),
+            Some(Lock::Axis(k)) => DVec3::ONE + (f - 1.0) * AXES[k],
+            Some(Lock::Plane(k)) => DVec3::splat(f) + (1.0 - f) * AXES[k],
+        })
+    }
+
+    /// `scene` with what is grabbed changed by `change` from how it began.
+    fn moved(&self, scene: &Scene, change: Change) -> Scene {
         let mut s = scene.clone();
-        for &(light, start) in &self.lights {
+        let lights = match &self.grabbed {
+            Grabbed::Object(i, start) => {
+                if let Some(o) = s.objects.get_mut(*i) {
+                    *o = changed_object(start, change);
+                }
+                return s;
+            }
+            Grabbed::Lights(lights) => lights,
+        };
+        for &(light, start) in lights {
             let v = DVec3::from(start.map(f64::from));
-            let changed = match self.mode {
-                Mode::Move => offset.map(|o| v + o),
-                Mode::Rotate => turn.map(|q| q * v),
+            let changed = match change {
+                Change::By(o) => Some(v + o),
+                Change::Turn(q) => Some(q * v),
+                Change::Back | Change::Times(_) => None,
             };
             let value = changed.map_or(start, |p| p.as_vec3().to_array());
             match (self.mode, light) {
@@ -286,34 +371,74 @@ impl Grab {
     /// The line the overlay shows while grabbing.
     #[must_use]
     pub fn status(&self) -> String {
-        let rotating = self.mode == Mode::Rotate;
-        let lock = match (self.lock, rotating) {
-            (None, false) => "in the view plane".to_owned(),
-            (None, true) => "about the view axis".to_owned(),
-            (Some(Lock::Axis(k) | Lock::Plane(k)), true) => format!("about {}", AXIS_NAMES[k]),
-            (Some(Lock::Axis(k)), false) => format!("along {}", AXIS_NAMES[k]),
-            (Some(Lock::Plane(k)), false) => format!("in the plane normal to {}", AXIS_NAMES[k]),
+        let lock = match (self.lock, self.mode) {
+            (None, Mode::Move) => "in the view plane".to_owned(),
+            (None, Mode::Rotate) => "about the view axis".to_owned(),
+            (None, Mode::Scale) => "evenly".to_owned(),
+            (Some(Lock::Axis(k) | Lock::Plane(k)), Mode::Rotate) => {
+                format!("about {}", AXIS_NAMES[k])
+            }
+            (Some(Lock::Axis(k)), Mode::Move) => format!("along {}", AXIS_NAMES[k]),
+            (Some(Lock::Plane(k)), Mode::Move) => {
+                format!("in the plane normal to {}", AXIS_NAMES[k])
+            }
+            (Some(Lock::Axis(k)), Mode::Scale) => format!("along its {}", AXIS_NAMES[k]),
+            (Some(Lock::Plane(k)), Mode::Scale) => format!("all but its {}", AXIS_NAMES[k]),
         };
-        let typed = match (self.typed.is_empty(), rotating) {
+        let typed = match (self.typed.is_empty(), self.mode) {
             (true, _) => String::new(),
-            (false, false) => format!(" by {}", self.typed),
-            (false, true) => format!(" by {}°", self.typed),
+            (false, Mode::Move) => format!(" by {}", self.typed),
+            (false, Mode::Rotate) => format!(" by {}°", self.typed),
+            (false, Mode::Scale) => format!(" by ×{}", self.typed),
         };
-        let (verb, keys) = if rotating {
-            ("Rotate", "X Y Z: about an axis · type degrees")
-        } else {
-            ("Grab", "X Y Z: an axis (Shift: a plane) · type a distance")
+        let (verb, keys) = match self.mode {
+            Mode::Rotate => ("Rotate", "X Y Z: about an axis · type degrees"),
+            Mode::Move => ("Grab", "X Y Z: an axis (Shift: a plane) · type a distance"),
+            Mode::Scale => (
+                "Scale",
+                "X Y Z: its axis (Shift: the other two) · type a factor",
+            ),
+        };
+        let what = match &self.grabbed {
+            Grabbed::Object(i, _) => format!("object {}", i + 1),
+            Grabbed::Lights(l) if l.len() == 1 => "1 light".to_owned(),
+            Grabbed::Lights(l) => format!("{} lights", l.len()),
         };
         format!(
-            "{verb} {} light{} {lock}{typed} · {keys} · Enter/click confirms · Esc/right click \
-             cancels",
-            self.lights.len(),
-            if self.lights.len() == 1 { "" } else { "s" }
+            "{verb} {what} {lock}{typed} · {keys} · Enter/click confirms · Esc/right click \
+             cancels"
         )
     }
 }
 
-/// Starts (G, R, Shift+D), continues and ends a keyboard grab (`grab`, the one in progress;
+/// `start` changed by `change`: moved (within the scene's coordinates), turned about its
+/// centre, or scaled along its own axes (each scale kept non-zero and within bounds, its sign
+/// kept; a factor of 0 leaves the smallest scale).
+fn changed_object(start: &Object, change: Change) -> Object {
+    let mut o = start.clone();
+    let limit = f64::from(MAX_COORDINATE);
+    match change {
+        Change::Back => {}
+        Change::By(d) => {
+            let p = DVec3::from(start.position.map(f64::from)) + d;
+            o.position = p
+                .clamp(DVec3::splat(-limit), DVec3::splat(limit))
+                .as_vec3()
+                .to_array();
+        }
+        Change::Turn(q) => o.set_rotation(q * start.rotation_f64()),
+        Change::Times(f) => {
+            for (k, s) in o.scale.iter_mut().enumerate() {
+                let v = f64::from(*s) * f[k];
+                let size = v.abs().clamp(f64::from(MIN_SCALE), limit);
+                *s = (size.copysign(if v == 0.0 { f64::from(*s) } else { v })) as f32;
+            }
+        }
+    }
+    o
+}
+
+/// Starts (G, R, S, Shift+D), continues and ends a keyboard grab (`grab`, the one in progress;
 /// `pending`: a duplicate asked for last frame, whose copies are grabbed now); true while
 /// one is on (the camera then stays put).
 pub fn input(
@@ -335,21 +460,31 @@ pub fn input(
             .is_some_and(|p| rect.contains(p))
             || response.has_focus();
         let free = !ctx.text_edit_focused() && here;
+        let key = |modifiers, key| free && ctx.input_mut(|i| i.consume_key(modifiers, key));
+        // In Fly mode S flies back: scaling takes Shift+S there.
+        let scale_key = if editor.navigation().control.mode == CameraMode::Fly {
+            egui::Modifiers::SHIFT
+        } else {
+            egui::Modifiers::NONE
+        };
+        let object = editor.document().selection().object();
         if std::mem::take(pending) {
             *grab = Grab::start(editor, pointer);
-        } else if free && ctx.input_mut(|i| i.consume_key(egui::Modifiers::SHIFT, egui::Key::D)) {
-            actions.push(Action::DuplicateLight);
+        } else if key(egui::Modifiers::SHIFT, egui::Key::D) {
+            actions.push(object.map_or(Action::DuplicateLight, Action::DuplicateObject));
             *pending = true;
             return true;
-        } else if free && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::G)) {
+        } else if key(egui::Modifiers::NONE, egui::Key::G) {
             *grab = Grab::start(editor, pointer);
-        } else if free && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::R)) {
+        } else if key(egui::Modifiers::NONE, egui::Key::R) {
             let scene = editor.render_scene();
             let view = View {
                 camera: &scene.camera,
                 rect,
             };
             *grab = Grab::rotate(editor, &view, pointer);
+        } else if object.is_some() && key(scale_key, egui::Key::S) {
+            *grab = Grab::scale(editor, pointer);
         }
     }
     let Some(g) = grab else { return false };
@@ -359,18 +494,22 @@ pub fn input(
         camera: &scene.camera,
         rect,
     };
-    let target = match (step, g.mode) {
-        (Step::Cancel, _) => Some(g.moved(editor.scene(), None, None)),
+    let change = match (step, g.mode) {
+        (Step::Cancel, _) => Some(Change::Back),
         (_, Mode::Move) => g
             .offset(&view, pointer)
             .filter(|o| o.is_finite())
-            .map(|o| g.moved(editor.scene(), Some(o), None)),
+            .map(Change::By),
         (_, Mode::Rotate) => g
             .turn(&view, pointer)
             .filter(|q| q.is_finite())
-            .map(|q| g.moved(editor.scene(), None, Some(q))),
+            .map(Change::Turn),
+        (_, Mode::Scale) => g
+            .factor(&view, pointer)
+            .filter(|f| f.is_finite())
+            .map(Change::Times),
     };
-    if let Some(s) = target
+    if let Some(s) = change.map(|c| g.moved(editor.scene(), c))
         && &s != editor.scene()
     {
         actions.push(Action::Edit(Box::new(s)));

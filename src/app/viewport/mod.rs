@@ -24,6 +24,7 @@ pub mod helpers;
 pub mod icons;
 pub mod legend;
 pub mod orientation;
+pub mod outline;
 pub mod overlay;
 pub mod panel;
 pub mod picking;

@@ -5,7 +5,8 @@ use super::compare::Comparison;
 use super::frame::Viewport;
 use super::picking::View;
 use super::{
-    box_select, camera_control, gizmo, grab, grid, helpers, icons, legend, orientation, overlay,
+    box_select, camera_control, gizmo, grab, grid, helpers, icons, legend, orientation, outline,
+    overlay,
 };
 use crate::app::action::{Action, CompareCommand, Editor};
 use crate::app::document::LightId;
@@ -227,10 +228,13 @@ impl Panel {
             icons::paint(ui.painter(), rect, &all, selection, hovered);
         }
         box_select::paint(ui.painter(), rect, self.boxing.as_ref());
+        if let Some(o) = selection.object().and_then(|i| scene.objects.get(i)) {
+            outline::paint(ui.painter(), &view, o);
+        }
         if nav.show_helpers
             && let Some(t) = selection
-                .active()
-                .and_then(|light| gizmo::target(&view, &scene, light))
+                .subject()
+                .and_then(|subject| gizmo::target(&view, &scene, subject))
         {
             gizmo::paint(ui.painter(), &view, &t, self.drag.map(|d| d.axis));
         }
@@ -307,8 +311,8 @@ fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &
         } else if let Some((_, object)) =
             crate::raycast::first_container_hit(&scene, scene.camera.basis_f64().eye, view.ray(pos))
         {
-            // Where no light's icon is, the object under the pointer is picked for the
-            // Objects panel (the lights' selection stays).
+            // Where no light's icon is, the object under the pointer is selected (and the
+            // lights are not).
             actions.push(Action::PickObject(Some(object)));
         }
     }

@@ -89,9 +89,14 @@ fn clicking_a_lights_cube_selects_it() {
         harness.state().document().selection().active(),
         Some(LightId::Point(3))
     );
-    // Empty space selects nothing new.
+    // Empty space (no object under it either: a click there would select that object)
+    // selects nothing new.
     let before = harness.state().document().selection().clone();
-    click(&mut harness, rect.left_top() + egui::vec2(15.0, 60.0));
+    let empty = (0..20)
+        .map(|k| rect.left_top() + egui::vec2(15.0, 15.0 + 20.0 * k as f32))
+        .find(|&p| view.surface_under(&scene, p).is_none())
+        .expect("empty space down the viewport's left edge");
+    click(&mut harness, empty);
     assert_eq!(harness.state().document().selection(), &before);
 }
 

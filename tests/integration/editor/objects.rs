@@ -143,14 +143,113 @@ fn a_click_on_an_object_in_the_view_picks_it_for_the_panel() {
     };
     let (sphere, cube) = (at(0), at(1));
     super::lights_in_view::click(&mut harness, sphere);
-    assert_eq!(harness.state().editor().navigation().picked_object, Some(0));
+    assert_eq!(harness.state().document().selection().object(), Some(0));
     let segments = |h: &egui_kittest::Harness<'_, lightlab::app::LightlabApp>| {
         h.query_all_by_label("Segments").count()
     };
     assert!(segments(&harness) > 0, "the sphere's editor shows");
     super::lights_in_view::click(&mut harness, cube);
-    assert_eq!(harness.state().editor().navigation().picked_object, Some(1));
+    assert_eq!(harness.state().document().selection().object(), Some(1));
     assert_eq!(segments(&harness), 0, "the box's editor has no segments");
     // Picking is not an edit.
     assert!(!harness.state().is_dirty() && !harness.state().document().can_undo());
+}
+
+/// Blender's grammar on an object: click the box in the view, G X 1 Enter moves it exactly one
+/// unit along x; R Z 90 Enter turns it a quarter about z; Shift+S (S flies back in Fly mode)
+/// 2 Enter doubles it; each one undo step. Shift+D copies it and grabs the copy.
+#[test]
+fn a_clicked_object_moves_turns_and_scales_by_typed_amounts_one_undo_step_each() {
+    let Some(mut harness) = material_ball() else {
+        return;
+    };
+    let before = harness.state().scene().clone();
+    let scene = harness.state().render_scene();
+    let rect = super::lights_in_view::viewport_rect(&harness);
+    let view = lightlab::app::viewport::picking::View {
+        camera: &scene.camera,
+        rect,
+    };
+    let cube = view
+        .project(glam::DVec3::from(before.objects[1].position.map(f64::from)))
+        .expect("the box is in view");
+    super::lights_in_view::click(&mut harness, cube);
+    assert_eq!(harness.state().document().selection().object(), Some(1));
+    assert_eq!(harness.state().document().selection().active(), None);
+    let keys = |harness: &mut egui_kittest::Harness<'_, lightlab::app::LightlabApp>,
+                modifiers: egui::Modifiers,
+                key: egui::Key,
+                then: Option<egui::Key>,
+                typed: &str| {
+        harness.key_press_modifiers(modifiers, key);
+        harness.run();
+        if let Some(k) = then {
+            harness.key_press(k);
+            harness.run();
+        }
+        harness.event(egui::Event::Text(typed.into()));
+        harness.run();
+        harness.key_press(egui::Key::Enter);
+        harness.run();
+    };
+    let none = egui::Modifiers::NONE;
+    keys(&mut harness, none, egui::Key::G, Some(egui::Key::X), "1");
+    let was = before.objects[1].clone();
+    let now = harness.state().scene().objects[1].clone();
+    assert_eq!(now.position[0], was.position[0] + 1.0, "one unit along x");
+    assert_eq!(now.position[1..], was.position[1..]);
+    assert_eq!(
+        harness.state().scene().objects[0],
+        before.objects[0],
+        "the sphere stays"
+    );
+    assert_eq!(harness.state().render_scene().camera, before.camera);
+
+    let moved = harness.state().scene().clone();
+    keys(&mut harness, none, egui::Key::R, Some(egui::Key::Z), "90");
+    let turned = &harness.state().scene().objects[1];
+    let x = turned.rotation_f64() * glam::DVec3::X;
+    let want = glam::DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2) * was.rotation_f64();
+    assert!(
+        (x - want * glam::DVec3::X).length() < 1e-6,
+        "{x} against {}",
+        want * glam::DVec3::X
+    );
+    assert_eq!(
+        turned.position, moved.objects[1].position,
+        "about its centre"
+    );
+
+    let shift = egui::Modifiers::SHIFT;
+    keys(&mut harness, shift, egui::Key::S, None, "2");
+    let scaled = &harness.state().scene().objects[1];
+    assert_eq!(scaled.scale, was.scale.map(|s| s * 2.0));
+    assert_eq!(harness.state().scene().objects.len(), before.objects.len());
+
+    for _ in 0..3 {
+        harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+        harness.run();
+    }
+    assert_eq!(harness.state().scene(), &before, "three undo steps");
+    assert!(!harness.state().document().can_undo());
+
+    // Shift+D: a copy in its place, grabbed; the pointer takes it away, Enter leaves it.
+    harness.hover_at(cube);
+    harness.run();
+    harness.key_press_modifiers(shift, egui::Key::D);
+    harness.run();
+    harness.hover_at(cube + egui::vec2(60.0, 0.0));
+    harness.run();
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    let scene = harness.state().scene();
+    assert_eq!(scene.objects.len(), before.objects.len() + 1);
+    assert_eq!(scene.objects[1], before.objects[1], "the original stays");
+    let copy = scene.objects.last().expect("the copy");
+    assert_ne!(copy.position, was.position, "the copy moved");
+    assert_eq!((copy.shape, copy.scale), (was.shape, was.scale));
+    assert_eq!(
+        harness.state().document().selection().object(),
+        Some(scene.objects.len() - 1)
+    );
 }

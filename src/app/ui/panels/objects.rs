@@ -5,7 +5,8 @@
 
 use egui::Ui;
 
-use crate::app::action::{Action, Navigation};
+use crate::app::action::Action;
+use crate::app::document::Document;
 use crate::app::ui::widgets::{drag_row, grid, note, push_edit, row, vec3_row};
 use crate::scene::{
     COORDINATE, Camera, DEFAULT_SEGMENTS, Limit, MAX_OBJECTS, MIN_SCALE, Object, SEGMENTS, Scene,
@@ -21,13 +22,13 @@ const SCALE: Limit = Limit::closed(1.0, -1.0e7, 1.0e7).with_ui(-100.0, 100.0);
 /// How far ahead of the view a new object is placed.
 const AHEAD: f64 = 3.0;
 
-/// The whole panel. `nav` holds the picked object and the view the user looks through (new
-/// objects go where its centre meets the scene).
-pub fn ui(ui: &mut Ui, scene: &Scene, nav: &Navigation, actions: &mut Vec<Action>) {
-    let view = &nav.view;
+/// The whole panel: `doc`'s objects and its selected one, new ones placed where the centre
+/// of `view` (the view the user looks through) meets the scene.
+pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>) {
+    let scene = doc.scene();
     let mut edited = scene.clone();
     let count = scene.objects.len();
-    let picked = nav.picked_object.filter(|&i| i < count);
+    let picked = doc.selection().object().filter(|&i| i < count);
     ui.heading(format!("Objects ({count})"));
     let mut pick = picked;
     for (i, o) in scene.objects.iter().enumerate() {
