@@ -226,6 +226,19 @@ fn a_clicked_object_moves_turns_and_scales_by_typed_amounts_one_undo_step_each()
     assert_eq!(scaled.scale, was.scale.map(|s| s * 2.0));
     assert_eq!(harness.state().scene().objects.len(), before.objects.len());
 
+    // A scale by the pointer that Esc cancels leaves the object and the history as they were.
+    let scaled = harness.state().scene().clone();
+    harness.hover_at(cube + egui::vec2(10.0, 0.0));
+    harness.run();
+    harness.key_press_modifiers(shift, egui::Key::S);
+    harness.run();
+    harness.hover_at(cube + egui::vec2(40.0, 0.0));
+    harness.run();
+    assert_ne!(harness.state().scene(), &scaled, "the pointer scales it");
+    harness.key_press(egui::Key::Escape);
+    harness.run();
+    assert_eq!(harness.state().scene(), &scaled, "Esc puts it back");
+
     for _ in 0..3 {
         harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
         harness.run();
