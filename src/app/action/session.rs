@@ -29,7 +29,7 @@ pub struct Session {
     pub view: Camera,
     /// Navigation mode and orbit target.
     pub camera: CameraControl,
-    /// The selected lights. (Sessions before the multi-select wrote one light as
+    /// The selected lights or object. (Sessions before the multi-select wrote one light as
     /// `selection`; that field is ignored, and such a session opens with its first light.)
     pub selected: Option<Selection>,
     /// Recently opened or saved presets, newest first.
