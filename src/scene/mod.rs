@@ -408,12 +408,15 @@ impl Object {
         )
     }
 
-    /// The rotation, in f64 (an axis without a usable length turns about +Y, as drawn).
+    /// The rotation, in f64 (a zero axis turns about +Y, as drawn).
     #[must_use]
     pub fn rotation_f64(&self) -> glam::DQuat {
-        let axis = DVec3::from(self.rotation_axis.map(f64::from))
-            .try_normalize()
-            .unwrap_or(DVec3::Y);
+        let axis = DVec3::from(self.rotation_axis.map(f64::from));
+        let axis = if axis.length_squared() > 0.0 {
+            axis.normalize()
+        } else {
+            DVec3::Y
+        };
         glam::DQuat::from_axis_angle(axis, f64::from(self.rotation_deg).to_radians())
     }
 
@@ -432,15 +435,9 @@ impl Object {
     /// `world_from_model` in f64, for the reference.
     #[must_use]
     pub fn world_from_model_f64(&self) -> DMat4 {
-        let axis = DVec3::from(self.rotation_axis.map(f64::from));
-        let axis = if axis.length_squared() > 0.0 {
-            axis.normalize()
-        } else {
-            DVec3::Y
-        };
         DMat4::from_scale_rotation_translation(
             DVec3::from(self.scale.map(f64::from)),
-            glam::DQuat::from_axis_angle(axis, f64::from(self.rotation_deg).to_radians()),
+            self.rotation_f64(),
             DVec3::from(self.position.map(f64::from)),
         )
     }

@@ -10,8 +10,8 @@
 
 use super::{
     ATTENUATION_TERM, Attenuation, COLOR, COORDINATE, FAR, FOV_DEG, INNER_CUTOFF_DEG, LightColors,
-    MAX_OBJECTS, MIN_SCALE, MOUSE_SENSITIVITY, MOVE_SPEED, Map, NEAR, OUTER_CUTOFF_DEG, PITCH_DEG,
-    SHININESS, Scene, YAW_DEG,
+    MAX_OBJECTS, MIN_SCALE, MOUSE_SENSITIVITY, MOVE_SPEED, Map, NEAR, OUTER_CUTOFF_DEG, Object,
+    PITCH_DEG, SHININESS, Scene, YAW_DEG,
 };
 
 fn coords(p: [f32; 3]) -> [f32; 3] {
@@ -39,6 +39,33 @@ fn map(m: &Map) -> Map {
     match m {
         Map::Flat(c) => Map::Flat(color(*c)),
         other => other.clone(),
+    }
+}
+
+impl Object {
+    /// Every number finite and within its bounds (see the module docs), in place: what the
+    /// renderers draw, and what the editor's transforms leave.
+    pub fn sanitize(&mut self) {
+        self.position = coords(self.position);
+        self.rotation_axis = coords(self.rotation_axis);
+        self.rotation_deg = YAW_DEG.with_default(0.0).sanitize(self.rotation_deg);
+        match &mut self.shape {
+            super::Shape::Box => {}
+            super::Shape::Plane { tiling } => {
+                *tiling = tiling.map(|t| super::TILING.sanitize(t));
+            }
+            super::Shape::Sphere { segments } => {
+                *segments = (*segments).clamp(super::SEGMENTS.0, super::SEGMENTS.1);
+            }
+        }
+        self.scale = self.scale.map(|x| {
+            let x = COORDINATE.with_default(1.0).sanitize(x);
+            if x.abs() < MIN_SCALE {
+                MIN_SCALE.copysign(x)
+            } else {
+                x
+            }
+        });
     }
 }
 
@@ -82,26 +109,7 @@ impl Scene {
         }
         s.objects.truncate(MAX_OBJECTS);
         for o in &mut s.objects {
-            o.position = coords(o.position);
-            o.rotation_axis = coords(o.rotation_axis);
-            o.rotation_deg = YAW_DEG.with_default(0.0).sanitize(o.rotation_deg);
-            match &mut o.shape {
-                super::Shape::Box => {}
-                super::Shape::Plane { tiling } => {
-                    *tiling = tiling.map(|t| super::TILING.sanitize(t));
-                }
-                super::Shape::Sphere { segments } => {
-                    *segments = (*segments).clamp(super::SEGMENTS.0, super::SEGMENTS.1);
-                }
-            }
-            o.scale = o.scale.map(|x| {
-                let x = COORDINATE.with_default(1.0).sanitize(x);
-                if x.abs() < MIN_SCALE {
-                    MIN_SCALE.copysign(x)
-                } else {
-                    x
-                }
-            });
+            o.sanitize();
         }
         if super::mesh_triangles(s.objects.iter().map(|o| &o.shape)) > super::MAX_MESH_TRIANGLES {
             for o in &mut s.objects {

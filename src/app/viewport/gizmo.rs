@@ -1,14 +1,14 @@
-//! The translate gizmo of the selected object, point light or spotlight: three axis handles
-//! (x red, y green, z blue) from its centre (an object's: its position). Dragging one moves the light along that axis
-//! only, by the distance the pointer moved in the scene (the point of the axis nearest the
-//! pointer's ray); holding Ctrl snaps the coordinate to 0.25 units. A spotlight also has an
-//! aim handle (white, along its direction): dragging it points the light at the pointer (on
-//! the plane through the handle facing the view); Ctrl snaps azimuth and elevation to 5°.
-//! The ring at the centre moves the light freely in the plane facing the view, and the three
-//! small squares move it in the yz, zx and xy planes (Ctrl: the moved coordinates snapped). The sun has only an aim handle, a few units ahead of the eye, low on
-//! the right of the view. Every frame of a drag is
-//! an `Action::Edit`, and the drag as a whole is one undo step (the editor's gesture rule);
-//! Esc or a right click during a drag puts the light back exactly and leaves no step.
+//! The translate gizmo of the selected object, point light or spotlight: three axis handles (x red,
+//! y green, z blue) from its centre (an object's: its position). Dragging one moves it along that
+//! axis only, by the distance the pointer moved in the scene (the point of the axis nearest the
+//! pointer's ray); holding Ctrl snaps the coordinate to 0.25 units. A spotlight also has an aim
+//! handle (white, along its direction): dragging it points the light at the pointer (on the plane
+//! through the handle facing the view); Ctrl snaps azimuth and elevation to 5°. The ring at the
+//! centre moves the light freely in the plane facing the view, and the three small squares move it
+//! in the yz, zx and xy planes (Ctrl: the moved coordinates snapped). The sun has only an aim
+//! handle, a few units ahead of the eye, low on the right of the view. Every frame of a drag is an
+//! `Action::Edit`, and the drag as a whole is one undo step (the editor's gesture rule); Esc or a
+//! right click during a drag puts the light back exactly and leaves no step.
 //! Written for lightlab: transform-gizmo 0.9 needs egui 0.34 and a newer Rust than the 1.95
 //! here.
 
@@ -436,13 +436,12 @@ fn start(
     })
 }
 
-/// Starts, continues or ends a drag of the selected object's or active light's gizmo (`drag` is the one in
-/// progress), and carries out an Alt+click aim; true while a drag is on (the camera then
-/// stays put). `icon`: the light whose icon is under the press, when a drag starts there and
-/// on no handle: it is selected and moves in the plane facing the view (the sun, which has
-/// no position, is only selected); either way the view stays. Each frame of a drag pushes
-/// the moved light as an edit; Esc or a right click during it puts the light back as it was
-/// (no undo step) and ends it.
+/// Starts, continues or ends a drag of the selected object's or active light's gizmo (`drag` is the
+/// one in progress), and carries out an Alt+click aim; true while a drag is on (the camera then
+/// stays put). `icon`: the light whose icon is under the press, when a drag starts there and on no
+/// handle: it is selected and moves in the plane facing the view (the sun, which has no position,
+/// is only selected); either way the view stays. Each frame of a drag pushes the moved light as an
+/// edit; Esc or a right click during it puts the light back as it was (no undo step) and ends it.
 pub fn input(
     drag: &mut Option<Drag>,
     editor: &Editor,

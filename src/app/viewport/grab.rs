@@ -25,7 +25,7 @@ use super::gizmo::{movable, movable_position, on_axis_plane, on_view_plane};
 use super::picking::View;
 use crate::app::action::{Action, CameraMode, Editor};
 use crate::app::document::LightId;
-use crate::scene::{MAX_COORDINATE, MIN_SCALE, Object, Scene};
+use crate::scene::{Object, Scene};
 
 const AXES: [DVec3; 3] = [DVec3::X, DVec3::Y, DVec3::Z];
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
@@ -411,30 +411,30 @@ impl Grab {
     }
 }
 
-/// `start` changed by `change`: moved (within the scene's coordinates), turned about its
-/// centre, or scaled along its own axes (each scale kept non-zero and within bounds, its sign
-/// kept; a factor of 0 leaves the smallest scale).
+/// `start` changed by `change`: moved, turned about its centre, or scaled along its own axes,
+/// then kept within the scene's bounds as the renderers keep it (a scale kept non-zero with
+/// its sign: a factor of 0 leaves the smallest scale).
 fn changed_object(start: &Object, change: Change) -> Object {
     let mut o = start.clone();
-    let limit = f64::from(MAX_COORDINATE);
     match change {
-        Change::Back => {}
+        Change::Back => return o,
         Change::By(d) => {
             let p = DVec3::from(start.position.map(f64::from)) + d;
-            o.position = p
-                .clamp(DVec3::splat(-limit), DVec3::splat(limit))
-                .as_vec3()
-                .to_array();
+            o.position = p.as_vec3().to_array();
         }
         Change::Turn(q) => o.set_rotation(q * start.rotation_f64()),
         Change::Times(f) => {
-            for (k, s) in o.scale.iter_mut().enumerate() {
-                let v = f64::from(*s) * f[k];
-                let size = v.abs().clamp(f64::from(MIN_SCALE), limit);
-                *s = (size.copysign(if v == 0.0 { f64::from(*s) } else { v })) as f32;
+            for (s, f) in o.scale.iter_mut().zip(f.to_array()) {
+                let v = f64::from(*s) * f;
+                *s = if v == 0.0 {
+                    0.0_f32.copysign(*s)
+                } else {
+                    v as f32
+                };
             }
         }
     }
+    o.sanitize();
     o
 }
 

@@ -1,5 +1,6 @@
-//! The Objects panel from a user's steps: add a sphere where the view looks, see it, turn it
-//! into a plane, undo each step, remove it.
+//! Objects from a user's steps: add a sphere where the view looks, see it, turn it into a
+//! plane, undo each step, remove it; frame one; click one in the view, then move, turn, scale
+//! and copy it with the keys.
 
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
@@ -126,36 +127,29 @@ fn frame_turns_the_view_to_the_picked_object_and_edits_nothing() {
     assert!(!harness.state().is_dirty() && !harness.state().document().can_undo());
 }
 
-#[test]
-fn a_click_on_an_object_in_the_view_picks_it_for_the_panel() {
-    let Some(mut harness) = material_ball() else {
-        return;
-    };
-    let scene = harness.state().render_scene();
-    let view = lightlab::app::viewport::picking::View {
-        camera: &scene.camera,
-        rect: super::lights_in_view::viewport_rect(&harness),
-    };
-    // Where the user sees the sphere (object 1) and the box (object 2).
-    let at = |i: usize| {
-        view.project(glam::DVec3::from(scene.objects[i].position.map(f64::from)))
-            .expect("in view")
-    };
-    let (sphere, cube) = (at(0), at(1));
-    super::lights_in_view::click(&mut harness, sphere);
-    assert_eq!(harness.state().document().selection().object(), Some(0));
-    let segments = |h: &egui_kittest::Harness<'_, lightlab::app::LightlabApp>| {
-        h.query_all_by_label("Segments").count()
-    };
-    assert!(segments(&harness) > 0, "the sphere's editor shows");
-    super::lights_in_view::click(&mut harness, cube);
-    assert_eq!(harness.state().document().selection().object(), Some(1));
-    assert_eq!(segments(&harness), 0, "the box's editor has no segments");
-    // Picking is not an edit.
-    assert!(!harness.state().is_dirty() && !harness.state().document().can_undo());
+/// A keyboard transform as a user types it: `key` (with `modifiers`), then the lock key
+/// `then`, then the number `typed`, then Enter.
+fn keys(
+    harness: &mut egui_kittest::Harness<'_, lightlab::app::LightlabApp>,
+    modifiers: egui::Modifiers,
+    key: egui::Key,
+    then: Option<egui::Key>,
+    typed: &str,
+) {
+    harness.key_press_modifiers(modifiers, key);
+    harness.run();
+    if let Some(k) = then {
+        harness.key_press(k);
+        harness.run();
+    }
+    harness.event(egui::Event::Text(typed.into()));
+    harness.run();
+    harness.key_press(egui::Key::Enter);
+    harness.run();
 }
 
-/// Blender's grammar on an object: click the box in the view, G X 1 Enter moves it exactly one
+/// Blender's grammar on an object: a click on the sphere in the view picks it for the panel,
+/// one on the box picks the box (picking is not an edit); G X 1 Enter moves it exactly one
 /// unit along x; R Z 90 Enter turns it a quarter about z; Shift+S (S flies back in Fly mode)
 /// 2 Enter doubles it; each one undo step. Shift+D copies it and grabs the copy.
 #[test]
@@ -170,28 +164,23 @@ fn a_clicked_object_moves_turns_and_scales_by_typed_amounts_one_undo_step_each()
         camera: &scene.camera,
         rect,
     };
-    let cube = view
-        .project(glam::DVec3::from(before.objects[1].position.map(f64::from)))
-        .expect("the box is in view");
+    // Where the user sees the sphere (object 1) and the box (object 2).
+    let at = |i: usize| {
+        view.project(glam::DVec3::from(before.objects[i].position.map(f64::from)))
+            .expect("in view")
+    };
+    let (sphere, cube) = (at(0), at(1));
+    super::lights_in_view::click(&mut harness, sphere);
+    assert_eq!(harness.state().document().selection().object(), Some(0));
+    let segments = |h: &egui_kittest::Harness<'_, lightlab::app::LightlabApp>| {
+        h.query_all_by_label("Segments").count()
+    };
+    assert!(segments(&harness) > 0, "the sphere's editor shows");
     super::lights_in_view::click(&mut harness, cube);
     assert_eq!(harness.state().document().selection().object(), Some(1));
     assert_eq!(harness.state().document().selection().active(), None);
-    let keys = |harness: &mut egui_kittest::Harness<'_, lightlab::app::LightlabApp>,
-                modifiers: egui::Modifiers,
-                key: egui::Key,
-                then: Option<egui::Key>,
-                typed: &str| {
-        harness.key_press_modifiers(modifiers, key);
-        harness.run();
-        if let Some(k) = then {
-            harness.key_press(k);
-            harness.run();
-        }
-        harness.event(egui::Event::Text(typed.into()));
-        harness.run();
-        harness.key_press(egui::Key::Enter);
-        harness.run();
-    };
+    assert_eq!(segments(&harness), 0, "the box's editor has no segments");
+    assert!(!harness.state().is_dirty() && !harness.state().document().can_undo());
     let none = egui::Modifiers::NONE;
     keys(&mut harness, none, egui::Key::G, Some(egui::Key::X), "1");
     let was = before.objects[1].clone();
