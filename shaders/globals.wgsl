@@ -7,8 +7,6 @@
 struct Globals {
     // Projection times the camera's rotation: takes eye-relative positions to clip space.
     clip_from_rel: mat4x4f,
-    // The Phong exponent (clamped to 0..4096 on the CPU).
-    shininess: f32,
     // Which term is shown (0 full … 6 normals); read by the general shader only.
     debug_view: u32,
     // Bit flags, read by the general shader only: see FLAG_* in lighting.wgsl.
@@ -17,10 +15,7 @@ struct Globals {
     // −log2(n) when n×n jittered samples share the pixel (each then filters 1/n of it
     // across, as the reference's rays do).
     lod_bias: f32,
-    // Flat map colours, used where a map is a colour rather than a texture.
-    diffuse_flat: vec4f,
-    specular_flat: vec4f,
-    emission_flat: vec4f,
+    unused: u32,
 }
 
 @group(0) @binding(0) var<uniform> globals: Globals;

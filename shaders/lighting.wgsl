@@ -35,6 +35,7 @@ const MIN_FALSE_COLOR_INPUT: f32 = {{MIN_FALSE_COLOR_INPUT}};
 // Bits of globals.flags (general variant only).
 const FLAG_BLINN: u32 = 1u;
 const FLAG_GATED: u32 = 2u;
+// Bits of material.flags (general variant only).
 const FLAG_DIFFUSE_FLAT: u32 = 4u;
 const FLAG_SPECULAR_FLAT: u32 = 8u;
 const FLAG_EMISSION_FLAT: u32 = 16u;
@@ -97,6 +98,21 @@ struct Lights {
 }
 
 @group(0) @binding(1) var<uniform> lights: Lights;
+
+// The surface a draw shades: each material is a bind group (group 1), its block and its maps.
+struct Material {
+    // The Phong exponent (clamped to 0..4096 on the CPU).
+    shininess: f32,
+    // Bit flags, read by the general shader only: FLAG_DIFFUSE_FLAT … above.
+    flags: u32,
+    unused: vec2u,
+    // Flat map colours, used where a map is a colour rather than a texture.
+    diffuse_flat: vec4f,
+    specular_flat: vec4f,
+    emission_flat: vec4f,
+}
+
+@group(1) @binding(4) var<uniform> material: Material;
 //#if DIFFUSE_TEXTURE
 @group(1) @binding(0) var diffuse_map: texture_2d<f32>;
 //#endif
@@ -209,7 +225,7 @@ fn specular_factor(n: vec3f, l: vec3f, v: vec3f) -> f32 {
         base = max(dot(v, r), 0.0);
     }
     if base > 0.0 {
-        return pow(base, globals.shininess);
+        return pow(base, material.shininess);
     }
     return 0.0;
 }
@@ -294,38 +310,38 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
 //#if DIFFUSE_TEXTURE
     var diffuse_texel = sample_map(diffuse_map, in.uv).rgb;
 //#if GENERAL
-    if (globals.flags & FLAG_DIFFUSE_FLAT) != 0u {
-        diffuse_texel = globals.diffuse_flat.rgb;
+    if (material.flags & FLAG_DIFFUSE_FLAT) != 0u {
+        diffuse_texel = material.diffuse_flat.rgb;
     }
 //#endif
 //#else
-    let diffuse_texel = globals.diffuse_flat.rgb;
+    let diffuse_texel = material.diffuse_flat.rgb;
 //#endif
 //#if SPECULAR_TEXTURE
     var specular_texel = sample_map(specular_map, in.uv).rgb;
 //#if GENERAL
-    if (globals.flags & FLAG_SPECULAR_FLAT) != 0u {
-        specular_texel = globals.specular_flat.rgb;
+    if (material.flags & FLAG_SPECULAR_FLAT) != 0u {
+        specular_texel = material.specular_flat.rgb;
     }
 //#endif
 //#else
-    let specular_texel = globals.specular_flat.rgb;
+    let specular_texel = material.specular_flat.rgb;
 //#endif
     var emission = vec3f(0.0);
 //#if EMISSION
 //#if EMISSION_TEXTURE
     let emission_sample = sample_map(emission_map, in.uv).rgb;
 //#if GENERAL
-    if (globals.flags & FLAG_EMISSION_TEXTURE) != 0u {
+    if (material.flags & FLAG_EMISSION_TEXTURE) != 0u {
         emission = emission_sample;
-    } else if (globals.flags & FLAG_EMISSION_FLAT) != 0u {
-        emission = globals.emission_flat.rgb;
+    } else if (material.flags & FLAG_EMISSION_FLAT) != 0u {
+        emission = material.emission_flat.rgb;
     }
 //#else
     emission = emission_sample;
 //#endif
 //#else
-    emission = globals.emission_flat.rgb;
+    emission = material.emission_flat.rgb;
 //#endif
 //#endif
 

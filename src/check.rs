@@ -18,18 +18,18 @@ pub fn check_preset(path: &Path) -> Vec<String> {
         Err(e) => return e.lines(),
     };
     let dir = path.parent();
-    let m = &scene.material;
-    let maps = [
-        ("material.diffuse_map", &m.diffuse_map),
-        ("material.specular_map", &m.specular_map),
-        ("material.emission_map", &m.emission_map),
-    ];
-    maps.iter()
-        .filter_map(|(field, map)| match map {
-            Map::File(p) => texels::probe(&resolve_map_path(p, dir))
-                .err()
-                .map(|e| format!("{}: {field}: {e}", path.display())),
-            Map::Builtin(_) | Map::Flat(_) => None,
-        })
-        .collect()
+    let maps = scene.materials.iter().enumerate().flat_map(|(i, m)| {
+        [
+            (format!("materials[{i}].diffuse_map"), &m.diffuse_map),
+            (format!("materials[{i}].specular_map"), &m.specular_map),
+            (format!("materials[{i}].emission_map"), &m.emission_map),
+        ]
+    });
+    maps.filter_map(|(field, map)| match map {
+        Map::File(p) => texels::probe(&resolve_map_path(p, dir))
+            .err()
+            .map(|e| format!("{}: {field}: {e}", path.display())),
+        Map::Builtin(_) | Map::Flat(_) => None,
+    })
+    .collect()
 }

@@ -158,11 +158,11 @@ impl Lights {
     }
 }
 
-/// The specular parameters of a scene.
+/// The specular parameters of a scene's surfaces of exponent `shininess` (a material's).
 #[must_use]
-pub fn specular_params(scene: &Scene) -> SpecularParams {
+pub fn specular_params(scene: &Scene, shininess: f64) -> SpecularParams {
     SpecularParams {
-        shininess: f64::from(scene.material.shininess),
+        shininess,
         model: scene.render.shading,
         gate: scene.render.specular_gate,
     }

@@ -39,7 +39,7 @@ impl std::fmt::Display for Difference {
 /// How each top-level field is named, and how an item of a list is.
 const SECTIONS: [(&str, &str, &str); 9] = [
     ("camera", "Camera", ""),
-    ("material", "Material", ""),
+    ("materials", "Materials", "Material"),
     ("directional_light", "Sun", ""),
     ("point_lights", "Point lights", "Point light"),
     ("spot_lights", "Spotlights", "Spotlight"),

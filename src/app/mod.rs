@@ -360,9 +360,11 @@ impl LightlabApp {
         self.apply(Action::SaveTo(path.to_owned()));
     }
 
-    /// Sets a map to an image file, if it loads; otherwise says why and keeps the old map.
+    /// Sets a map of the edited material to an image file, if it loads; otherwise says why
+    /// and keeps the old map.
     pub fn set_map_file(&mut self, slot: MapSlot, path: &Path) {
-        self.apply(Action::SetMapFile(slot, path.to_owned()));
+        let m = self.editor.document().edited_material();
+        self.apply(Action::SetMapFile(m, slot, path.to_owned()));
     }
 
     /// Renders and saves a screenshot with the current settings to `path` (None: the

@@ -191,8 +191,11 @@ struct Tracer<'a> {
     /// Each of `boxes` as the frame's rays see it.
     seen: Vec<Seen>,
     lights: Lights,
-    params: SpecularParams,
+    /// Per material, its specular parameters.
+    params: Vec<SpecularParams>,
     materials: &'a Materials,
+    /// Each object's material (the objects are `boxes`' first entries).
+    object_materials: Vec<usize>,
     rays: Rays,
     near: f64,
     far: f64,
@@ -259,14 +262,19 @@ impl Tracer<'_> {
         let half = side / 2.0;
         let (duv_dx, duv_dy) = (footprint(half, 0.0), footprint(0.0, half));
         let n4 = b.normal_from_model * DVec4::from((model_normal, 0.0));
+        let m = self
+            .object_materials
+            .get(hit.box_index)
+            .copied()
+            .unwrap_or(0);
+        let material = self.materials.get(m);
         let fragment = Fragment {
             normal: n4.truncate(),
             position: self.rays.eye + d * hit.t,
             view_pos: self.rays.eye,
-            diffuse_texel: self.materials.diffuse.sample(uv, duv_dx, duv_dy),
-            specular_texel: self.materials.specular.sample(uv, duv_dx, duv_dy),
-            emission: self
-                .materials
+            diffuse_texel: material.diffuse.sample(uv, duv_dx, duv_dy),
+            specular_texel: material.specular.sample(uv, duv_dx, duv_dy),
+            emission: material
                 .emission
                 .as_ref()
                 .map_or(DVec3::ZERO, |e| e.sample(uv, duv_dx, duv_dy)),
@@ -275,7 +283,7 @@ impl Tracer<'_> {
             shade(
                 &self.lights,
                 &fragment,
-                &self.params,
+                &self.params[m.min(self.params.len() - 1)],
                 self.scene.render.debug_view,
             ),
             id,
@@ -406,8 +414,13 @@ pub fn render_frame_refined_until(
         seen: boxes.iter().map(|b| Seen::of(b, rays.eye)).collect(),
         boxes,
         lights: Lights::prepare(scene),
-        params: specular_params(scene),
+        params: materials
+            .list
+            .iter()
+            .map(|m| specular_params(scene, m.shininess))
+            .collect(),
         materials,
+        object_materials: scene.object_materials(),
         rays,
         near: f64::from(scene.camera.near),
         far: f64::from(scene.camera.far),

@@ -13,6 +13,7 @@ pub mod shading;
 pub mod tonemap;
 
 use std::path::Path;
+use std::sync::Arc;
 
 pub use frame::{
     FrameOptions, ReferenceFrame, Refine, RefinedFrame, render_frame, render_frame_refined_until,
@@ -23,40 +24,70 @@ use sampling::{MapSampler, TextureSampler};
 use crate::scene::{Map, Scene};
 use crate::texels::{MipChain, TextureError, load_map};
 
-/// The material's maps, ready to sample.
+/// One material's maps, ready to sample, and its specular exponent.
 #[derive(Clone, Debug)]
-pub struct Materials {
+pub struct MaterialMaps {
     /// The diffuse (and ambient) map.
     pub diffuse: MapSampler,
     /// The specular map.
     pub specular: MapSampler,
     /// The emission map; None when it is flat black (the GPU leaves emission out then).
     pub emission: Option<MapSampler>,
+    /// The Phong exponent.
+    pub shininess: f64,
+}
+
+/// Every material of a scene, ready to sample: `list[m]` is `scene.materials[m]`.
+#[derive(Clone, Debug)]
+pub struct Materials {
+    /// One per material, in the scene's order.
+    pub list: Vec<MaterialMaps>,
 }
 
 impl Materials {
-    /// Loads and mipmaps the scene's maps, decoded the way its output mode reads them.
+    /// Loads and mipmaps the scene's maps (each image once, however many materials use it),
+    /// decoded the way its output mode reads them.
     pub fn load(scene: &Scene, preset_dir: Option<&Path>) -> Result<Self, TextureError> {
         let srgb = scene.render.output.is_srgb();
-        let sampler = |map: &Map| -> Result<MapSampler, TextureError> {
-            Ok(match (map, load_map(map, preset_dir)?) {
-                (_, Some(image)) => {
-                    MapSampler::Texture(TextureSampler::new(&MipChain::build(image, srgb)))
-                }
+        let mut loaded: Vec<(Map, MapSampler)> = Vec::new();
+        let mut sampler = |map: &Map| -> Result<MapSampler, TextureError> {
+            if let Some((_, s)) = loaded.iter().find(|(m, _)| m == map) {
+                return Ok(s.clone());
+            }
+            let s = match (map, load_map(map, preset_dir)?) {
+                (_, Some(image)) => MapSampler::Texture(Arc::new(TextureSampler::new(
+                    &MipChain::build(image, srgb),
+                ))),
                 (Map::Flat(c), None) => MapSampler::Flat(glam::DVec3::from(c.map(f64::from))),
                 (_, None) => MapSampler::Flat(glam::DVec3::ZERO),
-            })
+            };
+            loaded.push((map.clone(), s.clone()));
+            Ok(s)
         };
-        let m = &scene.material;
-        Ok(Self {
-            diffuse: sampler(&m.diffuse_map)?,
-            specular: sampler(&m.specular_map)?,
-            emission: if m.emission_map.is_black() {
-                None
-            } else {
-                Some(sampler(&m.emission_map)?)
-            },
-        })
+        let scene = scene.sanitized();
+        let mut list = Vec::with_capacity(scene.materials.len());
+        for m in &scene.materials {
+            list.push(MaterialMaps {
+                diffuse: sampler(&m.diffuse_map)?,
+                specular: sampler(&m.specular_map)?,
+                emission: if m.emission_map.is_black() {
+                    None
+                } else {
+                    Some(sampler(&m.emission_map)?)
+                },
+                shininess: f64::from(m.shininess),
+            });
+        }
+        Ok(Self { list })
+    }
+
+    /// Material `m` (the first for an index the scene lacks).
+    ///
+    /// # Panics
+    /// Never for a list loaded from a scene: a sanitized scene has a material.
+    #[must_use]
+    pub fn get(&self, m: usize) -> &MaterialMaps {
+        self.list.get(m).unwrap_or(&self.list[0])
     }
 }
 

@@ -22,8 +22,8 @@ use crate::texels::{MipChain, srgb_to_linear};
 pub enum MapSampler {
     /// A flat colour: the same everywhere, no filtering.
     Flat(DVec3),
-    /// A mipmapped texture.
-    Texture(TextureSampler),
+    /// A mipmapped texture (shared by the materials that use the same map).
+    Texture(std::sync::Arc<TextureSampler>),
 }
 
 impl MapSampler {

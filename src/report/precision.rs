@@ -70,7 +70,6 @@ pub fn measure(
     let specular = read(renderer, &s, Probe::SpecularTexel, w, h)?;
     let emission = read(renderer, &s, Probe::Emission, w, h)?;
     let lights = Lights::prepare(&s);
-    let params = crate::lights::specular_params(&s);
     let eye = s.camera.basis_f64().eye;
     let errors: Vec<[f64; 3]> = (0..color.len())
         // Where a surface was drawn (the cleared target's normal is 0; a drawn one is the
@@ -85,6 +84,8 @@ pub fn measure(
                 specular_texel: v3(specular[i]),
                 emission: v3(emission[i]),
             };
+            // The normal probe's w is the fragment's material's exponent.
+            let params = crate::lights::specular_params(&s, f64::from(normal[i][3]));
             let want = shade(&lights, &fragment, &params, s.render.debug_view);
             let got = v3(color[i]);
             let e = |g: f64, w: f64| (g - w).abs() / w.abs().max(1.0) * 255.0;

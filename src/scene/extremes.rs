@@ -91,11 +91,11 @@ pub fn extreme_cases() -> Vec<ExtremeCase> {
         d.direction = [0.0; 3];
     }
     let mut zero_shininess = base();
-    zero_shininess.material.shininess = 0.0;
+    zero_shininess.materials[0].shininess = 0.0;
     let mut shininess_1 = base();
-    shininess_1.material.shininess = 1.0;
+    shininess_1.materials[0].shininess = 1.0;
     let mut shininess_4096 = base();
-    shininess_4096.material.shininess = 4096.0;
+    shininess_4096.materials[0].shininess = 4096.0;
     let mut bright = with_points(|p| p.colors = super::LightColors::grey(1.0e4, 1.0e4, 1.0e4));
     if let Some(d) = &mut bright.directional_light {
         d.colors = super::LightColors::grey(1.0e4, 1.0e4, 1.0e4);
@@ -288,6 +288,7 @@ fn plane_and_disc() -> Scene {
         rotation_axis: [0.0, 1.0, 0.0],
         rotation_deg: 60.0,
         scale: [1.0e-3, 1.0, 1.0],
+        ..Object::default()
     });
     s
 }

@@ -172,8 +172,8 @@ pub const FIELDS: [Field; 21] = {
         field("camera.mouse_sensitivity", MOUSE_SENSITIVITY, true, |s| {
             &mut s.camera.mouse_sensitivity
         }),
-        field("material.shininess", SHININESS, true, |s| {
-            &mut s.material.shininess
+        field("materials[0].shininess", SHININESS, true, |s| {
+            &mut s.materials[0].shininess
         }),
         field(
             "spot_lights[0].inner_cutoff_deg",
@@ -203,8 +203,8 @@ pub const FIELDS: [Field; 21] = {
             false,
             |s| &mut s.point_lights[0].colors.diffuse[1],
         ),
-        field("material.diffuse_map.Flat.b", FLAT_COLOR, false, |s| {
-            if let super::Map::Flat(c) = &mut s.material.diffuse_map {
+        field("materials[0].diffuse_map.Flat.b", FLAT_COLOR, false, |s| {
+            if let super::Map::Flat(c) = &mut s.materials[0].diffuse_map {
                 &mut c[2]
             } else {
                 &mut s.background[2]
@@ -233,10 +233,10 @@ mod tests {
 
     fn full_scene() -> Scene {
         Scene {
-            material: Material {
+            materials: vec![Material {
                 diffuse_map: crate::scene::Map::Flat([0.5; 3]),
                 ..Material::default()
-            },
+            }],
             directional_light: Some(DirectionalLight::default()),
             point_lights: vec![PointLight::default()],
             spot_lights: vec![SpotLight::default()],

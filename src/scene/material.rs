@@ -1,4 +1,5 @@
-//! The material shared by every container: diffuse, specular and emission maps and shininess.
+//! A material: a name, diffuse, specular and emission maps and shininess. A scene holds a
+//! list of them and each object names one (`Object::material`); objects may share one.
 //!
 //! A map is either an image (a built-in one or a file whose path is stored relative to the
 //! preset) or a flat colour. A flat map is a uniform, not a texture: the renderer's
@@ -134,10 +135,16 @@ impl MapSlot {
     }
 }
 
-/// The surface of the containers.
+/// The name of the default material (the lecture's container).
+pub const DEFAULT_MATERIAL_NAME: &str = "container";
+
+/// A surface that objects name.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Material {
+    /// What objects call it: unique within the scene, not empty. Default "container" (a file
+    /// of version 3 or older has one material, read under this name).
+    pub name: String,
     /// Albedo for the ambient and diffuse terms. Default the built-in container image.
     pub diffuse_map: Map,
     /// Strength (and tint) of the specular highlight. Default the built-in specular map.
@@ -150,9 +157,36 @@ pub struct Material {
     pub shininess: f32,
 }
 
+impl Material {
+    /// Its three maps, in [`MapSlot::ALL`]'s order.
+    #[must_use]
+    pub fn maps(&self) -> [&Map; 3] {
+        [&self.diffuse_map, &self.specular_map, &self.emission_map]
+    }
+
+    /// Its three maps, to change.
+    pub fn maps_mut(&mut self) -> [&mut Map; 3] {
+        [
+            &mut self.diffuse_map,
+            &mut self.specular_map,
+            &mut self.emission_map,
+        ]
+    }
+
+    /// Whether it looks the same as `other` (all but the name).
+    #[must_use]
+    pub fn same_surface(&self, other: &Self) -> bool {
+        self.diffuse_map == other.diffuse_map
+            && self.specular_map == other.specular_map
+            && self.emission_map == other.emission_map
+            && self.shininess.to_bits() == other.shininess.to_bits()
+    }
+}
+
 impl Default for Material {
     fn default() -> Self {
         Self {
+            name: DEFAULT_MATERIAL_NAME.to_owned(),
             diffuse_map: Map::Builtin(BuiltinTexture::ContainerDiffuse),
             specular_map: Map::Builtin(BuiltinTexture::ContainerSpecular),
             emission_map: Map::Flat([0.0; 3]),

@@ -10,6 +10,9 @@
 //! Version 2 makes `render.output` a struct: the encoding (version 1's whole `output`), the
 //! exposure and the view transform. Version 3 gives each object a `shape` (box, plane,
 //! sphere); an older file's objects read as boxes (the default), so it needs no step.
+//! Version 4 replaces the one `material` with a list of named `materials` that objects name;
+//! an older file's material becomes the list's one (named "container"), which every object
+//! takes (an object naming none takes the first).
 
 use serde::Deserialize;
 
@@ -18,6 +21,72 @@ use super::{
     Object, Output, OutputEncoding, PointLight, RenderOptions, Scene, ShadingModel, SpecularGate,
     SpotLight,
 };
+
+/// A version 2 or 3 preset: today's scene but for its one material.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields, rename = "Scene")]
+pub(super) struct SceneV3 {
+    version: u32,
+    description: String,
+    camera: Camera,
+    material: Material,
+    directional_light: Option<DirectionalLight>,
+    point_lights: Vec<PointLight>,
+    spot_lights: Vec<SpotLight>,
+    objects: Vec<Object>,
+    background: [f32; 3],
+    render: RenderOptions,
+}
+
+impl Default for SceneV3 {
+    fn default() -> Self {
+        let s = Scene::default();
+        Self {
+            version: 3,
+            description: s.description,
+            camera: s.camera,
+            material: Material::default(),
+            directional_light: s.directional_light,
+            point_lights: s.point_lights,
+            spot_lights: s.spot_lights,
+            objects: s.objects,
+            background: s.background,
+            render: s.render,
+        }
+    }
+}
+
+/// The one step from version 3 (or 2) to version 4: the material is the list's one, under
+/// the default name (the file's own objects name no material: they take it).
+pub(super) fn v3_to_v4(old: SceneV3) -> Scene {
+    let SceneV3 {
+        version: _,
+        description,
+        camera,
+        material,
+        directional_light,
+        point_lights,
+        spot_lights,
+        objects,
+        background,
+        render,
+    } = old;
+    Scene {
+        version: 4,
+        description,
+        camera,
+        materials: vec![Material {
+            name: super::DEFAULT_MATERIAL_NAME.to_owned(),
+            ..material
+        }],
+        directional_light,
+        point_lights,
+        spot_lights,
+        objects,
+        background,
+        render,
+    }
+}
 
 /// Version 0's directional light.
 #[derive(Clone, Debug, Deserialize)]
@@ -237,7 +306,7 @@ impl Default for SceneV1 {
             version: 1,
             description: s.description,
             camera: s.camera,
-            material: s.material,
+            material: Material::default(),
             directional_light: s.directional_light,
             point_lights: s.point_lights,
             spot_lights: s.spot_lights,
@@ -250,7 +319,7 @@ impl Default for SceneV1 {
 
 /// The one step from version 1 to version 2: the encoding becomes `output.encoding`, at Clamp
 /// and 0 EV (the picture version 1 drew).
-pub(super) fn v1_to_v2(old: SceneV1) -> Scene {
+pub(super) fn v1_to_v2(old: SceneV1) -> SceneV3 {
     let SceneV1 {
         version: _,
         description,
@@ -263,7 +332,7 @@ pub(super) fn v1_to_v2(old: SceneV1) -> Scene {
         background,
         render,
     } = old;
-    Scene {
+    SceneV3 {
         version: 2,
         description,
         camera,

@@ -28,7 +28,7 @@ pub use light::{
     SpotLight,
 };
 pub use limits::{Bound, Limit};
-pub use material::{BuiltinTexture, Map, MapSlot, Material, SHININESS};
+pub use material::{BuiltinTexture, DEFAULT_MATERIAL_NAME, Map, MapSlot, Material, SHININESS};
 pub use output::{EXPOSURE_EV, Output, OutputEncoding, ViewTransform, WHITE_POINT};
 pub use shape::{
     DEFAULT_SEGMENTS, MAX_MESH_TRIANGLES, MeshKind, SEGMENTS, Shape, TILING, mesh_triangles,
@@ -38,13 +38,16 @@ use glam::{DMat4, DVec3, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 /// The preset format's version that this build writes.
-pub const SCENE_VERSION: u32 = 3;
+pub const SCENE_VERSION: u32 = 4;
 /// The most point lights a scene may hold (the shader's uniform array size).
 pub const MAX_POINT_LIGHTS: usize = 128;
 /// The most spotlights a scene may hold.
 pub const MAX_SPOT_LIGHTS: usize = 32;
 /// The most containers a scene may hold (they are drawn instanced).
 pub const MAX_OBJECTS: usize = 4096;
+/// The most materials a scene may hold (each is a bind group, and a pipeline where its maps'
+/// kinds differ).
+pub const MAX_MATERIALS: usize = 64;
 /// The largest allowed absolute value of a coordinate, in world units. Keeps squared
 /// distances far from f32 overflow.
 pub const MAX_COORDINATE: f32 = 1.0e7;
@@ -84,8 +87,9 @@ pub struct Scene {
     pub description: String,
     /// The viewer.
     pub camera: Camera,
-    /// The containers' surface.
-    pub material: Material,
+    /// The surfaces objects name, 1 to [`MAX_MATERIALS`], names unique (version 4; an older
+    /// file's one material is the list's one, named [`DEFAULT_MATERIAL_NAME`]).
+    pub materials: Vec<Material>,
     /// The sun, if the scene has one; left out of the file when absent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub directional_light: Option<DirectionalLight>,
@@ -121,6 +125,10 @@ pub struct Object {
     pub rotation_deg: f32,
     /// Scale per axis of the unit cube (±0.5) the shape fills, each non-zero. Default 1.
     pub scale: [f32; 3],
+    /// The name of its material in [`Scene::materials`]; empty (the default, left out of the
+    /// file) is the scene's first material.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub material: String,
 }
 
 impl Default for Object {
@@ -131,6 +139,7 @@ impl Default for Object {
             rotation_axis: [1.0, 0.3, 0.5],
             rotation_deg: 0.0,
             scale: [1.0; 3],
+            material: String::new(),
         }
     }
 }
@@ -285,7 +294,7 @@ impl Default for Scene {
             version: SCENE_VERSION,
             description: String::new(),
             camera: Camera::default(),
-            material: Material::default(),
+            materials: vec![Material::default()],
             directional_light: None,
             point_lights: Vec::new(),
             spot_lights: Vec::new(),
@@ -333,6 +342,62 @@ impl Scene {
             objects,
             ..Self::default()
         }
+    }
+
+    /// The index in [`Self::materials`] of the material named `name`: the first for an empty
+    /// name or one the scene lacks (validation refuses that; sanitizing keeps it drawable).
+    #[must_use]
+    pub fn material_index(&self, name: &str) -> usize {
+        if name.is_empty() {
+            return 0;
+        }
+        self.materials
+            .iter()
+            .position(|m| m.name == name)
+            .unwrap_or(0)
+    }
+
+    /// Each object's material index (see [`Self::material_index`]), in object order.
+    #[must_use]
+    pub fn object_materials(&self) -> Vec<usize> {
+        let by_name: std::collections::HashMap<&str, usize> = self
+            .materials
+            .iter()
+            .enumerate()
+            .rev()
+            .map(|(i, m)| (m.name.as_str(), i))
+            .collect();
+        self.objects
+            .iter()
+            .map(|o| by_name.get(o.material.as_str()).copied().unwrap_or(0))
+            .collect()
+    }
+
+    /// The material of object `i` (the first material when there is no such object; the
+    /// default one in a scene without materials, which validation refuses).
+    #[must_use]
+    pub fn material_of(&self, i: usize) -> &Material {
+        static DEFAULT: std::sync::LazyLock<Material> = std::sync::LazyLock::new(Material::default);
+        let name = self.objects.get(i).map_or("", |o| o.material.as_str());
+        self.materials
+            .get(self.material_index(name))
+            .unwrap_or(&DEFAULT)
+    }
+
+    /// How many objects use material `m`.
+    #[must_use]
+    pub fn material_users(&self, m: usize) -> usize {
+        self.object_materials().iter().filter(|&&k| k == m).count()
+    }
+
+    /// Every material's maps.
+    pub fn maps(&self) -> impl Iterator<Item = &Map> {
+        self.materials.iter().flat_map(Material::maps)
+    }
+
+    /// Every material's maps, to change.
+    pub fn maps_mut(&mut self) -> impl Iterator<Item = &mut Map> {
+        self.materials.iter_mut().flat_map(Material::maps_mut)
     }
 
     /// Where a spotlight is and where it points, resolving "attached to the camera", in f64.
@@ -480,7 +545,7 @@ mod tests {
         assert_eq!((spot.inner_cutoff_deg, spot.outer_cutoff_deg), (12.5, 15.0));
         assert_eq!(spot.colors, LightColors::grey(0.0, 1.0, 1.0));
         assert_eq!(s.background, [0.1; 3]);
-        assert_eq!(s.material.shininess, 32.0);
+        assert_eq!(s.materials[0].shininess, 32.0);
     }
 
     #[test]

@@ -225,12 +225,8 @@ fn ron_options() -> ron::Options {
 #[derive(Deserialize)]
 #[serde(rename = "Scene")]
 struct VersionProbe {
-    #[serde(default = "current_version")]
-    version: u32,
-}
-
-const fn current_version() -> u32 {
-    SCENE_VERSION
+    #[serde(default)]
+    version: Option<u32>,
 }
 
 fn syntax_error(path: &Path, e: &ron::error::SpannedError) -> PresetError {
@@ -246,25 +242,39 @@ fn syntax_error(path: &Path, e: &ron::error::SpannedError) -> PresetError {
 pub fn parse(text: &str, path: &Path) -> Result<Scene, PresetError> {
     let options = ron_options();
     let probe: VersionProbe = options.from_str(text).map_err(|e| syntax_error(path, &e))?;
-    if probe.version > SCENE_VERSION {
+    let version = probe.version.unwrap_or(SCENE_VERSION);
+    if version > SCENE_VERSION {
         return Err(PresetError::TooNew {
             path: path.to_owned(),
-            found: probe.version,
+            found: version,
         });
     }
-    let scene: Scene = if probe.version <= 1 {
-        let v1 = if probe.version == 0 {
-            let old: super::migrate::SceneV0 =
-                options.from_str(text).map_err(|e| syntax_error(path, &e))?;
-            super::migrate::v0_to_v1(old)
+    let scene: Scene = if probe.version.is_none() {
+        // No version: today's layout, or a hand-written file of the one-material layout.
+        options.from_str(text).or_else(|e| {
+            options
+                .from_str(text)
+                .map(super::migrate::v3_to_v4)
+                .map_err(|_| syntax_error(path, &e))
+        })?
+    } else if version <= 3 {
+        // Version 3 added the objects' shapes: a version 2 scene holds boxes, as it reads.
+        let v3 = if version <= 1 {
+            let v1 = if version == 0 {
+                let old: super::migrate::SceneV0 =
+                    options.from_str(text).map_err(|e| syntax_error(path, &e))?;
+                super::migrate::v0_to_v1(old)
+            } else {
+                options.from_str(text).map_err(|e| syntax_error(path, &e))?
+            };
+            super::migrate::v1_to_v2(v1)
         } else {
             options.from_str(text).map_err(|e| syntax_error(path, &e))?
         };
-        super::migrate::v1_to_v2(v1)
+        super::migrate::v3_to_v4(v3)
     } else {
         options.from_str(text).map_err(|e| syntax_error(path, &e))?
     };
-    // Version 3 added the objects' shapes: a version 2 scene holds boxes, as it reads.
     let scene = Scene {
         version: SCENE_VERSION,
         ..scene
@@ -331,8 +341,7 @@ pub fn save(scene: &Scene, path: &Path) -> Result<(), PresetError> {
 /// relative to `to_dir` (where the scene is about to be saved). `from_dir` None means the
 /// paths are absolute or the scene has no folder yet; absolute paths become relative too.
 pub fn rebase_maps(scene: &mut Scene, from_dir: Option<&Path>, to_dir: &Path) {
-    let m = &mut scene.material;
-    for map in [&mut m.diffuse_map, &mut m.specular_map, &mut m.emission_map] {
+    for map in scene.maps_mut() {
         if let Map::File(path) = map {
             let absolute = match from_dir {
                 Some(dir) if path.is_relative() => dir.join(&*path),
@@ -435,14 +444,14 @@ mod tests {
     #[test]
     fn rebase_keeps_pointing_at_the_same_file() {
         let mut s = Scene::default();
-        s.material.diffuse_map = Map::File("img/wood.png".into());
+        s.materials[0].diffuse_map = Map::File("img/wood.png".into());
         rebase_maps(
             &mut s,
             Some(Path::new("/home/u/presets")),
             Path::new("/home/u/out"),
         );
         assert_eq!(
-            s.material.diffuse_map,
+            s.materials[0].diffuse_map,
             Map::File("../presets/img/wood.png".into())
         );
     }

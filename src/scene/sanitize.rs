@@ -10,8 +10,8 @@
 
 use super::{
     ATTENUATION_TERM, Attenuation, COLOR, COORDINATE, FAR, FOV_DEG, INNER_CUTOFF_DEG, LightColors,
-    MAX_OBJECTS, MIN_SCALE, MOUSE_SENSITIVITY, MOVE_SPEED, Map, NEAR, OUTER_CUTOFF_DEG, Object,
-    PITCH_DEG, SHININESS, Scene, YAW_DEG,
+    MAX_MATERIALS, MAX_OBJECTS, MIN_SCALE, MOUSE_SENSITIVITY, MOVE_SPEED, Map, Material, NEAR,
+    OUTER_CUTOFF_DEG, Object, PITCH_DEG, SHININESS, Scene, YAW_DEG,
 };
 
 fn coords(p: [f32; 3]) -> [f32; 3] {
@@ -84,11 +84,16 @@ impl Scene {
         c.move_speed = MOVE_SPEED.sanitize(c.move_speed);
         c.mouse_sensitivity = MOUSE_SENSITIVITY.sanitize(c.mouse_sensitivity);
 
-        let m = &mut s.material;
-        m.diffuse_map = map(&m.diffuse_map);
-        m.specular_map = map(&m.specular_map);
-        m.emission_map = map(&m.emission_map);
-        m.shininess = SHININESS.sanitize(m.shininess);
+        s.materials.truncate(MAX_MATERIALS);
+        if s.materials.is_empty() {
+            s.materials.push(Material::default());
+        }
+        for m in &mut s.materials {
+            m.diffuse_map = map(&m.diffuse_map);
+            m.specular_map = map(&m.specular_map);
+            m.emission_map = map(&m.emission_map);
+            m.shininess = SHININESS.sanitize(m.shininess);
+        }
 
         if let Some(d) = &mut s.directional_light {
             d.direction = coords(d.direction);

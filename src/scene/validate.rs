@@ -10,7 +10,7 @@ use std::fmt;
 
 use super::{
     ATTENUATION_TERM, Attenuation, BACKGROUND, COORDINATE, Camera, FAR, FLAT_COLOR, FOV_DEG,
-    INNER_CUTOFF_DEG, LIGHT_COLOR, LightColors, Limit, MAX_COORDINATE, MAX_OBJECTS,
+    INNER_CUTOFF_DEG, LIGHT_COLOR, LightColors, Limit, MAX_COORDINATE, MAX_MATERIALS, MAX_OBJECTS,
     MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, MIN_SCALE, MOUSE_SENSITIVITY, MOVE_SPEED, MSAA_COUNTS, Map,
     NEAR, OUTER_CUTOFF_DEG, PITCH_DEG, SHININESS, Scene, YAW_DEG,
 };
@@ -54,6 +54,54 @@ impl Checker {
     }
 
     /// Within the field's [`Limit`]; returns whether it was.
+    /// The materials: at least one, at most [`MAX_MATERIALS`], each named once, their maps
+    /// and shininess.
+    fn materials(&mut self, materials: &[super::Material]) {
+        if materials.is_empty() {
+            self.fail("materials", "a scene needs at least one material");
+        }
+        self.count("materials", materials.len(), MAX_MATERIALS);
+        for (i, m) in materials.iter().enumerate() {
+            let f = format!("materials[{i}]");
+            if m.name.trim().is_empty() {
+                self.fail(format!("{f}.name"), "must not be empty");
+            } else if materials[..i].iter().any(|o| o.name == m.name) {
+                self.fail(
+                    format!("{f}.name"),
+                    format!(
+                        "\"{}\" names an earlier material too; names must be unique",
+                        m.name
+                    ),
+                );
+            }
+            self.map(&format!("{f}.diffuse_map"), &m.diffuse_map);
+            self.map(&format!("{f}.specular_map"), &m.specular_map);
+            self.map(&format!("{f}.emission_map"), &m.emission_map);
+            self.limit(&format!("{f}.shininess"), m.shininess, &SHININESS);
+        }
+    }
+
+    /// Each object names a material the scene has (or none: the first).
+    fn object_materials(&mut self, scene: &Scene) {
+        for (i, o) in scene.objects.iter().enumerate() {
+            if !o.material.is_empty() && !scene.materials.iter().any(|m| m.name == o.material) {
+                let names: Vec<String> = scene
+                    .materials
+                    .iter()
+                    .map(|m| format!("\"{}\"", m.name))
+                    .collect();
+                self.fail(
+                    format!("objects[{i}].material"),
+                    format!(
+                        "no material is named \"{}\" (the scene has {})",
+                        o.material,
+                        names.join(", ")
+                    ),
+                );
+            }
+        }
+    }
+
     /// The objects: their count, transforms and shapes, and their meshes' size.
     fn objects(&mut self, objects: &[super::Object]) {
         self.count("objects", objects.len(), MAX_OBJECTS);
@@ -226,11 +274,7 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
     };
     c.camera(&scene.camera);
 
-    let m = &scene.material;
-    c.map("material.diffuse_map", &m.diffuse_map);
-    c.map("material.specular_map", &m.specular_map);
-    c.map("material.emission_map", &m.emission_map);
-    c.limit("material.shininess", m.shininess, &SHININESS);
+    c.materials(&scene.materials);
 
     if let Some(d) = &scene.directional_light {
         c.direction("directional_light.direction", d.direction);
@@ -274,6 +318,7 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
     }
 
     c.objects(&scene.objects);
+    c.object_materials(scene);
 
     c.color("background", scene.background, &BACKGROUND);
     c.limit(

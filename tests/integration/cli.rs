@@ -85,7 +85,7 @@ fn check_reports_every_problem_and_never_panics() {
     }
     assert!(stdout.contains("camera.near: must be > 0, got -1"));
     assert!(stdout.contains("camera.fov_deg"));
-    assert!(stdout.contains("material.shininess: must be a finite number, got NaN"));
+    assert!(stdout.contains("materials[0].shininess: must be a finite number, got NaN"));
     assert!(stdout.contains("cannot read the preset"));
     assert!(
         String::from_utf8_lossy(&o.stderr).is_empty(),

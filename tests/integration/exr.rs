@@ -131,8 +131,8 @@ fn renders_and_references_export_exr_that_openexr_reads() {
     // by f32 shading and half-float storage only. AgX +1 EV in the preset: the EXR is the
     // light before exposure and transform all the same.
     let mut scene = default_scene();
-    scene.material.diffuse_map = Map::Flat([0.8, 0.6, 0.4]);
-    scene.material.specular_map = Map::Flat([0.5; 3]);
+    scene.materials[0].diffuse_map = Map::Flat([0.8, 0.6, 0.4]);
+    scene.materials[0].specular_map = Map::Flat([0.5; 3]);
     scene.render.output.view_transform = ViewTransform::Agx;
     scene.render.output.exposure_ev = 1.0;
     let preset = dir.join("flat.ron");

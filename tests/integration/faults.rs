@@ -88,7 +88,7 @@ fn forged_headers_and_bombs_fail_fast_with_the_file_named() {
         let lines = check_preset(&preset);
         assert_eq!(lines.len(), 1, "{lines:?}");
         assert!(
-            lines[0].contains("material.diffuse_map")
+            lines[0].contains("materials[0].diffuse_map")
                 && lines[0].contains(&format!("bomb-{w}.png"))
         );
         eprintln!("{w}×{h}: refused in {:?}: {text}", start.elapsed());
@@ -158,7 +158,7 @@ fn an_image_over_the_adapter_limit_is_scaled_down_with_a_notice() {
         .save(&big)
         .expect("save");
     let mut scene = lightlab::scene::preset::default_scene();
-    scene.material.diffuse_map = Map::File(big.clone());
+    scene.materials[0].diffuse_map = Map::File(big.clone());
     render_image(&mut renderer, &scene, 64, 48, 1, &mut |_, _| {}).expect("renders");
     let problems = renderer.take_texture_problems();
     assert_eq!(problems.len(), 1, "{problems:?}");
@@ -214,7 +214,7 @@ fn version_0_presets_migrate_and_newer_ones_are_refused() {
     assert!(
         std::fs::read_to_string(&new)
             .expect("read")
-            .contains("version: 3,")
+            .contains("version: 4,")
     );
     assert_eq!(preset::load(&new).expect("reload"), scene);
 

@@ -81,12 +81,12 @@ fn flat_textures_match_to_one_step() {
         Map::File(path)
     };
     let mut scene = default_scene();
-    scene.material.diffuse_map = one("flat_diffuse.png", [200, 150, 100]);
-    scene.material.specular_map = one("flat_specular.png", [128, 128, 128]);
+    scene.materials[0].diffuse_map = one("flat_diffuse.png", [200, 150, 100]);
+    scene.materials[0].specular_map = one("flat_specular.png", [128, 128, 128]);
     let mut failures = Vec::new();
     let mut flat = scene.clone();
-    flat.material.diffuse_map = Map::Flat([0.8, 0.6, 0.4]);
-    flat.material.specular_map = Map::Flat([0.5; 3]);
+    flat.materials[0].diffuse_map = Map::Flat([0.8, 0.6, 0.4]);
+    flat.materials[0].specular_map = Map::Flat([0.5; 3]);
     let mut gamma = scene.clone();
     gamma.render.output.encoding = OutputEncoding::GammaCorrect;
     for (name, s) in [
@@ -136,8 +136,8 @@ fn extreme_scenes_stay_finite_and_match() {
             continue;
         }
         let mut flat = unculled.clone();
-        flat.material.diffuse_map = Map::Flat([0.6, 0.4, 0.2]);
-        flat.material.specular_map = Map::Flat([0.5; 3]);
+        flat.materials[0].diffuse_map = Map::Flat([0.6, 0.4, 0.2]);
+        flat.materials[0].specular_map = Map::Flat([0.5; 3]);
         let flat_reference = reference_frame(&flat, w, h, 1);
         let float = compare_f32(
             &gpu_float_frame(&mut shared, &flat, w, h),
@@ -237,9 +237,9 @@ fn key_scenes() -> Vec<(String, Scene)> {
             // Each diffuse and specular pair once; the emission kinds in turn, each twice.
             for (en, e) in [&emissions[turn % 3], &emissions[(turn + 1) % 3]] {
                 let mut s = base.clone();
-                s.material.diffuse_map = d.clone();
-                s.material.specular_map = sp.clone();
-                s.material.emission_map = e.clone();
+                s.materials[0].diffuse_map = d.clone();
+                s.materials[0].specular_map = sp.clone();
+                s.materials[0].emission_map = e.clone();
                 out.push((format!("diffuse-{dn}-specular-{sn}-emission-{en}"), s));
             }
             turn += 1;
@@ -896,7 +896,7 @@ fn a_map_loaded_for_the_other_output_is_cached_and_reports_nothing_twice() {
     drop(shared);
     let mut cache = lightlab::render::device::texture::TextureCache::default();
     let missing = Map::File("no-such-map.png".into());
-    let builtin = default_scene().material.diffuse_map;
+    let builtin = default_scene().materials[0].diffuse_map.clone();
     for map in [&missing, &builtin] {
         let _ = cache.get(&device, &queue, map, None, false);
         assert!(!cache.has(map, None, true), "only the encoding in use");

@@ -202,13 +202,23 @@ fn scene() -> impl Strategy<Value = Scene> {
                             rotation_axis,
                             rotation_deg,
                             scale: [1.0, 2.0, 0.5],
+                            // Every other object names the second material.
+                            material: if i % 2 == 1 {
+                                "steel".into()
+                            } else {
+                                String::new()
+                            },
                         })
                         .collect(),
                     background,
                     ..Scene::default()
                 };
-                s.material.shininess = shininess;
-                s.material.specular_map = Map::Flat([0.5, 0.25, 1.0]);
+                s.materials[0].shininess = shininess;
+                s.materials.push(lightlab::scene::Material {
+                    name: "steel".into(),
+                    specular_map: Map::Flat([0.5, 0.25, 1.0]),
+                    ..lightlab::scene::Material::default()
+                });
                 s.render.msaa = msaa;
                 s
             },
@@ -249,7 +259,7 @@ fn broken_presets_give_precise_messages() {
         let one = "(position: (0.0, 0.0, 0.0)),";
         format!("(point_lights: [{}])", one.repeat(129))
     };
-    let unknown_field = classic_with("    version: 3,\n", "    version: 3,\n    colour: 3,\n");
+    let unknown_field = classic_with("    version: 4,\n", "    version: 4,\n    colour: 3,\n");
     let first_object = "    objects: [\n        (\n";
     let shaped = |shape: &str| {
         classic_with(
@@ -265,7 +275,7 @@ fn broken_presets_give_precise_messages() {
         ("truncated", BUILTIN_PRESETS[0].text[..400].into(), vec!["truncated.ron:13:9: Expected colon".into()]),
         ("unknown_field", unknown_field.into(), vec![format!("unknown_field.ron:{unknown_line}:"), "colour".into()]),
         ("wrong_type", wrong_type.into(), vec![format!("wrong_type.ron:{wrong_type_line}:")]),
-        ("nan", classic_with("shininess: 32.0", "shininess: NaN").into(), vec!["material.shininess: must be a finite number, got NaN".into()]),
+        ("nan", classic_with("shininess: 32.0", "shininess: NaN").into(), vec!["materials[0].shininess: must be a finite number, got NaN".into()]),
         ("few_segments", shaped("Sphere(segments: 3)").into(), vec!["objects[0].shape.segments: must be 8 to 512, got 3".into()]),
         ("flat_tiling", shaped("Plane(tiling: (0.0, 2.0))").into(), vec!["objects[0].shape.tiling.x: ".into()]),
         ("unknown_shape", shaped("Cone(height: 2.0)").into(), vec!["unknown_shape.ron:".into(), "Cone".into()]),
@@ -283,15 +293,15 @@ fn broken_presets_give_precise_messages() {
         ("pitch_95", classic_with("pitch_deg: 0.0", "pitch_deg: 95.0").into(), vec!["camera.pitch_deg: must be <= 89, got 95".into()]),
         ("zero_scale", classic_with("scale: (1.0, 1.0, 1.0)", "scale: (1.0, 0.0, 1.0)").into(), vec!["objects[0].scale.y: must be non-zero".into()]),
         ("negative_colour", classic_with("diffuse: (0.4, 0.4, 0.4)", "diffuse: (0.4, -0.4, 0.4)").into(), vec!["directional_light.colors.diffuse.g: must be >= 0, got -0.4".into()]),
-        ("shininess_zero", classic_with("shininess: 32.0", "shininess: 0.0").into(), vec!["material.shininess: must be >= 1, got 0".into()]),
+        ("shininess_zero", classic_with("shininess: 32.0", "shininess: 0.0").into(), vec!["materials[0].shininess: must be >= 1, got 0".into()]),
         ("msaa_3", "(render: (msaa: 3))".into(), vec!["render.msaa: must be 1, 2, 4 or 8, got 3".into()]),
         ("unknown_variant", "(render: (shading: Toon))".into(), vec!["unknown_variant.ron:1:".into(), "Toon".into()]),
         ("newer_version", "(version: 99, camera: (future_field: 1))".into(), vec!["made by a newer lightlab (preset version 99".into()]),
         ("not_utf8", vec![b'(', 0xff, 0xfe, b')'], vec!["not_utf8.ron:1:2: the file is not UTF-8 text".into()]),
         ("empty", Vec::new(), vec!["empty.ron:".into()]),
-        ("empty_image_path", "(material: (diffuse_map: File(\"\")))".into(), vec!["material.diffuse_map: the image path must not be empty".into()]),
-        ("missing_image", "(material: (diffuse_map: File(\"no/such/wood.png\")))".into(), vec!["material.diffuse_map:".into(), "no/such/wood.png: cannot read the image".into()]),
-        ("not_an_image", "(material: (specular_map: File(\"not_an_image.ron\")))".into(), vec!["material.specular_map:".into(), "cannot decode the image".into()]),
+        ("empty_image_path", "(material: (diffuse_map: File(\"\")))".into(), vec!["materials[0].diffuse_map: the image path must not be empty".into()]),
+        ("missing_image", "(material: (diffuse_map: File(\"no/such/wood.png\")))".into(), vec!["materials[0].diffuse_map:".into(), "no/such/wood.png: cannot read the image".into()]),
+        ("not_an_image", "(material: (specular_map: File(\"not_an_image.ron\")))".into(), vec!["materials[0].specular_map:".into(), "cannot decode the image".into()]),
     ];
     assert!(cases.len() >= 20);
     for (name, contents, expected) in &cases {
@@ -339,7 +349,7 @@ fn image_paths_are_relative_to_the_preset() {
     let scene = preset::load(&path).expect("loads");
     let materials = lightlab::reference::Materials::load(&scene, Some(&dir)).expect("image found");
     assert!(matches!(
-        materials.diffuse,
+        materials.get(0).diffuse,
         lightlab::reference::sampling::MapSampler::Texture(_)
     ));
 }
@@ -388,18 +398,46 @@ fn the_readme_names_every_built_in_preset() {
 }
 
 #[test]
-fn a_version_2_file_holds_boxes_and_saves_as_version_3() {
+fn a_version_2_file_holds_boxes_and_saves_as_version_4() {
     let v2 = "(version: 2, objects: [(position: (1.0, 2.0, 3.0)), ()])";
     let scene = preset::parse(v2, Path::new("v2.ron")).expect("parses");
     assert_eq!(scene.version, lightlab::scene::SCENE_VERSION);
-    assert_eq!(lightlab::scene::SCENE_VERSION, 3);
+    assert_eq!(lightlab::scene::SCENE_VERSION, 4);
     assert!(scene.objects.iter().all(|o| o.shape == Shape::Box));
     let text = preset::to_ron(&scene);
-    assert!(text.contains("version: 3"), "{text}");
+    assert!(text.contains("version: 4"), "{text}");
     // A box is the default shape: left out of the file, as before.
     assert!(!text.contains("shape"), "{text}");
     // A version 3 file names its shapes.
     let sphere = "(version: 3, objects: [(shape: Sphere(segments: 32))])";
     let scene = preset::parse(sphere, Path::new("v3.ron")).expect("parses");
     assert_eq!(scene.objects[0].shape, Shape::Sphere { segments: 32 });
+}
+
+#[test]
+fn one_material_of_an_older_file_becomes_the_list_that_every_object_takes() {
+    let v3 = "(version: 3, material: (shininess: 8.0), objects: [(), ()])";
+    let versionless = "(material: (shininess: 8.0), objects: [(), ()])";
+    for (text, file) in [(v3, "v3.ron"), (versionless, "mine.ron")] {
+        let scene = preset::parse(text, Path::new(file)).expect("parses");
+        assert_eq!(scene.materials.len(), 1, "{file}");
+        assert_eq!(scene.materials[0].name, "container");
+        assert_eq!(scene.materials[0].shininess, 8.0);
+        assert!(scene.object_materials().iter().all(|&m| m == 0));
+        let saved = preset::to_ron(&scene);
+        assert!(saved.contains("materials: [") && !saved.contains("    material: ("));
+    }
+    // Version 4 names them; a name the scene lacks is refused with the names it has.
+    let unknown = "(version: 4, materials: [(name: \"wood\")], objects: [(material: \"steel\")])";
+    let err = preset::parse(unknown, Path::new("u.ron")).expect_err("refused");
+    assert_eq!(
+        err.to_string(),
+        "u.ron: objects[0].material: no material is named \"steel\" (the scene has \"wood\")"
+    );
+    let twice = "(version: 4, materials: [(name: \"wood\"), (name: \"wood\")])";
+    let err = preset::parse(twice, Path::new("t.ron")).expect_err("refused");
+    assert!(err.to_string().contains("materials[1].name"), "{err}");
+    let none = "(version: 4, materials: [])";
+    let err = preset::parse(none, Path::new("n.ron")).expect_err("refused");
+    assert!(err.to_string().contains("at least one material"), "{err}");
 }

@@ -203,7 +203,7 @@ fn disabled_lights_leave_their_code_out_too() {
 #[test]
 fn flat_maps_bind_and_sample_no_texture() {
     let mut scene = Scene::classic();
-    scene.material.specular_map = Map::Flat([0.5; 3]);
+    scene.materials[0].specular_map = Map::Flat([0.5; 3]);
     let module = validate(&source_of(&ShaderKey::for_scene(
         &scene,
         ShaderMode::Specialized,
@@ -214,7 +214,7 @@ fn flat_maps_bind_and_sample_no_texture() {
     assert!(!globals.contains(&"specular_map".to_owned()), "{globals:?}");
     assert!(!globals.contains(&"emission_map".to_owned()), "{globals:?}");
 
-    scene.material.diffuse_map = Map::Flat([0.5; 3]);
+    scene.materials[0].diffuse_map = Map::Flat([0.5; 3]);
     let source = source_of(&ShaderKey::for_scene(&scene, ShaderMode::Specialized));
     let module = validate(&source).expect("valid");
     assert!(!source.contains("textureSample"));

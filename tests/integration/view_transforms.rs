@@ -132,8 +132,8 @@ fn the_float_frame_holds_the_references_radiance() {
     // Flat maps leave out texture filtering (where GPUs blend texels with 8-bit weights):
     // what is left is f32 shading and half-float storage against f64.
     let mut scene = default_scene();
-    scene.material.diffuse_map = lightlab::scene::Map::Flat([0.8, 0.6, 0.4]);
-    scene.material.specular_map = lightlab::scene::Map::Flat([0.5; 3]);
+    scene.materials[0].diffuse_map = lightlab::scene::Map::Flat([0.8, 0.6, 0.4]);
+    scene.materials[0].specular_map = lightlab::scene::Map::Flat([0.5; 3]);
     scene.render.output.view_transform = ViewTransform::Agx;
     let (w, h) = (128, 96);
     let device = shared.renderer.device().clone();

@@ -74,10 +74,13 @@ pub enum Action {
         /// Attach (true) or detach.
         attached: bool,
     },
-    /// Use an image file for a map (read first: an unreadable one leaves the map as it is).
-    SetMapFile(MapSlot, PathBuf),
-    /// Ask for an image file for a map.
-    PickMap(MapSlot),
+    /// Use an image file for a map of material m (read first: an unreadable one leaves the
+    /// map as it is).
+    SetMapFile(usize, MapSlot, PathBuf),
+    /// Ask for an image file for a map of material m.
+    PickMap(usize, MapSlot),
+    /// Work on the scene's list of materials.
+    Material(MaterialAction),
     /// Make the view the preset's camera.
     StoreCamera,
     /// Undo the last step.
@@ -215,6 +218,34 @@ pub enum Window {
     Compare,
 }
 
+/// What to do with the scene's materials (each an undo step, but for `Show` and `Copy`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum MaterialAction {
+    /// Show material m in the Material panel while no object is selected (not an edit).
+    Show(usize),
+    /// Add a copy of the edited material under a new name and edit it; a selected object
+    /// takes it.
+    New,
+    /// Remove material m, if no object uses it and it is not the last.
+    Remove(usize),
+    /// Remember material m's surface (maps and shininess) to paste.
+    Copy(usize),
+    /// Give material m the copied surface (its name stays).
+    Paste(usize),
+    /// Object `object` takes material `material`.
+    Assign {
+        /// Which object.
+        object: usize,
+        /// Which material.
+        material: usize,
+    },
+}
+
+/// What a drag from the Material panel carries: a material's index (let go over an object
+/// in the view, that object takes it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MaterialDrag(pub usize);
+
 /// What a path is wanted for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Purpose {
@@ -222,8 +253,8 @@ pub enum Purpose {
     OpenPreset,
     /// Save the preset under a new name.
     SavePreset,
-    /// Open an image for a map.
-    OpenMap(MapSlot),
+    /// Open an image for a map of material m.
+    OpenMap(usize, MapSlot),
     /// Where to write a screenshot.
     Screenshot,
     /// A preset to compare with (A of the comparison).

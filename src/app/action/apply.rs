@@ -87,14 +87,15 @@ impl Editor {
             Action::ShowGrid(on) => self.nav.show_grid = on,
             Action::ShowLightRange(range) => self.nav.light_range = range,
             Action::AttachToCamera { spot, attached } => self.attach_to_camera(spot, attached),
-            Action::SetMapFile(slot, path) => self.set_map_file(slot, &path, effects),
-            Action::PickMap(slot) => {
+            Action::SetMapFile(m, slot, path) => self.set_map_file(m, slot, &path, effects),
+            Action::Material(action) => self.material(&action),
+            Action::PickMap(m, slot) => {
                 let start = self
                     .doc
                     .asset_dir()
                     .or_else(|| std::env::current_dir().ok());
                 effects.push(Effect::AskPath(
-                    Purpose::OpenMap(slot),
+                    Purpose::OpenMap(m, slot),
                     start.map(folder_text),
                 ));
             }
@@ -577,18 +578,26 @@ impl Editor {
         effects.push(Effect::WatchFiles(on));
     }
 
-    /// Sets a map to an image file, if it loads; otherwise says why and keeps the old map.
-    fn set_map_file(&mut self, slot: MapSlot, path: &Path, effects: &mut Vec<Effect>) {
+    /// Sets a map of material `m` to an image file, if it loads; otherwise says why and
+    /// keeps the old map.
+    fn set_map_file(&mut self, m: usize, slot: MapSlot, path: &Path, effects: &mut Vec<Effect>) {
         let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
         let map = Map::File(absolute.clone());
         match crate::texels::load_map(&map, None) {
             Ok(_) => {
                 let mut scene = self.doc.scene().clone();
-                *slot.get_mut(&mut scene.material) = map;
+                let Some(material) = scene.materials.get_mut(m) else {
+                    return;
+                };
+                *slot.get_mut(material) = map;
+                let name = material.name.clone();
                 self.doc.step(scene, self.doc.selection().clone());
                 effects.push(Effect::TexturesChanged);
-                self.messages
-                    .info(format!("{} set to {}", slot.label(), absolute.display()));
+                self.messages.info(format!(
+                    "{} of \"{name}\" set to {}",
+                    slot.label(),
+                    absolute.display()
+                ));
             }
             Err(e) => self.messages.error(format!("{e}; the map was not changed")),
         }
@@ -622,7 +631,7 @@ impl Editor {
             // The unsaved-changes question was asked before the dialog opened.
             Purpose::OpenPreset => self.replace_now(Replace::OpenPath(chosen.path), effects),
             Purpose::SavePreset => self.save_to(&chosen.path, effects),
-            Purpose::OpenMap(slot) => self.set_map_file(slot, &chosen.path, effects),
+            Purpose::OpenMap(m, slot) => self.set_map_file(m, slot, &chosen.path, effects),
             Purpose::CompareWith => {
                 self.windows.compare = true;
                 effects.push(Effect::Compare(CompareCommand::Take(Source::File(
@@ -651,7 +660,7 @@ impl Editor {
                 } else {
                     MapSlot::Diffuse
                 };
-                self.set_map_file(slot, &path, effects);
+                self.set_map_file(self.doc.edited_material(), slot, &path, effects);
             }
             _ => self.messages.error(format!(
                 "{}: drop a .ron preset or a PNG/JPEG image (Shift: as the specular map)",
@@ -992,19 +1001,19 @@ mod tests {
         let mut e = editor();
         apply(&mut e, Action::OpenPath(path.clone()));
         let mut on_disk = preset::default_scene();
-        on_disk.material.shininess = 77.0;
+        on_disk.materials[0].shininess = 77.0;
         let changed = |scene: &Scene| Action::PresetOnDisk {
             path: path.clone(),
             scene: Box::new(scene.clone()),
             since: None,
         };
         apply(&mut e, changed(&on_disk));
-        assert_eq!(e.scene().material.shininess, 77.0);
+        assert_eq!(e.scene().materials[0].shininess, 77.0);
         assert!(!e.document().is_dirty());
         let mut edited = e.scene().clone();
         edited.background = [0.5; 3];
         apply(&mut e, Action::Edit(Box::new(edited)));
-        on_disk.material.shininess = 5.0;
+        on_disk.materials[0].shininess = 5.0;
         apply(&mut e, changed(&on_disk));
         assert!(e.prompts().disk.is_some(), "asks");
         apply(&mut e, Action::DiskChoice(DiskChoice::KeepMine));

@@ -88,6 +88,8 @@ pub struct Editor {
     pub(super) allow_close: bool,
     /// The message log: confirmations and errors.
     pub messages: Messages,
+    /// A material's surface copied to paste onto another.
+    pub(super) material_clipboard: Option<crate::scene::Material>,
 }
 
 impl Editor {
@@ -110,7 +112,14 @@ impl Editor {
             watching: true,
             allow_close: false,
             messages: Messages::default(),
+            material_clipboard: None,
         }
+    }
+
+    /// The material surface copied to paste, if any.
+    #[must_use]
+    pub const fn material_clipboard(&self) -> Option<&crate::scene::Material> {
+        self.material_clipboard.as_ref()
     }
 
     /// The document.

@@ -16,14 +16,15 @@ pub mod actions;
 mod apply;
 pub mod editor;
 pub mod effect;
+mod materials;
 pub mod messages;
 pub mod navigation;
 pub mod session;
 pub mod settings;
 
 pub use actions::{
-    Action, Changed, Chosen, Decision, DiskChange, DiskChoice, Kind, Mode, Purpose, Replace,
-    Source, Window,
+    Action, Changed, Chosen, Decision, DiskChange, DiskChoice, Kind, MaterialAction, MaterialDrag,
+    Mode, Purpose, Replace, Source, Window,
 };
 pub use editor::{Editor, Prompts, Windows};
 pub use effect::{CompareCommand, Effect};

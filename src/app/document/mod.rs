@@ -47,6 +47,9 @@ pub struct Document {
     saved: Scene,
     origin: Origin,
     history: History<Snapshot>,
+    /// The material the Material panel shows while no object is selected (an index into
+    /// the scene's materials, clamped on use; not an edit).
+    shown_material: usize,
 }
 
 impl Document {
@@ -67,7 +70,26 @@ impl Document {
             saved,
             origin,
             history: History::default(),
+            shown_material: 0,
         }
+    }
+
+    /// The material the Material panel edits: the selected object's, else the one picked
+    /// in the panel.
+    #[must_use]
+    pub fn edited_material(&self) -> usize {
+        let scene = self.scene();
+        match self.selection().object().and_then(|i| scene.objects.get(i)) {
+            Some(o) => scene.material_index(&o.material),
+            None => self
+                .shown_material
+                .min(scene.materials.len().saturating_sub(1)),
+        }
+    }
+
+    /// Shows material `m` in the Material panel while no object is selected (not an edit).
+    pub const fn show_material(&mut self, m: usize) {
+        self.shown_material = m;
     }
 
     /// The scene being edited.

@@ -16,9 +16,9 @@ fn title(purpose: Purpose) -> &'static str {
     match purpose {
         Purpose::OpenPreset => "Open preset",
         Purpose::SavePreset => "Save preset as",
-        Purpose::OpenMap(MapSlot::Diffuse) => "Open diffuse map",
-        Purpose::OpenMap(MapSlot::Specular) => "Open specular map",
-        Purpose::OpenMap(MapSlot::Emission) => "Open emission map",
+        Purpose::OpenMap(_, MapSlot::Diffuse) => "Open diffuse map",
+        Purpose::OpenMap(_, MapSlot::Specular) => "Open specular map",
+        Purpose::OpenMap(_, MapSlot::Emission) => "Open emission map",
         Purpose::Screenshot => "Save screenshot as",
         Purpose::CompareWith => "Compare with preset",
     }
@@ -66,7 +66,7 @@ impl Dialogs {
                     Purpose::OpenPreset | Purpose::SavePreset | Purpose::CompareWith => {
                         dialog.add_filter("lightlab preset", &["ron"])
                     }
-                    Purpose::OpenMap(_) => dialog.add_filter("image", &["png", "jpg", "jpeg"]),
+                    Purpose::OpenMap(..) => dialog.add_filter("image", &["png", "jpg", "jpeg"]),
                     Purpose::Screenshot => dialog.add_filter("PNG image", &["png"]),
                 };
                 if let Some(s) = suggested.as_ref().filter(|s| s.is_dir()) {

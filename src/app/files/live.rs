@@ -16,7 +16,7 @@ use super::watch::Watch;
 use crate::app::action::{Action, Changed, Editor, Kind};
 use crate::app::viewport::Viewport;
 use crate::render::shaders::compose::SourceFile;
-use crate::scene::{Map, MapSlot, preset};
+use crate::scene::{Map, preset};
 
 /// The state of the loop.
 #[derive(Debug, Default)]
@@ -51,8 +51,8 @@ pub fn watched_files(editor: &Editor) -> Vec<(PathBuf, Kind)> {
         files.push((p.to_owned(), Kind::Preset));
     }
     let dir = doc.asset_dir();
-    for slot in MapSlot::ALL {
-        if let Map::File(p) = slot.get(&doc.scene().material) {
+    for map in doc.scene().maps() {
+        if let Map::File(p) = map {
             files.push((preset::resolve_map_path(p, dir.as_deref()), Kind::Texture));
         }
     }

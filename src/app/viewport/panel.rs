@@ -286,8 +286,10 @@ fn paint_grid(
 
 /// A click on a light's cube selects it (Ctrl or Shift+click adds it to the selection or
 /// takes it out), a click elsewhere on an object picks it for the Objects panel; hovering a
-/// light shows its name.
+/// light shows its name. A material dragged from the Material panel and let go over an
+/// object gives it that material.
 fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &mut Vec<Action>) {
+    drop_material(editor, rect, response, actions);
     let clicked = response.clicked();
     let hovering = response.hover_pos().filter(|_| !response.dragged());
     if !clicked && hovering.is_none() {
@@ -320,6 +322,50 @@ fn pick(editor: &Editor, rect: egui::Rect, response: &egui::Response, actions: &
         && let Some(name) = icons::light_at(&view, &scene, pos).and_then(|l| l.name(&scene))
     {
         response.clone().on_hover_text_at_pointer(name);
+    }
+}
+
+/// The object under the pointer takes a material let go over it; while one is dragged over
+/// the view, the object it would go to is named.
+fn drop_material(
+    editor: &Editor,
+    rect: egui::Rect,
+    response: &egui::Response,
+    actions: &mut Vec<Action>,
+) {
+    use crate::app::action::MaterialDrag;
+    let hovered = response.dnd_hover_payload::<MaterialDrag>();
+    let released = response.dnd_release_payload::<MaterialDrag>();
+    let dropped = released.is_some();
+    let Some((MaterialDrag(material), pos)) = released
+        .or(hovered)
+        .zip(response.ctx.pointer_latest_pos())
+        .map(|(p, pos)| (*p, pos))
+    else {
+        return;
+    };
+    let scene = editor.render_scene();
+    let view = View {
+        camera: &scene.camera,
+        rect,
+    };
+    let object =
+        crate::raycast::first_container_hit(&scene, scene.camera.basis_f64().eye, view.ray(pos))
+            .map(|(_, o)| o);
+    let name = scene
+        .materials
+        .get(material)
+        .map_or("", |m| m.name.as_str());
+    match (object, dropped) {
+        (Some(object), true) => actions.push(Action::Material(
+            crate::app::action::MaterialAction::Assign { object, material },
+        )),
+        (Some(object), false) => {
+            response
+                .clone()
+                .on_hover_text_at_pointer(format!("Give object {} \"{name}\"", object + 1));
+        }
+        (None, _) => {}
     }
 }
 

@@ -33,16 +33,18 @@ pub struct PipelineKey {
     pub additive: bool,
 }
 
-/// A lighting pipeline (two-sided and back-face culled, one shader) and the layout of its
-/// material bind group.
+/// A lighting pipeline (two-sided and back-face culled, one shader) and the layout of the
+/// material bind groups it draws with.
 #[derive(Debug)]
 pub struct LightingPipeline {
     /// Both faces drawn: containers the eye is in or near, as the classic program draws all.
     pub pipeline: wgpu::RenderPipeline,
     /// Back faces culled: containers seen from outside (see `draw_order`).
     pub culled: wgpu::RenderPipeline,
-    /// Group 1 (textures and sampler); None when every map is flat.
-    pub maps_layout: Option<wgpu::BindGroupLayout>,
+    /// Group 1, one material: the textures it samples, their sampler, its block (binding 4).
+    pub material_layout: wgpu::BindGroupLayout,
+    /// Which maps it samples as textures: (diffuse, specular, emission).
+    pub textures: (bool, bool, bool),
     /// How long composing and creating it took.
     pub build_time: Duration,
 }
@@ -408,26 +410,27 @@ pub fn build_lighting(
     check_wgsl(&composed)?;
     let source = composed.source;
     let (diffuse, specular, emission) = key.shader.textures();
-    let maps_layout = (diffuse || specular || emission).then(|| {
-        let mut entries = Vec::new();
-        for (binding, present) in [(0, diffuse), (1, specular), (2, emission)] {
-            if present {
-                entries.push(texture_entry(binding));
-            }
+    let mut entries = Vec::new();
+    for (binding, present) in [(0, diffuse), (1, specular), (2, emission)] {
+        if present {
+            entries.push(texture_entry(binding));
         }
+    }
+    if diffuse || specular || emission {
         entries.push(wgpu::BindGroupLayoutEntry {
             binding: 3,
             visibility: wgpu::ShaderStages::FRAGMENT,
             ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
             count: None,
         });
-        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("lightlab maps layout"),
-            entries: &entries,
-        })
+    }
+    entries.push(uniform_entry(4, wgpu::ShaderStages::FRAGMENT, false));
+    let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("lightlab material layout"),
+        entries: &entries,
     });
     let layouts: Vec<Option<&wgpu::BindGroupLayout>> =
-        vec![Some(frame_layout), maps_layout.as_ref()];
+        vec![Some(frame_layout), Some(&material_layout)];
     let constants = override_constants(&key.shader);
     let pipeline = checked(device, "the lighting shader", || {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -452,7 +455,8 @@ pub fn build_lighting(
     Ok(LightingPipeline {
         pipeline,
         culled,
-        maps_layout,
+        material_layout,
+        textures: key.shader.textures(),
         build_time: start.elapsed(),
     })
 }

@@ -1,5 +1,6 @@
 //! A pass prepared: the scene converted for the GPU and uploaded, its pipelines picked (built,
-//! queued on the background worker, or stood in for by the general shader), its maps bound.
+//! queued on the background worker, or stood in for by the general shader), its materials
+//! bound (each one's block and maps in a bind group of its own).
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -16,20 +17,33 @@ use crate::render::passes::scene::{self as scene_pass, FrameInfo, MapsBinding, P
 use crate::render::shaders::compose::{ShaderKey, ShaderMode};
 use crate::render::shaders::gpu_types;
 use crate::render::visibility::{draw_order, light_lists};
-use crate::scene::{DebugView, OutputEncoding, Scene};
+use crate::scene::{DebugView, Material, OutputEncoding, Scene};
 
-/// The pipeline of one group of a pass of `key`: specialised for exactly its lights.
-fn group_key(key: &PipelineKey, lights: &light_lists::LightList) -> PipelineKey {
+/// The pipeline of one group of a pass of `key`: specialised for exactly its lights and its
+/// material's maps.
+fn group_key(
+    key: &PipelineKey,
+    lights: &light_lists::LightList,
+    material: &Material,
+) -> PipelineKey {
     let shader = if key.shader.mode == ShaderMode::Specialized {
         ShaderKey {
             point_lights: lights.points.len() as u32,
             spot_lights: lights.spots.len() as u32,
-            ..key.shader
+            ..key.shader.with_material(material)
         }
     } else {
         key.shader
     };
     PipelineKey { shader, ..*key }
+}
+
+/// Material `m` of a sanitized scene (its first for an index it lacks).
+fn material(scene: &Scene, m: usize) -> &Material {
+    scene
+        .materials
+        .get(m)
+        .unwrap_or_else(|| scene.material_of(0))
 }
 
 /// Light culling's threshold in the shading's units: the scene's steps of 1/255, and in
@@ -81,10 +95,6 @@ impl Renderer {
             self.draws(scene, &key, &order, srgb, false)?
                 .ok_or_else(|| RenderError::Shader("no pipeline".to_owned()))?
         };
-        let lighting = match draws.first() {
-            Some((p, _, _)) => Arc::clone(p),
-            None => self.res.lighting(&key)?,
-        };
         let cube_pipeline = self.res.pipelines().cubes(
             &self.res.device,
             key.format,
@@ -126,7 +136,7 @@ impl Renderer {
             &self.res.queue,
             bytemuck::cast_slice(&cubes),
         );
-        self.bind_maps(scene, &key, &lighting, srgb);
+        self.bind_materials(scene, &grouped, &draws, srgb);
         self.prepared_passes += 1;
         Ok(Plan {
             info: FrameInfo {
@@ -164,11 +174,12 @@ impl Renderer {
             },
             ..key
         };
-        let general_warm = self.warm_key(scene, &general);
+        let general_warm = self.material_warm_keys(scene, &general);
         if self
             .res
-            .lighting_or_queue(&general, Some(&general_warm))?
+            .lighting_or_queue(&general, general_warm.first())?
             .is_some()
+            && general_warm.iter().all(|w| self.res.ready(w))
         {
             self.fallback_passes += 1;
             Ok(general)
@@ -215,9 +226,9 @@ impl Renderer {
                 // Added onto the other lights' frame, no light adds nothing.
                 continue;
             }
-            let pk = group_key(key, &group.lights);
+            let pk = group_key(key, &group.lights, material(scene, group.material));
             let shader = pk.shader;
-            let warm_key = self.warm_key(scene, &pk);
+            let warm_key = self.warm_key(scene, &pk, group.material);
             let pipeline = if queue_missing {
                 let Some(p) = self.res.lighting_or_queue(&pk, Some(&warm_key))? else {
                     missing = true;
@@ -259,6 +270,7 @@ impl Renderer {
         srgb: bool,
     ) -> (crate::lights::Lights, light_lists::Grouped) {
         let prepared = crate::lights::Lights::prepare(scene);
+        let materials = scene.object_materials();
         let culls = key.shader.mode == ShaderMode::Specialized
             && scene.render.light_cull_steps > 0.0
             && matches!(
@@ -271,7 +283,7 @@ impl Renderer {
                 scene,
                 &prepared,
                 &order.objects,
-                texels,
+                (&materials, &texels),
                 cull_threshold(scene),
             )
         } else {
@@ -281,18 +293,18 @@ impl Renderer {
             };
             vec![all; order.objects.len()]
         };
-        let grouped = light_lists::group(scene, order, &lists);
+        let grouped = light_lists::group(scene, order, &materials, &lists);
         (prepared, grouped)
     }
 
     /// The pipelines a pass of `key` draws `scene` with (one per group of containers, see
-    /// `light_lists`), the view's aspect `aspect`.
+    /// `light_lists`), the view's aspect `aspect`, each with what the warmer must have drawn.
     pub(crate) fn pass_keys(
         &self,
         scene: &Scene,
         key: &PipelineKey,
         aspect: f64,
-    ) -> Vec<PipelineKey> {
+    ) -> Vec<(PipelineKey, WarmKey)> {
         let order = draw_order::draw_order(scene, aspect, self.cull_and_sort);
         let srgb = scene.render.output.is_srgb();
         let (_, grouped) = self.grouped(scene, key, &order, srgb);
@@ -300,13 +312,16 @@ impl Renderer {
             .groups
             .iter()
             .filter(|g| !key.additive || !g.lights.points.is_empty() || !g.lights.spots.is_empty())
-            .map(|g| group_key(key, &g.lights))
+            .map(|g| {
+                let pk = group_key(key, &g.lights, material(scene, g.material));
+                (pk, self.warm_key(scene, &pk, g.material))
+            })
             .collect()
     }
 
-    /// The brightest samples the scene's diffuse and specular maps can give (light culling's
-    /// bound), in the shading's units.
-    fn max_texels(&self, scene: &Scene, srgb: bool) -> light_lists::MaxTexels {
+    /// The brightest samples each material's diffuse and specular maps can give (light
+    /// culling's bound), in the shading's units.
+    fn max_texels(&self, scene: &Scene, srgb: bool) -> Vec<light_lists::MaxTexels> {
         let dir = self.asset_dir.clone();
         let brightest = |map: &crate::scene::Map| match map {
             crate::scene::Map::Flat(c) => f64::from(c[0].max(c[1]).max(c[2]).max(0.0)),
@@ -316,30 +331,33 @@ impl Renderer {
                 .get(&self.res.device, &self.res.queue, map, dir.as_deref(), srgb)
                 .max_sample(srgb),
         };
-        light_lists::MaxTexels {
-            diffuse: brightest(&scene.material.diffuse_map),
-            specular: brightest(&scene.material.specular_map),
-        }
+        scene
+            .materials
+            .iter()
+            .map(|m| light_lists::MaxTexels {
+                diffuse: brightest(&m.diffuse_map),
+                specular: brightest(&m.specular_map),
+            })
+            .collect()
     }
 
-    /// Makes (or reuses) the bind group of the maps `key`'s pipeline samples.
-    /// The textures a pass with `shader` binds for `scene`'s maps, by binding (a flat map
-    /// the shader samples gets a white texture).
+    /// The textures a draw whose shader samples `textures` (diffuse, specular, emission)
+    /// binds for material `m`'s maps, by binding (a flat map it samples gets a white texture).
     fn bound_maps(
         &self,
         scene: &Scene,
-        shader: &ShaderKey,
+        (diffuse, specular, emission): (bool, bool, bool),
+        m: usize,
         srgb: bool,
     ) -> Vec<(u32, Arc<texture::GpuTexture>)> {
-        let (diffuse, specular, emission) = shader.textures();
-        let m = &scene.material;
         let dir = self.asset_dir.clone();
         let mut textures = Vec::new();
-        for (binding, present, map) in [
-            (0, diffuse, &m.diffuse_map),
-            (1, specular, &m.specular_map),
-            (2, emission, &m.emission_map),
-        ] {
+        for (binding, present, map) in [diffuse, specular, emission]
+            .into_iter()
+            .zip(material(scene, m).maps())
+            .enumerate()
+            .map(|(b, (present, map))| (b as u32, present, map))
+        {
             if present {
                 let mut cache = self.res.textures();
                 let t = if map.is_texture() {
@@ -353,63 +371,110 @@ impl Renderer {
         textures
     }
 
-    /// What the warmer must have drawn before this device draws `key` for `scene` without a
-    /// compile: the pipeline with maps of the same shapes.
-    pub(crate) fn warm_key(&self, scene: &Scene, key: &PipelineKey) -> WarmKey {
+    /// What the warmer must have drawn before this device draws `key` for `scene`'s
+    /// material `m` without a compile: the pipeline with maps of the same shapes.
+    pub(crate) fn warm_key(&self, scene: &Scene, key: &PipelineKey, m: usize) -> WarmKey {
         let srgb = scene.render.output.is_srgb();
         let mut shapes = [None; 3];
-        for (binding, t) in self.bound_maps(scene, &key.shader, srgb) {
+        for (binding, t) in self.bound_maps(scene, key.shader.textures(), m, srgb) {
             shapes[binding as usize] = Some(t.shape());
         }
         WarmKey::Lighting(*key, shapes)
     }
 
-    fn bind_maps(
+    /// What the warmer must have drawn before `key` (one shader for every material: the
+    /// general or overrides one) draws each of `scene`'s materials without a compile.
+    pub(crate) fn material_warm_keys(&self, scene: &Scene, key: &PipelineKey) -> Vec<WarmKey> {
+        let mut keys: Vec<WarmKey> = Vec::new();
+        for m in 0..scene.materials.len().max(1) {
+            let k = self.warm_key(scene, key, m);
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+        keys
+    }
+
+    /// Writes every material's block and makes (or reuses) the bind group of each material
+    /// that `draws` draw, with the layout of the first pipeline that draws it.
+    fn bind_materials(
         &mut self,
         scene: &Scene,
-        key: &PipelineKey,
-        lighting: &Arc<pipeline::LightingPipeline>,
+        grouped: &light_lists::Grouped,
+        draws: &[(Arc<pipeline::LightingPipeline>, u32, usize)],
         srgb: bool,
     ) {
-        let Some(layout) = &lighting.maps_layout else {
-            self.frame.maps = None;
-            return;
-        };
-        let textures = self.bound_maps(scene, &key.shader, srgb);
-        let unchanged = self.frame.maps.as_ref().is_some_and(|m| {
-            Arc::ptr_eq(&m.pipeline, lighting)
-                && m.textures.len() == textures.len()
-                && m.textures
-                    .iter()
-                    .zip(&textures)
-                    .all(|(a, (_, b))| Arc::ptr_eq(a, b))
-        });
-        if unchanged {
-            return;
-        }
-        let mut entries: Vec<wgpu::BindGroupEntry> = textures
+        let align = u64::from(self.res.device.limits().min_uniform_buffer_offset_alignment);
+        let stride = (size_of::<gpu_types::MaterialBlock>() as u64).next_multiple_of(align);
+        let mut blocks = vec![0u8; stride as usize * scene.materials.len()];
+        for (m, block) in scene
+            .materials
             .iter()
-            .map(|(binding, t)| wgpu::BindGroupEntry {
-                binding: *binding,
-                resource: wgpu::BindingResource::TextureView(&t.view),
-            })
-            .collect();
-        entries.push(wgpu::BindGroupEntry {
-            binding: 3,
-            resource: wgpu::BindingResource::Sampler(&self.res.sampler),
-        });
-        let group = self
-            .res
-            .device
-            .create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("lightlab maps bind group"),
-                layout,
-                entries: &entries,
+            .zip(blocks.chunks_mut(stride as usize))
+        {
+            let bytes = gpu_types::material_block(m);
+            block[..size_of::<gpu_types::MaterialBlock>()]
+                .copy_from_slice(bytemuck::bytes_of(&bytes));
+        }
+        if self
+            .frame
+            .materials
+            .write(&self.res.device, &self.res.queue, &blocks)
+        {
+            self.frame.maps.clear();
+        }
+        self.frame.maps.resize_with(scene.materials.len(), || None);
+        let mut bound = vec![false; scene.materials.len()];
+        for (lighting, _, g) in draws {
+            let m = grouped.groups[*g].material;
+            if bound.get(m) != Some(&false) {
+                continue;
+            }
+            bound[m] = true;
+            let textures = self.bound_maps(scene, lighting.textures, m, srgb);
+            let unchanged = self.frame.maps[m].as_ref().is_some_and(|b| {
+                b.textures.len() == textures.len()
+                    && b.textures
+                        .iter()
+                        .zip(&textures)
+                        .all(|((ba, ta), (bb, tb))| ba == bb && Arc::ptr_eq(ta, tb))
             });
-        self.frame.maps = Some(MapsBinding {
-            pipeline: Arc::clone(lighting),
-            textures: textures.into_iter().map(|(_, t)| t).collect(),
-            group,
-        });
+            if unchanged {
+                continue;
+            }
+            let mut entries: Vec<wgpu::BindGroupEntry> = textures
+                .iter()
+                .map(|(binding, t)| wgpu::BindGroupEntry {
+                    binding: *binding,
+                    resource: wgpu::BindingResource::TextureView(&t.view),
+                })
+                .collect();
+            if !textures.is_empty() {
+                entries.push(wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::Sampler(&self.res.sampler),
+                });
+            }
+            entries.push(wgpu::BindGroupEntry {
+                binding: 4,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &self.frame.materials.buffer,
+                    offset: m as u64 * stride,
+                    size: wgpu::BufferSize::new(size_of::<gpu_types::MaterialBlock>() as u64),
+                }),
+            });
+            let group = self
+                .res
+                .device
+                .create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("lightlab material bind group"),
+                    layout: &lighting.material_layout,
+                    entries: &entries,
+                });
+            self.frame.maps[m] = Some(MapsBinding {
+                textures: textures.clone(),
+                group,
+            });
+        }
     }
 }

@@ -6,7 +6,7 @@ use glam::{DMat4, DVec3};
 use super::Renderer;
 use crate::render::device::pipeline::PipelineKey;
 use crate::render::device::target::{DEPTH_FORMAT, RenderTarget, TargetKind, half_samples};
-use crate::render::device::warmer::{output_key, pot};
+use crate::render::device::warmer::{WarmKey, output_key, pot};
 use crate::render::error::RenderError;
 use crate::render::passes::reshade::{
     BaseKey, Cache, EditedLight, alone, single_light_edit, texture, without,
@@ -141,7 +141,8 @@ impl Renderer {
             samples: target.samples,
             additive: true,
         };
-        let ready = self.drawable_now(s, &key);
+        let keys = self.pass_keys(&alone(s, light), &key, self.aspect);
+        let ready = keys.iter().all(|(k, w)| self.drawable_now(k, w));
         if !ready {
             self.request_warm(s, target.samples);
         }
@@ -187,7 +188,10 @@ impl Renderer {
         }
         // Every key asked (each queued for building if it is not built), not only up to
         // the first that is not ready.
-        let waiting = keys.iter().filter(|k| !self.drawable_now(&s, k)).count();
+        let waiting = keys
+            .iter()
+            .filter(|(k, w)| !self.drawable_now(k, w))
+            .count();
         let ready = waiting == 0;
         if !ready {
             self.request_warm(&s, samples);
@@ -198,12 +202,11 @@ impl Renderer {
     /// Whether `key` draws `s` without a compile at its first draw: where a warmer works,
     /// drawn by it and built (queued for building if not); elsewhere always (a missing
     /// pipeline builds at once: no driver compiles at the first draw there).
-    fn drawable_now(&self, s: &Scene, key: &PipelineKey) -> bool {
-        let warm = self.warm_key(s, key);
+    fn drawable_now(&self, key: &PipelineKey, warm: &WarmKey) -> bool {
         if self.background_builds && self.res.warms() {
-            matches!(self.res.lighting_or_queue(key, Some(&warm)), Ok(Some(_)))
+            matches!(self.res.lighting_or_queue(key, Some(warm)), Ok(Some(_)))
         } else {
-            self.res.ready(&warm)
+            self.res.ready(warm)
         }
     }
 

@@ -241,7 +241,7 @@ impl Renderer {
             samples: n,
             additive: false,
         };
-        let mut keys = vec![self.warm_key(scene, &key)];
+        let mut keys = self.material_warm_keys(scene, &key);
         if linear {
             keys.push(output_key(out, TargetKind::Half, self.pot));
         }
@@ -258,9 +258,8 @@ impl Renderer {
         if self.res.warmer().is_none() {
             return false;
         }
-        let m = &scene.material;
         let dir = self.asset_dir.clone();
-        for map in [&m.diffuse_map, &m.specular_map, &m.emission_map] {
+        for map in scene.maps() {
             if !map.is_texture() {
                 continue;
             }

@@ -123,7 +123,9 @@ pub(crate) fn single_light_edit(before: &Scene, after: &Scene) -> Option<EditedL
 pub(crate) fn alone(scene: &Scene, light: EditedLight) -> Scene {
     let mut s = scene.clone();
     s.directional_light = None;
-    s.material.emission_map = Map::Flat([0.0; 3]);
+    for m in &mut s.materials {
+        m.emission_map = Map::Flat([0.0; 3]);
+    }
     s.render.light_cull_steps = 0.0;
     for (i, l) in s.point_lights.iter_mut().enumerate() {
         l.enabled &= light == EditedLight::Point(i);
@@ -187,6 +189,6 @@ mod tests {
         assert!(s.directional_light.is_none());
         assert_eq!(s.active_point_lights().count(), 1);
         assert_eq!(s.active_spot_lights().count(), 0);
-        assert!(s.material.emission_map.is_black());
+        assert!(s.materials[0].emission_map.is_black());
     }
 }

@@ -3,7 +3,8 @@
 //! the background with reversed depth.
 //!
 //! It reads one renderer's `FrameData`: the globals uniform, the lights' blocks, the
-//! container and light-cube instances, and the bind groups over them. Each renderer has its
+//! materials' blocks, the container and light-cube instances, and the bind groups over them
+//! (one per material: a draw binds its group's). Each renderer has its
 //! own, so several targets can be prepared before one submit without sharing a per-frame
 //! buffer; the device's long-lived objects are in `device::resources`. What a pass draws is
 //! its `Plan`, made by the frame (`frame::prepare`).
@@ -105,11 +106,11 @@ pub(crate) fn frame_group(
     })
 }
 
-/// The maps bind group and what it was made from (held, so the comparison stays valid).
+/// One material's bind group and the textures it was made with, by binding (held, so the
+/// comparison stays valid).
 #[derive(Debug)]
 pub(crate) struct MapsBinding {
-    pub(crate) pipeline: Arc<pipeline::LightingPipeline>,
-    pub(crate) textures: Vec<Arc<texture::GpuTexture>>,
+    pub(crate) textures: Vec<(u32, Arc<texture::GpuTexture>)>,
     pub(crate) group: wgpu::BindGroup,
 }
 
@@ -122,7 +123,10 @@ pub(crate) struct FrameData {
     pub(crate) frame_group: wgpu::BindGroup,
     pub(crate) containers: GrowingBuffer,
     pub(crate) cubes: GrowingBuffer,
-    pub(crate) maps: Option<MapsBinding>,
+    /// Every material's block, each at a multiple of the offset alignment.
+    pub(crate) materials: GrowingBuffer,
+    /// Each material's bind group (None until a draw of it is prepared).
+    pub(crate) maps: Vec<Option<MapsBinding>>,
 }
 
 impl FrameData {
@@ -152,7 +156,12 @@ impl FrameData {
                 "lightlab light-cube instances",
                 wgpu::BufferUsages::VERTEX,
             ),
-            maps: None,
+            materials: GrowingBuffer::new(
+                device,
+                "lightlab material blocks",
+                wgpu::BufferUsages::UNIFORM,
+            ),
+            maps: Vec::new(),
         }
     }
 }
@@ -279,13 +288,14 @@ pub(crate) fn record(
     cubes: bool,
 ) {
     if plan.containers > 0 {
-        if let Some(maps) = &data.maps {
-            pass.set_bind_group(1, &maps.group, &[]);
-        }
         pass.set_vertex_buffer(1, data.containers.buffer.slice(..));
         for (pipeline, offset, g) in &plan.draws {
             let group = &plan.grouped.groups[*g];
             let mesh = &plan.meshes[*g];
+            let Some(Some(material)) = data.maps.get(group.material) else {
+                continue;
+            };
+            pass.set_bind_group(1, &material.group, &[]);
             pass.set_bind_group(0, &data.frame_group, &[*offset]);
             pass.set_pipeline(if group.two_sided {
                 &pipeline.pipeline

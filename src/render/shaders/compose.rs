@@ -16,7 +16,7 @@ use std::collections::HashSet;
 
 use crate::guards::wgsl_constants;
 use crate::scene::{
-    DebugView, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, Map, Scene, ShadingModel, SpecularGate,
+    DebugView, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, Map, Material, Scene, ShadingModel, SpecularGate,
 };
 
 /// The shared declarations, prepended to every shader.
@@ -82,7 +82,7 @@ pub enum Probe {
     Color,
     /// The eye-relative position.
     Position,
-    /// The interpolated normal, not normalised.
+    /// The interpolated normal, not normalised; w the material's shininess.
     Normal,
     /// The diffuse texel.
     DiffuseTexel,
@@ -100,7 +100,7 @@ impl Probe {
         match self {
             Self::Color => "vec4f(clamp(color, vec3f(0.0), vec3f(MAX_OUTPUT)), 1.0)",
             Self::Position => "vec4f(in.pos_rel, 1.0)",
-            Self::Normal => "vec4f(in.normal, 1.0)",
+            Self::Normal => "vec4f(in.normal, material.shininess)",
             Self::DiffuseTexel => "vec4f(diffuse_texel, 1.0)",
             Self::SpecularTexel => "vec4f(specular_texel, 1.0)",
             Self::Emission => "vec4f(emission, 1.0)",
@@ -148,12 +148,36 @@ fn map_kind(map: &Map) -> MapKind {
 }
 
 impl ShaderKey {
-    /// What `scene` (sanitized) needs, in `mode`. The general mode's key is the same for
-    /// every scene (one pipeline serves all); the overrides mode's key keeps the values its
+    /// What `scene` (sanitized) needs, in `mode`, for its first material (a draw of another
+    /// material takes [`Self::with_material`]). The general mode's key is the same for every
+    /// scene (one pipeline serves all); the overrides mode's key keeps the values its
     /// constants take.
     #[must_use]
     pub fn for_scene(scene: &Scene, mode: ShaderMode) -> Self {
-        let m = &scene.material;
+        let key = Self {
+            mode,
+            dir_light: scene.active_directional_light().is_some(),
+            point_lights: scene.active_point_lights().count().min(MAX_POINT_LIGHTS) as u32,
+            spot_lights: scene.active_spot_lights().count().min(MAX_SPOT_LIGHTS) as u32,
+            shading: scene.render.shading,
+            gate: scene.render.specular_gate,
+            debug_view: scene.render.debug_view,
+            ..Self::general()
+        };
+        match mode {
+            ShaderMode::Specialized => key.with_material(scene.material_of(0)),
+            ShaderMode::Overrides => key,
+            ShaderMode::General => Self::general(),
+        }
+    }
+
+    /// This key for drawing objects of `material`: a specialised shader samples exactly its
+    /// textures and reads its flat colours; the others bind every map whatever it is.
+    #[must_use]
+    pub fn with_material(self, m: &Material) -> Self {
+        if self.mode != ShaderMode::Specialized {
+            return self;
+        }
         let emission = if m.emission_map.is_black() {
             EmissionKind::None
         } else if m.emission_map.is_texture() {
@@ -161,29 +185,11 @@ impl ShaderKey {
         } else {
             EmissionKind::Flat
         };
-        let key = Self {
-            mode,
-            dir_light: scene.active_directional_light().is_some(),
-            point_lights: scene.active_point_lights().count().min(MAX_POINT_LIGHTS) as u32,
-            spot_lights: scene.active_spot_lights().count().min(MAX_SPOT_LIGHTS) as u32,
+        Self {
             diffuse: map_kind(&m.diffuse_map),
             specular: map_kind(&m.specular_map),
             emission,
-            shading: scene.render.shading,
-            gate: scene.render.specular_gate,
-            debug_view: scene.render.debug_view,
-            probe: Probe::Color,
-            lod_bias: false,
-        };
-        match mode {
-            ShaderMode::Specialized => key,
-            ShaderMode::Overrides => Self {
-                diffuse: MapKind::Texture,
-                specular: MapKind::Texture,
-                emission: EmissionKind::Texture,
-                ..key
-            },
-            ShaderMode::General => Self::general(),
+            ..self
         }
     }
 

@@ -11,7 +11,7 @@ use glam::{DMat3, DMat4, DVec3};
 
 use super::compose::{ShaderKey, debug_view_index};
 use crate::lights::{self, Lights};
-use crate::scene::{LIGHT_CUBE_SCALE, Map, Scene, ShadingModel, SpecularGate};
+use crate::scene::{LIGHT_CUBE_SCALE, Map, Material, Scene, ShadingModel, SpecularGate};
 
 fn v4(v: DVec3, w: f32) -> [f32; 4] {
     [v.x as f32, v.y as f32, v.z as f32, w]
@@ -23,14 +23,26 @@ fn v4(v: DVec3, w: f32) -> [f32; 4] {
 pub struct Globals {
     /// Projection × camera rotation: eye-relative positions to clip space.
     pub clip_from_rel: [[f32; 4]; 4],
-    /// The Phong exponent.
-    pub shininess: f32,
     /// The debug view's index (general shader).
     pub debug_view: u32,
-    /// `FLAG_*` bits (general shader).
+    /// [`flags::BLINN`] and [`flags::GATED`] (general shader).
     pub flags: u32,
     /// Added to the maps' level of detail (0; −log2(n) in an n×n refinement frame).
     pub lod_bias: f32,
+    /// Padding to the struct's 16-byte size.
+    pub unused: u32,
+}
+
+/// `Material` in `shaders/lighting.wgsl`: one material's block (group 1, binding 4).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct MaterialBlock {
+    /// The Phong exponent.
+    pub shininess: f32,
+    /// The map bits of [`flags`] (general shader).
+    pub flags: u32,
+    /// Padding to the next vec4.
+    pub unused: [u32; 2],
     /// Diffuse colour where the map is flat.
     pub diffuse_flat: [f32; 4],
     /// Specular colour where the map is flat.
@@ -39,7 +51,8 @@ pub struct Globals {
     pub emission_flat: [f32; 4],
 }
 
-/// Bits of [`Globals::flags`]; keep in sync with `FLAG_*` in `shaders/lighting.wgsl`.
+/// Bits of [`Globals::flags`] (the model) and [`MaterialBlock::flags`] (the maps); keep in
+/// sync with `FLAG_*` in `shaders/lighting.wgsl`.
 pub mod flags {
     /// Blinn-Phong instead of Phong.
     pub const BLINN: u32 = 1;
@@ -208,7 +221,6 @@ fn flat(map: &Map) -> [f32; 4] {
 /// The globals of a sanitized scene.
 #[must_use]
 pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
-    let m = &scene.material;
     let mut f = 0;
     if scene.render.shading == ShadingModel::BlinnPhong {
         f |= flags::BLINN;
@@ -216,6 +228,19 @@ pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
     if scene.render.specular_gate == SpecularGate::FacingLight {
         f |= flags::GATED;
     }
+    Globals {
+        clip_from_rel,
+        debug_view: debug_view_index(scene.render.debug_view),
+        flags: f,
+        lod_bias: 0.0,
+        unused: 0,
+    }
+}
+
+/// The block of one material of a sanitized scene.
+#[must_use]
+pub fn material_block(m: &Material) -> MaterialBlock {
+    let mut f = 0;
     if !m.diffuse_map.is_texture() {
         f |= flags::DIFFUSE_FLAT;
     }
@@ -227,12 +252,10 @@ pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
     } else if !m.emission_map.is_black() {
         f |= flags::EMISSION_FLAT;
     }
-    Globals {
-        clip_from_rel,
-        shininess: crate::lights::specular_params(scene).shininess as f32,
-        debug_view: debug_view_index(scene.render.debug_view),
+    MaterialBlock {
+        shininess: m.shininess,
         flags: f,
-        lod_bias: 0.0,
+        unused: [0; 2],
         diffuse_flat: flat(&m.diffuse_map),
         specular_flat: flat(&m.specular_map),
         emission_flat: flat(&m.emission_map),
@@ -415,7 +438,8 @@ mod tests {
 
     #[test]
     fn sizes_match_the_wgsl_layout() {
-        assert_eq!(size_of::<Globals>(), 128);
+        assert_eq!(size_of::<Globals>(), 80);
+        assert_eq!(size_of::<MaterialBlock>(), 64);
         assert_eq!(size_of::<DirLight>(), 64);
         assert_eq!(size_of::<PointLight>(), 80);
         assert_eq!(size_of::<SpotLight>(), 112);

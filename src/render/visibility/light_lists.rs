@@ -30,15 +30,18 @@ pub struct LightList {
     pub spots: Vec<u32>,
 }
 
-/// One draw: a run of object instances of one mesh that share their sidedness and their
-/// lights, so one specialised shader with exactly those lights (constant counts, constant
-/// indices: the loops lavapipe runs fastest) draws them all.
+/// One draw: a run of object instances of one mesh and one material that share their
+/// sidedness and their lights, so one specialised shader with exactly those lights (constant
+/// counts, constant indices: the loops lavapipe runs fastest) and that material's maps draws
+/// them all.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct DrawGroup {
     /// Drawn with both faces (see `draw_order`).
     pub two_sided: bool,
     /// The mesh its instances are drawn with.
     pub mesh: MeshKind,
+    /// Their material: an index into the scene's materials.
+    pub material: usize,
     /// Its lights.
     pub lights: LightList,
     /// Its first instance.
@@ -57,21 +60,23 @@ pub struct Grouped {
     pub groups: Vec<DrawGroup>,
 }
 
-/// Groups `order`'s objects of `scene` by sidedness, mesh and light list (`lists`, one per
-/// entry of `order.objects`).
+/// Groups `order`'s objects of `scene` by sidedness, mesh, material (`materials`, one per
+/// object of the scene) and light list (`lists`, one per entry of `order.objects`).
 #[must_use]
 pub fn group(
     scene: &Scene,
     order: &crate::render::visibility::draw_order::DrawOrder,
+    materials: &[usize],
     lists: &[LightList],
 ) -> Grouped {
-    type Key<'a> = (bool, MeshKind, &'a LightList);
+    type Key<'a> = (bool, MeshKind, usize, &'a LightList);
     let mut index: std::collections::HashMap<Key<'_>, usize> = std::collections::HashMap::new();
     let mut members: Vec<(Key<'_>, Vec<usize>)> = Vec::new();
     for (k, (&object, list)) in order.objects.iter().zip(lists).enumerate() {
         let key = (
             k < order.two_sided,
             scene.objects[object].shape.mesh(),
+            materials.get(object).copied().unwrap_or(0),
             list,
         );
         let g = *index.entry(key).or_insert_with(|| {
@@ -81,10 +86,11 @@ pub fn group(
         members[g].1.push(object);
     }
     let mut out = Grouped::default();
-    for ((two_sided, mesh, list), objects) in members {
+    for ((two_sided, mesh, material, list), objects) in members {
         out.groups.push(DrawGroup {
             two_sided,
             mesh,
+            material,
             lights: list.clone(),
             first: out.objects.len() as u32,
             count: objects.len() as u32,
@@ -132,7 +138,8 @@ fn outside_cone(c: DVec3, r: f64, apex: DVec3, axis: DVec3, cos_outer: f64) -> b
     across * cos - along * sin > r * (1.0 + F32_SLACK) + v.length() * F32_SLACK
 }
 
-/// The light lists of a sanitized scene's containers in draw `order`. Per container, the
+/// The light lists of a sanitized scene's containers in draw `order`, each object's maps'
+/// brightest texels `texels[materials[object]]`. Per container, the
 /// lights are left out faintest first while the sum of what the left-out ones can give there
 /// stays within `threshold` (in the shading's units): so the culled frame differs from the
 /// unculled one by at most that much anywhere, however many faint lights add up. A spotlight
@@ -143,24 +150,40 @@ pub fn light_lists(
     scene: &Scene,
     lights: &Lights,
     order: &[usize],
-    texels: MaxTexels,
+    (materials, texels): (&[usize], &[MaxTexels]),
     threshold: f64,
 ) -> Vec<LightList> {
-    let point_brightest: Vec<f64> = lights
-        .points
+    let white = [MaxTexels {
+        diffuse: 1.0,
+        specular: 1.0,
+    }];
+    let texels = if texels.is_empty() {
+        &white[..]
+    } else {
+        texels
+    };
+    // Per material, each light's largest contribution before F_att.
+    let point_brightest: Vec<Vec<f64>> = texels
         .iter()
-        .map(|l| brightest(l.ambient, l.diffuse, l.specular, texels))
+        .map(|&t| {
+            let b = |l: &crate::lights::PointLight| brightest(l.ambient, l.diffuse, l.specular, t);
+            lights.points.iter().map(b).collect()
+        })
         .collect();
-    let spot_brightest: Vec<f64> = lights
-        .spots
+    let spot_brightest: Vec<Vec<f64>> = texels
         .iter()
-        .map(|l| brightest(l.ambient, l.diffuse, l.specular, texels))
+        .map(|&t| {
+            let b = |l: &crate::lights::SpotLight| brightest(l.ambient, l.diffuse, l.specular, t);
+            lights.spots.iter().map(b).collect()
+        })
         .collect();
     let mut out = Vec::with_capacity(order.len());
     // (bound, is a spot, index) of the lights that reach the container at all.
     let mut candidates: Vec<(f64, bool, u32)> = Vec::new();
     for &i in order {
         let o = &scene.objects[i];
+        let m = materials.get(i).copied().unwrap_or(0).min(texels.len() - 1);
+        let (point_brightest, spot_brightest) = (&point_brightest[m], &spot_brightest[m]);
         let centre = DVec3::from(o.position.map(f64::from));
         let radius = 0.5 * DVec3::from(o.scale.map(f64::from)).length();
         let near = |p: DVec3| ((p - centre).length() - radius).max(0.0) * (1.0 - F32_SLACK);
@@ -206,6 +229,8 @@ mod tests {
         diffuse: 1.0,
         specular: 1.0,
     };
+    /// Every object of the first material, whose maps are white at most.
+    const ONE: (&[usize], &[MaxTexels]) = (&[], &[WHITE]);
 
     #[test]
     fn the_classic_scene_keeps_every_point_light_and_cones_the_flashlight() {
@@ -216,7 +241,7 @@ mod tests {
         });
         let lights = Lights::prepare(&s);
         let order: Vec<usize> = (0..s.objects.len()).collect();
-        let lists = light_lists(&s, &lights, &order, WHITE, 0.5 / 255.0);
+        let lists = light_lists(&s, &lights, &order, ONE, 0.5 / 255.0);
         for (i, l) in lists.iter().enumerate() {
             assert_eq!(
                 l.points,
@@ -234,10 +259,50 @@ mod tests {
             objects: order,
             two_sided: 0,
         };
-        let grouped = group(&s, &order, &lists);
+        let grouped = group(&s, &order, &[], &lists);
         assert_eq!(grouped.groups.len(), 2);
         assert_eq!(grouped.groups[0].count, 7);
         assert_eq!(grouped.objects[7..], [2, 6, 7, 10]);
+    }
+
+    #[test]
+    fn each_object_is_culled_by_its_own_materials_brightest_texels_and_drawn_with_it() {
+        let mut s = Scene::classic();
+        s.spot_lights.clear();
+        s.directional_light = None;
+        s.objects.truncate(2);
+        s.objects[1].material = "dark".into();
+        let lights = Lights::prepare(&s);
+        let dim = MaxTexels {
+            diffuse: 1.0e-4,
+            specular: 0.0,
+        };
+        let materials = [0, 1];
+        let lists = light_lists(
+            &s,
+            &lights,
+            &[0, 1],
+            (&materials, &[WHITE, dim]),
+            0.5 / 255.0,
+        );
+        assert_eq!(
+            lists[0].points.len(),
+            4,
+            "a bright material keeps its lights"
+        );
+        assert!(
+            lists[1].points.is_empty(),
+            "no light shows on a near-black one"
+        );
+        // The same lights, two materials: two draws, each of one material.
+        let same = vec![lists[0].clone(); 2];
+        let order = crate::render::visibility::draw_order::DrawOrder {
+            objects: vec![0, 1],
+            two_sided: 0,
+        };
+        let grouped = group(&s, &order, &materials, &same);
+        let drawn: Vec<usize> = grouped.groups.iter().map(|g| g.material).collect();
+        assert_eq!(drawn, [0, 1]);
     }
 
     #[test]
@@ -259,11 +324,11 @@ mod tests {
             p.attenuation = crate::scene::Attenuation::new(1.0, 0.7, 1.8); // Ogre range 7
         }
         let lights = Lights::prepare(&s);
-        let lists = light_lists(&s, &lights, &[0, 1], WHITE, 0.5 / 255.0);
+        let lists = light_lists(&s, &lights, &[0, 1], ONE, 0.5 / 255.0);
         assert_eq!(lists[0].points.len(), 4);
         assert!(lists[1].points.is_empty());
         // Culling off keeps them all.
-        let all = light_lists(&s, &lights, &[0, 1], WHITE, 0.0);
+        let all = light_lists(&s, &lights, &[0, 1], ONE, 0.0);
         assert_eq!(all[1].points.len(), 4);
     }
 
@@ -288,7 +353,7 @@ mod tests {
             WHITE,
         ) * f_att(1.0, 0.09, 0.032, 19.5);
         let threshold = 10.5 * one;
-        let lists = light_lists(&s, &lights, &[0], WHITE, threshold);
+        let lists = light_lists(&s, &lights, &[0], ONE, threshold);
         assert_eq!(
             lists[0].points.len(),
             90,

@@ -340,7 +340,10 @@ fn the_sliders_offer_the_ranges_validation_accepts() {
     assert_eq!(spot.inner_cutoff_deg, INNER_CUTOFF_DEG.ui.1);
     assert_eq!(spot.outer_cutoff_deg, OUTER_CUTOFF_DEG.ui.1);
     slide(&mut harness, "Shininess", 0.0);
-    assert_eq!(harness.state().scene().material.shininess, SHININESS.ui.0);
+    assert_eq!(
+        harness.state().scene().materials[0].shininess,
+        SHININESS.ui.0
+    );
     assert!(
         lightlab::scene::validate::validate(harness.state().scene()).is_empty(),
         "the ends of every slider are valid"
@@ -445,7 +448,7 @@ fn clear_means_no_map_for_every_map() {
         }
     }
     harness.run();
-    let m = &harness.state().scene().material;
+    let m = &harness.state().scene().materials[0];
     assert!(m.diffuse_map.is_black() && m.specular_map.is_black() && m.emission_map.is_black());
     // No colour rows for "no map", and Flat can give each a colour again.
     assert!(harness.query_by_label("Diffuse colour").is_none());

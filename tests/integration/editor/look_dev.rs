@@ -18,7 +18,7 @@ fn preset_with_texture(dir: &Path, rgb: [u8; 3]) -> (PathBuf, PathBuf) {
     let png = dir.join("diffuse.png");
     write_png(&png, rgb);
     let mut scene = preset::default_scene();
-    scene.material.diffuse_map = Map::File(PathBuf::from("diffuse.png"));
+    scene.materials[0].diffuse_map = Map::File(PathBuf::from("diffuse.png"));
     let path = dir.join("scene.ron");
     preset::save(&scene, &path).expect("save");
     (path, png)
@@ -210,7 +210,7 @@ fn a_half_written_preset_does_not_replace_the_scene_and_a_whole_one_does() {
     open(&mut harness, &path);
     let before = harness.state().scene().clone();
     let mut theirs = before.clone();
-    theirs.material.shininess = 64.0;
+    theirs.materials[0].shininess = 64.0;
     let text = preset::to_ron(&theirs);
     std::fs::write(&path, &text[..text.len() / 2]).expect("write half");
     harness.state_mut().apply(changed(&path, Kind::Preset));
@@ -224,7 +224,7 @@ fn a_half_written_preset_does_not_replace_the_scene_and_a_whole_one_does() {
     std::fs::write(&path, &text).expect("write whole");
     harness.state_mut().apply(changed(&path, Kind::Preset));
     harness.run();
-    assert_eq!(harness.state().scene().material.shininess, 64.0);
+    assert_eq!(harness.state().scene().materials[0].shininess, 64.0);
     assert!(!harness.state().is_dirty(), "the file is the saved state");
     assert!(
         harness
@@ -253,7 +253,7 @@ fn a_preset_changed_on_disk_with_unsaved_edits_asks_before_anything_changes() {
     let mine = harness.state().scene().clone();
     assert!(harness.state().is_dirty());
     let mut theirs = preset::default_scene();
-    theirs.material.shininess = 8.0;
+    theirs.materials[0].shininess = 8.0;
     preset::save(&theirs, &path).expect("save theirs");
     harness.state_mut().apply(changed(&path, Kind::Preset));
     harness.run();
@@ -264,7 +264,7 @@ fn a_preset_changed_on_disk_with_unsaved_edits_asks_before_anything_changes() {
     assert_eq!(harness.state().scene(), &mine);
     assert!(harness.query_by_label("Changed on disk").is_none());
     // Asked again on the next change; Compare shows the file as A beside the edits.
-    theirs.material.shininess = 9.0;
+    theirs.materials[0].shininess = 9.0;
     preset::save(&theirs, &path).expect("save theirs");
     harness.state_mut().apply(changed(&path, Kind::Preset));
     harness.run();
@@ -272,13 +272,13 @@ fn a_preset_changed_on_disk_with_unsaved_edits_asks_before_anything_changes() {
     harness.run();
     assert_eq!(harness.state().scene(), &mine);
     let a = harness.state().comparison().a.as_ref().expect("A");
-    assert_eq!(a.scene.material.shininess, 9.0);
+    assert_eq!(a.scene.materials[0].shininess, 9.0);
     // The same file again (a second event of that save) does not ask again.
     harness.state_mut().apply(changed(&path, Kind::Preset));
     harness.run();
     assert!(harness.query_by_label("Changed on disk").is_none());
     // Reload takes the next save; undo brings the edits back.
-    theirs.material.shininess = 10.0;
+    theirs.materials[0].shininess = 10.0;
     preset::save(&theirs, &path).expect("save theirs");
     harness.state_mut().apply(changed(&path, Kind::Preset));
     harness.run();
@@ -287,7 +287,7 @@ fn a_preset_changed_on_disk_with_unsaved_edits_asks_before_anything_changes() {
         .state_mut()
         .apply(Action::DiskChoice(DiskChoice::Reload));
     harness.run();
-    assert_eq!(harness.state().scene().material.shininess, 10.0);
+    assert_eq!(harness.state().scene().materials[0].shininess, 10.0);
     harness.state_mut().apply(Action::Undo);
     assert_eq!(harness.state().scene(), &mine);
 }
@@ -335,7 +335,7 @@ fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
     harness.get_by_label("Hold as A").click();
     harness.run();
     let mut edited = harness.state().scene().clone();
-    edited.material.shininess = 4.0;
+    edited.materials[0].shininess = 4.0;
     edited.background = [0.3, 0.1, 0.1];
     harness.state_mut().apply(Action::Edit(Box::new(edited)));
     harness.run();
@@ -392,7 +392,7 @@ fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
     );
     assert!(left > total / 3 && right > total / 3, "{left} {right}");
     // The parameter list names the edited fields.
-    harness.get_by_label_contains("Material · shininess 32 -> 4");
+    harness.get_by_label_contains("container · shininess 32 -> 4");
     harness.get_by_label_contains("Background (0.1, 0.1, 0.1) -> (0.3, 0.1, 0.1)");
 }
 
@@ -648,18 +648,18 @@ fn with_watching_off_a_save_changes_nothing_until_it_is_on_again() {
     let before = frame(&harness);
     write_png(&png, [40, 200, 200]);
     let mut theirs = harness.state().scene().clone();
-    theirs.material.shininess = 3.0;
+    theirs.materials[0].shininess = 3.0;
     preset::save(&theirs, &path).expect("save");
     for _ in 0..10 {
         std::thread::sleep(Duration::from_millis(40));
         harness.run();
     }
     assert_eq!(frame(&harness), before, "not watching");
-    assert_eq!(harness.state().scene().material.shininess, 32.0);
+    assert_eq!(harness.state().scene().materials[0].shininess, 32.0);
     harness.state_mut().apply(Action::WatchFiles(true));
     harness.run();
     assert_eq!(
-        harness.state().scene().material.shininess,
+        harness.state().scene().materials[0].shininess,
         3.0,
         "{}",
         latest(&harness)
@@ -794,7 +794,7 @@ fn a_preset_changed_on_disk_shown_as_a_can_be_taken_from_the_compare_window() {
     let mine = harness.state().scene().clone();
     harness.state_mut().apply(Action::SetSplit(0.95));
     let mut theirs = preset::default_scene();
-    theirs.material.shininess = 5.0;
+    theirs.materials[0].shininess = 5.0;
     preset::save(&theirs, &path).expect("save theirs");
     harness.state_mut().apply(changed(&path, Kind::Preset));
     harness.run();

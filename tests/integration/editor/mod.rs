@@ -12,6 +12,7 @@ mod edits;
 mod exposure;
 mod lights_in_view;
 mod look_dev;
+mod materials;
 mod new_user;
 mod objects;
 mod quit;
@@ -888,10 +889,10 @@ fn an_unreadable_image_keeps_the_old_map() {
     let dir = scratch("bad-image");
     let bad = dir.join("not-really.png");
     std::fs::write(&bad, b"\x89PNG but not at all").expect("write");
-    let before = harness.state().scene().material.clone();
+    let before = harness.state().scene().materials[0].clone();
     harness.state_mut().set_map_file(MapSlot::Diffuse, &bad);
     harness.run();
-    assert_eq!(harness.state().scene().material, before);
+    assert_eq!(harness.state().scene().materials[0], before);
     let message = latest(&harness);
     assert!(
         message.starts_with(&bad.display().to_string())
@@ -908,12 +909,12 @@ fn an_unreadable_image_keeps_the_old_map() {
     harness.state_mut().set_map_file(MapSlot::Diffuse, &good);
     harness.run();
     assert_eq!(
-        harness.state().scene().material.diffuse_map,
+        harness.state().scene().materials[0].diffuse_map,
         lightlab::scene::Map::File(good.clone())
     );
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
-    assert_eq!(harness.state().scene().material, before);
+    assert_eq!(harness.state().scene().materials[0], before);
 }
 
 #[test]

@@ -44,7 +44,7 @@ fn start_everything(harness: &mut Harness<'_, LightlabApp>, preset: &std::path::
     app.apply(Action::RunQualityReport);
     app.apply(Action::AddSpotLight);
     let mut scene = lightlab::scene::preset::default_scene();
-    scene.material.shininess = 10.0 + i as f32;
+    scene.materials[0].shininess = 10.0 + i as f32;
     lightlab::scene::preset::save(&scene, preset).expect("save");
 }
 

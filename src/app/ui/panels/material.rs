@@ -1,4 +1,6 @@
-//! The material panel: the diffuse, specular and emission maps, and shininess.
+//! The material panel: which material (the selected object's, or one picked from the
+//! scene's list), its name, its diffuse, specular and emission maps and shininess; new,
+//! copy, paste, remove, and a handle to drag it onto an object in the view.
 //!
 //! Each map shows a thumbnail (a fixed-size box, whatever the map is, so the panel never
 //! reflows) and where it comes from, and can be opened from a file, set to a built-in
@@ -10,10 +12,10 @@ use std::path::Path;
 
 use egui::{ComboBox, Ui};
 
-use crate::app::action::Action;
+use crate::app::action::{Action, MaterialAction, MaterialDrag};
 use crate::app::document::Document;
 use crate::app::ui::widgets::{color_row, grid, push_edit, row, slider, wide_slider};
-use crate::scene::{BuiltinTexture, FLAT_COLOR, Map, MapSlot, SHININESS};
+use crate::scene::{BuiltinTexture, FLAT_COLOR, Map, MapSlot, Material, SHININESS, Scene};
 
 /// The thumbnails' side, in points.
 const THUMB: f32 = 48.0;
@@ -121,15 +123,178 @@ fn thumbnail_ui(ui: &mut Ui, thumb: Option<&egui::TextureHandle>, map: &Map) {
     );
 }
 
+/// "3 objects" use it.
+fn users_text(n: usize) -> String {
+    match n {
+        0 => "no object".to_owned(),
+        1 => "1 object".to_owned(),
+        n => format!("{n} objects"),
+    }
+}
+
+/// Which material the panel edits (picking one gives it to the selected object, or shows
+/// it), how many objects use it, and the list's buttons.
+fn list_ui(
+    ui: &mut Ui,
+    doc: &Document,
+    m: usize,
+    clipboard: Option<&Material>,
+    actions: &mut Vec<Action>,
+) {
+    let scene = doc.scene();
+    let object = doc.selection().object();
+    let name = scene.materials.get(m).map_or("", |x| x.name.as_str());
+    let users = scene.material_users(m);
+    grid(ui, "material list", |ui| {
+        let label = object.map_or_else(|| "Edit".to_owned(), |i| format!("Object {}", i + 1));
+        row(ui, &label, |ui| {
+            ui.horizontal(|ui| {
+                let pick = ComboBox::from_id_salt("material pick")
+                    .selected_text(name)
+                    .show_ui(ui, |ui| {
+                        for (k, material) in scene.materials.iter().enumerate() {
+                            let text = format!("{} ({})", material.name, scene.material_users(k));
+                            if ui.selectable_label(k == m, text).clicked() && k != m {
+                                actions.push(Action::Material(match object {
+                                    Some(object) => MaterialAction::Assign {
+                                        object,
+                                        material: k,
+                                    },
+                                    None => MaterialAction::Show(k),
+                                }));
+                            }
+                        }
+                    })
+                    .response
+                    .on_hover_text(if object.is_some() {
+                        "The selected object's material: pick another to give it that one"
+                    } else {
+                        "The material to edit (select an object to edit its own)"
+                    });
+                ui.label(users_text(users));
+                pick
+            })
+            .inner
+        });
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .button("New")
+            .accessible_name("New material")
+            .on_hover_text(
+                "A copy of this material under a new name (the selected object takes it)",
+            )
+            .clicked()
+        {
+            actions.push(Action::Material(MaterialAction::New));
+        }
+        if ui
+            .button("Copy")
+            .accessible_name("Copy material")
+            .on_hover_text("Remember this material's maps and shininess")
+            .clicked()
+        {
+            actions.push(Action::Material(MaterialAction::Copy(m)));
+        }
+        let paste = clipboard.map_or_else(
+            || "Copy a material first".to_owned(),
+            |c| {
+                format!(
+                    "Give this material the maps and shininess of \"{}\"",
+                    c.name
+                )
+            },
+        );
+        if ui
+            .add_enabled(clipboard.is_some(), egui::Button::new("Paste"))
+            .accessible_name("Paste material")
+            .on_hover_text(paste)
+            .on_disabled_hover_text("Copy a material first")
+            .clicked()
+        {
+            actions.push(Action::Material(MaterialAction::Paste(m)));
+        }
+        let removable = users == 0 && scene.materials.len() > 1;
+        if ui
+            .add_enabled(removable, egui::Button::new("Remove"))
+            .accessible_name("Remove material")
+            .on_hover_text("Remove this material from the scene")
+            .on_disabled_hover_text("Only a material no object uses can go (and one must stay)")
+            .clicked()
+        {
+            actions.push(Action::Material(MaterialAction::Remove(m)));
+        }
+        ui.dnd_drag_source(egui::Id::unique("material drag"), MaterialDrag(m), |ui| {
+            egui::Frame::group(ui.style())
+                .inner_margin(egui::Margin::symmetric(4, 1))
+                .show(ui, |ui| ui.label("Drag"));
+        })
+        .response
+        .on_hover_text("Drag onto an object in the view to give it this material");
+    });
+}
+
+/// The material's name: typed in place, taken when it is not empty and no other material
+/// has it; the objects that name it follow.
+fn name_ui(ui: &mut Ui, scene: &mut Scene, m: usize) {
+    let id = ui.make_persistent_id(("material name", m));
+    let current = scene.materials[m].name.clone();
+    let mut text: String = ui
+        .data_mut(|d| d.get_temp(id))
+        .unwrap_or_else(|| current.clone());
+    grid(ui, "material name", |ui| {
+        row(ui, "Name", |ui| ui.text_edit_singleline(&mut text));
+    });
+    let trimmed = text.trim();
+    let clash = scene
+        .materials
+        .iter()
+        .enumerate()
+        .any(|(k, x)| k != m && x.name == trimmed);
+    if trimmed.is_empty() || clash {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            if clash {
+                "Another material has this name"
+            } else {
+                "A material needs a name"
+            },
+        );
+        ui.data_mut(|d| d.insert_temp(id, text));
+        return;
+    }
+    ui.data_mut(|d| d.remove::<String>(id));
+    if trimmed != current {
+        for o in &mut scene.objects {
+            if o.material == current {
+                trimmed.clone_into(&mut o.material);
+            }
+        }
+        trimmed.clone_into(&mut scene.materials[m].name);
+    }
+}
+
 /// The panel.
-pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Vec<Action>) {
+pub fn ui(
+    ui: &mut Ui,
+    doc: &Document,
+    clipboard: Option<&Material>,
+    thumbs: &mut Thumbnails,
+    actions: &mut Vec<Action>,
+) {
     let original = doc.scene();
     let mut scene = original.clone();
     let dir = doc.asset_dir();
     ui.heading("Material");
+    let m = doc.edited_material();
+    if m >= scene.materials.len() {
+        return;
+    }
+    list_ui(ui, doc, m, clipboard, actions);
+    name_ui(ui, &mut scene, m);
     let encoding = scene.render.output.encoding;
     for slot in MapSlot::ALL {
-        let map = slot.get_mut(&mut scene.material);
+        let map = slot.get_mut(&mut scene.materials[m]);
         ui.push_id(slot.label(), |ui| {
             ui.horizontal(|ui| {
                 let thumb = thumbs.get(ui.ctx(), map, dir.as_deref());
@@ -148,7 +313,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Ve
                     .on_hover_text("Pick an image file (or drop one on the window)")
                     .clicked()
                 {
-                    actions.push(Action::PickMap(slot));
+                    actions.push(Action::PickMap(m, slot));
                 }
                 // The line above names the map; the picker's own text stays short, so the row
                 // keeps its width whatever is picked.
@@ -200,7 +365,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, thumbs: &mut Thumbnails, actions: &mut Ve
         row(ui, "Shininess", |ui| {
             wide_slider(
                 ui,
-                slider(&mut scene.material.shininess, SHININESS.ui_range()).logarithmic(true),
+                slider(&mut scene.materials[m].shininess, SHININESS.ui_range()).logarithmic(true),
             )
             .on_hover_text("The Phong exponent: higher is a smaller, sharper highlight")
         });

@@ -136,6 +136,7 @@ fn new_object(shape: Shape, scene: &Scene, view: &Camera) -> Object {
         rotation_axis: axis.as_vec3().to_array(),
         rotation_deg: angle as f32,
         scale,
+        material: String::new(),
     }
 }
 

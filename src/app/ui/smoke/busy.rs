@@ -55,7 +55,7 @@ impl BusyQuit {
             // A save in another editor: the watcher's event is in flight at the close.
             self.touched = true;
             let mut scene = crate::scene::preset::default_scene();
-            scene.material.shininess = 64.0;
+            scene.materials[0].shininess = 64.0;
             if let Err(e) = crate::scene::preset::save(&scene, &self.scratch) {
                 eprintln!("smoke: {}: {e}", self.scratch.display());
             }
