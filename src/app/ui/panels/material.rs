@@ -234,24 +234,31 @@ fn list_ui(
     });
 }
 
-/// The material's name: typed in place, taken when it is not empty and no other material
-/// has it; the objects that name it follow.
+/// The material's name: typed in place (the text stays as typed while the field has the
+/// focus), taken without its outer spaces when it is not empty and no other material has
+/// it; the objects that name it follow.
 fn name_ui(ui: &mut Ui, scene: &mut Scene, m: usize) {
     let id = ui.make_persistent_id(("material name", m));
     let current = scene.materials[m].name.clone();
     let mut text: String = ui
         .data_mut(|d| d.get_temp(id))
         .unwrap_or_else(|| current.clone());
+    let mut focused = false;
     grid(ui, "material name", |ui| {
-        row(ui, "Name", |ui| ui.text_edit_singleline(&mut text));
+        row(ui, "Name", |ui| {
+            let r = ui.text_edit_singleline(&mut text);
+            focused = r.has_focus();
+            r
+        });
     });
-    let trimmed = text.trim();
+    let trimmed = text.trim().to_owned();
     let clash = scene
         .materials
         .iter()
         .enumerate()
         .any(|(k, x)| k != m && x.name == trimmed);
-    if trimmed.is_empty() || clash {
+    let refused = trimmed.is_empty() || clash;
+    if refused {
         ui.colored_label(
             ui.visuals().warn_fg_color,
             if clash {
@@ -260,17 +267,19 @@ fn name_ui(ui: &mut Ui, scene: &mut Scene, m: usize) {
                 "A material needs a name"
             },
         );
-        ui.data_mut(|d| d.insert_temp(id, text));
-        return;
     }
-    ui.data_mut(|d| d.remove::<String>(id));
-    if trimmed != current {
+    if focused || refused {
+        ui.data_mut(|d| d.insert_temp(id, text));
+    } else {
+        ui.data_mut(|d| d.remove::<String>(id));
+    }
+    if !refused && trimmed != current {
         for o in &mut scene.objects {
             if o.material == current {
-                trimmed.clone_into(&mut o.material);
+                o.material.clone_from(&trimmed);
             }
         }
-        trimmed.clone_into(&mut scene.materials[m].name);
+        scene.materials[m].name = trimmed;
     }
 }
 
