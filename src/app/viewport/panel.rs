@@ -361,9 +361,14 @@ fn drop_material(
             crate::app::action::MaterialAction::Assign { object, material },
         )),
         (Some(object), false) => {
-            response
-                .clone()
-                .on_hover_text_at_pointer(format!("Give object {} \"{name}\"", object + 1));
+            // A tooltip of its own: the view is not "hovered" while another widget drags.
+            egui::Tooltip::always_open(
+                response.ctx.clone(),
+                response.layer_id,
+                response.id,
+                egui::PopupAnchor::Pointer,
+            )
+            .show(|ui| ui.label(format!("Object {} takes \"{name}\"", object + 1)));
         }
         (None, _) => {}
     }
