@@ -288,6 +288,22 @@ fn each_action(scene: &Scene, back: &dyn Fn() -> Task) -> Vec<Task> {
         ));
     }
     tasks.push(back());
+    // A first object of another material, whose flat maps need a shader of their own.
+    if !scene.objects.is_empty() {
+        tasks.push(act(
+            "material of its own",
+            vec![with(&|s| {
+                s.materials.push(crate::scene::Material {
+                    name: "smoke flat".into(),
+                    diffuse_map: crate::scene::Map::Flat([0.6, 0.3, 0.2]),
+                    specular_map: crate::scene::Map::Flat([0.5; 3]),
+                    ..crate::scene::Material::default()
+                });
+                s.objects[0].material = "smoke flat".into();
+            })],
+        ));
+        tasks.push(back());
+    }
     tasks.extend(light_range_actions());
     // From the preset's count (4 by default) to 1 and back.
     for (name, samples) in [("msaa 1", 1), ("msaa 4", 4)] {
@@ -372,6 +388,8 @@ fn preset_task_name(name: &str) -> &'static str {
         "horror" => "preset horror",
         "biochemical_lab" => "preset biochemical lab",
         "many_lights" => "preset many lights",
+        "floor" => "preset floor",
+        "material_ball" => "preset material ball",
         _ => "preset load",
     }
 }
@@ -404,5 +422,20 @@ mod tests {
         }
         assert!(undone, "the last action is undone");
         assert_eq!(acts, ONE_OF_EACH_KIND);
+    }
+
+    /// Each built-in preset's load is a figure of its own in the window's table.
+    #[test]
+    fn every_preset_load_has_its_own_name() {
+        let names: Vec<&str> = crate::scene::preset::BUILTIN_PRESETS
+            .iter()
+            .skip(1)
+            .map(|p| preset_task_name(p.name))
+            .collect();
+        let mut unique = names.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len(), "{names:?}");
+        assert!(!names.contains(&"preset load"), "{names:?}");
     }
 }
