@@ -245,6 +245,27 @@ fn key_scenes() -> Vec<(String, Scene)> {
             turn += 1;
         }
     }
+    // Three materials in one frame, each a kind of its own (textured; a flat diffuse over a
+    // textured specular, sharper; all flat with emission, duller): each draw's block and maps
+    // are its material's, in every mode.
+    let mut three = base.clone();
+    three.materials.push(lightlab::scene::Material {
+        name: "flat diffuse".into(),
+        diffuse_map: Map::Flat([0.2, 0.5, 0.7]),
+        shininess: 128.0,
+        ..lightlab::scene::Material::default()
+    });
+    three.materials.push(lightlab::scene::Material {
+        name: "all flat".into(),
+        diffuse_map: Map::Flat([0.7, 0.6, 0.2]),
+        specular_map: Map::Flat([0.3; 3]),
+        emission_map: Map::Flat([0.05, 0.0, 0.1]),
+        shininess: 4.0,
+    });
+    for (i, o) in three.objects.iter_mut().enumerate() {
+        o.material = ["", "flat diffuse", "all flat"][i % 3].into();
+    }
+    out.push(("three-materials".to_owned(), three));
     let pairs = [ShadingModel::Phong, ShadingModel::BlinnPhong]
         .into_iter()
         .flat_map(|m| [SpecularGate::Classic, SpecularGate::FacingLight].map(|g| (m, g)))
