@@ -31,11 +31,18 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
     let picked = doc.selection().object().filter(|&i| i < count);
     ui.heading(format!("Objects ({count})"));
     let mut pick = picked;
+    let materials = scene.object_materials();
     for (i, o) in scene.objects.iter().enumerate() {
         let label = format!("Object {}: {}", i + 1, o.shape.label());
-        if ui.selectable_label(picked == Some(i), label).clicked() {
-            pick = Some(i);
-        }
+        ui.horizontal(|ui| {
+            if ui.selectable_label(picked == Some(i), label).clicked() {
+                pick = Some(i);
+            }
+            // Its material, beside it (the Material panel edits the picked one's).
+            if let Some(m) = materials.get(i).and_then(|&m| scene.materials.get(m)) {
+                ui.weak(&m.name);
+            }
+        });
     }
     let full = count >= MAX_OBJECTS;
     ui.horizontal_wrapped(|ui| {
