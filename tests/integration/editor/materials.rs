@@ -1,7 +1,7 @@
 //! Materials from a user's steps, on the floor scene (ten containers sharing one material, a
 //! floor with its own): click a container, change its diffuse map and see every container
 //! change and the floor stay; give the floor a new material, drag it onto one container and
-//! see only that one change; undo each step.
+//! see only that one change, and onto another's row in the Objects list; undo each step.
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -155,11 +155,10 @@ fn a_map_changes_every_object_of_its_material_and_a_dragged_material_only_its_ta
     assert_eq!(on_floor, 0, "of {floor_px} floor pixels");
 
     // The floor, clicked, gets a new material of its own (a copy: it looks the same).
-    let floor_object = scene
-        .objects
+    let floor_object = material_of
         .iter()
-        .position(|o| o.material == "floor")
-        .expect("floor");
+        .position(|&m| m == floor)
+        .expect("a floor");
     let (w, h) = (before.width(), before.height());
     let floor_at = (0..objects.len())
         .find(|&i| objects[i] == Some(floor_object) && i % w as usize > 10)
@@ -181,14 +180,8 @@ fn a_map_changes_every_object_of_its_material_and_a_dragged_material_only_its_ta
     let handle = harness.get_by_label("Drag").rect().center();
     drag(&mut harness, handle, at);
     let dropped = harness.state().scene().clone();
+    assert_eq!(only_changed(&with_new, &dropped), [first]);
     assert_eq!(dropped.objects[first].material, "floor 2");
-    let others_same = dropped
-        .objects
-        .iter()
-        .zip(&with_new.objects)
-        .enumerate()
-        .all(|(i, (a, b))| i == first || a == b);
-    assert!(others_same, "only the dropped-on container changed");
     let on_one = frame(&harness);
     let (first_changed, first_px) = changed_inside(&after, &on_one, &objects, |o| o == first);
     let (others, others_px) = changed_inside(&after, &on_one, &objects, |o| {
@@ -200,11 +193,34 @@ fn a_map_changes_every_object_of_its_material_and_a_dragged_material_only_its_ta
     );
     assert_eq!(others, 0, "of {others_px} other container pixels");
 
-    // Each step undoes: the drop, the new material, the map.
-    for want in [&with_new, &edited, &scene] {
+    // Or onto an object's row in the Objects list.
+    let last = scene.objects.len() - 1;
+    drag_onto_row(&mut harness, handle, &format!("Object {}: Box", last + 1));
+    let listed = harness.state().scene().clone();
+    assert_eq!(only_changed(&dropped, &listed), [last]);
+    assert_eq!(listed.objects[last].material, "floor 2");
+
+    // Each step undoes: the two drops, the new material, the map.
+    for want in [&dropped, &with_new, &edited, &scene] {
         harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
         harness.run();
         assert_eq!(harness.state().scene(), want);
     }
     assert_eq!(frame(&harness), before);
+}
+
+/// A drag from `handle` onto the Objects list's row labelled `row` (scrolled to first).
+fn drag_onto_row(harness: &mut Harness<'_, LightlabApp>, handle: egui::Pos2, row: &str) {
+    harness.get_by_label(row).scroll_to_me();
+    harness.run();
+    let at = harness.get_by_label(row).rect().center();
+    drag(harness, handle, at);
+}
+
+/// The objects of `b` that differ from those of `a` (both of one length).
+fn only_changed(a: &lightlab::scene::Scene, b: &lightlab::scene::Scene) -> Vec<usize> {
+    assert_eq!(a.materials, b.materials, "the materials stay");
+    (0..a.objects.len())
+        .filter(|&i| a.objects[i] != b.objects[i])
+        .collect()
 }

@@ -1,11 +1,12 @@
-//! The objects panel: the scene's objects listed, one picked for the editor below (a row of
-//! the list), each added, duplicated, framed or removed by a button, and the picked one's shape
+//! The objects panel: the scene's objects listed with their materials (a material dragged
+//! from the Material panel onto a row goes to that object), one picked for the editor below
+//! (a row of the list), each added, duplicated, framed or removed by a button, and the picked one's shape
 //! (box, plane with its tiling, sphere with its segments), position, rotation and scale.
 //! Every change is one edit of the scene (one undo step).
 
 use egui::Ui;
 
-use crate::app::action::Action;
+use crate::app::action::{Action, MaterialAction, MaterialDrag};
 use crate::app::document::Document;
 use crate::app::ui::widgets::{drag_row, grid, note, push_edit, row, vec3_row};
 use crate::scene::{
@@ -35,8 +36,24 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
     for (i, o) in scene.objects.iter().enumerate() {
         let label = format!("Object {}: {}", i + 1, o.shape.label());
         ui.horizontal(|ui| {
-            if ui.selectable_label(picked == Some(i), label).clicked() {
+            let r = ui.selectable_label(picked == Some(i), label);
+            if r.clicked() {
                 pick = Some(i);
+            }
+            // A material dragged from the Material panel and let go on the row: it takes it.
+            if r.dnd_hover_payload::<MaterialDrag>().is_some() {
+                ui.painter().rect_stroke(
+                    r.rect,
+                    2.0,
+                    ui.visuals().selection.stroke,
+                    egui::StrokeKind::Outside,
+                );
+            }
+            if let Some(drag) = r.dnd_release_payload::<MaterialDrag>() {
+                actions.push(Action::Material(MaterialAction::Assign {
+                    object: i,
+                    material: drag.0,
+                }));
             }
             // Its material, beside it (the Material panel edits the picked one's).
             if let Some(m) = materials.get(i).and_then(|&m| scene.materials.get(m)) {
