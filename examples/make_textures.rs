@@ -4,7 +4,10 @@
 //!   bolts;
 //! - `container_specular.png` (500×500, the same layout): black wood, grey-to-white steel with
 //!   scratches and darker worn patches, bright bolt heads;
-//! - `container_emission.png` (512×512): green circuit traces over the wood, black elsewhere.
+//! - `container_emission.png` (512×512): green circuit traces over the wood, black elsewhere;
+//! - `brick_color.png` and `brick_normal.png` (512×512, tiling): red bricks in running bond
+//!   with grey mortar, and their tangent-space normal map (OpenGL convention: green points up
+//!   the image) from one height field, so relief and colour line up.
 //!
 //! Everything is procedural (hashed value noise), so the images are reproducible:
 //! `cargo run --features tools --example make_textures`. The layout is described in normalised coordinates
@@ -178,6 +181,103 @@ fn emission(u: f64, v: f64) -> [f64; 3] {
     }
 }
 
+/// Rows of bricks, and bricks per row, in the tiling image.
+const BRICK_ROWS: f64 = 8.0;
+const BRICKS_PER_ROW: f64 = 3.0;
+/// Half the mortar joint, and the width of a brick's rounded edge, in uv.
+const MORTAR: f64 = 0.006;
+const BEVEL: f64 = 0.014;
+/// How far a brick's face stands out of the mortar, in uv.
+const RELIEF: f64 = 0.009;
+
+/// Value noise that repeats every `period` lattice cells (the bricks' images tile).
+fn tiling_noise(x: f64, y: f64, period: i64, seed: u64) -> f64 {
+    let (x0, y0) = (x.floor(), y.floor());
+    let (tx, ty) = (smooth(x - x0), smooth(y - y0));
+    let wrap = |i: f64| (i as i64).rem_euclid(period);
+    let (ix, iy, jx, jy) = (wrap(x0), wrap(y0), wrap(x0 + 1.0), wrap(y0 + 1.0));
+    let a = hash(ix, iy, seed);
+    let b = hash(jx, iy, seed);
+    let c = hash(ix, jy, seed);
+    let d = hash(jx, jy, seed);
+    let top = a + (b - a) * tx;
+    top + (c + (d - c) * tx - top) * ty
+}
+
+/// Four octaves of tiling noise over the unit square, `cells` cells at the first, in 0..1.
+fn tiling_fbm(u: f64, v: f64, cells: i64, seed: u64) -> f64 {
+    let mut sum = 0.0;
+    let mut amp = 0.5;
+    let mut period = cells;
+    for octave in 0..4 {
+        let f = period as f64;
+        sum += amp * tiling_noise(u * f, v * f, period, seed + octave);
+        amp *= 0.5;
+        period *= 2;
+    }
+    sum / 0.9375
+}
+
+/// Which brick a point of the wall is on, and how far (in uv) it is from that brick's edge
+/// (negative in the mortar).
+fn brick_at(u: f64, v: f64) -> ((i64, i64), f64) {
+    let row_f = v.rem_euclid(1.0) * BRICK_ROWS;
+    let row = row_f.floor();
+    let shift = if row as i64 % 2 == 1 { 0.5 } else { 0.0 };
+    let col_f = (u.rem_euclid(1.0) * BRICKS_PER_ROW + shift).rem_euclid(BRICKS_PER_ROW);
+    let col = col_f.floor();
+    let (x, y) = (col_f - col, row_f - row);
+    let dx = x.min(1.0 - x) / BRICKS_PER_ROW;
+    let dy = y.min(1.0 - y) / BRICK_ROWS;
+    ((col as i64, row as i64), dx.min(dy) - MORTAR)
+}
+
+/// The wall's height in uv units: mortar at 0, each brick's face at about [`RELIEF`], with
+/// rounded edges, a pitted face and a grainy joint.
+fn brick_height(u: f64, v: f64) -> f64 {
+    let ((col, row), d) = brick_at(u, v);
+    let grain = tiling_fbm(u, v, 64, 31);
+    if d <= 0.0 {
+        return RELIEF * 0.15 * grain;
+    }
+    let edge = smooth((d / BEVEL).clamp(0.0, 1.0));
+    let face = tiling_fbm(u, v, 16, 32 + (col * 8 + row) as u64 % 5);
+    let pits = ((tiling_fbm(u, v, 32, 33) - 0.62) * 6.0).clamp(0.0, 1.0);
+    RELIEF * (edge * (0.85 + 0.25 * face) - 0.25 * pits * edge)
+}
+
+fn brick_color(u: f64, v: f64) -> [f64; 3] {
+    let ((col, row), d) = brick_at(u, v);
+    let speckle = tiling_noise(u * 256.0, v * 256.0, 256, 41);
+    if d <= 0.0 {
+        let m = 0.48 + 0.12 * tiling_fbm(u, v, 64, 42) + 0.05 * speckle;
+        return [m, m * 0.97, m * 0.92];
+    }
+    let id = (col * 17 + row * 5) % (BRICKS_PER_ROW as i64 * BRICK_ROWS as i64);
+    let tone = hash(id, 0, 43);
+    let mut c = mix([0.42, 0.13, 0.07], [0.66, 0.27, 0.15], tone);
+    if hash(id, 1, 44) > 0.85 {
+        // A brick burnt darker in the kiln.
+        c = mix(c, [0.22, 0.09, 0.06], 0.6);
+    }
+    let blotch = tiling_fbm(u, v, 8, 45);
+    let edge = smooth((d / BEVEL).clamp(0.0, 1.0));
+    let shade = (0.8 + 0.35 * blotch + 0.08 * speckle) * (0.85 + 0.15 * edge);
+    c.map(|x| x * shade)
+}
+
+/// The tangent-space normal of the brick wall's height field, encoded as a texel colour:
+/// x right, y up the image (v grows down it), z out of the wall.
+fn brick_normal(u: f64, v: f64) -> [f64; 3] {
+    let e = 0.25 / 512.0;
+    let dh_du = (brick_height(u + e, v) - brick_height(u - e, v)) / (2.0 * e);
+    let dh_dv = (brick_height(u, v + e) - brick_height(u, v - e)) / (2.0 * e);
+    // z = h(u, v) seen from outside; "up" is −v, so the normal's y is +∂h/∂v.
+    let n = [-dh_du, dh_dv, 1.0];
+    let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+    n.map(|c| c / len * 0.5 + 0.5)
+}
+
 /// Renders `f` at `side`×`side` with 4×4 supersampling per pixel.
 fn render(side: u32, f: impl Fn(f64, f64) -> [f64; 3]) -> RgbImage {
     const N: u32 = 4;
@@ -204,6 +304,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     render(512, diffuse).save(dir.join("container_diffuse.png"))?;
     render(500, specular).save(dir.join("container_specular.png"))?;
     render(512, emission).save(dir.join("container_emission.png"))?;
+    render(512, brick_color).save(dir.join("brick_color.png"))?;
+    render(512, brick_normal).save(dir.join("brick_normal.png"))?;
     println!("wrote {}", dir.display());
     Ok(())
 }

@@ -1,7 +1,8 @@
 // lighting.wgsl: the lecture's multiple-lights shader (Phong or Blinn-Phong), specialised.
 //
 // Glossary
-//   N      unit surface normal (interpolated, then normalised)
+//   N      unit surface normal (interpolated, tilted by the normal map if any, normalised)
+//   T, B   the tangent frame: T where the texture's u grows, B = w·(N × T) where v grows
 //   L      unit vector from the fragment towards the light
 //   V      unit vector from the fragment towards the eye
 //   R      reflect(-L, N): the mirror direction of the light (Phong)
@@ -40,6 +41,7 @@ const FLAG_DIFFUSE_FLAT: u32 = 4u;
 const FLAG_SPECULAR_FLAT: u32 = 8u;
 const FLAG_EMISSION_FLAT: u32 = 16u;
 const FLAG_EMISSION_TEXTURE: u32 = 32u;
+const FLAG_NORMAL_TEXTURE: u32 = 64u;
 
 //#if OVERRIDES
 override HAS_DIR: bool = false;
@@ -105,7 +107,11 @@ struct Material {
     shininess: f32,
     // Bit flags, read by the general shader only: FLAG_DIFFUSE_FLAT … above.
     flags: u32,
-    unused: vec2u,
+    // The normal map's texels' x and y are scaled by it.
+    normal_strength: f32,
+    // The sign of the map's green along B: -1 for the OpenGL convention (green runs up the
+    // image and v grows down it), +1 for DirectX.
+    normal_y: f32,
     // Flat map colours, used where a map is a colour rather than a texture.
     diffuse_flat: vec4f,
     specular_flat: vec4f,
@@ -121,6 +127,9 @@ struct Material {
 //#endif
 //#if EMISSION_TEXTURE
 @group(1) @binding(2) var emission_map: texture_2d<f32>;
+//#endif
+//#if NORMAL_MAP
+@group(1) @binding(5) var normal_map: texture_2d<f32>;
 //#endif
 //#if ANY_TEXTURE
 @group(1) @binding(3) var map_sampler: sampler;
@@ -145,10 +154,15 @@ struct VertexIn {
     @location(5) m2: vec4f,
     @location(6) m3: vec4f,
     // The normal matrix (inverse transpose of world_from_model), by columns (xyz); n0.w and
-    // n1.w the texture's repeats along u and v (a plane's tiling, else 1).
+    // n1.w the texture's repeats along u and v (a plane's tiling, else 1); n2.w -1 where the
+    // transform mirrors (the tangent frame's handedness flips), else 1.
     @location(7) n0: vec4f,
     @location(8) n1: vec4f,
     @location(9) n2: vec4f,
+//#if NORMAL_MAP
+    // The tangent (model space) and its handedness (±1).
+    @location(10) tangent: vec4f,
+//#endif
 }
 
 struct VertexOut {
@@ -158,6 +172,10 @@ struct VertexOut {
     @location(0) pos_rel: vec3f,
     @location(1) normal: vec3f,
     @location(2) uv: vec2f,
+//#if NORMAL_MAP
+    // T (eye-relative space, not normalised) and the handedness.
+    @location(3) tangent: vec4f,
+//#endif
 }
 
 @vertex
@@ -170,6 +188,11 @@ fn vs_main(in: VertexIn) -> VertexOut {
     out.pos_rel = pos_rel.xyz;
     out.normal = normal_matrix * in.normal;
     out.uv = in.uv * vec2f(in.n0.w, in.n1.w);
+//#if NORMAL_MAP
+    // A tangent is a direction on the surface: it follows the model matrix (a normal follows
+    // its inverse transpose).
+    out.tangent = vec4f(mat3x3f(in.m0.xyz, in.m1.xyz, in.m2.xyz) * in.tangent.xyz, in.tangent.w * in.n2.w);
+//#endif
     return out;
 }
 
@@ -191,6 +214,28 @@ fn safe_normalize(v: vec3f, fallback: vec3f) -> vec3f {
     }
     return fallback;
 }
+
+//#if NORMAL_MAP
+// The normal the normal map's texel gives, in the frame (T, B, N) at the fragment; not
+// normalised. T is made perpendicular to N first (Gram-Schmidt); where it runs along N or
+// vanishes, or the tilted normal vanishes, the surface keeps N.
+fn perturbed_normal(n: vec3f, tangent: vec4f, texel: vec3f) -> vec3f {
+    let t_along = tangent.xyz - n * dot(n, tangent.xyz);
+    let t_len2 = dot(t_along, t_along);
+    if t_len2 <= NORMALIZE_MIN_LEN2 {
+        return n;
+    }
+    let t = t_along * inverseSqrt(t_len2);
+    let b = cross(n, t) * select(-1.0, 1.0, tangent.w >= 0.0);
+    let m = texel * 2.0 - 1.0;
+    let tilted = t * (m.x * material.normal_strength)
+        + b * (m.y * material.normal_strength * material.normal_y) + n * m.z;
+    if dot(tilted, tilted) <= NORMALIZE_MIN_LEN2 {
+        return n;
+    }
+    return tilted;
+}
+//#endif
 
 //#if ATTENUATED
 // F_att = 1 / max(Kc + Kl·d + Kq·d², ATT_MIN_DENOMINATOR).
@@ -345,7 +390,20 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
 //#endif
 //#endif
 
-    let n = safe_normalize(in.normal, vec3f(0.0, 0.0, 1.0));
+    // The normal the lights see: the interpolated one, tilted by the normal map.
+    var normal_in = in.normal;
+//#if NORMAL_MAP
+    let normal_texel = sample_map(normal_map, in.uv).rgb;
+    let geometric = safe_normalize(in.normal, vec3f(0.0, 0.0, 1.0));
+//#if GENERAL
+    if (material.flags & FLAG_NORMAL_TEXTURE) != 0u {
+        normal_in = perturbed_normal(geometric, in.tangent, normal_texel);
+    }
+//#else
+    normal_in = perturbed_normal(geometric, in.tangent, normal_texel);
+//#endif
+//#endif
+    let n = safe_normalize(normal_in, vec3f(0.0, 0.0, 1.0));
     // The eye is the origin of the eye-relative positions.
     let v = safe_normalize(-in.pos_rel, n);
     var sum = Terms(vec3f(0.0), vec3f(0.0), vec3f(0.0));

@@ -309,7 +309,7 @@ fn check(presets: &[PathBuf]) -> ExitCode {
 #[derive(clap::Args)]
 struct PictureJob {
     /// A preset file, or the name of a built-in preset (learnopengl, desert, factory,
-    /// horror, biochemical_lab, many_lights, floor, material_ball).
+    /// horror, biochemical_lab, many_lights, floor, material_ball, brick_wall).
     preset: String,
     /// The picture to write: *.png (after the view transform) or *.exr (scene-linear).
     #[arg(short, long)]

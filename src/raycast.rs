@@ -26,6 +26,8 @@ pub struct SceneBox {
     pub shape: Shape,
     /// Takes world points into the unit box's space.
     pub model_from_world: DMat4,
+    /// Its inverse: takes model directions on the surface (tangents) to world ones.
+    pub world_from_model: DMat4,
     /// (model_from_world)ᵀ: takes model normals to world normals.
     pub normal_from_model: DMat4,
     /// What it is.
@@ -70,6 +72,7 @@ pub fn scene_boxes(scene: &Scene) -> Vec<SceneBox> {
             SceneBox {
                 shape,
                 model_from_world,
+                world_from_model,
                 normal_from_model: model_from_world.transpose(),
                 kind,
             }

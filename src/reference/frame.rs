@@ -268,8 +268,25 @@ impl Tracer<'_> {
             .copied()
             .unwrap_or(0);
         let material = self.materials.get(m);
+        let normal = match &material.normal {
+            None => n4.truncate(),
+            Some((map, strength, y_sign)) => {
+                let t = crate::shapes::tangent(&b.shape, hit.face, p_model);
+                let t_world = b.world_from_model.transform_vector3(t.truncate());
+                let mirror = crate::render::shaders::gpu_types::mirror_sign(&b.world_from_model);
+                crate::reference::shading::perturbed_normal(
+                    crate::guards::safe_normalize(n4.truncate(), DVec3::Z),
+                    DVec4::from((t_world, t.w * f64::from(mirror))),
+                    &crate::reference::shading::NormalTexel {
+                        texel: map.sample(uv, duv_dx, duv_dy),
+                        strength: *strength,
+                        y_sign: *y_sign,
+                    },
+                )
+            }
+        };
         let fragment = Fragment {
-            normal: n4.truncate(),
+            normal,
             position: self.rays.eye + d * hit.t,
             view_pos: self.rays.eye,
             diffuse_texel: material.diffuse.sample(uv, duv_dx, duv_dy),

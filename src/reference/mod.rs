@@ -33,6 +33,9 @@ pub struct MaterialMaps {
     pub specular: MapSampler,
     /// The emission map; None when it is flat black (the GPU leaves emission out then).
     pub emission: Option<MapSampler>,
+    /// The normal map (its texels read as stored), its strength and green's sign along B;
+    /// None without one.
+    pub normal: Option<(MapSampler, f64, f64)>,
     /// The Phong exponent.
     pub shininess: f64,
 }
@@ -49,9 +52,9 @@ impl Materials {
     /// decoded the way its output mode reads them.
     pub fn load(scene: &Scene, preset_dir: Option<&Path>) -> Result<Self, TextureError> {
         let srgb = scene.render.output.is_srgb();
-        let mut loaded: Vec<(Map, MapSampler)> = Vec::new();
-        let mut sampler = |map: &Map| -> Result<MapSampler, TextureError> {
-            if let Some((_, s)) = loaded.iter().find(|(m, _)| m == map) {
+        let mut loaded: Vec<((Map, bool), MapSampler)> = Vec::new();
+        let mut sampler = |map: &Map, srgb: bool| -> Result<MapSampler, TextureError> {
+            if let Some((_, s)) = loaded.iter().find(|(m, _)| m.0 == *map && m.1 == srgb) {
                 return Ok(s.clone());
             }
             let s = match (map, load_map(map, preset_dir)?) {
@@ -61,19 +64,30 @@ impl Materials {
                 (Map::Flat(c), None) => MapSampler::Flat(glam::DVec3::from(c.map(f64::from))),
                 (_, None) => MapSampler::Flat(glam::DVec3::ZERO),
             };
-            loaded.push((map.clone(), s.clone()));
+            loaded.push(((map.clone(), srgb), s.clone()));
             Ok(s)
         };
         let scene = scene.sanitized();
         let mut list = Vec::with_capacity(scene.materials.len());
         for m in &scene.materials {
             list.push(MaterialMaps {
-                diffuse: sampler(&m.diffuse_map)?,
-                specular: sampler(&m.specular_map)?,
+                diffuse: sampler(&m.diffuse_map, srgb)?,
+                specular: sampler(&m.specular_map, srgb)?,
                 emission: if m.emission_map.is_black() {
                     None
                 } else {
-                    Some(sampler(&m.emission_map)?)
+                    Some(sampler(&m.emission_map, srgb)?)
+                },
+                normal: if m.has_normal_map() {
+                    Some((
+                        sampler(&m.normal_map, false)?,
+                        f64::from(m.normal_strength),
+                        f64::from(crate::render::shaders::gpu_types::normal_y(
+                            m.normal_convention,
+                        )),
+                    ))
+                } else {
+                    None
                 },
                 shininess: f64::from(m.shininess),
             });

@@ -76,6 +76,40 @@ pub fn specular_factor(n: DVec3, l: DVec3, v: DVec3, p: &SpecularParams) -> f64 
     }
 }
 
+/// A material's normal map as the shading reads it: its sampled texel, strength and the sign
+/// of its green along B (`gpu_types::normal_y`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalTexel {
+    /// The map's (filtered) value, as stored: 0..1 per channel.
+    pub texel: DVec3,
+    /// x and y of the texel's direction are scaled by it.
+    pub strength: f64,
+    /// −1 (OpenGL: green up the image) or +1 (DirectX).
+    pub y_sign: f64,
+}
+
+/// The normal a normal map's texel gives in the frame (T, B, N) at a fragment; not
+/// normalised. `n` is the unit geometric normal, `tangent` T (any length) and its handedness
+/// in w. T is made perpendicular to N first (Gram-Schmidt); where it runs along N or
+/// vanishes, or the tilted normal vanishes, the surface keeps N.
+#[must_use]
+pub fn perturbed_normal(n: DVec3, tangent: glam::DVec4, map: &NormalTexel) -> DVec3 {
+    let t3 = tangent.truncate();
+    let t_along = t3 - n * n.dot(t3);
+    let t_len2 = t_along.length_squared();
+    if t_len2 <= crate::guards::NORMALIZE_MIN_LEN2 {
+        return n;
+    }
+    let t = t_along / t_len2.sqrt();
+    let b = n.cross(t) * if tangent.w >= 0.0 { 1.0 } else { -1.0 };
+    let m = map.texel * 2.0 - DVec3::ONE;
+    let tilted = t * (m.x * map.strength) + b * (m.y * map.strength * map.y_sign) + n * m.z;
+    if tilted.length_squared() <= crate::guards::NORMALIZE_MIN_LEN2 {
+        return n;
+    }
+    tilted
+}
+
 /// GLSL/WGSL reflect: i − 2·(n·i)·n.
 #[must_use]
 pub fn reflect(i: DVec3, n: DVec3) -> DVec3 {
@@ -198,7 +232,8 @@ pub fn spot_light(
 /// What a fragment knows about its surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fragment {
-    /// Interpolated normal (normalised here, fallback +Z).
+    /// The normal the lights see: interpolated, tilted by the normal map if any
+    /// ([`perturbed_normal`]); normalised here, fallback +Z.
     pub normal: DVec3,
     /// World position.
     pub position: DVec3,
@@ -269,6 +304,42 @@ pub fn shade(lights: &Lights, f: &Fragment, p: &SpecularParams, view: DebugView)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_normal_maps_texel_tilts_the_normal_in_its_frame_and_every_guard_keeps_n() {
+        let n = DVec3::Z;
+        let t = glam::DVec4::new(1.0, 0.0, 0.3, 1.0);
+        let map = |texel: DVec3, y_sign: f64| NormalTexel {
+            texel,
+            strength: 1.0,
+            y_sign,
+        };
+        // Straight out of the map: the normal itself (T's part along N is removed first).
+        let flat = DVec3::new(0.5, 0.5, 1.0);
+        let p = perturbed_normal(n, t, &map(flat, -1.0));
+        assert!((p.normalize() - n).length() < 1e-2, "{p}");
+        // Green up the image (OpenGL) tilts towards −B = −(N × T) = −Y; DirectX towards +Y.
+        let green = DVec3::new(0.5, 1.0, 0.5);
+        assert!(perturbed_normal(n, t, &map(green, -1.0)).y < -0.9);
+        assert!(perturbed_normal(n, t, &map(green, 1.0)).y > 0.9);
+        // The other handedness flips B.
+        let mirrored = glam::DVec4::new(1.0, 0.0, 0.0, -1.0);
+        assert!(perturbed_normal(n, mirrored, &map(green, -1.0)).y > 0.9);
+        // Strength 0: N whatever the texel.
+        let none = NormalTexel {
+            strength: 0.0,
+            ..map(DVec3::new(1.0, 0.0, 1.0), -1.0)
+        };
+        assert!((perturbed_normal(n, t, &none).normalize() - n).length() < 1e-12);
+        // Guards: a tangent along N, a zero tangent, a texel whose direction vanishes.
+        for (tangent, texel) in [
+            (glam::DVec4::new(0.0, 0.0, 2.0, 1.0), green),
+            (glam::DVec4::ZERO, green),
+            (t, DVec3::splat(0.5)),
+        ] {
+            assert_eq!(perturbed_normal(n, tangent, &map(texel, 1.0)), n);
+        }
+    }
     use crate::lights::spot_cone;
 
     const PHONG: SpecularParams = SpecularParams {

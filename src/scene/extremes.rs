@@ -240,6 +240,13 @@ pub fn extreme_cases() -> Vec<ExtremeCase> {
             zero_shininess,
         ),
         case(
+            "normal_map_strength_16",
+            "the plane-and-disc scene normal-mapped at strength 16 (invalid above 4): tangents \
+             squashed and at the sphere's poles, tilted normals near the surface",
+            false,
+            normal_mapped(plane_and_disc()),
+        ),
+        case(
             "zero_directions",
             "a zero sun direction and a zero spot direction (invalid): fallbacks",
             false,
@@ -290,6 +297,17 @@ fn plane_and_disc() -> Scene {
         scale: [1.0e-3, 1.0, 1.0],
         ..Object::default()
     });
+    s
+}
+
+/// `s` with every object's material the brick wall's normal map at the renderers' largest
+/// strength (DirectX, so the green's sign flips too).
+fn normal_mapped(mut s: Scene) -> Scene {
+    for m in &mut s.materials {
+        m.normal_map = super::Map::Builtin(super::BuiltinTexture::BrickNormal);
+        m.normal_strength = super::NORMAL_STRENGTH.clamp.1;
+        m.normal_convention = super::NormalConvention::DirectX;
+    }
     s
 }
 

@@ -1,5 +1,5 @@
-//! A material: a name, diffuse, specular and emission maps and shininess. A scene holds a
-//! list of them and each object names one (`Object::material`); objects may share one.
+//! A material: a name, diffuse, specular, emission and normal maps and shininess. A scene
+//! holds a list of them and each object names one (`Object::material`); objects may share one.
 //!
 //! A map is either an image (a built-in one or a file whose path is stored relative to the
 //! preset) or a flat colour. A flat map is a uniform, not a texture: the renderer's
@@ -15,6 +15,35 @@ use super::limits::Limit;
 /// renderers still draw 0, through their guards.
 pub const SHININESS: Limit = Limit::closed(32.0, 1.0, 4096.0).with_clamp(0.0, 4096.0);
 
+/// How far a normal map tilts the surface: its texel's tangent-plane part (x, y) is scaled by
+/// it (0: the surface's own normal, 1: the map as drawn). Unitless; the renderers draw up to 16.
+pub const NORMAL_STRENGTH: Limit = Limit::closed(1.0, 0.0, 4.0).with_clamp(0.0, 16.0);
+
+/// Which way a normal map's green channel points.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum NormalConvention {
+    /// Green points up the image (towards its first row): Blender, glTF, Substance's
+    /// "OpenGL". The default.
+    #[default]
+    OpenGl,
+    /// Green points down the image: Unreal, 3ds Max, Substance's "DirectX".
+    DirectX,
+}
+
+impl NormalConvention {
+    /// Both, for pickers.
+    pub const ALL: [Self; 2] = [Self::OpenGl, Self::DirectX];
+
+    /// A label for the editor.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Self::OpenGl => "OpenGL (green up)",
+            Self::DirectX => "DirectX (green down)",
+        }
+    }
+}
+
 /// The textures the program carries inside its binary (see `assets/`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum BuiltinTexture {
@@ -24,15 +53,27 @@ pub enum BuiltinTexture {
     ContainerSpecular,
     /// A green "circuit" emission map for the glowing-container exercise, 512×512.
     ContainerEmission,
+    /// A red brick wall in running bond, tiling, 512×512.
+    BrickColor,
+    /// Its normal map (OpenGL convention): bevelled bricks standing out of the mortar.
+    BrickNormal,
 }
 
 impl BuiltinTexture {
     /// Every built-in texture, for pickers.
-    pub const ALL: [Self; 3] = [
+    pub const ALL: [Self; 5] = [
         Self::ContainerDiffuse,
         Self::ContainerSpecular,
         Self::ContainerEmission,
+        Self::BrickColor,
+        Self::BrickNormal,
     ];
+
+    /// Whether it is a normal map (offered for the normal slot, not the colour slots).
+    #[must_use]
+    pub const fn is_normal_map(self) -> bool {
+        matches!(self, Self::BrickNormal)
+    }
 
     /// A label for the editor.
     #[must_use]
@@ -41,6 +82,8 @@ impl BuiltinTexture {
             Self::ContainerDiffuse => "Container (diffuse)",
             Self::ContainerSpecular => "Container (specular)",
             Self::ContainerEmission => "Container (emission)",
+            Self::BrickColor => "Brick wall (colour)",
+            Self::BrickNormal => "Brick wall (normal)",
         }
     }
 
@@ -51,6 +94,8 @@ impl BuiltinTexture {
             Self::ContainerDiffuse => "assets/container_diffuse.png",
             Self::ContainerSpecular => "assets/container_specular.png",
             Self::ContainerEmission => "assets/container_emission.png",
+            Self::BrickColor => "assets/brick_color.png",
+            Self::BrickNormal => "assets/brick_normal.png",
         }
     }
 }
@@ -80,7 +125,7 @@ impl Map {
     }
 }
 
-/// One of the material's three maps.
+/// One of the material's four maps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MapSlot {
     /// [`Material::diffuse_map`].
@@ -89,11 +134,20 @@ pub enum MapSlot {
     Specular,
     /// [`Material::emission_map`].
     Emission,
+    /// [`Material::normal_map`].
+    Normal,
 }
 
 impl MapSlot {
-    /// The three, in the panel's order.
-    pub const ALL: [Self; 3] = [Self::Diffuse, Self::Specular, Self::Emission];
+    /// The four, in the panel's order.
+    pub const ALL: [Self; 4] = [Self::Diffuse, Self::Specular, Self::Emission, Self::Normal];
+
+    /// Whether its texels are colours (decoded from sRGB in gamma-correct output); a normal
+    /// map's are directions, always read as stored.
+    #[must_use]
+    pub const fn is_color(self) -> bool {
+        !matches!(self, Self::Normal)
+    }
 
     /// "Diffuse map", for messages and headings.
     #[must_use]
@@ -102,6 +156,7 @@ impl MapSlot {
             Self::Diffuse => "Diffuse map",
             Self::Specular => "Specular map",
             Self::Emission => "Emission map",
+            Self::Normal => "Normal map",
         }
     }
 
@@ -112,6 +167,7 @@ impl MapSlot {
             Self::Diffuse => "Diffuse",
             Self::Specular => "Specular",
             Self::Emission => "Emission",
+            Self::Normal => "Normal",
         }
     }
 
@@ -122,6 +178,7 @@ impl MapSlot {
             Self::Diffuse => &material.diffuse_map,
             Self::Specular => &material.specular_map,
             Self::Emission => &material.emission_map,
+            Self::Normal => &material.normal_map,
         }
     }
 
@@ -131,8 +188,25 @@ impl MapSlot {
             Self::Diffuse => &mut material.diffuse_map,
             Self::Specular => &mut material.specular_map,
             Self::Emission => &mut material.emission_map,
+            Self::Normal => &mut material.normal_map,
         }
     }
+}
+
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "serde's skip_serializing_if passes a reference"
+)]
+fn is_default_strength(s: &f32) -> bool {
+    s.to_bits() == NORMAL_STRENGTH.default.to_bits()
+}
+
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "serde's skip_serializing_if passes a reference"
+)]
+fn is_default_convention(c: &NormalConvention) -> bool {
+    *c == NormalConvention::OpenGl
 }
 
 /// The name of the default material (the lecture's container).
@@ -155,22 +229,45 @@ pub struct Material {
     /// Phong exponent: higher is a smaller, sharper highlight. Unitless; default and range:
     /// [`SHININESS`].
     pub shininess: f32,
+    /// A tangent-space normal map (an image; its texels are read as stored, never decoded
+    /// from sRGB), or flat black: none, the default (no tangent frames are computed then).
+    /// Left out of a file when none, as are its strength and convention when default.
+    #[serde(skip_serializing_if = "Map::is_black")]
+    pub normal_map: Map,
+    /// How far the normal map tilts the normal; default and range: [`NORMAL_STRENGTH`].
+    #[serde(skip_serializing_if = "is_default_strength")]
+    pub normal_strength: f32,
+    /// Which way the normal map's green channel points. Default OpenGL (up the image).
+    #[serde(skip_serializing_if = "is_default_convention")]
+    pub normal_convention: NormalConvention,
 }
 
 impl Material {
-    /// Its three maps, in [`MapSlot::ALL`]'s order.
+    /// Its four maps, in [`MapSlot::ALL`]'s order.
     #[must_use]
-    pub fn maps(&self) -> [&Map; 3] {
-        [&self.diffuse_map, &self.specular_map, &self.emission_map]
+    pub fn maps(&self) -> [&Map; 4] {
+        [
+            &self.diffuse_map,
+            &self.specular_map,
+            &self.emission_map,
+            &self.normal_map,
+        ]
     }
 
-    /// Its three maps, to change.
-    pub fn maps_mut(&mut self) -> [&mut Map; 3] {
+    /// Its four maps, to change.
+    pub fn maps_mut(&mut self) -> [&mut Map; 4] {
         [
             &mut self.diffuse_map,
             &mut self.specular_map,
             &mut self.emission_map,
+            &mut self.normal_map,
         ]
+    }
+
+    /// Whether it has a normal map: its draws compute tangent frames and sample it.
+    #[must_use]
+    pub const fn has_normal_map(&self) -> bool {
+        self.normal_map.is_texture()
     }
 
     /// Whether it looks the same as `other` (all but the name).
@@ -180,6 +277,9 @@ impl Material {
             && self.specular_map == other.specular_map
             && self.emission_map == other.emission_map
             && self.shininess.to_bits() == other.shininess.to_bits()
+            && self.normal_map == other.normal_map
+            && self.normal_strength.to_bits() == other.normal_strength.to_bits()
+            && self.normal_convention == other.normal_convention
     }
 }
 
@@ -191,6 +291,9 @@ impl Default for Material {
             specular_map: Map::Builtin(BuiltinTexture::ContainerSpecular),
             emission_map: Map::Flat([0.0; 3]),
             shininess: SHININESS.default,
+            normal_map: Map::Flat([0.0; 3]),
+            normal_strength: NORMAL_STRENGTH.default,
+            normal_convention: NormalConvention::OpenGl,
         }
     }
 }

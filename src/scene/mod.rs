@@ -28,7 +28,10 @@ pub use light::{
     SpotLight,
 };
 pub use limits::{Bound, Limit};
-pub use material::{BuiltinTexture, DEFAULT_MATERIAL_NAME, Map, MapSlot, Material, SHININESS};
+pub use material::{
+    BuiltinTexture, DEFAULT_MATERIAL_NAME, Map, MapSlot, Material, NORMAL_STRENGTH,
+    NormalConvention, SHININESS,
+};
 pub use output::{EXPOSURE_EV, Output, OutputEncoding, ViewTransform, WHITE_POINT};
 pub use shape::{
     DEFAULT_SEGMENTS, MAX_MESH_TRIANGLES, MeshKind, SEGMENTS, Shape, TILING, mesh_triangles,

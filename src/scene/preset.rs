@@ -108,7 +108,7 @@ pub struct BuiltinPreset {
 
 /// The shipped presets, the classic scene first (the shapes' scenes last: the tests alternate
 /// the encodings over this order).
-pub const BUILTIN_PRESETS: [BuiltinPreset; 8] = [
+pub const BUILTIN_PRESETS: [BuiltinPreset; 9] = [
     BuiltinPreset {
         name: "learnopengl",
         label: "Classic (LearnOpenGL)",
@@ -148,6 +148,11 @@ pub const BUILTIN_PRESETS: [BuiltinPreset; 8] = [
         name: "material_ball",
         label: "Material ball (sphere, box, plane)",
         text: include_str!("../../presets/material_ball.ron"),
+    },
+    BuiltinPreset {
+        name: "brick_wall",
+        label: "Brick wall (a normal map)",
+        text: include_str!("../../presets/brick_wall.ron"),
     },
 ];
 

@@ -93,6 +93,12 @@ impl Scene {
             m.specular_map = map(&m.specular_map);
             m.emission_map = map(&m.emission_map);
             m.shininess = SHININESS.sanitize(m.shininess);
+            m.normal_map = if m.normal_map.is_texture() {
+                map(&m.normal_map)
+            } else {
+                Map::Flat([0.0; 3])
+            };
+            m.normal_strength = super::NORMAL_STRENGTH.sanitize(m.normal_strength);
         }
 
         if let Some(d) = &mut s.directional_light {

@@ -78,6 +78,24 @@ impl Checker {
             self.map(&format!("{f}.specular_map"), &m.specular_map);
             self.map(&format!("{f}.emission_map"), &m.emission_map);
             self.limit(&format!("{f}.shininess"), m.shininess, &SHININESS);
+            self.map(&format!("{f}.normal_map"), &m.normal_map);
+            if let super::Map::Flat(c) = &m.normal_map
+                && !m.normal_map.is_black()
+            {
+                self.fail(
+                    format!("{f}.normal_map"),
+                    format!(
+                        "a normal map is an image (Builtin(…) or File(…)); Flat(({}, {}, {})) \
+                         would tilt every point alike: leave the field out for none",
+                        c[0], c[1], c[2]
+                    ),
+                );
+            }
+            self.limit(
+                &format!("{f}.normal_strength"),
+                m.normal_strength,
+                &super::NORMAL_STRENGTH,
+            );
         }
     }
 
@@ -364,6 +382,37 @@ mod tests {
     #[test]
     fn classic_scene_is_valid() {
         assert_eq!(validate(&Scene::classic()), Vec::new());
+    }
+
+    #[test]
+    fn a_normal_map_is_an_image_or_none_and_is_written_only_when_there_is_one() {
+        let mut s = Scene::classic();
+        s.materials[0].normal_map = super::super::Map::Flat([0.5, 0.5, 1.0]);
+        s.materials[0].normal_strength = 5.0;
+        let lines: Vec<String> = validate(&s).iter().map(ToString::to_string).collect();
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert!(lines[0].starts_with("materials[0].normal_map: a normal map is an image"));
+        assert!(
+            lines[1].starts_with("materials[0].normal_strength:"),
+            "{lines:?}"
+        );
+        // Sanitised: none, at the largest strength the renderers draw.
+        let clean = s.sanitized();
+        assert!(!clean.materials[0].has_normal_map());
+        assert!(clean.materials[0].normal_map.is_black());
+        // A scene without one writes none of its fields; with one, the three read back.
+        let text = crate::scene::preset::to_ron(&Scene::classic());
+        assert!(!text.contains("normal_"), "{text}");
+        let mut bricks = Scene::classic();
+        bricks.materials[0].normal_map =
+            super::super::Map::Builtin(super::super::BuiltinTexture::BrickNormal);
+        bricks.materials[0].normal_strength = 0.5;
+        bricks.materials[0].normal_convention = super::super::NormalConvention::DirectX;
+        let text = crate::scene::preset::to_ron(&bricks);
+        let back =
+            crate::scene::preset::parse(&text, std::path::Path::new("b.ron")).expect("parses");
+        assert_eq!(back.materials, bricks.materials);
+        assert_eq!(validate(&back), Vec::new());
     }
 
     #[test]

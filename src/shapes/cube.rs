@@ -29,12 +29,30 @@ pub fn face_uv(face: usize, p: DVec3) -> DVec2 {
     }
 }
 
+/// A face's tangent frame: the direction in which [`face_uv`]'s u grows, and the
+/// handedness with which N × T points where its v grows.
+#[must_use]
+pub fn face_tangent(face: usize) -> glam::DVec4 {
+    let at = |p: DVec3| face_uv(face, p);
+    let o = face_normal(face) * 0.5;
+    let axes = [DVec3::X, DVec3::Y, DVec3::Z];
+    // face_uv is affine: its gradient along each model axis is its change over a unit step.
+    let du = axes.map(|a| at(o + a).x - at(o).x);
+    let dv = axes.map(|a| at(o + a).y - at(o).y);
+    let t = DVec3::from(du);
+    let along_v = DVec3::from(dv);
+    let n = face_normal(face);
+    // The face's own axis changes neither: T and along_v lie in the face.
+    glam::DVec4::from((t, super::handedness(n, t, along_v)))
+}
+
 /// The 36 vertices of the cube: 6 faces × 2 triangles, no index buffer.
 #[must_use]
 pub fn vertices() -> Vec<MeshVertex> {
     let mut out = Vec::with_capacity(36);
     for face in 0..6 {
         let n = face_normal(face);
+        let tangent = face_tangent(face).as_vec4().to_array();
         let axis = face / 2;
         let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
         let corner = |sa: f64, sb: f64| {
@@ -46,6 +64,7 @@ pub fn vertices() -> Vec<MeshVertex> {
                 position: p.as_vec3().to_array(),
                 normal: n.as_vec3().to_array(),
                 uv: uv.as_vec2().to_array(),
+                tangent,
             }
         };
         let quad = [

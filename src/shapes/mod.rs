@@ -24,6 +24,9 @@ pub struct MeshVertex {
     pub normal: [f32; 3],
     /// Texture coordinates (before a plane's tiling).
     pub uv: [f32; 2],
+    /// The unit tangent along which u grows (xyz), and the handedness w = ±1 with which
+    /// w·(normal × tangent) points where v grows: the frame a normal map's texels live in.
+    pub tangent: [f32; 4],
 }
 
 /// The triangles of a mesh, three vertices each (no index buffer), counter-clockwise seen
@@ -111,6 +114,28 @@ pub fn surface(shape: &Shape, face: usize, p: DVec3) -> (DVec3, DVec2) {
     }
 }
 
+/// The tangent frame (model space) at the point `p` of `face`: the unit direction in which u
+/// grows and the handedness w = ±1 (w·(N × T) is where v grows), as [`MeshVertex::tangent`].
+#[must_use]
+pub fn tangent(shape: &Shape, face: usize, p: DVec3) -> glam::DVec4 {
+    match shape {
+        Shape::Box => cube::face_tangent(face),
+        Shape::Plane { .. } => plane::TANGENT,
+        Shape::Sphere { .. } => sphere::tangent(p),
+    }
+}
+
+/// The handedness of a frame: +1 when `n × t` points along `along_v` (where v grows), else
+/// −1.
+#[must_use]
+pub fn handedness(n: DVec3, t: DVec3, along_v: DVec3) -> f64 {
+    if n.cross(t).dot(along_v) >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
 /// The texture coordinates where the model-space ray `o + t·d` meets the plane tangent to
 /// `shape` at its point `p` of `face` (the footprint of a ray beside it, for filtering):
 /// None where the ray runs along that plane. A sphere's u is unwrapped to lie within ½ of
@@ -182,6 +207,43 @@ mod tests {
                 if let Shape::Sphere { .. } = shape {
                     assert!((p.length() - sphere::RADIUS).abs() < 1e-6);
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn each_meshs_tangent_frame_follows_its_texture_coordinates() {
+        // On every triangle, T is where u grows and w·(N × T) where v grows, as the uv of
+        // the triangle's own corners says (the frame a normal map's texels are read in).
+        for mesh in [MeshKind::Box, MeshKind::Plane, MeshKind::Sphere(16)] {
+            for tri in vertices(mesh).chunks_exact(3) {
+                let tri: [MeshVertex; 3] = [tri[0], tri[1], tri[2]];
+                let p = tri.map(|v| glam::Vec3::from(v.position).as_dvec3());
+                let uv = tri.map(|v| glam::Vec2::from(v.uv).as_dvec2());
+                let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+                let (d1, d2) = (uv[1] - uv[0], uv[2] - uv[0]);
+                let det = d1.x * d2.y - d2.x * d1.y;
+                let dp_du = (e1 * d2.y - e2 * d1.y) / det;
+                let dp_dv = (e2 * d1.x - e1 * d2.x) / det;
+                for v in &tri {
+                    let t = glam::Vec4::from(v.tangent).as_dvec4();
+                    let n = glam::Vec3::from(v.normal).as_dvec3();
+                    assert!((t.truncate().length() - 1.0).abs() < 1e-6, "{mesh:?} {v:?}");
+                    assert!(t.truncate().dot(dp_du.normalize()) > 0.9, "{mesh:?} {v:?}");
+                    let b = n.cross(t.truncate()) * t.w;
+                    assert!(b.dot(dp_dv.normalize()) > 0.9, "{mesh:?} {v:?}");
+                }
+            }
+        }
+        // The exact surface's frame is the mesh's at its vertices.
+        for shape in [Shape::Box, Shape::PLANE, Shape::Sphere { segments: 16 }] {
+            for (i, v) in vertices(shape.mesh()).iter().enumerate() {
+                let p = glam::Vec3::from(v.position).as_dvec3();
+                let face = if shape == Shape::Box { i / 6 } else { 0 };
+                let exact = tangent(&shape, face, p);
+                let pole = p.y.abs() > 0.5 - 1e-6 && shape != Shape::Box;
+                let mesh_t = glam::Vec4::from(v.tangent).as_dvec4();
+                assert!(pole || (exact - mesh_t).length() < 1e-6, "{shape:?} {v:?}");
             }
         }
     }

@@ -11,6 +11,9 @@ pub fn uv(p: DVec3) -> DVec2 {
     DVec2::new(p.x + 0.5, 0.5 - p.z)
 }
 
+/// Its tangent frame: u grows along +X, v along −Z = +Y × +X (handedness +1).
+pub const TANGENT: glam::DVec4 = glam::DVec4::new(1.0, 0.0, 0.0, 1.0);
+
 /// Its two triangles, counter-clockwise seen from above (+Y).
 #[must_use]
 pub fn vertices() -> Vec<MeshVertex> {
@@ -20,6 +23,7 @@ pub fn vertices() -> Vec<MeshVertex> {
             position: p.as_vec3().to_array(),
             normal: [0.0, 1.0, 0.0],
             uv: uv(p).as_vec2().to_array(),
+            tangent: TANGENT.as_vec4().to_array(),
         }
     };
     let q = [

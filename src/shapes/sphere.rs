@@ -32,6 +32,18 @@ pub fn uv(p: DVec3) -> DVec2 {
     DVec2::new(phi / TAU, theta / PI)
 }
 
+/// The tangent frame at longitude `phi`: T = ∂P/∂φ / |∂P/∂φ| = (−sin φ, 0, −cos φ), defined
+/// at the poles too; v grows towards the south pole, along −(N × T): handedness −1.
+fn tangent_at(phi: f64) -> glam::DVec4 {
+    glam::DVec4::new(-phi.sin(), 0.0, -phi.cos(), -1.0)
+}
+
+/// The tangent frame at a point of (or off) the sphere, by its longitude (+X's at the poles).
+#[must_use]
+pub fn tangent(p: DVec3) -> glam::DVec4 {
+    tangent_at(uv(p).x * TAU)
+}
+
 /// The rings from pole to pole for `segments` around.
 #[must_use]
 pub const fn rings(segments: u32) -> u32 {
@@ -52,6 +64,7 @@ pub fn vertices(segments: u32) -> Vec<MeshVertex> {
             position: p.as_vec3().to_array(),
             normal: (p / RADIUS).as_vec3().to_array(),
             uv: DVec2::new(u, v).as_vec2().to_array(),
+            tangent: tangent_at(u * TAU).as_vec4().to_array(),
         }
     };
     let mut out = Vec::with_capacity((segments * rings * 6) as usize);

@@ -122,6 +122,8 @@ pub const fn builtin_png(texture: BuiltinTexture) -> &'static [u8] {
         BuiltinTexture::ContainerDiffuse => include_bytes!("../../assets/container_diffuse.png"),
         BuiltinTexture::ContainerSpecular => include_bytes!("../../assets/container_specular.png"),
         BuiltinTexture::ContainerEmission => include_bytes!("../../assets/container_emission.png"),
+        BuiltinTexture::BrickColor => include_bytes!("../../assets/brick_color.png"),
+        BuiltinTexture::BrickNormal => include_bytes!("../../assets/brick_normal.png"),
     }
 }
 

@@ -135,9 +135,13 @@ fn extreme_scenes_stay_finite_and_match() {
             failures.push(format!("{}: {bad} pixels NaN or Inf", case.name));
             continue;
         }
+        // Every map flat, a normal map none: the shading's own error, without filtering's.
         let mut flat = unculled.clone();
         flat.materials[0].diffuse_map = Map::Flat([0.6, 0.4, 0.2]);
         flat.materials[0].specular_map = Map::Flat([0.5; 3]);
+        for m in &mut flat.materials {
+            m.normal_map = Map::Flat([0.0; 3]);
+        }
         let flat_reference = reference_frame(&flat, w, h, 1);
         let float = compare_f32(
             &gpu_float_frame(&mut shared, &flat, w, h),
@@ -149,10 +153,13 @@ fn extreme_scenes_stay_finite_and_match() {
             &flat_reference,
             Region::Interior,
         );
-        let (mean, p99) = if matches!(case.name, "shininess_1" | "shininess_0") {
-            (0.6, 3.5)
-        } else {
-            (0.5, 2.0)
+        let (mean, p99) = match case.name {
+            "shininess_1" | "shininess_0" => (0.6, 3.5),
+            // A normal map at 16 times its strength tilts the normal by 16 times the
+            // difference of its filtered texels (the GPU's level of detail per 2×2 quad
+            // against the reference's footprint per ray): finite, and that much apart.
+            "normal_map_strength_16" => (1.5, 16.0),
+            _ => (0.5, 2.0),
         };
         let textured = matches_reference(
             &mut shared,
@@ -246,8 +253,9 @@ fn key_scenes() -> Vec<(String, Scene)> {
         }
     }
     // Three materials in one frame, each a kind of its own (textured; a flat diffuse over a
-    // textured specular, sharper; all flat with emission, duller): each draw's block and maps
-    // are its material's, in every mode.
+    // textured specular, sharper; all flat with emission and a DirectX normal map at twice
+    // its strength, duller: the normal map the only texture): each draw's block and maps are
+    // its material's, in every mode.
     let mut three = base.clone();
     three.materials.push(lightlab::scene::Material {
         name: "flat diffuse".into(),
@@ -261,6 +269,9 @@ fn key_scenes() -> Vec<(String, Scene)> {
         specular_map: Map::Flat([0.3; 3]),
         emission_map: Map::Flat([0.05, 0.0, 0.1]),
         shininess: 4.0,
+        normal_map: Map::Builtin(lightlab::scene::BuiltinTexture::BrickNormal),
+        normal_strength: 2.0,
+        normal_convention: lightlab::scene::NormalConvention::DirectX,
     });
     for (i, o) in three.objects.iter_mut().enumerate() {
         o.material = ["", "flat diffuse", "all flat"][i % 3].into();

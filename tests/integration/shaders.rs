@@ -50,6 +50,8 @@ fn keys() -> Vec<ShaderKey> {
                                         diffuse,
                                         specular,
                                         emission,
+                                        // Both, without doubling the keys.
+                                        normal_map: dir_light != (spot_lights == 1),
                                         shading,
                                         gate,
                                         debug_view: DebugView::Full,

@@ -657,13 +657,16 @@ impl Editor {
             "png" | "jpg" | "jpeg" => {
                 let slot = if shift {
                     MapSlot::Specular
+                } else if looks_like_normal_map(&path) {
+                    MapSlot::Normal
                 } else {
                     MapSlot::Diffuse
                 };
                 self.set_map_file(self.doc.edited_material(), slot, &path, effects);
             }
             _ => self.messages.error(format!(
-                "{}: drop a .ron preset or a PNG/JPEG image (Shift: as the specular map)",
+                "{}: drop a .ron preset or a PNG/JPEG image (Shift: as the specular map; one \
+                 named like a normal map, \"…_normal.png\", goes to the normal map)",
                 path.display()
             )),
         }
@@ -771,10 +774,36 @@ pub fn framing_distance(a: &crate::scene::Attenuation, fov_deg: f32) -> f64 {
 /// The nearest and farthest Frame selected puts the eye from a light (world units).
 pub const FRAMING_DISTANCE: (f64, f64) = (1.5, 8.0);
 
+/// Whether an image's file name says it is a normal map ("brick_normal.png",
+/// "wall_nrm.jpg", "rock_n.png", "NormalMap.png"): a dropped one becomes the normal map.
+fn looks_like_normal_map(path: &Path) -> bool {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    let last = stem.rsplit(['_', '-', '.', ' ']).next().unwrap_or("");
+    stem.contains("normal") || matches!(last, "n" | "nrm" | "nor" | "norm")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::app::document::Selection;
+
+    #[test]
+    fn an_image_named_like_a_normal_map_is_dropped_onto_the_normal_map() {
+        for name in [
+            "brick_normal.png",
+            "wall_nrm.jpg",
+            "rock_n.png",
+            "NormalMap.PNG",
+        ] {
+            assert!(looks_like_normal_map(Path::new(name)), "{name}");
+        }
+        for name in ["brick.png", "container_diffuse.png", "nr.png", "sun.jpg"] {
+            assert!(!looks_like_normal_map(Path::new(name)), "{name}");
+        }
+    }
 
     fn editor() -> Editor {
         Editor::restored(Session::default())

@@ -19,6 +19,7 @@ fn title(purpose: Purpose) -> &'static str {
         Purpose::OpenMap(_, MapSlot::Diffuse) => "Open diffuse map",
         Purpose::OpenMap(_, MapSlot::Specular) => "Open specular map",
         Purpose::OpenMap(_, MapSlot::Emission) => "Open emission map",
+        Purpose::OpenMap(_, MapSlot::Normal) => "Open normal map",
         Purpose::Screenshot => "Save screenshot as",
         Purpose::CompareWith => "Compare with preset",
     }

@@ -17,7 +17,7 @@ use crate::render::error::RenderError;
 use crate::render::shaders::compose::{
     Composed, ShaderKey, ShaderSources, SourceFile, override_constants,
 };
-use crate::render::shaders::gpu_types::{ContainerInstance, CubeInstance, Vertex};
+use crate::render::shaders::gpu_types::{ContainerInstance, CubeInstance, Tangent, Vertex};
 
 /// Everything a lighting pipeline depends on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -43,8 +43,9 @@ pub struct LightingPipeline {
     pub culled: wgpu::RenderPipeline,
     /// Group 1, one material: the textures it samples, their sampler, its block (binding 4).
     pub material_layout: wgpu::BindGroupLayout,
-    /// Which maps it samples as textures: (diffuse, specular, emission).
-    pub textures: (bool, bool, bool),
+    /// Which maps it samples as textures, in `MapSlot::ALL`'s order (see
+    /// [`MAP_BINDINGS`]); a normal map's draws bind the mesh's tangents too (vertex buffer 2).
+    pub textures: [bool; 4],
     /// How long composing and creating it took.
     pub build_time: Duration,
 }
@@ -66,6 +67,11 @@ const CONTAINER_ATTRIBUTES: [wgpu::VertexAttribute; 7] = wgpu::vertex_attr_array
     3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4,
     7 => Float32x4, 8 => Float32x4, 9 => Float32x4
 ];
+/// The tangent frame, in vertex buffer 2 (normal-mapped materials only).
+const TANGENT_ATTRIBUTE: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![10 => Float32x4];
+/// The bindings of group 1 that hold the maps, in `MapSlot::ALL`'s order (diffuse, specular,
+/// emission, normal); 3 is their sampler, 4 the material's block.
+pub const MAP_BINDINGS: [u32; 4] = [0, 1, 2, 5];
 const CUBE_POSITION_ATTRIBUTE: [wgpu::VertexAttribute; 1] =
     wgpu::vertex_attr_array![0 => Float32x3];
 const CUBE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
@@ -409,14 +415,14 @@ pub fn build_lighting(
         .map_err(|e| RenderError::Shader(e.to_string()))?;
     check_wgsl(&composed)?;
     let source = composed.source;
-    let (diffuse, specular, emission) = key.shader.textures();
+    let textures = key.shader.textures();
     let mut entries = Vec::new();
-    for (binding, present) in [(0, diffuse), (1, specular), (2, emission)] {
+    for (binding, present) in MAP_BINDINGS.into_iter().zip(textures) {
         if present {
             entries.push(texture_entry(binding));
         }
     }
-    if diffuse || specular || emission {
+    if textures.contains(&true) {
         entries.push(wgpu::BindGroupLayoutEntry {
             binding: 3,
             visibility: wgpu::ShaderStages::FRAGMENT,
@@ -456,7 +462,7 @@ pub fn build_lighting(
         pipeline,
         culled,
         material_layout,
-        textures: key.shader.textures(),
+        textures,
         build_time: start.elapsed(),
     })
 }
@@ -483,6 +489,25 @@ fn lighting_pipeline(
         }),
         write_mask: wgpu::ColorWrites::ALL,
     })];
+    let mut buffers = vec![
+        Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &VERTEX_ATTRIBUTES,
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<ContainerInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &CONTAINER_ATTRIBUTES,
+        }),
+    ];
+    if key.shader.normal_map {
+        buffers.push(Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<Tangent>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &TANGENT_ATTRIBUTE,
+        }));
+    }
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(if cull_back {
             "lightlab lighting pipeline (back faces culled)"
@@ -494,18 +519,7 @@ fn lighting_pipeline(
             module,
             entry_point: Some("vs_main"),
             compilation_options: options.clone(),
-            buffers: &[
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &VERTEX_ATTRIBUTES,
-                }),
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: size_of::<ContainerInstance>() as u64,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &CONTAINER_ATTRIBUTES,
-                }),
-            ],
+            buffers: &buffers,
         },
         primitive: primitive(cull_back),
         depth_stencil: Some(if key.additive {

@@ -53,7 +53,12 @@ impl Resources {
         let pipelines = Pipelines::new(&device);
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("lightlab cube vertices"),
-            contents: bytemuck::cast_slice(&gpu_types::mesh_vertices(MeshKind::Box)),
+            contents: bytemuck::cast_slice(
+                &gpu_types::mesh_vertices(MeshKind::Box)
+                    .into_iter()
+                    .map(|(v, _)| v)
+                    .collect::<Vec<_>>(),
+            ),
             usage: wgpu::BufferUsages::VERTEX,
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {

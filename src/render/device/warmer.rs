@@ -42,10 +42,10 @@ use crate::scene::{OutputEncoding, Scene, ViewTransform};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum WarmKey {
     /// A lighting pipeline and the shapes of the maps it was drawn with (diffuse, specular,
-    /// emission; None where unbound): llvmpipe compiles a pipeline once per shape of its
+    /// emission, normal; None where unbound): llvmpipe compiles a pipeline once per shape of its
     /// textures, so a pipeline warmed with the classic look's maps is not ready for the
     /// gamma-correct look's sRGB ones.
-    Lighting(PipelineKey, [Option<TextureShape>; 3]),
+    Lighting(PipelineKey, [Option<TextureShape>; 4]),
     /// The output pass of a transform writing a format, from a float frame of a format
     /// whose sides are (or are not) powers of two (the frame is a texture it samples: the
     /// live frame's half floats, refinement's mean in f32).

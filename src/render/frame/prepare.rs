@@ -341,23 +341,24 @@ impl Renderer {
             .collect()
     }
 
-    /// The textures a draw whose shader samples `textures` (diffuse, specular, emission)
-    /// binds for material `m`'s maps, by binding (a flat map it samples gets a white texture).
+    /// The textures a draw whose shader samples `textures` (in `MapSlot::ALL`'s order)
+    /// binds for material `m`'s maps, by slot (a flat map it samples gets a white texture).
+    /// The colour maps are decoded from sRGB with `srgb`; a normal map never is.
     fn bound_maps(
         &self,
         scene: &Scene,
-        (diffuse, specular, emission): (bool, bool, bool),
+        textures: [bool; 4],
         m: usize,
         srgb: bool,
-    ) -> Vec<(u32, Arc<texture::GpuTexture>)> {
+    ) -> Vec<(usize, Arc<texture::GpuTexture>)> {
         let dir = self.asset_dir.clone();
-        let mut textures = Vec::new();
-        for (binding, present, map) in [diffuse, specular, emission]
+        let mut bound = Vec::new();
+        for (slot, (present, map)) in textures
             .into_iter()
             .zip(material(scene, m).maps())
             .enumerate()
-            .map(|(b, (present, map))| (b as u32, present, map))
         {
+            let srgb = srgb && crate::scene::MapSlot::ALL[slot].is_color();
             if present {
                 let mut cache = self.res.textures();
                 let t = if map.is_texture() {
@@ -365,19 +366,19 @@ impl Renderer {
                 } else {
                     cache.white(&self.res.device, &self.res.queue, srgb)
                 };
-                textures.push((binding, t));
+                bound.push((slot, t));
             }
         }
-        textures
+        bound
     }
 
     /// What the warmer must have drawn before this device draws `key` for `scene`'s
     /// material `m` without a compile: the pipeline with maps of the same shapes.
     pub(crate) fn warm_key(&self, scene: &Scene, key: &PipelineKey, m: usize) -> WarmKey {
         let srgb = scene.render.output.is_srgb();
-        let mut shapes = [None; 3];
-        for (binding, t) in self.bound_maps(scene, key.shader.textures(), m, srgb) {
-            shapes[binding as usize] = Some(t.shape());
+        let mut shapes = [None; 4];
+        for (slot, t) in self.bound_maps(scene, key.shader.textures(), m, srgb) {
+            shapes[slot] = Some(t.shape());
         }
         WarmKey::Lighting(*key, shapes)
     }
@@ -444,8 +445,8 @@ impl Renderer {
             }
             let mut entries: Vec<wgpu::BindGroupEntry> = textures
                 .iter()
-                .map(|(binding, t)| wgpu::BindGroupEntry {
-                    binding: *binding,
+                .map(|(slot, t)| wgpu::BindGroupEntry {
+                    binding: pipeline::MAP_BINDINGS[*slot],
                     resource: wgpu::BindingResource::TextureView(&t.view),
                 })
                 .collect();

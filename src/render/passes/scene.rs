@@ -110,7 +110,8 @@ pub(crate) fn frame_group(
 /// comparison stays valid).
 #[derive(Debug)]
 pub(crate) struct MapsBinding {
-    pub(crate) textures: Vec<(u32, Arc<texture::GpuTexture>)>,
+    /// The textures bound, by map slot (see `pipeline::MAP_BINDINGS`).
+    pub(crate) textures: Vec<(usize, Arc<texture::GpuTexture>)>,
     pub(crate) group: wgpu::BindGroup,
 }
 
@@ -303,6 +304,9 @@ pub(crate) fn record(
                 &pipeline.culled
             });
             pass.set_vertex_buffer(0, mesh.buffer.slice(..));
+            if pipeline.textures[3] {
+                pass.set_vertex_buffer(2, mesh.tangents.slice(..));
+            }
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.count, 0, group.first..group.first + group.count);
         }

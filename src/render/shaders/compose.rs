@@ -82,7 +82,8 @@ pub enum Probe {
     Color,
     /// The eye-relative position.
     Position,
-    /// The interpolated normal, not normalised; w the material's shininess.
+    /// The normal the lights see, not normalised (the interpolated one, tilted by the normal
+    /// map where there is one); w the material's shininess.
     Normal,
     /// The diffuse texel.
     DiffuseTexel,
@@ -100,7 +101,7 @@ impl Probe {
         match self {
             Self::Color => "vec4f(clamp(color, vec3f(0.0), vec3f(MAX_OUTPUT)), 1.0)",
             Self::Position => "vec4f(in.pos_rel, 1.0)",
-            Self::Normal => "vec4f(in.normal, material.shininess)",
+            Self::Normal => "vec4f(normal_in, material.shininess)",
             Self::DiffuseTexel => "vec4f(diffuse_texel, 1.0)",
             Self::SpecularTexel => "vec4f(specular_texel, 1.0)",
             Self::Emission => "vec4f(emission, 1.0)",
@@ -126,6 +127,8 @@ pub struct ShaderKey {
     pub specular: MapKind,
     /// The emission map.
     pub emission: EmissionKind,
+    /// A normal map: tangent frames are interpolated and the map is sampled.
+    pub normal_map: bool,
     /// Phong or Blinn-Phong.
     pub shading: ShadingModel,
     /// Classic or gated specular.
@@ -189,6 +192,7 @@ impl ShaderKey {
             diffuse: map_kind(&m.diffuse_map),
             specular: map_kind(&m.specular_map),
             emission,
+            normal_map: m.has_normal_map(),
             ..self
         }
     }
@@ -204,6 +208,7 @@ impl ShaderKey {
             diffuse: MapKind::Texture,
             specular: MapKind::Texture,
             emission: EmissionKind::Texture,
+            normal_map: true,
             shading: ShadingModel::Phong,
             gate: SpecularGate::Classic,
             debug_view: DebugView::Full,
@@ -233,14 +238,16 @@ impl ShaderKey {
         }
     }
 
-    /// Which maps are bound as textures: (diffuse, specular, emission).
+    /// Which maps are bound as textures, in [`crate::scene::MapSlot::ALL`]'s order
+    /// (diffuse, specular, emission, normal).
     #[must_use]
-    pub fn textures(&self) -> (bool, bool, bool) {
-        (
+    pub fn textures(&self) -> [bool; 4] {
+        [
             self.diffuse == MapKind::Texture,
             self.specular == MapKind::Texture,
             self.emission == EmissionKind::Texture,
-        )
+            self.normal_map,
+        ]
     }
 }
 
@@ -405,6 +412,7 @@ pub fn reason(condition: &str) -> String {
         "SPECULAR_TEXTURE" => ("the specular map is a texture", "the specular map is flat"),
         "EMISSION" => ("the scene has emission", "no emission"),
         "EMISSION_TEXTURE" => ("the emission map is a texture", "no emission texture"),
+        "NORMAL_MAP" => ("the material has a normal map", "no normal map"),
         "ANY_TEXTURE" => ("a map is a texture", "every map is flat"),
         "GENERAL" => (
             "this is the general shader",
@@ -431,7 +439,7 @@ fn wgsl_float(x: f64) -> String {
 #[must_use]
 pub fn flags(key: &ShaderKey) -> HashSet<&'static str> {
     let (point_len, spot_len) = key.array_lengths();
-    let (diffuse_tex, specular_tex, emission_tex) = key.textures();
+    let [diffuse_tex, specular_tex, emission_tex, normal_tex] = key.textures();
     [
         ("DIR_LIGHT", key.has_dir_slot()),
         ("POINT_LIGHTS", point_len > 0),
@@ -441,7 +449,11 @@ pub fn flags(key: &ShaderKey) -> HashSet<&'static str> {
         ("SPECULAR_TEXTURE", specular_tex),
         ("EMISSION", key.emission != EmissionKind::None),
         ("EMISSION_TEXTURE", emission_tex),
-        ("ANY_TEXTURE", diffuse_tex || specular_tex || emission_tex),
+        ("NORMAL_MAP", normal_tex),
+        (
+            "ANY_TEXTURE",
+            diffuse_tex || specular_tex || emission_tex || normal_tex,
+        ),
         ("GENERAL", key.mode != ShaderMode::Specialized),
         ("OVERRIDES", key.mode == ShaderMode::Overrides),
         ("LOD_BIAS", key.lod_bias),
@@ -472,6 +484,7 @@ pub fn coverage_keys() -> Vec<ShaderKey> {
         diffuse: MapKind::Flat,
         specular: MapKind::Flat,
         emission: EmissionKind::None,
+        normal_map: false,
         lod_bias: false,
         ..everything
     };

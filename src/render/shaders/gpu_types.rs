@@ -41,8 +41,11 @@ pub struct MaterialBlock {
     pub shininess: f32,
     /// The map bits of [`flags`] (general shader).
     pub flags: u32,
-    /// Padding to the next vec4.
-    pub unused: [u32; 2],
+    /// The normal map's strength (its texels' x and y scaled by it).
+    pub normal_strength: f32,
+    /// The sign a normal map's green takes along the tangent frame's v: −1 for the OpenGL
+    /// convention (green up the image, v grows down it), +1 for DirectX.
+    pub normal_y: f32,
     /// Diffuse colour where the map is flat.
     pub diffuse_flat: [f32; 4],
     /// Specular colour where the map is flat.
@@ -66,6 +69,8 @@ pub mod flags {
     pub const EMISSION_FLAT: u32 = 16;
     /// The emission map is a texture.
     pub const EMISSION_TEXTURE: u32 = 32;
+    /// The material has a normal map.
+    pub const NORMAL_TEXTURE: u32 = 64;
 }
 
 /// `DirLight` in `shaders/lighting.wgsl`.
@@ -125,7 +130,8 @@ pub struct ContainerInstance {
     /// `rel_from_model` by columns.
     pub rel_from_model: [[f32; 4]; 4],
     /// The normal matrix by columns; the first two columns' w the texture's repeats along u
-    /// and v (a plane's tiling, 1 for other shapes).
+    /// and v (a plane's tiling, 1 for other shapes), the third's −1 where the transform
+    /// mirrors (a negative scale: the tangent frame's handedness flips), else 1.
     pub normal_matrix: [[f32; 4]; 3],
 }
 
@@ -237,6 +243,16 @@ pub fn globals(scene: &Scene, clip_from_rel: [[f32; 4]; 4]) -> Globals {
     }
 }
 
+/// The sign of a normal map's green along v (see [`MaterialBlock::normal_y`]); the reference
+/// reads it too.
+#[must_use]
+pub const fn normal_y(convention: crate::scene::NormalConvention) -> f32 {
+    match convention {
+        crate::scene::NormalConvention::OpenGl => -1.0,
+        crate::scene::NormalConvention::DirectX => 1.0,
+    }
+}
+
 /// The block of one material of a sanitized scene.
 #[must_use]
 pub fn material_block(m: &Material) -> MaterialBlock {
@@ -252,10 +268,14 @@ pub fn material_block(m: &Material) -> MaterialBlock {
     } else if !m.emission_map.is_black() {
         f |= flags::EMISSION_FLAT;
     }
+    if m.has_normal_map() {
+        f |= flags::NORMAL_TEXTURE;
+    }
     MaterialBlock {
         shininess: m.shininess,
         flags: f,
-        unused: [0; 2],
+        normal_strength: m.normal_strength,
+        normal_y: normal_y(m.normal_convention),
         diffuse_flat: flat(&m.diffuse_map),
         specular_flat: flat(&m.specular_map),
         emission_flat: flat(&m.emission_map),
@@ -340,6 +360,17 @@ pub const MAX_LIGHTS_BYTES: usize = 16
     + crate::scene::MAX_POINT_LIGHTS * size_of::<PointLight>()
     + crate::scene::MAX_SPOT_LIGHTS * size_of::<SpotLight>();
 
+/// −1 where `world_from_model` mirrors (its determinant is negative), else 1: a mirrored
+/// object's tangent frame flips its handedness. The reference reads it too.
+#[must_use]
+pub fn mirror_sign(world_from_model: &DMat4) -> f32 {
+    if DMat3::from_mat4(*world_from_model).determinant() < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
 /// The container instances of a sanitized scene, eye-relative, in the draw order `order`
 /// (indices into `scene.objects`).
 #[must_use]
@@ -358,7 +389,7 @@ pub fn container_instances(scene: &Scene, order: &[usize]) -> Vec<ContainerInsta
                 normal_matrix: [
                     v4(normal.x_axis, tile_u),
                     v4(normal.y_axis, tile_v),
-                    v4(normal.z_axis, 0.0),
+                    v4(normal.z_axis, mirror_sign(&world_from_model)),
                 ],
             }
         })
@@ -402,16 +433,23 @@ pub fn cube_instances(scene: &Scene, near_share: Option<f64>) -> Vec<CubeInstanc
 
 /// The vertices of a mesh.
 #[must_use]
-pub fn mesh_vertices(mesh: crate::scene::MeshKind) -> Vec<Vertex> {
+pub fn mesh_vertices(mesh: crate::scene::MeshKind) -> Vec<(Vertex, Tangent)> {
     crate::shapes::vertices(mesh)
         .into_iter()
-        .map(|v| Vertex {
-            position: v.position,
-            normal: v.normal,
-            uv: v.uv,
+        .map(|v| {
+            let vertex = Vertex {
+                position: v.position,
+                normal: v.normal,
+                uv: v.uv,
+            };
+            (vertex, v.tangent)
         })
         .collect()
 }
+
+/// A vertex's tangent frame (`VertexIn` location 10, in a buffer of its own: bound only to a
+/// normal-mapped material's draws): the tangent and its handedness.
+pub type Tangent = [f32; 4];
 
 #[cfg(test)]
 mod tests {

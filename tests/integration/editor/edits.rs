@@ -442,14 +442,19 @@ fn windows_open_below_the_menu_bar() {
 #[test]
 fn clear_means_no_map_for_every_map() {
     let Some(mut harness) = editor() else { return };
-    for node in harness.query_all_by_label("Clear").collect::<Vec<_>>() {
-        if !node.accesskit_node().is_disabled() {
+    // One Clear at a time, as a hand clicks them: a cleared map's slot shrinks to one line
+    // of buttons, so the ones below it move up.
+    while harness.query_all_by_label("Clear").next().is_some() {
+        if let Some(node) = harness.query_all_by_label("Clear").next() {
             node.click();
         }
+        harness.run();
     }
-    harness.run();
     let m = &harness.state().scene().materials[0];
-    assert!(m.diffuse_map.is_black() && m.specular_map.is_black() && m.emission_map.is_black());
+    assert!(
+        m.diffuse_map.is_black() && m.specular_map.is_black() && m.emission_map.is_black(),
+        "{m:?}"
+    );
     // No colour rows for "no map", and Flat can give each a colour again.
     assert!(harness.query_by_label("Diffuse colour").is_none());
     let flats: Vec<_> = harness.query_all_by_label("Flat").collect();

@@ -1,7 +1,8 @@
 //! Materials from a user's steps, on the floor scene (ten containers sharing one material, a
 //! floor with its own): click a container, change its diffuse map and see every container
 //! change and the floor stay; give the floor a new material, drag it onto one container and
-//! see only that one change, and onto another's row in the Objects list; undo each step.
+//! see only that one change, and onto another's row in the Objects list; undo each step. A
+//! normal map on the floor: its relief, its strength and its convention, each undone.
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -95,14 +96,19 @@ fn changed_inside(
     (changed, total)
 }
 
-#[test]
-fn a_map_changes_every_object_of_its_material_and_a_dragged_material_only_its_target() {
-    let Some(mut harness) = editor() else { return };
+/// The floor preset opened as from the Presets menu; its scene.
+fn open_floor(harness: &mut Harness<'_, LightlabApp>) -> lightlab::scene::Scene {
     harness
         .state_mut()
         .apply(lightlab::app::Action::OpenBuiltin("floor"));
     harness.run();
-    let scene = harness.state().scene().clone();
+    harness.state().scene().clone()
+}
+
+#[test]
+fn a_map_changes_every_object_of_its_material_and_a_dragged_material_only_its_target() {
+    let Some(mut harness) = editor() else { return };
+    let scene = open_floor(&mut harness);
     let container = scene.material_index("container");
     let floor = scene.material_index("floor");
     assert_ne!(container, floor);
@@ -223,4 +229,82 @@ fn only_changed(a: &lightlab::scene::Scene, b: &lightlab::scene::Scene) -> Vec<u
     (0..a.objects.len())
         .filter(|&i| a.objects[i] != b.objects[i])
         .collect()
+}
+
+/// The first pixel (away from the left edge) where `object` is drawn, on the screen.
+fn first_pixel_of(harness: &Harness<'_, LightlabApp>, object: usize) -> egui::Pos2 {
+    let shown = frame(harness);
+    let (w, h) = (shown.width(), shown.height());
+    let objects = objects_at(harness, w, h);
+    (0..objects.len())
+        .find(|&i| objects[i] == Some(object) && i % w as usize > 10)
+        .map(|i| pixel_pos(viewport_rect(harness), i, w, h))
+        .expect("the object shows")
+}
+
+#[test]
+fn a_normal_map_gives_the_floor_relief_its_strength_flattens_it_and_each_step_undoes() {
+    let Some(mut harness) = editor() else { return };
+    let scene = open_floor(&mut harness);
+    let floor = scene.material_index("floor");
+    let floor_object = scene
+        .object_materials()
+        .iter()
+        .position(|&m| m == floor)
+        .expect("a floor");
+    let before = frame(&harness);
+    let objects = objects_at(&harness, before.width(), before.height());
+    let on_floor = |o: usize| o == floor_object;
+    let at = first_pixel_of(&harness, floor_object);
+    click(&mut harness, at);
+    assert_eq!(harness.state().document().edited_material(), floor);
+
+    // The brick normal map from the panel's built-ins: the floor's pixels change, no box's.
+    harness.get_by_label("Normal built-in").click();
+    harness.run();
+    harness.get_by_label("Brick wall (normal)").click();
+    harness.run();
+    let bumpy = harness.state().scene().clone();
+    assert_eq!(
+        bumpy.materials[floor].normal_map,
+        Map::Builtin(BuiltinTexture::BrickNormal)
+    );
+    let relief = frame(&harness);
+    let (changed, floor_px) = changed_inside(&before, &relief, &objects, on_floor);
+    let (boxes, box_px) = changed_inside(&before, &relief, &objects, |o| o != floor_object);
+    assert!(
+        floor_px > 1000 && changed * 2 > floor_px,
+        "{changed} of {floor_px} floor pixels changed"
+    );
+    assert_eq!(boxes, 0, "of {box_px} container pixels");
+
+    // Strength 0: the flat floor again, within a rounding step.
+    super::slide(&mut harness, "Normal strength", 0.0);
+    let flat_again = harness.state().scene().clone();
+    assert_eq!(flat_again.materials[floor].normal_strength, 0.0);
+    let steps = frame(&harness)
+        .pixels()
+        .zip(before.pixels())
+        .flat_map(|(a, b)| (0..3).map(move |c| a[c].abs_diff(b[c])))
+        .max();
+    assert!(steps <= Some(1), "{steps:?}");
+
+    // Back to 1, then the DirectX convention: the relief is lit from the other side.
+    super::slide(&mut harness, "Normal strength", 1.0);
+    let strong = harness.state().scene().clone();
+    assert_eq!(frame(&harness), relief);
+    harness.get_by_label("Green channel").click();
+    harness.run();
+    harness.get_by_label("DirectX (green down)").click();
+    harness.run();
+    let (flipped, _) = changed_inside(&relief, &frame(&harness), &objects, on_floor);
+    assert!(flipped * 4 > floor_px, "{flipped} of {floor_px}");
+
+    // Each step undoes: the convention, the two strengths, the map.
+    for want in [&strong, &flat_again, &bumpy, &scene] {
+        harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+        harness.run();
+        assert_eq!(harness.state().scene(), want);
+    }
+    assert_eq!(frame(&harness), before);
 }

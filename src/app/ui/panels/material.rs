@@ -15,7 +15,10 @@ use egui::{ComboBox, Ui};
 use crate::app::action::{Action, MaterialAction, MaterialDrag};
 use crate::app::document::Document;
 use crate::app::ui::widgets::{color_row, grid, push_edit, row, slider, wide_slider};
-use crate::scene::{BuiltinTexture, FLAT_COLOR, Map, MapSlot, Material, SHININESS, Scene};
+use crate::scene::{
+    BuiltinTexture, FLAT_COLOR, Map, MapSlot, Material, NORMAL_STRENGTH, NormalConvention,
+    SHININESS, Scene,
+};
 
 /// The thumbnails' side, in points.
 const THUMB: f32 = 48.0;
@@ -283,6 +286,132 @@ fn name_ui(ui: &mut Ui, scene: &mut Scene, m: usize) {
     }
 }
 
+/// One map's rows: its thumbnail, name and source, and the buttons that change it. A slot
+/// without a map (none: flat black) is one line of buttons.
+fn slot_ui(
+    ui: &mut Ui,
+    (m, slot): (usize, MapSlot),
+    map: &mut Map,
+    (thumbs, dir): (&mut Thumbnails, Option<&std::path::Path>),
+    encoding: crate::scene::OutputEncoding,
+    actions: &mut Vec<Action>,
+) {
+    if map.is_black() {
+        ui.horizontal(|ui| {
+            ui.strong(slot.label()).on_hover_text("none");
+            map_buttons(ui, (m, slot), map, actions);
+        });
+        return;
+    }
+    ui.horizontal(|ui| {
+        let thumb = thumbs.get(ui.ctx(), map, dir);
+        thumbnail_ui(ui, thumb.as_ref(), map);
+        ui.vertical(|ui| {
+            ui.strong(slot.label());
+            let source = ui.add(egui::Label::new(describe(map)).truncate());
+            if let Map::File(p) = map {
+                source.on_hover_text(p.display().to_string());
+            }
+        });
+    });
+    ui.horizontal(|ui| map_buttons(ui, (m, slot), map, actions));
+    if let Map::Flat(c) = map
+        && c.iter().any(|&x| x != 0.0)
+    {
+        grid(ui, "flat colour", |ui| {
+            let label = format!("{} colour", slot.short());
+            color_row(ui, &label, c, &FLAT_COLOR, encoding);
+        });
+    }
+}
+
+/// Open…, Built-in…, Flat and Clear (a normal map: None, and no Flat); Clear is left out
+/// where there is no map to clear.
+fn map_buttons(ui: &mut Ui, (m, slot): (usize, MapSlot), map: &mut Map, actions: &mut Vec<Action>) {
+    if ui
+        .button("Open…")
+        .on_hover_text("Pick an image file (or drop one on the window)")
+        .clicked()
+    {
+        actions.push(Action::PickMap(m, slot));
+    }
+    // The line above names the map; the picker's own text stays short, so the row keeps its
+    // width whatever is picked.
+    ComboBox::from_id_salt("built-in")
+        .selected_text("Built-in…")
+        .show_ui(ui, |ui| {
+            // A normal map's slot offers the normal maps, the others the colours.
+            for b in BuiltinTexture::ALL
+                .into_iter()
+                .filter(|b| b.is_normal_map() == (slot == MapSlot::Normal))
+            {
+                if ui
+                    .selectable_label(*map == Map::Builtin(b), b.label())
+                    .clicked()
+                {
+                    *map = Map::Builtin(b);
+                }
+            }
+        })
+        .response
+        .accessible_name(format!("{} built-in", slot.short()))
+        .on_hover_text("A texture that comes with lightlab");
+    // A black map is "no map" (Clear): Flat gives it a colour again. A normal map is an
+    // image or none.
+    let flat_now = matches!(map, Map::Flat(_)) && !map.is_black();
+    if slot.is_color()
+        && ui
+            .add_enabled(!flat_now, egui::Button::new("Flat"))
+            .on_hover_text("A single colour instead of an image")
+            .clicked()
+    {
+        *map = Map::Flat(if slot == MapSlot::Emission {
+            [0.1; 3]
+        } else {
+            [0.5; 3]
+        });
+    }
+    if map.is_black() {
+        return;
+    }
+    let (clear, what) = if slot.is_color() {
+        ("Clear", "No map: black (no specular, no emission)")
+    } else {
+        ("None", "No normal map: the surface's own normal")
+    };
+    if ui.button(clear).on_hover_text(what).clicked() {
+        *map = Map::Flat([0.0; 3]);
+    }
+}
+
+/// The normal map's strength and convention.
+fn normal_ui(ui: &mut Ui, material: &mut Material) {
+    grid(ui, "normal map", |ui| {
+        row(ui, "Normal strength", |ui| {
+            wide_slider(
+                ui,
+                slider(&mut material.normal_strength, NORMAL_STRENGTH.ui_range()),
+            )
+            .on_hover_text("How far the map tilts the normal: 0 the flat surface, 1 as drawn")
+        });
+        row(ui, "Green channel", |ui| {
+            ComboBox::from_id_salt("normal convention")
+                .selected_text(material.normal_convention.label())
+                .show_ui(ui, |ui| {
+                    for c in NormalConvention::ALL {
+                        ui.selectable_value(&mut material.normal_convention, c, c.label());
+                    }
+                })
+                .response
+                .on_hover_text(
+                    "Which way the map's green channel points: OpenGL maps (Blender, glTF) \
+                     up the image, DirectX maps (Unreal, 3ds Max) down. If the relief looks \
+                     lit from the wrong side, switch it.",
+                )
+        });
+    });
+}
+
 /// The panel.
 pub fn ui(
     ui: &mut Ui,
@@ -305,70 +434,19 @@ pub fn ui(
     for slot in MapSlot::ALL {
         let map = slot.get_mut(&mut scene.materials[m]);
         ui.push_id(slot.label(), |ui| {
-            ui.horizontal(|ui| {
-                let thumb = thumbs.get(ui.ctx(), map, dir.as_deref());
-                thumbnail_ui(ui, thumb.as_ref(), map);
-                ui.vertical(|ui| {
-                    ui.strong(slot.label());
-                    let source = ui.add(egui::Label::new(describe(map)).truncate());
-                    if let Map::File(p) = map {
-                        source.on_hover_text(p.display().to_string());
-                    }
-                });
-            });
-            ui.horizontal(|ui| {
-                if ui
-                    .button("Open…")
-                    .on_hover_text("Pick an image file (or drop one on the window)")
-                    .clicked()
-                {
-                    actions.push(Action::PickMap(m, slot));
-                }
-                // The line above names the map; the picker's own text stays short, so the row
-                // keeps its width whatever is picked.
-                ComboBox::from_id_salt("built-in")
-                    .selected_text("Built-in…")
-                    .show_ui(ui, |ui| {
-                        for b in BuiltinTexture::ALL {
-                            if ui
-                                .selectable_label(*map == Map::Builtin(b), b.label())
-                                .clicked()
-                            {
-                                *map = Map::Builtin(b);
-                            }
-                        }
-                    })
-                    .response
-                    .accessible_name(format!("{} built-in", slot.short()))
-                    .on_hover_text("A texture that comes with lightlab");
-                let is_emission = slot == MapSlot::Emission;
-                // A black map is "no map" (Clear): Flat gives it a colour again.
-                let flat_now = matches!(map, Map::Flat(_)) && !map.is_black();
-                if ui
-                    .add_enabled(!flat_now, egui::Button::new("Flat"))
-                    .on_hover_text("A single colour instead of an image")
-                    .clicked()
-                {
-                    *map = Map::Flat(if is_emission { [0.1; 3] } else { [0.5; 3] });
-                }
-                if ui
-                    .add_enabled(!map.is_black(), egui::Button::new("Clear"))
-                    .on_hover_text("No map: black (no specular, no emission)")
-                    .clicked()
-                {
-                    *map = Map::Flat([0.0; 3]);
-                }
-            });
-            if let Map::Flat(c) = map
-                && c.iter().any(|&x| x != 0.0)
-            {
-                grid(ui, "flat colour", |ui| {
-                    let label = format!("{} colour", slot.short());
-                    color_row(ui, &label, c, &FLAT_COLOR, encoding);
-                });
-            }
+            slot_ui(
+                ui,
+                (m, slot),
+                map,
+                (thumbs, dir.as_deref()),
+                encoding,
+                actions,
+            );
         });
         ui.add_space(4.0);
+    }
+    if scene.materials[m].has_normal_map() {
+        normal_ui(ui, &mut scene.materials[m]);
     }
     grid(ui, "shininess", |ui| {
         row(ui, "Shininess", |ui| {

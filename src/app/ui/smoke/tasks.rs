@@ -390,6 +390,7 @@ fn preset_task_name(name: &str) -> &'static str {
         "many_lights" => "preset many lights",
         "floor" => "preset floor",
         "material_ball" => "preset material ball",
+        "brick_wall" => "preset brick wall",
         _ => "preset load",
     }
 }
