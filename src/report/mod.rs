@@ -170,6 +170,9 @@ struct Spec {
     /// Every sphere drawn with this many segments (None: its own), against the reference's
     /// true spheres.
     segments: Option<u32>,
+    /// Every normal map left out (its tangent frames and sampling too), against the
+    /// reference's relief: what the normal maps cost and what they give.
+    flat_normals: bool,
 }
 
 impl Spec {
@@ -179,6 +182,12 @@ impl Spec {
         if let Some((t, ev)) = self.look {
             output.view_transform = t;
             output.exposure_ev = ev;
+        }
+        let mut materials = scene.materials.clone();
+        if self.flat_normals {
+            for m in &mut materials {
+                m.normal_map = crate::scene::Map::Flat([0.0; 3]);
+            }
         }
         let mut objects = scene.objects.clone();
         if let Some(n) = self.segments {
@@ -195,6 +204,7 @@ impl Spec {
                 ..scene.render.clone()
             },
             objects,
+            materials,
             ..scene.clone()
         }
     }
@@ -231,6 +241,7 @@ fn linear_specs(sample_counts: &[u32]) -> Vec<Spec> {
         float_path: false,
         refine: 0,
         segments: None,
+        flat_normals: false,
     };
     let agx = Some((ViewTransform::Agx, 1.0));
     let mut out = vec![
@@ -267,6 +278,7 @@ fn specs(sample_counts: &[u32], scene: &Scene, quick: bool) -> Vec<Spec> {
         float_path: false,
         refine: 0,
         segments: None,
+        flat_normals: false,
     };
     let classic = OutputEncoding::Classic;
     let mut out: Vec<Spec> = [1, 2, 4, 8]
@@ -324,6 +336,38 @@ fn specs(sample_counts: &[u32], scene: &Scene, quick: bool) -> Vec<Spec> {
         ));
     }
     out.extend(linear_specs(sample_counts));
+    out.extend(scene_specs(scene, quick));
+    out
+}
+
+/// The rows only some scenes get: without their normal maps, and their spheres at other
+/// tessellations.
+fn scene_specs(scene: &Scene, quick: bool) -> Vec<Spec> {
+    let spec = |label: String| Spec {
+        label,
+        msaa: 1,
+        supersample: 1,
+        mode: ShaderMode::Specialized,
+        output: OutputEncoding::Classic,
+        cull_steps: None,
+        look: None,
+        float_path: false,
+        refine: 0,
+        segments: None,
+        flat_normals: false,
+    };
+    let mut out = Vec::new();
+    // A scene with normal maps: the same frame without them, cheaper and flatter.
+    if scene
+        .materials
+        .iter()
+        .any(crate::scene::Material::has_normal_map)
+    {
+        out.push(Spec {
+            flat_normals: true,
+            ..spec("normal maps left out, MSAA 1".into())
+        });
+    }
     // A scene with spheres: their tessellation, segments against error and cost (the
     // reference's spheres are exact).
     let spheres = scene
@@ -339,13 +383,7 @@ fn specs(sample_counts: &[u32], scene: &Scene, quick: bool) -> Vec<Spec> {
         for &n in counts {
             out.push(Spec {
                 segments: Some(n),
-                ..spec(
-                    format!("spheres of {n} segments, MSAA 1"),
-                    1,
-                    1,
-                    ShaderMode::Specialized,
-                    classic,
-                )
+                ..spec(format!("spheres of {n} segments, MSAA 1"))
             });
         }
     }
@@ -868,6 +906,34 @@ mod tests {
             .filter(|s| s.segments.is_some())
             .map(|s| (s.label.clone(), s.scene(scene)))
             .collect()
+    }
+
+    #[test]
+    fn a_scene_with_normal_maps_gets_a_row_without_them_and_one_without_none() {
+        let rows = |scene: &Scene| -> Vec<Scene> {
+            specs(&[1, 4], scene, true)
+                .into_iter()
+                .filter(|s| s.flat_normals)
+                .map(|s| s.scene(scene))
+                .collect()
+        };
+        assert!(rows(&Scene::classic()).is_empty());
+        let wall = crate::scene::preset::builtin("brick_wall")
+            .and_then(|p| p.scene().ok())
+            .expect("the brick wall");
+        let flat = rows(&wall);
+        assert_eq!(flat.len(), 1);
+        assert!(
+            !flat[0]
+                .materials
+                .iter()
+                .any(crate::scene::Material::has_normal_map)
+        );
+        assert_eq!(flat[0].objects, wall.objects);
+        assert_eq!(
+            flat[0].materials[0].diffuse_map,
+            wall.materials[0].diffuse_map
+        );
     }
 
     #[test]

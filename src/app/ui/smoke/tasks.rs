@@ -303,6 +303,16 @@ fn each_action(scene: &Scene, back: &dyn Fn() -> Task) -> Vec<Task> {
             })],
         ));
         tasks.push(back());
+        // The brick normal map on the first material: tangent frames and a fourth map, a
+        // shader of its own.
+        tasks.push(act(
+            "normal map",
+            vec![with(&|s| {
+                s.materials[0].normal_map =
+                    crate::scene::Map::Builtin(crate::scene::BuiltinTexture::BrickNormal);
+            })],
+        ));
+        tasks.push(back());
     }
     tasks.extend(light_range_actions());
     // From the preset's count (4 by default) to 1 and back.
