@@ -176,6 +176,23 @@ struct Spec {
 }
 
 impl Spec {
+    /// The specialised shader at `msaa`, the classic output, everything else the scene's.
+    fn plain(label: String, msaa: u32) -> Self {
+        Self {
+            label,
+            msaa,
+            supersample: 1,
+            mode: ShaderMode::Specialized,
+            output: OutputEncoding::Classic,
+            cull_steps: None,
+            look: None,
+            float_path: false,
+            refine: 0,
+            segments: None,
+            flat_normals: false,
+        }
+    }
+
     /// `scene` with this configuration's output and culling.
     fn scene(&self, scene: &Scene) -> Scene {
         let mut output = crate::scene::Output::from(self.output);
@@ -230,19 +247,7 @@ fn spec_output_label(spec: &Spec) -> String {
 /// refinement after 4, 16 and 64 frames at Clamp and at AgX.
 fn linear_specs(sample_counts: &[u32]) -> Vec<Spec> {
     let msaa = if sample_counts.contains(&4) { 4 } else { 1 };
-    let base = |label: String| Spec {
-        label,
-        msaa,
-        supersample: 1,
-        mode: ShaderMode::Specialized,
-        output: OutputEncoding::Classic,
-        cull_steps: None,
-        look: None,
-        float_path: false,
-        refine: 0,
-        segments: None,
-        flat_normals: false,
-    };
+    let base = |label: String| Spec::plain(label, msaa);
     let agx = Some((ViewTransform::Agx, 1.0));
     let mut out = vec![
         Spec {
@@ -268,17 +273,10 @@ fn linear_specs(sample_counts: &[u32]) -> Vec<Spec> {
 
 fn specs(sample_counts: &[u32], scene: &Scene, quick: bool) -> Vec<Spec> {
     let spec = |label: String, msaa, supersample, mode, output| Spec {
-        label,
-        msaa,
         supersample,
         mode,
         output,
-        cull_steps: None,
-        look: None,
-        float_path: false,
-        refine: 0,
-        segments: None,
-        flat_normals: false,
+        ..Spec::plain(label, msaa)
     };
     let classic = OutputEncoding::Classic;
     let mut out: Vec<Spec> = [1, 2, 4, 8]
@@ -343,19 +341,7 @@ fn specs(sample_counts: &[u32], scene: &Scene, quick: bool) -> Vec<Spec> {
 /// The rows only some scenes get: without their normal maps, and their spheres at other
 /// tessellations.
 fn scene_specs(scene: &Scene, quick: bool) -> Vec<Spec> {
-    let spec = |label: String| Spec {
-        label,
-        msaa: 1,
-        supersample: 1,
-        mode: ShaderMode::Specialized,
-        output: OutputEncoding::Classic,
-        cull_steps: None,
-        look: None,
-        float_path: false,
-        refine: 0,
-        segments: None,
-        flat_normals: false,
-    };
+    let spec = |label: String| Spec::plain(label, 1);
     let mut out = Vec::new();
     // A scene with normal maps: the same frame without them, cheaper and flatter.
     if scene
