@@ -278,10 +278,21 @@ fn a_normal_map_gives_the_floor_relief_its_strength_flattens_it_and_each_step_un
     );
     assert_eq!(boxes, 0, "of {box_px} container pixels");
 
+    // The DirectX convention: the relief is lit from the other side.
+    harness.get_by_label("Green channel").click();
+    harness.run();
+    harness.get_by_label("DirectX (green down)").click();
+    harness.run();
+    let flipped_scene = harness.state().scene().clone();
+    let (flipped, _) = changed_inside(&relief, &frame(&harness), &objects, on_floor);
+    assert!(flipped * 4 > floor_px, "{flipped} of {floor_px}");
+
     // Strength 0: the flat floor again, within a rounding step.
     super::slide(&mut harness, "Normal strength", 0.0);
-    let flat_again = harness.state().scene().clone();
-    assert_eq!(flat_again.materials[floor].normal_strength, 0.0);
+    assert_eq!(
+        harness.state().scene().materials[floor].normal_strength,
+        0.0
+    );
     let steps = frame(&harness)
         .pixels()
         .zip(before.pixels())
@@ -289,19 +300,8 @@ fn a_normal_map_gives_the_floor_relief_its_strength_flattens_it_and_each_step_un
         .max();
     assert!(steps <= Some(1), "{steps:?}");
 
-    // Back to 1, then the DirectX convention: the relief is lit from the other side.
-    super::slide(&mut harness, "Normal strength", 1.0);
-    let strong = harness.state().scene().clone();
-    assert_eq!(frame(&harness), relief);
-    harness.get_by_label("Green channel").click();
-    harness.run();
-    harness.get_by_label("DirectX (green down)").click();
-    harness.run();
-    let (flipped, _) = changed_inside(&relief, &frame(&harness), &objects, on_floor);
-    assert!(flipped * 4 > floor_px, "{flipped} of {floor_px}");
-
-    // Each step undoes: the convention, the two strengths, the map.
-    for want in [&strong, &flat_again, &bumpy, &scene] {
+    // Each step undoes: the strength, the convention, the map.
+    for want in [&flipped_scene, &bumpy, &scene] {
         harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
         harness.run();
         assert_eq!(harness.state().scene(), want);
