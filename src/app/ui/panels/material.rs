@@ -22,6 +22,8 @@ use crate::scene::{
 
 /// The thumbnails' side, in points.
 const THUMB: f32 = 48.0;
+/// The width of an empty slot's name ("Emission", the longest), in points.
+const EMPTY_SLOT_LABEL: f32 = 58.0;
 
 /// Thumbnails of maps, made once per source (and again when the renderer reads image files
 /// again: its texture generation).
@@ -298,7 +300,11 @@ fn slot_ui(
 ) {
     if map.is_black() {
         ui.horizontal(|ui| {
-            ui.strong(slot.label()).on_hover_text("none");
+            // The short name in a column of its own, so the empty slots' buttons line up
+            // with each other.
+            let label = egui::Label::new(egui::RichText::new(slot.short()).strong());
+            ui.add_sized([EMPTY_SLOT_LABEL, ui.spacing().interact_size.y], label)
+                .on_hover_text(format!("{}: none", slot.label()));
             map_buttons(ui, (m, slot), map, actions);
         });
         return;
