@@ -6,8 +6,8 @@
 
 use std::path::Path;
 
-use crate::scene::Map;
 use crate::scene::preset::{self, resolve_map_path};
+use crate::scene::{Map, MapSlot};
 use crate::texels;
 
 /// The problems of the preset at `path`; empty when it would load cleanly.
@@ -19,11 +19,7 @@ pub fn check_preset(path: &Path) -> Vec<String> {
     };
     let dir = path.parent();
     let maps = scene.materials.iter().enumerate().flat_map(|(i, m)| {
-        [
-            (format!("materials[{i}].diffuse_map"), &m.diffuse_map),
-            (format!("materials[{i}].specular_map"), &m.specular_map),
-            (format!("materials[{i}].emission_map"), &m.emission_map),
-        ]
+        MapSlot::ALL.map(|slot| (format!("materials[{i}].{}", slot.field()), slot.get(m)))
     });
     maps.filter_map(|(field, map)| match map {
         Map::File(p) => texels::probe(&resolve_map_path(p, dir))
@@ -32,4 +28,26 @@ pub fn check_preset(path: &Path) -> Vec<String> {
         Map::Builtin(_) | Map::Flat(_) => None,
     })
     .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_map_slot_is_checked_the_normal_map_too() {
+        let dir = std::env::temp_dir().join(format!("lightlab-check-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("scratch");
+        let mut scene = crate::scene::Scene::classic();
+        scene.materials[0].normal_map = Map::File("missing_normal.png".into());
+        let path = dir.join("n.ron");
+        preset::save(&scene, &path).expect("save");
+        let lines = check_preset(&path);
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        assert!(
+            lines[0].contains("materials[0].normal_map") && lines[0].contains("missing_normal.png"),
+            "{lines:?}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

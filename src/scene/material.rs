@@ -160,6 +160,17 @@ impl MapSlot {
         }
     }
 
+    /// Its field in a preset file: "diffuse_map".
+    #[must_use]
+    pub const fn field(self) -> &'static str {
+        match self {
+            Self::Diffuse => "diffuse_map",
+            Self::Specular => "specular_map",
+            Self::Emission => "emission_map",
+            Self::Normal => "normal_map",
+        }
+    }
+
     /// "Diffuse", for compact labels.
     #[must_use]
     pub const fn short(self) -> &'static str {

@@ -74,11 +74,10 @@ impl Checker {
                     ),
                 );
             }
-            self.map(&format!("{f}.diffuse_map"), &m.diffuse_map);
-            self.map(&format!("{f}.specular_map"), &m.specular_map);
-            self.map(&format!("{f}.emission_map"), &m.emission_map);
+            for slot in super::MapSlot::ALL {
+                self.map(&format!("{f}.{}", slot.field()), slot.get(m));
+            }
             self.limit(&format!("{f}.shininess"), m.shininess, &SHININESS);
-            self.map(&format!("{f}.normal_map"), &m.normal_map);
             if let super::Map::Flat(c) = &m.normal_map
                 && !m.normal_map.is_black()
             {
