@@ -17,6 +17,7 @@
 //!   editor share;
 //! - [`shapes`]: the box, plane and sphere: their meshes, ray tests, normals and texture
 //!   coordinates;
+//! - [`models`]: models from files (OBJ, glTF): loading, limits, repairs, their ray tests;
 //! - [`texels`]: decoding images with limits, sRGB, mip chains;
 //! - [`reference`](mod@reference): f64 shading, ray-cast reference frames, and comparing GPU frames to them;
 //! - [`render`]: the wgpu renderer, headless devices, benchmarks;
@@ -34,6 +35,7 @@ pub mod exr;
 pub mod fuzz;
 pub mod guards;
 pub mod lights;
+pub mod models;
 pub mod numbers;
 pub mod raycast;
 pub mod reference;

@@ -22,6 +22,18 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Write a preset with a model (Wavefront OBJ, glTF 2.0, GLB) standing in the classic
+    /// scene (the built-in `learnopengl`), or in the preset given, where its camera looks; then render it headless.
+    Import {
+        /// The model file.
+        model: PathBuf,
+        /// The preset file to write.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// The scene to stand it in: a preset file or a built-in preset's name.
+        #[arg(long, default_value = "learnopengl")]
+        into: String,
+    },
     /// Check preset files: print every problem (each line starts with the file), exit 1 if any.
     Check {
         /// Preset files (.ron).
@@ -996,6 +1008,44 @@ fn report(
     Ok(())
 }
 
+/// `lightlab import`: the model standing in the scene `into`, written to `output`.
+fn import(model: &Path, output: &Path, into: &str) -> Result<()> {
+    let (mut scene, dir) = load_preset(into)?;
+    let out_dir = output
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    preset::rebase_maps(&mut scene, dir.as_deref(), out_dir);
+    let file = lightlab::models::ModelFile::new(model);
+    let mesh = match file.status() {
+        lightlab::models::Status::Ready(mesh) => mesh,
+        lightlab::models::Status::Failed(e) => bail!("{e}"),
+        lightlab::models::Status::Loading => bail!("{}: still loading", model.display()),
+    };
+    if scene.objects.len() >= lightlab::scene::MAX_OBJECTS {
+        bail!("{into}: its scene holds the most objects a scene may");
+    }
+    let object = lightlab::models::standing_object(file, &scene, &scene.camera);
+    let [x, y, z] = object.position;
+    let size = object.scale[0];
+    scene.objects.push(object);
+    if mesh.maps != lightlab::models::ModelMaps::default() {
+        let last = scene.objects.len() - 1;
+        lightlab::models::use_its_maps(&mut scene, last, file, &mesh.maps);
+    }
+    preset::save(&scene, output)?;
+    println!(
+        "{}: {} ({} triangles) at ({x:.2}, {y:.2}, {z:.2}), {size:.2} units at its largest, in {into}",
+        output.display(),
+        model.display(),
+        mesh.triangles(),
+    );
+    for repair in &mesh.repairs {
+        println!("  repaired: {repair}");
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     lightlab::app::ui::smoke::mark_launch();
     let _ = log::set_logger(&StderrLogger);
@@ -1006,6 +1056,11 @@ fn main() -> ExitCode {
             lightlab::app::run().map_err(|e| anyhow::anyhow!("the editor could not start: {e}"))
         }
         Some(Command::Check { presets }) => return check(&presets),
+        Some(Command::Import {
+            model,
+            output,
+            into,
+        }) => import(&model, &output, &into),
         Some(Command::Diff {
             a,
             b,

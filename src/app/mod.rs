@@ -186,6 +186,11 @@ impl LightlabApp {
         for m in messages.all() {
             app.editor.messages.push(m.level, m.text.clone());
         }
+        // The window's thread never waits for a model file: it loads in the background and
+        // the object shows once it is there.
+        crate::models::never_wait_on_this_thread();
+        let wake = cc.egui_ctx.clone();
+        crate::models::on_loaded(move || wake.request_repaint());
         let wake = cc.egui_ctx.clone();
         app.files.live.watch = Some(files::watch::Watch::new(move || wake.request_repaint()));
         app.apply(Action::UseNativeDialogs(

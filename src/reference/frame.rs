@@ -221,8 +221,28 @@ impl Tracer<'_> {
         best
     }
 
-    fn id(hit: Option<Hit>) -> u32 {
-        hit.map_or(BACKGROUND_ID, |h| 1 + (h.box_index * 6 + h.face) as u32)
+    /// What a pixel sees, for telling edges from interiors: a face of a box, or a whole
+    /// other shape (a model's triangles are one surface).
+    /// The depth of a model's hit (0 for anything else: only a model can hide part of
+    /// itself behind itself, the other shapes are convex or flat).
+    fn model_depth(&self, hit: Option<Hit>) -> f64 {
+        hit.filter(|h| {
+            matches!(
+                self.boxes[h.box_index].shape,
+                crate::scene::Shape::Model { .. }
+            )
+        })
+        .map_or(0.0, |h| h.t)
+    }
+
+    fn id(&self, hit: Option<Hit>) -> u32 {
+        hit.map_or(BACKGROUND_ID, |h| {
+            let model = matches!(
+                self.boxes[h.box_index].shape,
+                crate::scene::Shape::Model { .. }
+            );
+            1 + (h.box_index * 6 + if model { 0 } else { h.face }) as u32
+        })
     }
 
     /// The uv where the ray `d` meets the plane tangent to `hit`'s surface at the hit point
@@ -239,7 +259,7 @@ impl Tracer<'_> {
     fn sample(&self, x: f64, y: f64, side: f64) -> (DVec3, u32) {
         let d = self.rays.dir(x, y);
         let hit = self.trace(d);
-        let id = Self::id(hit);
+        let id = self.id(hit);
         let Some(hit) = hit else {
             return (DVec3::from(self.scene.background.map(f64::from)), id);
         };
@@ -406,6 +426,24 @@ impl Tracer<'_> {
     }
 }
 
+/// Which pixels lie on an edge: their rays saw more than one thing (`mixed`), or a
+/// neighbour's centre sees another face (`ids`), or the same model at another depth (a part
+/// of it hiding another).
+fn edges(ids: &[u32], depths: &[f64], mixed: &[bool], w: usize, h: usize) -> Vec<bool> {
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let neighbours_differ = (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| {
+                (x.saturating_sub(1)..=(x + 1).min(w - 1)).any(|nx| {
+                    let j = ny * w + nx;
+                    ids[j] != ids[i] || (depths[j] - depths[i]).abs() > 0.05 * depths[i]
+                })
+            });
+            mixed[i] || neighbours_differ
+        })
+        .collect()
+}
+
 /// [`render_frame_until`] with adaptive sampling ([`Refine`]; None: n×n rays everywhere).
 /// `progress` counts the rows of the first pass, then those of the refinement.
 pub fn render_frame_refined_until(
@@ -444,7 +482,7 @@ pub fn render_frame_refined_until(
     };
     let done = AtomicUsize::new(0);
     // First pass: every pixel at n×n; with refinement, whether it settled.
-    let rows: Vec<Vec<(PixelRays, u32, bool)>> = (0..height)
+    let rows: Vec<Vec<(PixelRays, u32, bool, f64)>> = (0..height)
         .into_par_iter()
         .map(|py| {
             if stop.load(Ordering::Relaxed) {
@@ -453,13 +491,15 @@ pub fn render_frame_refined_until(
             let row = (0..width)
                 .map(|px| {
                     let (pxf, pyf) = (f64::from(px), f64::from(py));
-                    let center_id = Tracer::id(tracer.trace(tracer.rays.dir(pxf + 0.5, pyf + 0.5)));
+                    let centre = tracer.trace(tracer.rays.dir(pxf + 0.5, pyf + 0.5));
+                    let center_id = tracer.id(centre);
+
                     let p = tracer.pixel(px, py, n, center_id);
                     let settled = refine.is_some_and(|r| {
                         let coarser = tracer.pixel(px, py, (n / 2).max(1), center_id);
                         tracer.steps_apart(&p, &coarser) <= r.threshold
                     });
-                    (p, center_id, settled)
+                    (p, center_id, settled, tracer.model_depth(centre))
                 })
                 .collect();
             progress(done.fetch_add(1, Ordering::Relaxed) + 1);
@@ -469,18 +509,12 @@ pub fn render_frame_refined_until(
     if stop.load(Ordering::Relaxed) {
         return None;
     }
-    let mut pixels: Vec<(PixelRays, u32, bool)> = rows.into_iter().flatten().collect();
+    let mut pixels: Vec<(PixelRays, u32, bool, f64)> = rows.into_iter().flatten().collect();
     let (w, h) = (width as usize, height as usize);
     let ids: Vec<u32> = pixels.iter().map(|p| p.1).collect();
-    let edge: Vec<bool> = (0..w * h)
-        .map(|i| {
-            let (x, y) = (i % w, i / w);
-            let neighbours_differ = (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| {
-                (x.saturating_sub(1)..=(x + 1).min(w - 1)).any(|nx| ids[ny * w + nx] != ids[i])
-            });
-            pixels[i].0.mixed || neighbours_differ
-        })
-        .collect();
+    let depths: Vec<f64> = pixels.iter().map(|p| p.3).collect();
+    let mixed: Vec<bool> = pixels.iter().map(|p| p.0.mixed).collect();
+    let edge = edges(&ids, &depths, &mixed, w, h);
     let first_pass = pixels.iter().map(|p| p.0.display).collect();
     let redo: Vec<bool> = (0..w * h)
         .map(|i| refine.is_some() && (edge[i] || !pixels[i].2))

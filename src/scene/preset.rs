@@ -243,8 +243,13 @@ fn syntax_error(path: &Path, e: &ron::error::SpannedError) -> PresetError {
     }
 }
 
-/// Parses and validates preset text; `path` is only used in messages.
+/// Parses and validates preset text; `path` names it in messages, and its folder is where
+/// the models it names are found (their paths relative to it).
 pub fn parse(text: &str, path: &Path) -> Result<Scene, PresetError> {
+    crate::models::with_base_dir(path.parent(), || parse_here(text, path))
+}
+
+fn parse_here(text: &str, path: &Path) -> Result<Scene, PresetError> {
     let options = ron_options();
     let probe: VersionProbe = options.from_str(text).map_err(|e| syntax_error(path, &e))?;
     let version = probe.version.unwrap_or(SCENE_VERSION);
@@ -334,9 +339,12 @@ pub fn to_ron(scene: &Scene) -> String {
 }
 
 /// Saves `scene` to `path` atomically. Relative image paths are written as they are: call
-/// [`rebase_maps`] first when the scene came from another folder.
+/// [`rebase_maps`] first when the scene came from another folder; model paths are written
+/// relative to `path`'s folder.
 pub fn save(scene: &Scene, path: &Path) -> Result<(), PresetError> {
-    write_atomic(path, to_ron(scene).as_bytes()).map_err(|source| PresetError::Write {
+    // Its models' paths are written relative to the file's folder.
+    let text = crate::models::with_base_dir(path.parent(), || to_ron(scene));
+    write_atomic(path, text.as_bytes()).map_err(|source| PresetError::Write {
         path: path.to_owned(),
         source,
     })
@@ -383,7 +391,8 @@ pub fn relative_path(target: &Path, base: &Path) -> PathBuf {
 }
 
 /// Removes `.` and folds `a/..` without touching the file system.
-fn lexical_normal(path: &Path) -> PathBuf {
+#[must_use]
+pub fn lexical_normal(path: &Path) -> PathBuf {
     let mut out = PathBuf::new();
     for c in path.components() {
         match c {

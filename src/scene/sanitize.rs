@@ -50,7 +50,7 @@ impl Object {
         self.rotation_axis = coords(self.rotation_axis);
         self.rotation_deg = YAW_DEG.with_default(0.0).sanitize(self.rotation_deg);
         match &mut self.shape {
-            super::Shape::Box => {}
+            super::Shape::Box | super::Shape::Model { .. } => {}
             super::Shape::Plane { tiling } => {
                 *tiling = tiling.map(|t| super::TILING.sanitize(t));
             }

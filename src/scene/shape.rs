@@ -1,5 +1,6 @@
-//! What an object is: the container box, a plane or a sphere, each filling the unit cube
-//! (±0.5) of its model space, which the object's transform places and sizes.
+//! What an object is: the container box, a plane, a sphere or a model from a file, each
+//! filling the unit cube (±0.5) of its model space, which the object's transform places and
+//! sizes.
 
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +24,13 @@ pub enum Shape {
     Sphere {
         /// Facets around the equator.
         segments: u32,
+    },
+    /// A model from a file (OBJ, glTF, GLB), fitted to the unit cube: its largest side 1,
+    /// standing on the cube's floor (so the object's scale is its size). Its path is written
+    /// relative to the preset's folder.
+    Model {
+        /// The file.
+        file: crate::models::ModelFile,
     },
 }
 
@@ -53,6 +61,8 @@ pub fn mesh_triangles<'a>(shapes: impl IntoIterator<Item = &'a Shape>) -> u64 {
             MeshKind::Plane => 2,
             // Two per quad, one per segment at each pole.
             MeshKind::Sphere(s) => u64::from(s) * u64::from(s / 2) * 2 - 2 * u64::from(s),
+            // A model's file has limits of its own (`models::MAX_TRIANGLES`).
+            MeshKind::Model(_) => 0,
         })
         .sum()
 }
@@ -78,6 +88,7 @@ impl Shape {
             Self::Box => "Box",
             Self::Plane { .. } => "Plane",
             Self::Sphere { .. } => "Sphere",
+            Self::Model { .. } => "Model",
         }
     }
 
@@ -86,7 +97,7 @@ impl Shape {
     pub const fn uv_scale(&self) -> [f32; 2] {
         match self {
             Self::Plane { tiling } => *tiling,
-            Self::Box | Self::Sphere { .. } => [1.0, 1.0],
+            Self::Box | Self::Sphere { .. } | Self::Model { .. } => [1.0, 1.0],
         }
     }
 
@@ -97,6 +108,7 @@ impl Shape {
             Self::Box => MeshKind::Box,
             Self::Plane { .. } => MeshKind::Plane,
             Self::Sphere { segments } => MeshKind::Sphere(*segments),
+            Self::Model { file } => MeshKind::Model(*file),
         }
     }
 }
@@ -110,4 +122,6 @@ pub enum MeshKind {
     Plane,
     /// The UV sphere of this many segments around.
     Sphere(u32),
+    /// A model file's mesh.
+    Model(crate::models::ModelFile),
 }

@@ -157,7 +157,8 @@ impl Checker {
     /// A plane's tiling and a sphere's segments.
     fn shape(&mut self, f: &str, shape: &super::Shape) {
         match *shape {
-            super::Shape::Box => {}
+            // A model file that cannot be read leaves its object in place, shown as missing.
+            super::Shape::Box | super::Shape::Model { .. } => {}
             super::Shape::Plane { tiling } => {
                 for (axis, &t) in ["x", "z"].iter().zip(&tiling) {
                     self.limit(&format!("{f}.shape.tiling.{axis}"), t, &super::TILING);

@@ -37,6 +37,21 @@ pub fn vertices(mesh: MeshKind) -> Vec<MeshVertex> {
         MeshKind::Box => cube::vertices(),
         MeshKind::Plane => plane::vertices(),
         MeshKind::Sphere(segments) => sphere::vertices(segments),
+        MeshKind::Model(file) => file.mesh().map_or_else(Vec::new, |m| {
+            let tangents = m.tangents();
+            m.indices
+                .iter()
+                .map(|&i| {
+                    let i = i as usize;
+                    MeshVertex {
+                        position: m.positions[i],
+                        normal: m.normals[i],
+                        uv: m.uvs[i],
+                        tangent: tangents[i],
+                    }
+                })
+                .collect()
+        }),
     }
 }
 
@@ -47,13 +62,21 @@ pub const fn open(shape: &Shape) -> bool {
     matches!(shape, Shape::Plane { .. })
 }
 
+/// Whether a shape is drawn without culling its back faces: a plane, and a model (a file's
+/// surfaces need not be closed, nor wound one way).
+#[must_use]
+pub const fn two_sided(shape: &Shape) -> bool {
+    matches!(shape, Shape::Plane { .. } | Shape::Model { .. })
+}
+
 /// The radius of the smallest sphere about the model's origin that holds `shape` scaled by
 /// `scale` (per model axis), whatever its rotation.
 #[must_use]
 pub fn bounding_radius(shape: &Shape, scale: [f32; 3]) -> f64 {
     let [x, y, z] = scale.map(|s| f64::from(s).abs());
     match shape {
-        Shape::Box => 0.5 * (x * x + y * y + z * z).sqrt(),
+        // A model lies within the unit cube.
+        Shape::Box | Shape::Model { .. } => 0.5 * (x * x + y * y + z * z).sqrt(),
         Shape::Plane { .. } => 0.5 * (x * x + z * z).sqrt(),
         Shape::Sphere { .. } => sphere::RADIUS * x.max(y).max(z),
     }
@@ -70,7 +93,7 @@ pub fn lowest_y(shape: &Shape, world_from_model: &glam::DMat4) -> f64 {
             let row = glam::DVec3::new(m.x_axis.y, m.y_axis.y, m.z_axis.y);
             m.w_axis.y - sphere::RADIUS * row.length()
         }
-        Shape::Box | Shape::Plane { .. } => {
+        Shape::Box | Shape::Plane { .. } | Shape::Model { .. } => {
             let ys: &[f64] = if open(shape) { &[0.0] } else { &[-0.5, 0.5] };
             let mut lowest = f64::INFINITY;
             for &y in ys {
@@ -97,6 +120,8 @@ pub fn intersect(
         Shape::Box => cube::intersect(o, d, near, culled),
         Shape::Plane { .. } => plane::intersect(o, d, near).map(|t| (t, 0)),
         Shape::Sphere { .. } => sphere::intersect(o, d, near, culled).map(|t| (t, 0)),
+        // The face is the triangle; a model is seen from both sides.
+        Shape::Model { file } => file.mesh()?.bvh().intersect(o, d, near),
     }
 }
 
@@ -111,6 +136,9 @@ pub fn surface(shape: &Shape, face: usize, p: DVec3) -> (DVec3, DVec2) {
             plane::uv(p) * DVec2::new(f64::from(tiling[0]), f64::from(tiling[1])),
         ),
         Shape::Sphere { .. } => (p.normalize_or(DVec3::Y), sphere::uv(p)),
+        Shape::Model { file } => file
+            .mesh()
+            .map_or((DVec3::Y, DVec2::ZERO), |m| m.surface(face, p)),
     }
 }
 
@@ -122,6 +150,9 @@ pub fn tangent(shape: &Shape, face: usize, p: DVec3) -> glam::DVec4 {
         Shape::Box => cube::face_tangent(face),
         Shape::Plane { .. } => plane::TANGENT,
         Shape::Sphere { .. } => sphere::tangent(p),
+        Shape::Model { file } => file
+            .mesh()
+            .map_or(glam::DVec4::new(1.0, 0.0, 0.0, 1.0), |m| m.tangent(face, p)),
     }
 }
 

@@ -938,3 +938,59 @@ fn a_map_loaded_for_the_other_output_is_cached_and_reports_nothing_twice() {
     let problems = cache.take_problems();
     assert_eq!(problems.len(), 1, "the missing file once: {problems:?}");
 }
+
+/// The classic scene with a torus from a GLB file standing where its camera looks, given the
+/// brick normal map (MikkTSpace's tangents on the GPU, the same frames interpolated in the
+/// reference), and a second, turned one from an OBJ, the containers' material; both flat
+/// colours but for the normal map (the textures' filtering has tests of its own).
+fn model_scene(normal_map: bool) -> Scene {
+    use lightlab::models::{ModelFile, samples, standing_object};
+    let dir = out_dir("models");
+    let glb = dir.join("torus.glb");
+    let obj = dir.join("torus.obj");
+    std::fs::write(&glb, samples::torus_glb(48, 24)).expect("write the model");
+    std::fs::write(&obj, samples::torus_obj(32, 16)).expect("write the model");
+    let mut scene = default_scene();
+    let mut torus = standing_object(ModelFile::new(&glb), &scene, &scene.camera);
+    let mut bricks = scene.materials[0].clone();
+    "bricks".clone_into(&mut bricks.name);
+    bricks.normal_map = Map::Builtin(lightlab::scene::BuiltinTexture::BrickNormal);
+    scene.materials.push(bricks);
+    for m in &mut scene.materials {
+        m.diffuse_map = Map::Flat([0.7, 0.45, 0.2]);
+        m.specular_map = Map::Flat([0.6; 3]);
+    }
+    if normal_map {
+        "bricks".clone_into(&mut torus.material);
+    }
+    let mut turned = torus.clone();
+    turned.shape = lightlab::scene::Shape::Model {
+        file: ModelFile::new(&obj),
+    };
+    turned.material = String::new();
+    turned.position[0] += 0.9;
+    turned.position[1] -= 0.5;
+    turned.rotation_axis = [0.3, 1.0, 0.2];
+    turned.rotation_deg = 70.0;
+    scene.objects.push(torus);
+    scene.objects.push(turned);
+    scene
+}
+
+#[test]
+fn models_match_the_reference() {
+    let Some(mut shared) = gpu() else { return };
+    // Plain, at the classic bounds; normal-mapped, the brick texels minified over a torus
+    // that repeats them four times around: the GPU's level of detail per 2×2 quad against
+    // the reference's per ray, as for the normal-mapped sphere of the stability table.
+    for (normal_map, name, mean, p99) in [
+        (false, "models", 0.5, 2.0),
+        (true, "models-normal-map", 1.0, 6.0),
+    ] {
+        let scene = model_scene(normal_map);
+        match matches_reference(&mut shared, name, &scene, (384, 288), mean, p99) {
+            Ok(s) => eprintln!("{s}"),
+            Err(e) => panic!("{e}"),
+        }
+    }
+}

@@ -79,6 +79,10 @@ pub enum Action {
     SetMapFile(usize, MapSlot, PathBuf),
     /// Ask for an image file for a map of material m.
     PickMap(usize, MapSlot),
+    /// Add the model in this file where the view's centre meets the scene.
+    AddModel(PathBuf),
+    /// Ask for a model file to add.
+    PickModel,
     /// Work on the scene's list of materials.
     Material(MaterialAction),
     /// Make the view the preset's camera.
@@ -259,6 +263,8 @@ pub enum Purpose {
     Screenshot,
     /// A preset to compare with (A of the comparison).
     CompareWith,
+    /// A model file to add to the scene.
+    OpenModel,
 }
 
 /// A path the user chose.
@@ -279,6 +285,8 @@ pub enum Kind {
     Texture,
     /// A shader file.
     Shader,
+    /// A model file an object shows.
+    Model,
 }
 
 /// One watched file whose changes have settled: what it is, and when its first event came

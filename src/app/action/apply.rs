@@ -99,6 +99,14 @@ impl Editor {
                     start.map(folder_text),
                 ));
             }
+            Action::AddModel(path) => self.add_model(&path),
+            Action::PickModel => {
+                let start = self
+                    .doc
+                    .asset_dir()
+                    .or_else(|| std::env::current_dir().ok());
+                effects.push(Effect::AskPath(Purpose::OpenModel, start.map(folder_text)));
+            }
             Action::StoreCamera => {
                 let mut scene = self.doc.scene().clone();
                 scene.camera = self.nav.view.clone();
@@ -603,6 +611,27 @@ impl Editor {
         }
     }
 
+    /// Adds the model in `path` standing where the view's centre meets the scene, scaled to
+    /// fit in view, with a material of its own where the file names images; selected.
+    fn add_model(&mut self, path: &Path) {
+        let mut scene = self.doc.scene().clone();
+        if scene.objects.len() >= crate::scene::MAX_OBJECTS {
+            self.messages.error(format!(
+                "{}: a scene holds at most {} objects",
+                path.display(),
+                crate::scene::MAX_OBJECTS
+            ));
+            return;
+        }
+        let file = crate::models::ModelFile::new(path);
+        let object = crate::models::standing_object(file, &scene, &self.nav.view);
+        scene.objects.push(object);
+        let selection = Selection::object_at(scene.objects.len() - 1);
+        self.doc.step(scene, selection);
+        self.messages
+            .info(format!("Added the model {}", file.path().display()));
+    }
+
     fn attach_to_camera(&mut self, spot: usize, attached: bool) {
         let mut scene = self.doc.scene().clone();
         let Some(light) = scene.spot_lights.get_mut(spot) else {
@@ -632,6 +661,7 @@ impl Editor {
             Purpose::OpenPreset => self.replace_now(Replace::OpenPath(chosen.path), effects),
             Purpose::SavePreset => self.save_to(&chosen.path, effects),
             Purpose::OpenMap(m, slot) => self.set_map_file(m, slot, &chosen.path, effects),
+            Purpose::OpenModel => self.add_model(&chosen.path),
             Purpose::CompareWith => {
                 self.windows.compare = true;
                 effects.push(Effect::Compare(CompareCommand::Take(Source::File(
@@ -654,6 +684,7 @@ impl Editor {
             .unwrap_or_default();
         match ext.as_str() {
             "ron" => self.request_replace(Replace::OpenPath(path), effects),
+            "obj" | "gltf" | "glb" => self.add_model(&path),
             "png" | "jpg" | "jpeg" => {
                 let slot = if shift {
                     MapSlot::Specular
@@ -665,8 +696,9 @@ impl Editor {
                 self.set_map_file(self.doc.edited_material(), slot, &path, effects);
             }
             _ => self.messages.error(format!(
-                "{}: drop a .ron preset or a PNG/JPEG image (Shift: as the specular map; one \
-                 named like a normal map, \"…_normal.png\", goes to the normal map)",
+                "{}: drop a .ron preset, a model (.obj, .gltf, .glb) or a PNG/JPEG image \
+                 (Shift: as the specular map; one named like a normal map, \"…_normal.png\", \
+                 goes to the normal map)",
                 path.display()
             )),
         }

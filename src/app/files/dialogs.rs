@@ -22,6 +22,7 @@ fn title(purpose: Purpose) -> &'static str {
         Purpose::OpenMap(_, MapSlot::Normal) => "Open normal map",
         Purpose::Screenshot => "Save screenshot as",
         Purpose::CompareWith => "Compare with preset",
+        Purpose::OpenModel => "Add a model",
     }
 }
 
@@ -69,6 +70,9 @@ impl Dialogs {
                     }
                     Purpose::OpenMap(..) => dialog.add_filter("image", &["png", "jpg", "jpeg"]),
                     Purpose::Screenshot => dialog.add_filter("PNG image", &["png"]),
+                    Purpose::OpenModel => {
+                        dialog.add_filter("model (OBJ, glTF)", &["obj", "gltf", "glb"])
+                    }
                 };
                 if let Some(s) = suggested.as_ref().filter(|s| s.is_dir()) {
                     dialog = dialog.set_directory(s);

@@ -42,7 +42,7 @@ pub fn shader_dir() -> Option<PathBuf> {
         .filter(|d| d.join(SourceFile::Lighting.name()).is_file())
 }
 
-/// The files the scene uses now: its preset, its image files, the shader files.
+/// The files the scene uses now: its preset, its image and model files, the shader files.
 #[must_use]
 pub fn watched_files(editor: &Editor) -> Vec<(PathBuf, Kind)> {
     let doc = editor.document();
@@ -54,6 +54,11 @@ pub fn watched_files(editor: &Editor) -> Vec<(PathBuf, Kind)> {
     for map in doc.scene().maps() {
         if let Map::File(p) = map {
             files.push((preset::resolve_map_path(p, dir.as_deref()), Kind::Texture));
+        }
+    }
+    for o in &doc.scene().objects {
+        if let crate::scene::Shape::Model { file } = o.shape {
+            files.push((file.path(), Kind::Model));
         }
     }
     if let Some(dir) = shader_dir() {
@@ -178,6 +183,14 @@ impl Live {
             Kind::Texture => {
                 if let Some(v) = frame {
                     self.texture_changed(change, editor, v);
+                }
+                None
+            }
+            Kind::Model => {
+                crate::models::ModelFile::new(&change.path).reload();
+                if let Some(v) = frame {
+                    v.request();
+                    self.wait_for_frame(v, change.since, &change.path.display().to_string());
                 }
                 None
             }

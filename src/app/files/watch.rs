@@ -129,10 +129,10 @@ impl Watch {
         for c in &ready {
             self.pending.remove(&c.path);
         }
-        // The shader first, then textures, then the preset (which may change the others).
+        // The shader first, then textures and models, then the preset (which may change the others).
         ready.sort_by_key(|c| match c.kind {
             Kind::Shader => 0,
-            Kind::Texture => 1,
+            Kind::Texture | Kind::Model => 1,
             Kind::Preset => 2,
         });
         (ready, !self.pending.is_empty())

@@ -1,6 +1,6 @@
 //! The shapes' meshes on the device: one indexed vertex buffer per kind of mesh (the box, the
-//! plane, a sphere of each segment count in use), made the first time a frame draws it and
-//! kept as long as the device. Indexed, each vertex a sphere's triangles share is shaded once
+//! plane, a sphere of each segment count in use, each model file), made the first time a
+//! frame draws it and kept as long as the device (a model's until its file is read again). Indexed, each vertex a sphere's triangles share is shaded once
 //! per batch rather than six times (lavapipe reuses the vertices an index names again).
 
 use std::collections::HashMap;
@@ -10,6 +10,7 @@ use eframe::egui_wgpu::wgpu;
 use wgpu::util::DeviceExt as _;
 
 use super::lock::lock;
+use crate::models::ModelMesh;
 use crate::render::shaders::gpu_types;
 use crate::scene::MeshKind;
 
@@ -20,8 +21,9 @@ use crate::scene::MeshKind;
 pub struct Mesh {
     /// The vertex buffer.
     pub buffer: wgpu::Buffer,
-    /// The vertices' tangent frames (`gpu_types::Tangent`), in the vertex buffer's order.
-    pub tangents: wgpu::Buffer,
+    /// The vertices' tangent frames (`gpu_types::Tangent`), in the vertex buffer's order;
+    /// a model has them only once a normal-mapped material draws it.
+    pub tangents: Option<wgpu::Buffer>,
     /// The index buffer (u32).
     pub indices: wgpu::Buffer,
     /// How many indices.
@@ -53,36 +55,112 @@ pub fn indexed(list: &[Corner]) -> (Vec<Corner>, Vec<u32>) {
     (vertices, indices)
 }
 
-/// The meshes made so far.
+/// The meshes made so far; a model's with the mesh it was made from.
 #[derive(Debug, Default)]
-pub struct Meshes(Mutex<HashMap<MeshKind, Arc<Mesh>>>);
+pub struct Meshes(Mutex<HashMap<MeshKind, Made>>);
+
+/// A mesh made, and the model's mesh it was made from.
+type Made = (Arc<Mesh>, Option<Arc<ModelMesh>>);
+
+fn buffer(
+    device: &wgpu::Device,
+    label: &str,
+    contents: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents,
+        usage,
+    })
+}
 
 impl Meshes {
-    /// The mesh of `kind`, made on `device` if it is new.
-    pub fn get(&self, device: &wgpu::Device, kind: MeshKind) -> Arc<Mesh> {
-        Arc::clone(lock(&self.0).entry(kind).or_insert_with(|| {
-            let (corners, indices) = indexed(&gpu_types::mesh_vertices(kind));
-            let vertices: Vec<gpu_types::Vertex> = corners.iter().map(|c| c.0).collect();
-            let tangents: Vec<gpu_types::Tangent> = corners.iter().map(|c| c.1).collect();
-            Arc::new(Mesh {
-                buffer: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(&format!("lightlab {kind:?} vertices")),
-                    contents: bytemuck::cast_slice(&vertices),
-                    usage: wgpu::BufferUsages::VERTEX,
-                }),
-                tangents: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(&format!("lightlab {kind:?} tangents")),
-                    contents: bytemuck::cast_slice(&tangents),
-                    usage: wgpu::BufferUsages::VERTEX,
-                }),
-                indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(&format!("lightlab {kind:?} indices")),
-                    contents: bytemuck::cast_slice(&indices),
-                    usage: wgpu::BufferUsages::INDEX,
-                }),
-                count: indices.len() as u32,
-            })
-        }))
+    /// The mesh of `kind`, made on `device` if it is new (with `tangents` for a model, its
+    /// tangent frames too); None for a model whose file is not (or not yet) loaded.
+    pub fn get(&self, device: &wgpu::Device, kind: MeshKind, tangents: bool) -> Option<Arc<Mesh>> {
+        let MeshKind::Model(file) = kind else {
+            return Some(Arc::clone(
+                &lock(&self.0)
+                    .entry(kind)
+                    .or_insert_with(|| (Arc::new(shape_mesh(device, kind)), None))
+                    .0,
+            ));
+        };
+        let model = file.mesh()?;
+        let mut meshes = lock(&self.0);
+        if let Some((mesh, Some(from))) = meshes.get(&kind)
+            && Arc::ptr_eq(from, &model)
+            && (mesh.tangents.is_some() || !tangents)
+        {
+            return Some(Arc::clone(mesh));
+        }
+        let mesh = Arc::new(model_mesh(device, &model, tangents));
+        meshes.insert(kind, (Arc::clone(&mesh), Some(model)));
+        Some(mesh)
+    }
+}
+
+fn shape_mesh(device: &wgpu::Device, kind: MeshKind) -> Mesh {
+    let (corners, indices) = indexed(&gpu_types::mesh_vertices(kind));
+    let vertices: Vec<gpu_types::Vertex> = corners.iter().map(|c| c.0).collect();
+    let tangents: Vec<gpu_types::Tangent> = corners.iter().map(|c| c.1).collect();
+    let label = format!("lightlab {kind:?}");
+    Mesh {
+        buffer: buffer(
+            device,
+            &label,
+            bytemuck::cast_slice(&vertices),
+            wgpu::BufferUsages::VERTEX,
+        ),
+        tangents: Some(buffer(
+            device,
+            &label,
+            bytemuck::cast_slice(&tangents),
+            wgpu::BufferUsages::VERTEX,
+        )),
+        indices: buffer(
+            device,
+            &label,
+            bytemuck::cast_slice(&indices),
+            wgpu::BufferUsages::INDEX,
+        ),
+        count: indices.len() as u32,
+    }
+}
+
+/// A model's mesh as it is (already indexed), its tangent frames only where asked for.
+fn model_mesh(device: &wgpu::Device, model: &ModelMesh, tangents: bool) -> Mesh {
+    let vertices: Vec<gpu_types::Vertex> = (0..model.positions.len())
+        .map(|i| gpu_types::Vertex {
+            position: model.positions[i],
+            normal: model.normals[i],
+            uv: model.uvs[i],
+        })
+        .collect();
+    let label = "lightlab model";
+    Mesh {
+        buffer: buffer(
+            device,
+            label,
+            bytemuck::cast_slice(&vertices),
+            wgpu::BufferUsages::VERTEX,
+        ),
+        tangents: tangents.then(|| {
+            buffer(
+                device,
+                label,
+                bytemuck::cast_slice(model.tangents()),
+                wgpu::BufferUsages::VERTEX,
+            )
+        }),
+        indices: buffer(
+            device,
+            label,
+            bytemuck::cast_slice(&model.indices),
+            wgpu::BufferUsages::INDEX,
+        ),
+        count: model.indices.len() as u32,
     }
 }
 

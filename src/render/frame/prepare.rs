@@ -147,7 +147,12 @@ impl Renderer {
             meshes: grouped
                 .groups
                 .iter()
-                .map(|g| self.res.meshes.get(&self.res.device, g.mesh))
+                .enumerate()
+                .map(|(i, g)| {
+                    // A model's tangent frames are made once a normal-mapped shader draws it.
+                    let tangents = draws.iter().any(|(p, _, d)| *d == i && p.textures[3]);
+                    self.res.meshes.get(&self.res.device, g.mesh, tangents)
+                })
                 .collect(),
             grouped,
             draws,

@@ -193,7 +193,7 @@ pub(crate) struct Plan {
     pub(crate) grouped: light_lists::Grouped,
     pub(crate) draws: Vec<(Arc<pipeline::LightingPipeline>, u32, usize)>,
     /// Each of `grouped`'s groups' mesh.
-    pub(crate) meshes: Vec<Arc<Mesh>>,
+    pub(crate) meshes: Vec<Option<Arc<Mesh>>>,
     pub(crate) cube_pipeline: Arc<wgpu::RenderPipeline>,
     pub(crate) containers: usize,
     pub(crate) cubes: usize,
@@ -292,7 +292,9 @@ pub(crate) fn record(
         pass.set_vertex_buffer(1, data.containers.buffer.slice(..));
         for (pipeline, offset, g) in &plan.draws {
             let group = &plan.grouped.groups[*g];
-            let mesh = &plan.meshes[*g];
+            let Some(mesh) = &plan.meshes[*g] else {
+                continue;
+            };
             let Some(Some(material)) = data.maps.get(group.material) else {
                 continue;
             };
@@ -305,7 +307,10 @@ pub(crate) fn record(
             });
             pass.set_vertex_buffer(0, mesh.buffer.slice(..));
             if pipeline.textures[3] {
-                pass.set_vertex_buffer(2, mesh.tangents.slice(..));
+                let Some(tangents) = &mesh.tangents else {
+                    continue;
+                };
+                pass.set_vertex_buffer(2, tangents.slice(..));
             }
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.count, 0, group.first..group.first + group.count);

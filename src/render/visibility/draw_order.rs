@@ -33,7 +33,7 @@ fn near_reach(scene: &Scene, aspect: f64) -> f64 {
 /// Whether `object` must be drawn two-sided for an eye at `eye`: a plane, mirrored, or its
 /// unit cube (which bounds every shape) within `reach` of the eye (inside it included).
 fn two_sided(object: &crate::scene::Object, eye: DVec3, reach: f64) -> bool {
-    if crate::shapes::open(&object.shape) {
+    if crate::shapes::two_sided(&object.shape) {
         return true;
     }
     let m = object.world_from_model_f64();

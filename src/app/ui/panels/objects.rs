@@ -34,7 +34,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
     let mut pick = picked;
     let materials = scene.object_materials();
     for (i, o) in scene.objects.iter().enumerate() {
-        let label = format!("Object {}: {}", i + 1, o.shape.label());
+        let label = format!("Object {}: {}", i + 1, list_name(&o.shape));
         ui.horizontal(|ui| {
             let r = ui.selectable_label(picked == Some(i), label);
             if r.clicked() {
@@ -63,22 +63,9 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
     }
     let full = count >= MAX_OBJECTS;
     ui.horizontal_wrapped(|ui| {
-        for (name, shape) in [
-            ("box", Shape::Box),
-            ("plane", Shape::PLANE),
-            ("sphere", Shape::SPHERE),
-        ] {
-            if ui
-                .add_enabled(!full, egui::Button::new(format!("+ {}", shape.label())))
-                .on_hover_text(format!(
-                    "Add a {name} where the view's centre meets the scene"
-                ))
-                .accessible_name(format!("Add a {name}"))
-                .clicked()
-            {
-                edited.objects.push(new_object(shape, scene, view));
-                pick = Some(edited.objects.len() - 1);
-            }
+        if let Some(added) = add_buttons(ui, full, scene, view, actions) {
+            edited.objects.push(added);
+            pick = Some(edited.objects.len() - 1);
         }
         if let Some(i) = picked {
             if ui
@@ -120,10 +107,87 @@ pub fn ui(ui: &mut Ui, doc: &Document, view: &Camera, actions: &mut Vec<Action>)
     {
         ui.separator();
         object_ui(ui, object);
+        if let Shape::Model { file } = object.shape {
+            its_textures_button(ui, &mut edited, i, file);
+        }
     }
     push_edit(scene, edited, actions);
     if pick != picked {
         actions.push(Action::PickObject(pick));
+    }
+}
+
+/// The buttons that add an object: a new one of a shape, made here; a model's asks for its
+/// file.
+fn add_buttons(
+    ui: &mut Ui,
+    full: bool,
+    scene: &Scene,
+    view: &Camera,
+    actions: &mut Vec<Action>,
+) -> Option<Object> {
+    let mut added = None;
+    for (name, shape) in [
+        ("box", Shape::Box),
+        ("plane", Shape::PLANE),
+        ("sphere", Shape::SPHERE),
+    ] {
+        if ui
+            .add_enabled(!full, egui::Button::new(format!("+ {}", shape.label())))
+            .on_hover_text(format!(
+                "Add a {name} where the view's centre meets the scene"
+            ))
+            .accessible_name(format!("Add a {name}"))
+            .clicked()
+        {
+            added = Some(new_object(shape, scene, view));
+        }
+    }
+    if ui
+        .add_enabled(!full, egui::Button::new("+ Model…"))
+        .on_hover_text(
+            "Add a model from a file (Wavefront OBJ, glTF 2.0, GLB), standing where the \
+             view's centre meets the scene; or drop the file on the window",
+        )
+        .accessible_name("Add a model")
+        .clicked()
+    {
+        actions.push(Action::PickModel);
+    }
+    added
+}
+
+/// A shape as the list names it: a model by its file (missing where it cannot be read).
+fn list_name(shape: &Shape) -> String {
+    match shape {
+        Shape::Model { file } => {
+            let missing = matches!(file.status(), crate::models::Status::Failed(_));
+            format!("{}{}", file.name(), if missing { " (missing)" } else { "" })
+        }
+        _ => shape.label().to_owned(),
+    }
+}
+
+/// Where object `i` shows a model whose file names images: a button giving it a material of
+/// them.
+fn its_textures_button(ui: &mut Ui, scene: &mut Scene, i: usize, file: crate::models::ModelFile) {
+    let Some(mesh) = file.mesh() else { return };
+    let maps = &mesh.maps;
+    let named: Vec<String> = [&maps.diffuse, &maps.specular, &maps.normal]
+        .into_iter()
+        .flatten()
+        .map(|p| p.display().to_string())
+        .collect();
+    if !named.is_empty()
+        && ui
+            .button("Use its textures")
+            .on_hover_text(format!(
+                "A material of the images the file names ({}), for this object",
+                named.join(", ")
+            ))
+            .clicked()
+    {
+        crate::models::use_its_maps(scene, i, file, maps);
     }
 }
 
@@ -152,7 +216,7 @@ fn new_object(shape: Shape, scene: &Scene, view: &Camera) -> Object {
     };
     let scale = match shape {
         Shape::Plane { .. } => [4.0, 1.0, 4.0],
-        Shape::Box | Shape::Sphere { .. } => [1.0; 3],
+        Shape::Box | Shape::Sphere { .. } | Shape::Model { .. } => [1.0; 3],
     };
     Object {
         shape,
@@ -162,6 +226,36 @@ fn new_object(shape: Shape, scene: &Scene, view: &Camera) -> Object {
         scale,
         material: String::new(),
     }
+}
+
+/// A model's file and what became of it.
+fn model_rows(ui: &mut Ui, file: crate::models::ModelFile) {
+    row(ui, "File", |ui| {
+        ui.label(file.name())
+            .on_hover_text(file.path().display().to_string())
+    });
+    row(ui, "Mesh", |ui| match file.status() {
+        crate::models::Status::Loading => ui.spinner().on_hover_text("Loading the file"),
+        crate::models::Status::Ready(mesh) => {
+            let r = ui.label(format!(
+                "{} triangles, {} vertices",
+                mesh.triangles(),
+                mesh.positions.len()
+            ));
+            let mut said = format!(
+                "Its largest side is {} units in the file (scale 1 here)",
+                crate::numbers::typed(f64::from(mesh.size))
+            );
+            for r in &mesh.repairs {
+                said.push_str("; ");
+                said.push_str(r);
+            }
+            r.on_hover_text(said)
+        }
+        crate::models::Status::Failed(e) => ui
+            .colored_label(ui.visuals().error_fg_color, "missing")
+            .on_hover_text(e.to_string()),
+    });
 }
 
 /// The picked object's editor.
@@ -187,6 +281,7 @@ fn object_ui(ui: &mut Ui, o: &mut Object) {
         });
         match &mut o.shape {
             Shape::Box => {}
+            Shape::Model { file } => model_rows(ui, *file),
             Shape::Plane { tiling } => {
                 drag_row(ui, "Tiling x", &mut tiling[0], 0.05, &TILING);
                 drag_row(ui, "Tiling z", &mut tiling[1], 0.05, &TILING);

@@ -1,0 +1,369 @@
+//! Models from files (Wavefront OBJ, glTF 2.0 / GLB): one loaded mesh per file, shared by
+//! the GPU renderer, the f64 reference and the editor's picking.
+//!
+//! An object whose shape is [`crate::scene::Shape::Model`] names its file by a
+//! [`ModelFile`]: a small handle to the file's absolute path, interned for the process, so
+//! a shape stays plain `Copy` data. The geometry behind it is loaded once ([`load`]) and
+//! kept here; a file saved again is loaded again ([`ModelFile::reload`]).
+//!
+//! Who waits: a thread that asked [`never_wait_on_this_thread`] (the editor's, which draws
+//! the window) is answered at once, the file loading in the background meanwhile (the object
+//! is drawn once it is there); every other thread (exports, the reference, tests) loads the
+//! file where it asks, or waits for the load under way.
+
+mod bvh;
+mod load;
+pub mod samples;
+mod tangents;
+
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Condvar, LazyLock, Mutex, PoisonError};
+
+pub use bvh::Bvh;
+
+use crate::scene::{Camera, Map, MapSlot, Material, Object, Scene, Shape};
+pub use load::{
+    MAX_MODEL_BYTES, MAX_TRIANGLES, MAX_VERTICES, ModelError, ModelMaps, ModelMesh, parse,
+};
+
+/// A model file: its absolute path, interned (equal paths, equal handles).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ModelFile(u32);
+
+/// What a model file's load has come to.
+#[derive(Clone, Debug)]
+pub enum Status {
+    /// Not loaded yet, or loading.
+    Loading,
+    /// Its mesh.
+    Ready(Arc<ModelMesh>),
+    /// Why it could not be loaded (the message names the file).
+    Failed(Arc<ModelError>),
+}
+
+#[derive(Default)]
+struct State {
+    /// The last load's outcome (kept while a newer one runs, so a reload shows the old mesh).
+    current: Option<Result<Arc<ModelMesh>, Arc<ModelError>>>,
+    /// A load runs now.
+    loading: bool,
+    /// The file changed since `current` was read.
+    stale: bool,
+}
+
+struct Entry {
+    path: PathBuf,
+    state: Mutex<State>,
+    done: Condvar,
+}
+
+#[derive(Default)]
+struct Library {
+    entries: Vec<Arc<Entry>>,
+    by_path: HashMap<PathBuf, u32>,
+}
+
+static LIBRARY: LazyLock<Mutex<Library>> = LazyLock::new(Mutex::default);
+/// Called when a background load ends (the editor asks for a frame).
+static WAKER: Mutex<Option<Box<dyn Fn() + Send>>> = Mutex::new(None);
+
+thread_local! {
+    static NO_WAIT: Cell<bool> = const { Cell::new(false) };
+    /// The folder a preset being read or written lives in: model paths in its text are
+    /// relative to it.
+    static BASE: RefCell<Option<PathBuf>> = const { RefCell::new(None) };
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// This thread never waits for a model: it gets what is there now, and loads start in the
+/// background (the editor's thread, which draws the window).
+pub fn never_wait_on_this_thread() {
+    NO_WAIT.with(|w| w.set(true));
+}
+
+/// `wake` is called whenever a background load has ended.
+pub fn on_loaded(wake: impl Fn() + Send + 'static) {
+    *lock(&WAKER) = Some(Box::new(wake));
+}
+
+/// Runs `f` with model paths in preset text relative to `dir` (written relative to it, read
+/// against it).
+pub fn with_base_dir<T>(dir: Option<&Path>, f: impl FnOnce() -> T) -> T {
+    let before = BASE.with(|b| b.replace(dir.map(Path::to_owned)));
+    let out = f();
+    BASE.with(|b| *b.borrow_mut() = before);
+    out
+}
+
+impl ModelFile {
+    /// The handle of the file at `path` (made absolute against the current folder).
+    #[must_use]
+    pub fn new(path: &Path) -> Self {
+        let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
+        let path = crate::scene::preset::lexical_normal(&path);
+        let mut library = lock(&LIBRARY);
+        if let Some(&i) = library.by_path.get(&path) {
+            return Self(i);
+        }
+        let i = library.entries.len() as u32;
+        library.entries.push(Arc::new(Entry {
+            path: path.clone(),
+            state: Mutex::default(),
+            done: Condvar::new(),
+        }));
+        library.by_path.insert(path, i);
+        Self(i)
+    }
+
+    fn entry(self) -> Arc<Entry> {
+        Arc::clone(&lock(&LIBRARY).entries[self.0 as usize])
+    }
+
+    /// The file's absolute path.
+    #[must_use]
+    pub fn path(self) -> PathBuf {
+        self.entry().path.clone()
+    }
+
+    /// Its file name, for lists.
+    #[must_use]
+    pub fn name(self) -> String {
+        let path = self.path();
+        path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        )
+    }
+
+    /// Its mesh: loaded here (or waited for) unless this thread never waits; None while it
+    /// loads there, or where it failed.
+    #[must_use]
+    pub fn mesh(self) -> Option<Arc<ModelMesh>> {
+        match self.status() {
+            Status::Ready(mesh) => Some(mesh),
+            Status::Loading | Status::Failed(_) => None,
+        }
+    }
+
+    /// Where its load stands, starting or finishing it as [`ModelFile::mesh`] does.
+    #[must_use]
+    pub fn status(self) -> Status {
+        let entry = self.entry();
+        let no_wait = NO_WAIT.with(Cell::get);
+        let mut state = lock(&entry.state);
+        loop {
+            let fresh = state.current.is_some() && !state.stale;
+            if fresh || (no_wait && state.loading) {
+                break;
+            }
+            if state.loading {
+                state = entry
+                    .done
+                    .wait(state)
+                    .unwrap_or_else(PoisonError::into_inner);
+                continue;
+            }
+            state.loading = true;
+            state.stale = false;
+            drop(state);
+            if no_wait {
+                let entry = Arc::clone(&entry);
+                std::thread::spawn(move || {
+                    finish_load(&entry);
+                    if let Some(wake) = &*lock(&WAKER) {
+                        wake();
+                    }
+                });
+            } else {
+                finish_load(&entry);
+            }
+            state = lock(&entry.state);
+        }
+        match &state.current {
+            Some(Ok(mesh)) => Status::Ready(Arc::clone(mesh)),
+            Some(Err(e)) => Status::Failed(Arc::clone(e)),
+            None => Status::Loading,
+        }
+    }
+
+    /// The file changed: the next [`ModelFile::mesh`] reads it again (until then, and while
+    /// it loads in the background, the last mesh stays).
+    pub fn reload(self) {
+        lock(&self.entry().state).stale = true;
+    }
+}
+
+fn finish_load(entry: &Entry) {
+    let loaded = load(&entry.path).map(Arc::new).map_err(Arc::new);
+    let mut state = lock(&entry.state);
+    state.current = Some(loaded);
+    state.loading = false;
+    entry.done.notify_all();
+}
+
+/// Reads and loads the model file at `path`.
+pub fn load(path: &Path) -> Result<ModelMesh, ModelError> {
+    let size = std::fs::metadata(path)
+        .map_err(|source| ModelError::Read {
+            path: path.to_owned(),
+            source,
+        })?
+        .len();
+    if size > MAX_MODEL_BYTES {
+        return Err(ModelError::Invalid {
+            path: path.to_owned(),
+            message: format!(
+                "the file is {} MiB, more than the {} MiB a model may be",
+                size >> 20,
+                MAX_MODEL_BYTES >> 20
+            ),
+        });
+    }
+    let bytes = std::fs::read(path).map_err(|source| ModelError::Read {
+        path: path.to_owned(),
+        source,
+    })?;
+    parse(&bytes, path)
+}
+
+/// A new object showing the model in `file`, standing where the centre of `view` meets
+/// `scene` (on a surface facing up; beside one facing elsewhere; 3 units ahead where nothing
+/// is there), its size half the view's height there.
+#[must_use]
+pub fn standing_object(file: ModelFile, scene: &Scene, view: &Camera) -> Object {
+    const AHEAD: f64 = 3.0;
+    let b = view.basis_f64();
+    let hit = crate::raycast::first_container_surface(scene, b.eye, b.front);
+    let t = hit.map_or(AHEAD, |(t, _)| t);
+    let tan_half = (f64::from(view.fov_deg).to_radians() / 2.0).tan();
+    let size = (t * tan_half).clamp(0.01, 1.0e4);
+    let at = b.eye + b.front * t;
+    let away = match hit {
+        Some((_, n)) if n.y > 0.5 => glam::DVec3::Y,
+        Some((_, n)) => n,
+        None => glam::DVec3::ZERO,
+    };
+    Object {
+        shape: Shape::Model { file },
+        position: (at + away * size * 0.5).as_vec3().to_array(),
+        rotation_axis: [0.0, 1.0, 0.0],
+        rotation_deg: 0.0,
+        scale: [size as f32; 3],
+        material: String::new(),
+    }
+}
+
+/// Gives object `object` of `scene` a material of the images its model's file names
+/// (`maps`), named after the file (a material of that name already there is replaced, so
+/// doing it again changes nothing). Returns whether it did (not where the scene's materials
+/// are full).
+pub fn use_its_maps(scene: &mut Scene, object: usize, file: ModelFile, maps: &ModelMaps) -> bool {
+    let name = file
+        .path()
+        .file_stem()
+        .map_or_else(|| "model".to_owned(), |s| s.to_string_lossy().into_owned());
+    let mut material = Material {
+        name: name.clone(),
+        ..Material::default()
+    };
+    for (slot, path) in [
+        (MapSlot::Diffuse, &maps.diffuse),
+        (MapSlot::Specular, &maps.specular),
+        (MapSlot::Normal, &maps.normal),
+    ] {
+        if let Some(p) = path {
+            *slot.get_mut(&mut material) = Map::File(p.clone());
+        }
+    }
+    if let Some(existing) = scene.materials.iter_mut().find(|m| m.name == name) {
+        *existing = material;
+    } else if scene.materials.len() < crate::scene::MAX_MATERIALS {
+        scene.materials.push(material);
+    } else {
+        return false;
+    }
+    if let Some(o) = scene.objects.get_mut(object) {
+        o.material = name;
+    }
+    true
+}
+
+/// Whether `path` names a model file this build reads (by its extension).
+#[must_use]
+pub fn is_model_path(path: &Path) -> bool {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_lowercase())
+        .is_some_and(|e| matches!(e.as_str(), "obj" | "gltf" | "glb"))
+}
+
+impl serde::Serialize for ModelFile {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let path = self.path();
+        let written = BASE.with(|b| {
+            b.borrow().as_deref().map_or_else(
+                || path.clone(),
+                |dir| crate::scene::preset::relative_path(&path, dir),
+            )
+        });
+        s.serialize_str(&written.to_string_lossy())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for ModelFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(d)?;
+        if text.is_empty() {
+            return Err(serde::de::Error::custom("a model's file path is empty"));
+        }
+        let path = BASE.with(|b| {
+            crate::scene::preset::resolve_map_path(Path::new(&text), b.borrow().as_deref())
+        });
+        Ok(Self::new(&path))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_paths_are_one_handle_and_a_preset_writes_them_relative() {
+        let a = ModelFile::new(Path::new("/tmp/lightlab-models/./a/../chair.obj"));
+        let b = ModelFile::new(Path::new("/tmp/lightlab-models/chair.obj"));
+        assert_eq!(a, b);
+        assert_eq!(a.name(), "chair.obj");
+        let text = with_base_dir(Some(Path::new("/tmp/lightlab-models/presets")), || {
+            ron::to_string(&a).expect("a path")
+        });
+        assert_eq!(text, "\"../chair.obj\"");
+        let back: ModelFile =
+            with_base_dir(Some(Path::new("/tmp/lightlab-models/presets")), || {
+                ron::from_str(&text).expect("a path")
+            });
+        assert_eq!(back, a);
+    }
+
+    #[test]
+    fn a_missing_file_fails_with_its_name_and_a_waiting_thread_gets_the_answer() {
+        let missing = ModelFile::new(Path::new("/nonexistent/lightlab/statue.glb"));
+        let Status::Failed(e) = missing.status() else {
+            panic!("a missing file loads");
+        };
+        assert!(
+            e.to_string().contains("/nonexistent/lightlab/statue.glb"),
+            "{e}"
+        );
+        // A thread that never waits gets the same, once it is there.
+        std::thread::spawn(move || {
+            never_wait_on_this_thread();
+            assert!(matches!(missing.status(), Status::Failed(_)));
+        })
+        .join()
+        .expect("the thread");
+    }
+}
