@@ -1,4 +1,4 @@
-//! The long fuzzing run: `cargo run --release --features tools --example fuzz -- [--minutes M] [--target preset|image|both]`.
+//! The long fuzzing run: `cargo run --release --features tools --example fuzz -- [--minutes M] [--target preset|image|obj|glb|all]`.
 //!
 //! Splits the time between the targets, prints executions, corpus size, distinct outcomes,
 //! the slowest input and any crash; crashing inputs are written to `target/fuzz-crashes/`.
@@ -21,7 +21,9 @@ fn main() {
     let targets = match value("--target").as_deref() {
         Some("preset") => vec![Target::Preset],
         Some("image") => vec![Target::Image],
-        _ => vec![Target::Preset, Target::Image],
+        Some("obj") => vec![Target::Obj],
+        Some("glb") => vec![Target::Glb],
+        _ => vec![Target::Preset, Target::Image, Target::Obj, Target::Glb],
     };
     let share = Duration::from_secs_f64(minutes * 60.0 / targets.len() as f64);
     let mut crashed = false;

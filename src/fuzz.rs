@@ -51,6 +51,17 @@ pub enum Target {
     Preset,
     /// Image bytes → decoded texels → mip chain.
     Image,
+    /// Wavefront OBJ text → a model's mesh → its tangents and ray test.
+    Obj,
+    /// GLB bytes (or glTF JSON) → a model's mesh → its tangents and ray test.
+    Glb,
+}
+
+impl Target {
+    /// Whether its inputs are text (mutated mostly with its own characters and tokens).
+    const fn text(self) -> bool {
+        matches!(self, Self::Preset | Self::Obj)
+    }
 }
 
 /// Tokens a RON-aware mutation drops in place of a number or word.
@@ -91,7 +102,7 @@ pub fn mutate(rng: &mut Rng, input: &[u8], corpus: &[Vec<u8>], target: Target) -
     let rounds = 1 + rng.below(4);
     for _ in 0..rounds {
         let len = out.len();
-        match rng.below(if target == Target::Preset { 10 } else { 7 }) {
+        match rng.below(if target.text() { 10 } else { 7 }) {
             0 if len > 0 => {
                 let i = rng.below(len);
                 out[i] ^= 1 << rng.below(8);
@@ -148,8 +159,11 @@ pub fn mutate(rng: &mut Rng, input: &[u8], corpus: &[Vec<u8>], target: Target) -
 fn random_byte(rng: &mut Rng, target: Target) -> u8 {
     const RON: &[u8] =
         b"()[]{},:.-+eE0123456789\"\n _abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ#!/*'";
+    const OBJ: &[u8] = b"vtnf/ -.e0123456789\n#gosmtl";
     if target == Target::Preset && rng.below(8) != 0 {
         RON[rng.below(RON.len())]
+    } else if target == Target::Obj && rng.below(8) != 0 {
+        OBJ[rng.below(OBJ.len())]
     } else {
         rng.next_u64() as u8
     }
@@ -256,6 +270,38 @@ pub fn execute(target: Target, input: &[u8]) -> String {
             }
             Err(e) => signature(&e.to_string()),
         },
+        Target::Obj => model(input, "fuzz.obj"),
+        Target::Glb => model(input, "fuzz.glb"),
+    }
+}
+
+/// A model file's bytes through the loader, and a loaded mesh through what draws it: its
+/// tangent frames and a ray down its middle.
+fn model(input: &[u8], name: &str) -> String {
+    match crate::models::parse(input, Path::new(name)) {
+        Ok(mesh) => {
+            let frames = mesh.tangents();
+            assert!(frames.iter().flatten().all(|c| c.is_finite()));
+            let all_finite = mesh
+                .positions
+                .iter()
+                .chain(&mesh.normals)
+                .flatten()
+                .all(|c| c.is_finite());
+            assert!(
+                all_finite,
+                "a loaded mesh holds a number that is not finite"
+            );
+            let hit =
+                mesh.bvh()
+                    .intersect(glam::DVec3::new(0.01, 2.0, 0.02), glam::DVec3::NEG_Y, 0.0);
+            if let Some((t, tri)) = hit {
+                let (n, uv) = mesh.surface(tri, glam::DVec3::new(0.01, 2.0 - t, 0.02));
+                assert!(n.is_finite() && uv.is_finite());
+            }
+            format!("ok, {} repairs, hit {}", mesh.repairs.len(), hit.is_some())
+        }
+        Err(e) => signature(&e.to_string()),
     }
 }
 
@@ -410,5 +456,16 @@ pub fn seeds(target: Target) -> Vec<Vec<u8>> {
             );
             out
         }
+        Target::Obj => vec![
+            crate::models::samples::torus_obj(6, 4).into_bytes(),
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nf 1/1/1 2/1/1 3/1/1\nf -1 -2 -3\n"
+                .to_vec(),
+            b"o a\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nusemtl x\nf 1 2 3 4\ng b\nf 4 3 2\n"
+                .to_vec(),
+        ],
+        Target::Glb => vec![
+            crate::models::samples::torus_glb(6, 4),
+            crate::models::samples::torus_gltf_text(4, 3).into_bytes(),
+        ],
     }
 }

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use glam::{DVec3, Mat4, Vec3};
+use gltf::accessor::{DataType as T, Dimensions as D};
 
 /// The largest model file read, in bytes.
 pub const MAX_MODEL_BYTES: u64 = 1 << 30;
@@ -308,8 +309,27 @@ fn base64(text: &str) -> Option<Vec<u8>> {
 
 fn gltf_raw(bytes: &[u8], path: &Path) -> Result<Raw, String> {
     let dir = path.parent().map(Path::to_owned).unwrap_or_default();
-    let file = gltf::Gltf::from_slice(bytes)
-        .map_err(|e| format!("not a glTF 2.0 this build reads: {e}"))?;
+    let not_gltf = |e: gltf::Error| format!("not a glTF 2.0 this build reads: {e}");
+    // The crate's own validation indexes a primitive's POSITION accessor before it checks
+    // that there is one: checked here first.
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(not_gltf)?;
+    let json = unchecked.document.as_json();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for p in &mesh.primitives {
+            if let Some(bad) = p
+                .attributes
+                .values()
+                .find(|a| a.value() >= json.accessors.len())
+            {
+                return Err(format!(
+                    "its mesh {m} names accessor {}, but it has {}",
+                    bad.value(),
+                    json.accessors.len()
+                ));
+            }
+        }
+    }
+    let file = gltf::Gltf::from_slice(bytes).map_err(not_gltf)?;
     let buffers = file
         .document
         .buffers()
@@ -355,6 +375,19 @@ fn gltf_primitive(
         ));
         return Ok(());
     }
+    let attribute = |semantic: gltf::Semantic| primitive.get(&semantic);
+    if let Some(a) = attribute(gltf::Semantic::Positions) {
+        check_accessor(&a, "POSITION", D::Vec3, &[T::F32], buffers)?;
+    }
+    if let Some(a) = attribute(gltf::Semantic::Normals) {
+        check_accessor(&a, "NORMAL", D::Vec3, &[T::F32], buffers)?;
+    }
+    if let Some(a) = attribute(gltf::Semantic::TexCoords(0)) {
+        check_accessor(&a, "TEXCOORD_0", D::Vec2, &[T::F32, T::U8, T::U16], buffers)?;
+    }
+    if let Some(a) = primitive.indices() {
+        check_accessor(&a, "indices", D::Scalar, &[T::U8, T::U16, T::U32], buffers)?;
+    }
     let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let Some(positions) = reader.read_positions() else {
         raw.notes
@@ -397,6 +430,52 @@ fn gltf_primitive(
         maps.normal = material
             .normal_texture()
             .and_then(|t| image_file(t.texture()));
+    }
+    Ok(())
+}
+
+/// Refuses an accessor the reader would misread: not of the kind its attribute needs,
+/// sparse, empty, or reaching past its buffer view or its view past the buffer.
+fn check_accessor(
+    a: &gltf::Accessor<'_>,
+    what: &str,
+    dimensions: gltf::accessor::Dimensions,
+    types: &[gltf::accessor::DataType],
+    buffers: &[Vec<u8>],
+) -> Result<(), String> {
+    let name = format!("its accessor {} ({what})", a.index());
+    if a.dimensions() != dimensions || !types.contains(&a.data_type()) {
+        return Err(format!(
+            "{name} holds {:?} of {:?}, not {dimensions:?} of {types:?}",
+            a.dimensions(),
+            a.data_type()
+        ));
+    }
+    if a.sparse().is_some() {
+        return Err(format!("{name} is sparse, which this build does not read"));
+    }
+    let Some(view) = a.view() else {
+        return Err(format!("{name} has no buffer view"));
+    };
+    let size = a.size();
+    let stride = view.stride().unwrap_or(size);
+    let end = a
+        .count()
+        .checked_sub(1)
+        .and_then(|n| n.checked_mul(stride))
+        .and_then(|n| n.checked_add(a.offset()))
+        .and_then(|n| n.checked_add(size));
+    let Some(end) = end else {
+        return Err(format!(
+            "{name} holds no elements, or more than can be addressed"
+        ));
+    };
+    let buffer = buffers.get(view.buffer().index()).map_or(0, Vec::len);
+    let view_end = view.offset().checked_add(view.length());
+    if stride < size || end > view.length() || view_end.is_none_or(|e| e > buffer) {
+        return Err(format!(
+            "{name} reaches past the bytes its buffer holds (the file is truncated or broken)"
+        ));
     }
     Ok(())
 }

@@ -66,6 +66,8 @@ struct Library {
 }
 
 static LIBRARY: LazyLock<Mutex<Library>> = LazyLock::new(Mutex::default);
+/// How many loads have ended (what was drawn before may show a model differently now).
+static LOADS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 /// Called when a background load ends (the editor asks for a frame).
 static WAKER: Mutex<Option<Box<dyn Fn() + Send>>> = Mutex::new(None);
 
@@ -203,7 +205,15 @@ fn finish_load(entry: &Entry) {
     let mut state = lock(&entry.state);
     state.current = Some(loaded);
     state.loading = false;
+    LOADS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
     entry.done.notify_all();
+}
+
+/// How many model loads have ended in this process: a frame drawn at another count may show
+/// a model differently (or not at all) from one drawn now.
+#[must_use]
+pub fn loads_ended() -> u64 {
+    LOADS.load(std::sync::atomic::Ordering::SeqCst)
 }
 
 /// Reads and loads the model file at `path`.

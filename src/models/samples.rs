@@ -30,6 +30,51 @@ pub fn torus_obj(around: u32, across: u32) -> String {
 /// The same torus as a binary glTF (GLB): one mesh, one node, its buffer in the file.
 #[must_use]
 pub fn torus_glb(around: u32, across: u32) -> Vec<u8> {
+    let (json, mut bin) = torus_document(around, across);
+    let mut json = json.to_string().into_bytes();
+    while !json.len().is_multiple_of(4) {
+        json.push(b' ');
+    }
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend(2_u32.to_le_bytes());
+    out.extend((total as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend((bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}
+
+/// The same torus as glTF JSON text, its buffer a base64 data URI inside it.
+#[must_use]
+pub fn torus_gltf_text(around: u32, across: u32) -> String {
+    const DIGITS: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let (mut json, bin) = torus_document(around, across);
+    let mut uri = String::from("data:application/octet-stream;base64,");
+    for chunk in bin.chunks(3) {
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..=chunk.len() {
+            uri.push(char::from(DIGITS[(n >> (18 - 6 * k)) as usize & 63]));
+        }
+    }
+    json["buffers"][0]["uri"] = serde_json::Value::String(uri);
+    json.to_string()
+}
+
+/// The torus's glTF document (its buffer without a place yet) and the buffer's bytes.
+fn torus_document(around: u32, across: u32) -> (serde_json::Value, Vec<u8>) {
     let (positions, normals, uvs, indices) = torus(around, across);
     let mut bin: Vec<u8> = Vec::new();
     for p in &positions {
@@ -78,25 +123,7 @@ pub fn torus_glb(around: u32, across: u32) -> Vec<u8> {
             {"bufferView": 3, "componentType": 5125, "count": indices.len(), "type": "SCALAR"}
         ]
     });
-    let mut json = json.to_string().into_bytes();
-    while !json.len().is_multiple_of(4) {
-        json.push(b' ');
-    }
-    while !bin.len().is_multiple_of(4) {
-        bin.push(0);
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend(2_u32.to_le_bytes());
-    out.extend((total as u32).to_le_bytes());
-    out.extend((json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend((bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
+    (json, bin)
 }
 
 type Torus = (Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<[f32; 2]>, Vec<u32>);
@@ -140,6 +167,9 @@ mod tests {
         let path = std::path::Path::new;
         let obj = crate::models::parse(torus_obj(24, 12).as_bytes(), path("t.obj")).expect("obj");
         let glb = crate::models::parse(&torus_glb(24, 12), path("t.glb")).expect("glb");
+        let text =
+            crate::models::parse(torus_gltf_text(24, 12).as_bytes(), path("t.gltf")).expect("gltf");
+        assert_eq!(text.positions, glb.positions);
         assert_eq!(obj.triangles(), 24 * 12 * 2);
         assert_eq!(glb.triangles(), obj.triangles());
         assert!(

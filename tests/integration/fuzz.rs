@@ -1,5 +1,5 @@
-//! Bounded fuzzing in `cargo test`: mutated presets and images never panic, and valid presets
-//! survive a save and reload unchanged. The long run: `cargo run --release --example fuzz`.
+//! Bounded fuzzing in `cargo test`: mutated presets, images and model files (OBJ, GLB) never
+//! panic, and valid presets survive a save and reload unchanged. The long run: `cargo run --release --example fuzz`.
 
 use lightlab::fuzz::{Target, run, seeds};
 
@@ -39,4 +39,10 @@ fn mutated_presets_never_panic() {
 #[test]
 fn mutated_images_never_panic() {
     fuzz(Target::Image, 1500);
+}
+
+#[test]
+fn mutated_model_files_never_panic() {
+    fuzz(Target::Obj, 10_000);
+    fuzz(Target::Glb, 10_000);
 }

@@ -196,6 +196,8 @@ pub struct Viewport {
     /// The resolution scale of the gesture in progress (fixed at its first frame).
     gesture_scale: Option<f32>,
     needs_render: bool,
+    /// The model loads ended when the frame on screen was drawn (`models::loads_ended`).
+    model_loads: u64,
     /// How the last frame was drawn: with its own pipelines, the general shader standing
     /// in, or not at all while they are made ready.
     last_drawn: DrawnWith,
@@ -317,6 +319,7 @@ impl Viewport {
             showing_reduced: false,
             gesture_scale: None,
             needs_render: true,
+            model_loads: 0,
             shown_rect: None,
             last_drawn: DrawnWith::Own,
             waiting_for: Vec::new(),
@@ -787,6 +790,13 @@ impl Viewport {
         }
         let new_target = Self::ensure(&self.render_state, &mut self.target, size, samples);
         self.needs_render |= new_target;
+        let loads = crate::models::loads_ended();
+        if loads != self.model_loads {
+            // A model came in (or changed) since the frame on screen: draw it again.
+            self.model_loads = loads;
+            self.renderer.models_changed();
+            self.needs_render = true;
+        }
         let scale = self.scale(gesture);
         let reduce = scale < 1.0;
         if reduce {

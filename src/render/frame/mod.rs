@@ -202,6 +202,11 @@ impl Renderer {
         Ok(reloaded)
     }
 
+    /// A model's mesh was loaded or read again: earlier frames show it as it was.
+    pub fn models_changed(&mut self) {
+        self.forget_frames();
+    }
+
     /// Forgets what the next frame could reuse of earlier ones (the re-shading base), after
     /// something outside the scene changed: a texture or the shader.
     fn forget_frames(&mut self) {

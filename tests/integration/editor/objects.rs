@@ -255,3 +255,100 @@ fn a_clicked_object_moves_turns_and_scales_by_typed_amounts_one_undo_step_each()
         Some(scene.objects.len() - 1)
     );
 }
+
+/// A file as the window system hands a dropped one to egui.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn drop_file(
+    harness: &mut egui_kittest::Harness<'static, lightlab::app::LightlabApp>,
+    path: &std::path::Path,
+) {
+    harness
+        .input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(path.to_owned())));
+}
+
+/// Runs frames until the last object's model has loaded (or failed), at most 10 s.
+fn until_loaded(harness: &mut egui_kittest::Harness<'static, lightlab::app::LightlabApp>) {
+    for _ in 0..500 {
+        harness.run();
+        let Some(Shape::Model { file }) = harness.state().scene().objects.last().map(|o| o.shape)
+        else {
+            return;
+        };
+        if !matches!(file.status(), lightlab::models::Status::Loading) {
+            harness.run();
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn a_dropped_model_stands_in_view_a_missing_one_keeps_its_place_and_each_undoes() {
+    let Some(mut harness) = editor() else { return };
+    let classic = harness.state().scene().clone();
+    let before = frame(&harness);
+    let dir = super::scratch("dropped_model");
+    let torus = dir.join("torus.glb");
+    std::fs::write(&torus, lightlab::models::samples::torus_glb(48, 24)).expect("the model");
+    drop_file(&mut harness, &torus);
+    until_loaded(&mut harness);
+    let scene = harness.state().scene().clone();
+    assert_eq!(scene.objects.len(), classic.objects.len() + 1);
+    let model = scene.objects.last().expect("the model");
+    // Where the view's centre meets the first container's face (z = 0.5), beside it.
+    assert!(model.position[2] > 0.5, "{:?}", model.position);
+    let shown = frame(&harness);
+    let share = changed_share(&before, &shown);
+    assert!(
+        share > 0.1,
+        "only {:.1}% of the frame changed",
+        share * 100.0
+    );
+    // It is picked: its list row, its file and its mesh in the panel.
+    assert!(harness.query_by_label("Object 11: torus.glb").is_some());
+    assert!(harness.query_by_label("torus.glb").is_some());
+    assert!(
+        harness
+            .query_by_label("2304 triangles, 1225 vertices")
+            .is_some()
+    );
+
+    // A file that is not there: the object is added all the same, listed as missing, drawn
+    // as nothing; the frame is the torus's.
+    drop_file(&mut harness, &dir.join("gone.obj"));
+    until_loaded(&mut harness);
+    assert_eq!(
+        harness.state().scene().objects.len(),
+        classic.objects.len() + 2
+    );
+    assert!(
+        harness
+            .query_by_label("Object 12: gone.obj (missing)")
+            .is_some()
+    );
+    assert!(harness.query_by_label("missing").is_some());
+    assert_eq!(frame(&harness), shown);
+
+    // One undo step each.
+    harness.state_mut().apply(lightlab::app::Action::Undo);
+    harness.run();
+    assert_eq!(harness.state().scene(), &scene);
+    harness.state_mut().apply(lightlab::app::Action::Undo);
+    harness.run();
+    assert_eq!(harness.state().scene(), &classic);
+    assert_eq!(frame(&harness), before);
+}
