@@ -72,6 +72,10 @@ pub struct ModelMesh {
     pub maps: ModelMaps,
     /// What was repaired, in words (shown with the object).
     pub repairs: Vec<String>,
+    /// Whether it is closed and wound outwards (every edge shared by two triangles that run
+    /// it in opposite directions, enclosing a positive volume): then only its front faces can
+    /// be seen from outside, and it is drawn culled as a box is.
+    pub closed: bool,
     pub(super) tangents: OnceLock<Vec<[f32; 4]>>,
     pub(super) bvh: OnceLock<super::Bvh>,
 }
@@ -556,7 +560,9 @@ fn finish(mut raw: Raw) -> Result<ModelMesh, String> {
         })
         .collect();
     let half = ((hi - lo) / size / 2.0).as_vec3().to_array();
+    let closed = closed_outwards(&positions, &raw.indices);
     Ok(ModelMesh {
+        closed,
         positions,
         normals: raw.normals,
         uvs: raw.uvs,
@@ -568,6 +574,46 @@ fn finish(mut raw: Raw) -> Result<ModelMesh, String> {
         tangents: OnceLock::new(),
         bvh: OnceLock::new(),
     })
+}
+
+/// Whether the triangles enclose a volume, wound outwards: corners at equal positions are one
+/// (a seam of the texture splits vertices, not the surface), every directed edge appears
+/// once and its reverse once, and the signed volume is positive.
+fn closed_outwards(positions: &[[f32; 3]], indices: &[u32]) -> bool {
+    let mut ids: std::collections::HashMap<[u32; 3], u32> = std::collections::HashMap::new();
+    let welded: Vec<u32> = positions
+        .iter()
+        .map(|p| {
+            let key = p.map(|c| (c + 0.0).to_bits());
+            let next = ids.len() as u32;
+            *ids.entry(key).or_insert(next)
+        })
+        .collect();
+    let mut edges: std::collections::HashMap<(u32, u32), i32> =
+        std::collections::HashMap::with_capacity(indices.len());
+    let mut volume = 0.0_f64;
+    for tri in indices.chunks_exact(3) {
+        let w = [tri[0], tri[1], tri[2]].map(|i| welded[i as usize]);
+        for k in 0..3 {
+            let (a, b) = (w[k], w[(k + 1) % 3]);
+            if a == b {
+                return false;
+            }
+            // +1 for a→b, −1 for b→a: a closed, consistent surface leaves every edge at 0,
+            // each direction once.
+            let (key, sign) = if a < b { ((a, b), 1) } else { ((b, a), -1) };
+            let e = edges.entry(key).or_insert(0);
+            // Bits: 1 forward seen, 2 backward seen; a second of either breaks it.
+            let bit = if sign > 0 { 1 } else { 2 };
+            if *e & bit != 0 {
+                return false;
+            }
+            *e |= bit;
+        }
+        let p = [tri[0], tri[1], tri[2]].map(|i| Vec3::from(positions[i as usize]).as_dvec3());
+        volume += p[0].dot(p[1].cross(p[2]));
+    }
+    volume > 0.0 && edges.values().all(|&e| e == 3)
 }
 
 /// Normals the file lacks or gives broken (zero, not finite) become the area-weighted mean
@@ -636,6 +682,15 @@ f 2/2 3/3 7/3 6/2\nf 4/4 8/4 7/3 3/3\nf 1/1 2/2 6/2 5/1
         }
         // OBJ's v is flipped to grow down the image.
         assert!(mesh.uvs.contains(&[0.0, 1.0]));
+        // Closed and wound outwards (its uv seams split vertices, not the surface).
+        assert!(mesh.closed);
+        // Turned inside out, or with a face missing, it is not.
+        let inverted = CUBE_OBJ.replace("f 1/1 4/4 3/3 2/2", "f 1/1 2/2 3/3 4/4");
+        let open = CUBE_OBJ.replace("f 1/1 4/4 3/3 2/2\n", "");
+        for text in [inverted, open] {
+            let m = parse(text.as_bytes(), Path::new("/m/cube.obj")).expect("a mesh");
+            assert!(!m.closed, "{text}");
+        }
     }
 
     #[test]

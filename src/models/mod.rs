@@ -176,13 +176,13 @@ impl ModelFile {
             if no_wait {
                 let entry = Arc::clone(&entry);
                 std::thread::spawn(move || {
-                    finish_load(&entry);
+                    finish_load(&entry, true);
                     if let Some(wake) = &*lock(&WAKER) {
                         wake();
                     }
                 });
             } else {
-                finish_load(&entry);
+                finish_load(&entry, false);
             }
             state = lock(&entry.state);
         }
@@ -200,8 +200,13 @@ impl ModelFile {
     }
 }
 
-fn finish_load(entry: &Entry) {
+/// Loads the entry's file; `for_picking`: its ray-test hierarchy too (a background load for
+/// the editor, whose clicks and placing would otherwise build it on the window's thread).
+fn finish_load(entry: &Entry, for_picking: bool) {
     let loaded = load(&entry.path).map(Arc::new).map_err(Arc::new);
+    if for_picking && let Ok(mesh) = &loaded {
+        let _ = mesh.bvh();
+    }
     let mut state = lock(&entry.state);
     state.current = Some(loaded);
     state.loading = false;

@@ -136,10 +136,11 @@ fn torus(around: u32, across: u32) -> Torus {
     let mut uvs = Vec::new();
     for i in 0..=around {
         let u = f64::from(i) / f64::from(around);
-        let a = u * std::f64::consts::TAU;
+        // The seam's vertices at exactly the first ones' places (a closed surface).
+        let a = f64::from(i % around) / f64::from(around) * std::f64::consts::TAU;
         for j in 0..=across {
             let v = f64::from(j) / f64::from(across);
-            let b = v * std::f64::consts::TAU;
+            let b = f64::from(j % across) / f64::from(across) * std::f64::consts::TAU;
             let centre = glam::DVec3::new(a.cos(), a.sin(), 0.0);
             let n = centre * b.cos() + glam::DVec3::Z * b.sin();
             positions.push((centre * big + n * small).as_vec3().to_array());

@@ -62,11 +62,16 @@ pub const fn open(shape: &Shape) -> bool {
     matches!(shape, Shape::Plane { .. })
 }
 
-/// Whether a shape is drawn without culling its back faces: a plane, and a model (a file's
-/// surfaces need not be closed, nor wound one way).
+/// Whether a shape is drawn without culling its back faces: a plane, and a model that is not
+/// closed and wound outwards (a file's surfaces need not be; one still loading counts as
+/// open).
 #[must_use]
-pub const fn two_sided(shape: &Shape) -> bool {
-    matches!(shape, Shape::Plane { .. } | Shape::Model { .. })
+pub fn two_sided(shape: &Shape) -> bool {
+    match shape {
+        Shape::Plane { .. } => true,
+        Shape::Model { file } => file.mesh().is_none_or(|m| !m.closed),
+        Shape::Box | Shape::Sphere { .. } => false,
+    }
 }
 
 /// The radius of the smallest sphere about the model's origin that holds `shape` scaled by

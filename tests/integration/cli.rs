@@ -526,3 +526,69 @@ fn a_16_bit_png_is_the_gpus_output_pass_at_16_bits() {
         assert!(rmse16 <= rmse8 + 0.05, "{name}: {rmse16} against {rmse8}");
     }
 }
+
+#[test]
+fn import_writes_a_preset_with_the_model_standing_in_it_and_says_what_is_wrong_with_a_bad_one() {
+    let dir = out("import");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let model = dir.join("models").join("ring.obj");
+    std::fs::create_dir_all(model.parent().expect("a folder")).expect("dir");
+    std::fs::write(&model, lightlab::models::samples::torus_obj(24, 12)).expect("the model");
+    let preset = dir.join("presets").join("ring.ron");
+    std::fs::create_dir_all(preset.parent().expect("a folder")).expect("dir");
+    // The floor scene, its camera looking down at the floor in front of the containers.
+    let mut floor = lightlab::scene::preset::builtin("floor")
+        .expect("floor")
+        .scene()
+        .expect("parses");
+    floor.camera.pitch_deg = -45.0;
+    let into = dir.join("floor_from_above.ron");
+    lightlab::scene::preset::save(&floor, &into).expect("saved");
+    let o = lightlab(&[
+        "import",
+        model.to_str().expect("utf8"),
+        "-o",
+        preset.to_str().expect("utf8"),
+        "--into",
+        into.to_str().expect("utf8"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("576 triangles"), "{said}");
+    // The path is written relative to the preset, and the preset reads back with the model
+    // standing on the floor (the floor scene's camera looks down at it).
+    let text = std::fs::read_to_string(&preset).expect("the preset");
+    assert!(text.contains("file: \"../models/ring.obj\""), "{text}");
+    let scene = lightlab::scene::preset::load(&preset).expect("it loads");
+    assert_eq!(scene.objects.len(), floor.objects.len() + 1);
+    let ring = scene.objects.last().expect("the ring");
+    let bottom = lightlab::shapes::lowest_y(&ring.shape, &ring.world_from_model_f64());
+    let floor_top = floor
+        .objects
+        .iter()
+        .filter(|o| lightlab::shapes::open(&o.shape))
+        .map(|o| f64::from(o.position[1]))
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        (bottom - floor_top).abs() < 1e-3,
+        "{bottom} against {floor_top}"
+    );
+
+    // A broken file: refused, the file and what was wrong named, nothing written.
+    let broken = dir.join("broken.obj");
+    std::fs::write(&broken, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n").expect("write");
+    let none = dir.join("none.ron");
+    let o = lightlab(&[
+        "import",
+        broken.to_str().expect("utf8"),
+        "-o",
+        none.to_str().expect("utf8"),
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("broken.obj") && err.contains("out of bounds"),
+        "{err}"
+    );
+    assert!(!none.exists());
+}
