@@ -68,6 +68,8 @@ struct Library {
 static LIBRARY: LazyLock<Mutex<Library>> = LazyLock::new(Mutex::default);
 /// How many loads have ended (what was drawn before may show a model differently now).
 static LOADS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+/// What background loads could not load, not yet shown (the editor's messages take them).
+static FAILURES: Mutex<Vec<String>> = Mutex::new(Vec::new());
 /// Called when a background load ends (the editor asks for a frame).
 static WAKER: Mutex<Option<Box<dyn Fn() + Send>>> = Mutex::new(None);
 
@@ -204,14 +206,25 @@ impl ModelFile {
 /// the editor, whose clicks and placing would otherwise build it on the window's thread).
 fn finish_load(entry: &Entry, for_picking: bool) {
     let loaded = load(&entry.path).map(Arc::new).map_err(Arc::new);
-    if for_picking && let Ok(mesh) = &loaded {
-        let _ = mesh.bvh();
+    if for_picking {
+        match &loaded {
+            Ok(mesh) => {
+                let _ = mesh.bvh();
+            }
+            Err(e) => lock(&FAILURES).push(format!("{e}; the object shows as missing")),
+        }
     }
     let mut state = lock(&entry.state);
     state.current = Some(loaded);
     state.loading = false;
     LOADS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
     entry.done.notify_all();
+}
+
+/// The background loads that failed since last asked, each a message naming the file.
+#[must_use]
+pub fn take_failures() -> Vec<String> {
+    std::mem::take(&mut *lock(&FAILURES))
 }
 
 /// How many model loads have ended in this process: a frame drawn at another count may show
@@ -282,8 +295,11 @@ pub fn use_its_maps(scene: &mut Scene, object: usize, file: ModelFile, maps: &Mo
         .path()
         .file_stem()
         .map_or_else(|| "model".to_owned(), |s| s.to_string_lossy().into_owned());
+    // What the file does not name is plain: a white diffuse, a mid-grey specular.
     let mut material = Material {
         name: name.clone(),
+        diffuse_map: Map::Flat([0.8; 3]),
+        specular_map: Map::Flat([0.5; 3]),
         ..Material::default()
     };
     for (slot, path) in [

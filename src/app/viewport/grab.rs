@@ -488,7 +488,13 @@ pub fn input(
         }
     }
     let Some(g) = grab else { return false };
-    let step = g.keys(ctx);
+    // Typing into a field (a path asked for, a value) is not typing for the grab: it ends it,
+    // and what it moved goes back.
+    let step = if ctx.text_edit_focused() {
+        Step::Cancel
+    } else {
+        g.keys(ctx)
+    };
     let scene = editor.render_scene();
     let view = View {
         camera: &scene.camera,

@@ -184,6 +184,9 @@ impl Panel {
             for problem in v.renderer.take_texture_problems() {
                 editor.messages.warn(problem);
             }
+            for problem in crate::models::take_failures() {
+                editor.messages.error(problem);
+            }
             if let Some(problem) = v.renderer.resources().take_warmer_problem() {
                 editor.messages.warn(problem);
             }

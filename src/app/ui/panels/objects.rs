@@ -243,7 +243,7 @@ fn model_rows(ui: &mut Ui, file: crate::models::ModelFile) {
                 mesh.positions.len()
             ));
             let mut said = format!(
-                "Its largest side is {} units in the file (scale 1 here)",
+                "Its largest side is {} units in the file; here its scale is its size in world units",
                 crate::numbers::typed(f64::from(mesh.size))
             );
             for r in &mesh.repairs {
