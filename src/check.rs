@@ -2,12 +2,14 @@
 //!
 //! A preset is checked the way the editor would load it: parse and validate (see
 //! [`crate::scene::preset`]), then open the header of every image it names (no pixels are
-//! decoded, so even a decompression bomb is answered at once).
+//! decoded, so even a decompression bomb is answered at once) and load every model file it
+//! names (a model that cannot be loaded would show as missing).
 
 use std::path::Path;
 
+use crate::models::Status;
 use crate::scene::preset::{self, resolve_map_path};
-use crate::scene::{Map, MapSlot};
+use crate::scene::{Map, MapSlot, Shape};
 use crate::texels;
 
 /// The problems of the preset at `path`; empty when it would load cleanly.
@@ -21,13 +23,22 @@ pub fn check_preset(path: &Path) -> Vec<String> {
     let maps = scene.materials.iter().enumerate().flat_map(|(i, m)| {
         MapSlot::ALL.map(|slot| (format!("materials[{i}].{}", slot.field()), slot.get(m)))
     });
-    maps.filter_map(|(field, map)| match map {
-        Map::File(p) => texels::probe(&resolve_map_path(p, dir))
-            .err()
-            .map(|e| format!("{}: {field}: {e}", path.display())),
-        Map::Builtin(_) | Map::Flat(_) => None,
-    })
-    .collect()
+    let mut problems: Vec<String> = maps
+        .filter_map(|(field, map)| match map {
+            Map::File(p) => texels::probe(&resolve_map_path(p, dir))
+                .err()
+                .map(|e| format!("{}: {field}: {e}", path.display())),
+            Map::Builtin(_) | Map::Flat(_) => None,
+        })
+        .collect();
+    for (i, o) in scene.objects.iter().enumerate() {
+        if let Shape::Model { file } = o.shape
+            && let Status::Failed(e) = file.status()
+        {
+            problems.push(format!("{}: objects[{i}].shape.file: {e}", path.display()));
+        }
+    }
+    problems
 }
 
 #[cfg(test)]
@@ -46,6 +57,35 @@ mod tests {
         assert_eq!(lines.len(), 1, "{lines:?}");
         assert!(
             lines[0].contains("materials[0].normal_map") && lines[0].contains("missing_normal.png"),
+            "{lines:?}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_model_that_cannot_be_loaded_is_a_problem_naming_its_object() {
+        let dir = std::env::temp_dir().join(format!("lightlab-check-m-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("scratch");
+        std::fs::write(
+            dir.join("ring.obj"),
+            crate::models::samples::torus_obj(8, 4),
+        )
+        .expect("a model");
+        let mut scene = crate::scene::Scene::classic();
+        for name in ["ring.obj", "gone.obj"] {
+            scene.objects.push(crate::scene::Object {
+                shape: Shape::Model {
+                    file: crate::models::ModelFile::new(&dir.join(name)),
+                },
+                ..crate::scene::Object::default()
+            });
+        }
+        let path = dir.join("m.ron");
+        preset::save(&scene, &path).expect("save");
+        let lines = check_preset(&path);
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        assert!(
+            lines[0].contains("objects[11].shape.file") && lines[0].contains("gone.obj"),
             "{lines:?}"
         );
         std::fs::remove_dir_all(&dir).ok();
