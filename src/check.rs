@@ -45,27 +45,43 @@ pub fn check_preset(path: &Path) -> Vec<String> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn every_map_slot_is_checked_the_normal_map_too() {
-        let dir = std::env::temp_dir().join(format!("lightlab-check-{}", std::process::id()));
+    /// A scratch folder of its own for the test `name`.
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("lightlab-check-{name}-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("scratch");
-        let mut scene = crate::scene::Scene::classic();
-        scene.materials[0].normal_map = Map::File("missing_normal.png".into());
-        let path = dir.join("n.ron");
-        preset::save(&scene, &path).expect("save");
+        dir
+    }
+
+    /// `check`'s one problem with `scene` saved in `dir`, which says `field` and `file`.
+    fn one_problem(scene: &crate::scene::Scene, dir: &Path, field: &str, file: &str) {
+        let path = dir.join("checked.ron");
+        preset::save(scene, &path).expect("save");
         let lines = check_preset(&path);
         assert_eq!(lines.len(), 1, "{lines:?}");
         assert!(
-            lines[0].contains("materials[0].normal_map") && lines[0].contains("missing_normal.png"),
+            lines[0].contains(field) && lines[0].contains(file),
             "{lines:?}"
         );
-        std::fs::remove_dir_all(&dir).ok();
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn every_map_slot_is_checked_the_normal_map_too() {
+        let dir = scratch("n");
+        let mut scene = crate::scene::Scene::classic();
+        scene.materials[0].normal_map = Map::File("missing_normal.png".into());
+        one_problem(
+            &scene,
+            &dir,
+            "materials[0].normal_map",
+            "missing_normal.png",
+        );
     }
 
     #[test]
     fn a_model_that_cannot_be_loaded_is_a_problem_naming_its_object() {
-        let dir = std::env::temp_dir().join(format!("lightlab-check-m-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("scratch");
+        let dir = scratch("m");
         std::fs::write(
             dir.join("ring.obj"),
             crate::models::samples::torus_obj(8, 4),
@@ -80,14 +96,6 @@ mod tests {
                 ..crate::scene::Object::default()
             });
         }
-        let path = dir.join("m.ron");
-        preset::save(&scene, &path).expect("save");
-        let lines = check_preset(&path);
-        assert_eq!(lines.len(), 1, "{lines:?}");
-        assert!(
-            lines[0].contains("objects[11].shape.file") && lines[0].contains("gone.obj"),
-            "{lines:?}"
-        );
-        std::fs::remove_dir_all(&dir).ok();
+        one_problem(&scene, &dir, "objects[11].shape.file", "gone.obj");
     }
 }

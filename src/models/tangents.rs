@@ -121,7 +121,7 @@ mod tests {
     use crate::models::load::tests::CUBE_OBJ;
 
     #[test]
-    fn a_cubes_tangents_follow_its_uv_and_are_made_once() {
+    fn tangent_frames_are_made_once_and_follow_the_uv() {
         let mesh = crate::models::parse(CUBE_OBJ.as_bytes(), std::path::Path::new("c.obj"))
             .expect("a cube");
         let t = mesh.tangents();
@@ -131,6 +131,27 @@ mod tests {
             let v = glam::Vec3::new(f[0], f[1], f[2]);
             assert!((v.length() - 1.0).abs() < 1e-3, "{f:?}");
             assert!(f[3] == 1.0 || f[3] == -1.0);
+        }
+        // On a torus (uv over its whole surface), each corner's T points where u grows
+        // across every triangle.
+        let torus = crate::models::samples::torus_obj(16, 8);
+        let mesh =
+            crate::models::parse(torus.as_bytes(), std::path::Path::new("t.obj")).expect("a torus");
+        let t = mesh.tangents();
+        for tri in 0..mesh.triangles() {
+            let i = mesh.triangle(tri);
+            let p = i.map(|k| glam::Vec3::from(mesh.positions[k]));
+            let uv = i.map(|k| glam::Vec2::from(mesh.uvs[k]));
+            let (e1, e2, d1, d2) = (p[1] - p[0], p[2] - p[0], uv[1] - uv[0], uv[2] - uv[0]);
+            let det = d1.x * d2.y - d2.x * d1.y;
+            let dp_du = (e1 * d2.y - e2 * d1.y) / det;
+            for k in i {
+                let f = t[k];
+                assert!(
+                    glam::Vec3::new(f[0], f[1], f[2]).dot(dp_du.normalize()) > 0.5,
+                    "{tri}"
+                );
+            }
         }
     }
 }

@@ -221,27 +221,26 @@ impl Tracer<'_> {
         best
     }
 
-    /// What a pixel sees, for telling edges from interiors: a face of a box, or a whole
-    /// other shape (a model's triangles are one surface).
+    /// Whether `hit` is on a model (its face is a triangle).
+    fn on_model(&self, hit: &Hit) -> bool {
+        matches!(
+            self.boxes[hit.box_index].shape,
+            crate::scene::Shape::Model { .. }
+        )
+    }
+
     /// The depth of a model's hit (0 for anything else: only a model can hide part of
     /// itself behind itself, the other shapes are convex or flat).
     fn model_depth(&self, hit: Option<Hit>) -> f64 {
-        hit.filter(|h| {
-            matches!(
-                self.boxes[h.box_index].shape,
-                crate::scene::Shape::Model { .. }
-            )
-        })
-        .map_or(0.0, |h| h.t)
+        hit.filter(|h| self.on_model(h)).map_or(0.0, |h| h.t)
     }
 
+    /// What a pixel sees, for telling edges from interiors: a face of a box, or a whole
+    /// other shape (a model's triangles are one surface).
     fn id(&self, hit: Option<Hit>) -> u32 {
         hit.map_or(BACKGROUND_ID, |h| {
-            let model = matches!(
-                self.boxes[h.box_index].shape,
-                crate::scene::Shape::Model { .. }
-            );
-            1 + (h.box_index * 6 + if model { 0 } else { h.face }) as u32
+            let face = if self.on_model(&h) { 0 } else { h.face };
+            1 + (h.box_index * 6 + face) as u32
         })
     }
 
@@ -493,7 +492,6 @@ pub fn render_frame_refined_until(
                     let (pxf, pyf) = (f64::from(px), f64::from(py));
                     let centre = tracer.trace(tracer.rays.dir(pxf + 0.5, pyf + 0.5));
                     let center_id = tracer.id(centre);
-
                     let p = tracer.pixel(px, py, n, center_id);
                     let settled = refine.is_some_and(|r| {
                         let coarser = tracer.pixel(px, py, (n / 2).max(1), center_id);

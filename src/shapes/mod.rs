@@ -37,21 +37,8 @@ pub fn vertices(mesh: MeshKind) -> Vec<MeshVertex> {
         MeshKind::Box => cube::vertices(),
         MeshKind::Plane => plane::vertices(),
         MeshKind::Sphere(segments) => sphere::vertices(segments),
-        MeshKind::Model(file) => file.mesh().map_or_else(Vec::new, |m| {
-            let tangents = m.tangents();
-            m.indices
-                .iter()
-                .map(|&i| {
-                    let i = i as usize;
-                    MeshVertex {
-                        position: m.positions[i],
-                        normal: m.normals[i],
-                        uv: m.uvs[i],
-                        tangent: tangents[i],
-                    }
-                })
-                .collect()
-        }),
+        // A model is drawn indexed as it was loaded (`render::device::meshes`).
+        MeshKind::Model(_) => Vec::new(),
     }
 }
 

@@ -89,24 +89,9 @@ impl Editor {
             Action::AttachToCamera { spot, attached } => self.attach_to_camera(spot, attached),
             Action::SetMapFile(m, slot, path) => self.set_map_file(m, slot, &path, effects),
             Action::Material(action) => self.material(&action),
-            Action::PickMap(m, slot) => {
-                let start = self
-                    .doc
-                    .asset_dir()
-                    .or_else(|| std::env::current_dir().ok());
-                effects.push(Effect::AskPath(
-                    Purpose::OpenMap(m, slot),
-                    start.map(folder_text),
-                ));
-            }
+            Action::PickMap(m, slot) => self.ask_from_asset_dir(Purpose::OpenMap(m, slot), effects),
             Action::AddModel(path) => self.add_model(&path),
-            Action::PickModel => {
-                let start = self
-                    .doc
-                    .asset_dir()
-                    .or_else(|| std::env::current_dir().ok());
-                effects.push(Effect::AskPath(Purpose::OpenModel, start.map(folder_text)));
-            }
+            Action::PickModel => self.ask_from_asset_dir(Purpose::OpenModel, effects),
             Action::StoreCamera => {
                 let mut scene = self.doc.scene().clone();
                 scene.camera = self.nav.view.clone();
@@ -609,6 +594,15 @@ impl Editor {
             }
             Err(e) => self.messages.error(format!("{e}; the map was not changed")),
         }
+    }
+
+    /// Asks for a file for `purpose`, starting in the preset's folder (else the current one).
+    fn ask_from_asset_dir(&self, purpose: Purpose, effects: &mut Vec<Effect>) {
+        let start = self
+            .doc
+            .asset_dir()
+            .or_else(|| std::env::current_dir().ok());
+        effects.push(Effect::AskPath(purpose, start.map(folder_text)));
     }
 
     /// Adds the model in `path` standing where the view's centre meets the scene, scaled to

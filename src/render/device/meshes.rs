@@ -1,7 +1,8 @@
 //! The shapes' meshes on the device: one indexed vertex buffer per kind of mesh (the box, the
 //! plane, a sphere of each segment count in use, each model file), made the first time a
-//! frame draws it and kept as long as the device (a model's until its file is read again). Indexed, each vertex a sphere's triangles share is shaded once
-//! per batch rather than six times (lavapipe reuses the vertices an index names again).
+//! frame draws it and kept as long as the device (a model's until its file is read again).
+//! Indexed, each vertex a sphere's triangles share is shaded once per batch rather than six
+//! times (lavapipe reuses the vertices an index names again).
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -89,13 +90,21 @@ impl Meshes {
         };
         let model = file.mesh()?;
         let mut meshes = lock(&self.0);
-        if let Some((mesh, Some(from))) = meshes.get(&kind)
-            && Arc::ptr_eq(from, &model)
-            && (mesh.tangents.is_some() || !tangents)
-        {
-            return Some(Arc::clone(mesh));
-        }
-        let mesh = Arc::new(model_mesh(device, &model, tangents));
+        let mesh = match meshes.get(&kind) {
+            Some((mesh, Some(from))) if Arc::ptr_eq(from, &model) => {
+                if mesh.tangents.is_some() || !tangents {
+                    return Some(Arc::clone(mesh));
+                }
+                // Its tangent frames, now a normal-mapped shader draws it; the rest stays.
+                Arc::new(Mesh {
+                    tangents: Some(tangent_buffer(device, &model)),
+                    buffer: mesh.buffer.clone(),
+                    indices: mesh.indices.clone(),
+                    count: mesh.count,
+                })
+            }
+            _ => Arc::new(model_mesh(device, &model, tangents)),
+        };
         meshes.insert(kind, (Arc::clone(&mesh), Some(model)));
         Some(mesh)
     }
@@ -146,14 +155,7 @@ fn model_mesh(device: &wgpu::Device, model: &ModelMesh, tangents: bool) -> Mesh 
             bytemuck::cast_slice(&vertices),
             wgpu::BufferUsages::VERTEX,
         ),
-        tangents: tangents.then(|| {
-            buffer(
-                device,
-                label,
-                bytemuck::cast_slice(model.tangents()),
-                wgpu::BufferUsages::VERTEX,
-            )
-        }),
+        tangents: tangents.then(|| tangent_buffer(device, model)),
         indices: buffer(
             device,
             label,
@@ -162,6 +164,16 @@ fn model_mesh(device: &wgpu::Device, model: &ModelMesh, tangents: bool) -> Mesh 
         ),
         count: model.indices.len() as u32,
     }
+}
+
+/// A model's tangent frames (MikkTSpace, made on first use) as a vertex buffer.
+fn tangent_buffer(device: &wgpu::Device, model: &ModelMesh) -> wgpu::Buffer {
+    buffer(
+        device,
+        "lightlab model tangents",
+        bytemuck::cast_slice(model.tangents()),
+        wgpu::BufferUsages::VERTEX,
+    )
 }
 
 #[cfg(test)]
