@@ -395,8 +395,8 @@ fn msaa_smooths_edges_against_the_supersampled_reference() {
     assert!(e4.rmse < e1.rmse * 0.75, "MSAA 4 {e4:?} vs MSAA 1 {e1:?}");
 }
 
-/// Culling containers' back faces and drawing them front to back saves work and changes
-/// nothing but single samples exactly on a silhouette (where a back face's triangle covers a
+/// Culling containers' back faces, drawing them front to back and leaving out objects outside
+/// the view saves work and changes nothing but single samples exactly on a silhouette (where a back face's triangle covers a
 /// sample its front faces leave to the background under the rasteriser's fill rule) and depth
 /// ties between touching containers: on every shipped preset and every case of the stability
 /// table (the eye inside a box, on its corner, 1000 containers), with MSAA 1 and 4, at most
@@ -418,9 +418,9 @@ fn culling_and_sorting_change_no_pixel() {
     let mut checked = 0;
     for (name, scene) in &scenes {
         for samples in [1, 4] {
-            shared.renderer.cull_and_sort = false;
+            shared.renderer.savings.cull_and_sort = false;
             let classic = gpu_frame(&mut shared, scene, w, h, samples);
-            shared.renderer.cull_and_sort = true;
+            shared.renderer.savings.cull_and_sort = true;
             let optimized = gpu_frame(&mut shared, scene, w, h, samples);
             let diffs: Vec<u8> = classic
                 .pixels()

@@ -32,6 +32,8 @@ use crate::render::passes::output::{Linear, LinearFrame};
 use crate::render::passes::reshade::Reshade;
 use crate::render::passes::scene::{self as scene_pass, FrameData, FrameInfo, Shape};
 use crate::render::shaders::compose::{Probe, ShaderKey, ShaderMode, ShaderSources, coverage_keys};
+use crate::render::visibility::View;
+use crate::render::visibility::draw_order::Savings;
 use crate::scene::Scene;
 
 /// Draws scenes into targets: one target's frames (its buffers and re-shade base) on the
@@ -48,9 +50,11 @@ pub struct Renderer {
     /// The most memory a whole image read back from the GPU may take (default 2 GiB): a
     /// screenshot larger than this fails with a message instead of exhausting memory.
     pub image_budget_bytes: u64,
-    /// Cull the back faces of containers seen from outside and draw them front to back
-    /// (default true; no pixel changes, see `draw_order`). Off only to measure it.
-    pub cull_and_sort: bool,
+    /// The work passes save without changing a pixel: back faces of closed objects culled,
+    /// front to back, objects outside the view left out (default all, see `draw_order`;
+    /// off only to measure it, and outside the view in the warmer, which draws every
+    /// object's pipeline whatever its small target shows).
+    pub savings: Savings,
     /// Re-shade only the edited light when a frame differs from the last in one light
     /// (default false: the editor's viewport turns it on; see `reshade`).
     pub reshade_edits: bool,
@@ -118,7 +122,7 @@ impl Renderer {
             mode: ShaderMode::Specialized,
             probe: Probe::Color,
             image_budget_bytes: 2 << 30,
-            cull_and_sort: true,
+            savings: Savings::ALL,
             reshade_edits: false,
             near_cube_share: None,
             reshade: Reshade::default(),
@@ -146,13 +150,13 @@ impl Renderer {
     }
 
     /// Takes `other`'s folder and the options that shape a whole frame (shader mode, probe,
-    /// culling, the image budget).
+    /// savings, the image budget).
     pub fn follow(&mut self, other: &Self) {
         self.asset_dir.clone_from(&other.asset_dir);
         self.mode = other.mode;
         self.probe = other.probe;
         self.image_budget_bytes = other.image_budget_bytes;
-        self.cull_and_sort = other.cull_and_sort;
+        self.savings = other.savings;
     }
 
     /// The device's shared resources.
@@ -388,7 +392,8 @@ impl Renderer {
             samples: drawn.samples,
             additive: false,
         };
-        let plan = self.prepare(&scene, shape, aspect, tile)?;
+        let view = View::new(&scene, aspect, tile);
+        let plan = self.prepare(&scene, shape, &view)?;
         let drawn = match (&self.linear.frame, linear) {
             (Some(frame), true) => &frame.target,
             _ => target,

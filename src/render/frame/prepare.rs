@@ -16,7 +16,7 @@ use crate::render::error::RenderError;
 use crate::render::passes::scene::{self as scene_pass, FrameInfo, MapsBinding, Plan, Shape};
 use crate::render::shaders::compose::{ShaderKey, ShaderMode};
 use crate::render::shaders::gpu_types;
-use crate::render::visibility::{draw_order, light_lists};
+use crate::render::visibility::{View, draw_order, light_lists};
 use crate::scene::{DebugView, Material, OutputEncoding, Scene};
 
 /// The pipeline of one group of a pass of `key`: specialised for exactly its lights and its
@@ -66,8 +66,7 @@ impl Renderer {
         &mut self,
         scene: &Scene,
         shape: Shape,
-        aspect: f64,
-        tile: DMat4,
+        view: &View,
     ) -> Result<Plan, RenderError> {
         let start = Instant::now();
         let srgb = scene.render.output.is_srgb();
@@ -82,7 +81,7 @@ impl Renderer {
             samples: shape.samples,
             additive: shape.additive,
         };
-        let order = draw_order::draw_order(scene, aspect, self.cull_and_sort);
+        let order = draw_order::draw_order(scene, view, self.savings);
         let build_start = Instant::now();
         let had = self.res.pipelines().cached();
         let queued = self.draws(scene, &key, &order, srgb, self.background_builds)?;
@@ -107,7 +106,8 @@ impl Renderer {
             Duration::ZERO
         };
 
-        let mut globals = gpu_types::globals(scene, gpu_types::clip_from_rel(scene, aspect, tile));
+        let mut globals =
+            gpu_types::globals(scene, view.clip_from_rel.as_mat4().to_cols_array_2d());
         globals.lod_bias = self.lod_bias;
         self.res
             .queue
@@ -310,7 +310,14 @@ impl Renderer {
         key: &PipelineKey,
         aspect: f64,
     ) -> Vec<(PipelineKey, WarmKey)> {
-        let order = draw_order::draw_order(scene, aspect, self.cull_and_sort);
+        // Every object, whatever is in view: a key asked for here must be one the warmer
+        // draws (it leaves nothing out).
+        let view = View::new(scene, aspect, DMat4::IDENTITY);
+        let savings = draw_order::Savings {
+            outside_view: false,
+            ..self.savings
+        };
+        let order = draw_order::draw_order(scene, &view, savings);
         let srgb = scene.render.output.is_srgb();
         let (_, grouped) = self.grouped(scene, key, &order, srgb);
         grouped

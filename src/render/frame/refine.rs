@@ -11,6 +11,7 @@ use crate::render::error::RenderError;
 use crate::render::passes::accumulate::{Params, Refinement, jitter, jitter_transform};
 use crate::render::passes::fullscreen_pass;
 use crate::render::passes::scene::{self as scene_pass, FrameInfo, Shape};
+use crate::render::visibility::View;
 use crate::scene::{Output, Scene};
 
 impl Renderer {
@@ -50,8 +51,7 @@ impl Renderer {
                 samples: 1,
                 additive: false,
             },
-            aspect,
-            tile,
+            &View::new(&s, aspect, tile),
         );
         self.lod_bias = 0.0;
         let plan = plan?;

@@ -14,6 +14,7 @@ use crate::render::passes::reshade::{
 use crate::render::passes::scene::{self as scene_pass, FrameInfo, Shape};
 use crate::render::shaders::compose::{Probe, ShaderKey, ShaderMode};
 use crate::render::shaders::gpu_types;
+use crate::render::visibility::View;
 use crate::scene::{DebugView, Scene};
 
 impl Renderer {
@@ -272,8 +273,7 @@ impl Renderer {
                 samples: target.samples,
                 additive: false,
             },
-            aspect,
-            DMat4::IDENTITY,
+            &View::new(&base_scene, aspect, DMat4::IDENTITY),
         )?;
         let bg = key.scene.background;
         let mut encoder = self
@@ -322,15 +322,15 @@ impl Renderer {
         format: wgpu::TextureFormat,
     ) -> Result<FrameInfo, RenderError> {
         let aspect = f64::from(target.width) / f64::from(target.height);
+        let one = alone(s, light);
         let plan = self.prepare(
-            &alone(s, light),
+            &one,
             Shape {
                 format,
                 samples: target.samples,
                 additive: true,
             },
-            aspect,
-            DMat4::IDENTITY,
+            &View::new(&one, aspect, DMat4::IDENTITY),
         )?;
         // The light cubes of the whole scene, far to near: drawn without writing depth, so
         // the base's depth stays as it is.

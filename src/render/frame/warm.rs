@@ -118,6 +118,8 @@ fn warm(r: &mut Renderer, job: &Job, worker: &Worker) {
     let target = RenderTarget::new(r.device(), w, h, job.samples, TargetKind::Display);
     let scene = &job.scene;
     r.reshade_edits = false;
+    // Every object drawn, whatever the small target shows: the viewport may see any of them.
+    r.savings.outside_view = false;
     let single = RenderTarget::new(r.device(), w, h, 1, TargetKind::Display);
     // The general shader stands in single-sampled (see `request_general`).
     let whole = |r: &mut Renderer, mode: ShaderMode| {
@@ -128,11 +130,11 @@ fn warm(r: &mut Renderer, job: &Job, worker: &Worker) {
             &target
         };
         for cull in [true, false] {
-            r.cull_and_sort = cull;
+            r.savings.cull_and_sort = cull;
             draw(r, scene, into, worker);
         }
         r.mode = ShaderMode::Specialized;
-        r.cull_and_sort = true;
+        r.savings.cull_and_sort = true;
         worker.publish(r.drawn.clone());
     };
     if job.general {

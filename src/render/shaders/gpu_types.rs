@@ -204,17 +204,10 @@ impl SpotLight {
 /// transform (`tile`: NDC scale and offset, see `render::tools::headless::tile_transform`).
 #[must_use]
 pub fn clip_from_rel(scene: &Scene, aspect: f64, tile: DMat4) -> [[f32; 4]; 4] {
-    let c = &scene.camera;
-    let basis = c.basis_f64();
-    let view = DMat4::look_to_rh(DVec3::ZERO, basis.front, DVec3::Y);
-    // Reversed depth (near → 1, far → 0), as `Camera::clip_from_view`: near and far swapped.
-    let proj = DMat4::perspective_rh(
-        f64::from(c.fov_deg).to_radians(),
-        aspect,
-        f64::from(c.far),
-        f64::from(c.near),
-    );
-    (tile * proj * view).as_mat4().to_cols_array_2d()
+    crate::render::visibility::View::new(scene, aspect, tile)
+        .clip_from_rel
+        .as_mat4()
+        .to_cols_array_2d()
 }
 
 fn flat(map: &Map) -> [f32; 4] {

@@ -327,15 +327,15 @@ pub fn run(
         samples,
         config.target,
     );
-    let old = (renderer.mode, renderer.cull_and_sort);
+    let old = (renderer.mode, renderer.savings);
     renderer.mode = config.mode;
-    renderer.cull_and_sort = config.cull_and_sort;
+    renderer.savings.cull_and_sort = config.cull_and_sort;
     let result = if config.edit_light {
         time_edits(renderer, config, &target, warmup, frames)
     } else {
         time_frames(renderer, config, &target, warmup, frames)
     };
-    (renderer.mode, renderer.cull_and_sort) = old;
+    (renderer.mode, renderer.savings) = old;
     result
 }
 

@@ -1,4 +1,8 @@
-//! The order and sidedness the objects are drawn in: work saved without changing a pixel.
+//! Which objects are drawn, in what order, with which sides: work saved without changing a
+//! pixel.
+//!
+//! An object whose unit cube (which bounds every shape) lies wholly outside the view (beyond
+//! one plane of the frustum, near and far included) is left out.
 //!
 //! A box or a sphere is closed, so from outside only its front faces can be seen: its
 //! back faces are culled (on lavapipe a hidden face drawn before the face in front of it is
@@ -9,17 +13,68 @@
 //! (seen from both sides, and it cannot hide itself). The culled ones go
 //! front to back, so the depth test rejects what lies behind before it is shaded.
 
-use glam::{DMat3, DVec3};
+use glam::{DMat3, DMat4, DVec3, DVec4};
 
+use super::View;
 use crate::scene::Scene;
 
-/// The containers in the order they are drawn: indices into `scene.objects`.
+/// The objects in the order they are drawn: indices into `scene.objects`.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct DrawOrder {
-    /// Every container, the two-sided ones first, then the culled ones front to back.
+    /// Every object drawn, the two-sided ones first, then the culled ones front to back.
     pub objects: Vec<usize>,
     /// How many of the first `objects` are drawn two-sided.
     pub two_sided: usize,
+}
+
+/// The work a pass may save.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Savings {
+    /// Back faces of closed shapes seen from outside culled, those drawn front to back, and
+    /// objects outside the view left out (no pixel changes). Off: every object two-sided,
+    /// in file order (the classic way).
+    pub cull_and_sort: bool,
+    /// Objects outside the view left out (with `cull_and_sort`). Off where every object's
+    /// pipeline must be drawn whatever is in view (the warmer).
+    pub outside_view: bool,
+}
+
+impl Savings {
+    /// Every saving.
+    pub const ALL: Self = Self {
+        cull_and_sort: true,
+        outside_view: true,
+    };
+    /// None: every object two-sided, in file order.
+    pub const NONE: Self = Self {
+        cull_and_sort: false,
+        outside_view: false,
+    };
+}
+
+/// Whether `object`'s unit cube may reach into `view`: false only when all its corners lie
+/// beyond one plane of the frustum (−w ≤ x, y ≤ w and 0 ≤ z ≤ w in clip space).
+fn in_view(object: &crate::scene::Object, view: &View) -> bool {
+    let m = view.clip_from_rel * DMat4::from_translation(-view.eye) * object.world_from_model_f64();
+    let corners: Vec<DVec4> = (0..8)
+        .map(|k| {
+            let c = |bit: u32| if k & bit == 0 { -0.5 } else { 0.5 };
+            m * DVec4::new(c(1), c(2), c(4), 1.0)
+        })
+        .collect();
+    // Beyond a plane by more than the GPU's f32 rounding could move a corner.
+    let beyond = |d: f64, c: &DVec4| d < -1.0e-5 * (c.x.abs() + c.y.abs() + c.z.abs() + c.w.abs());
+    let planes: [fn(&DVec4) -> f64; 6] = [
+        |c| c.w - c.x,
+        |c| c.w + c.x,
+        |c| c.w - c.y,
+        |c| c.w + c.y,
+        |c| c.z,
+        |c| c.w - c.z,
+    ];
+    !planes
+        .iter()
+        .any(|plane| corners.iter().all(|c| beyond(plane(c), c)))
 }
 
 /// How far from the eye the near plane reaches (its corners), for a frame of `aspect`.
@@ -47,21 +102,21 @@ fn two_sided(object: &crate::scene::Object, eye: DVec3, reach: f64) -> bool {
     (linear * (local - closest)).length() <= reach * 1.01 + 1.0e-9
 }
 
-/// The draw order of a sanitized scene's containers for a frame of `aspect`. With
-/// `optimize` false, every container is two-sided, in file order (the classic way).
+/// The draw order of a sanitized scene's objects in `view`, saving what `savings` allow.
 #[must_use]
-pub fn draw_order(scene: &Scene, aspect: f64, optimize: bool) -> DrawOrder {
+pub fn draw_order(scene: &Scene, view: &View, savings: Savings) -> DrawOrder {
     let n = scene.objects.len();
-    if !optimize {
+    if !savings.cull_and_sort {
         return DrawOrder {
             objects: (0..n).collect(),
             two_sided: n,
         };
     }
-    let eye = scene.camera.basis_f64().eye;
-    let reach = near_reach(scene, aspect);
-    let (mut inside, mut outside): (Vec<usize>, Vec<usize>) =
-        (0..n).partition(|&i| two_sided(&scene.objects[i], eye, reach));
+    let eye = view.eye;
+    let reach = near_reach(scene, view.aspect);
+    let (mut inside, mut outside): (Vec<usize>, Vec<usize>) = (0..n)
+        .filter(|&i| !savings.outside_view || in_view(&scene.objects[i], view))
+        .partition(|&i| two_sided(&scene.objects[i], eye, reach));
     let distance = |i: usize| {
         let p = scene.objects[i].position;
         (DVec3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2])) - eye).length_squared()
@@ -80,10 +135,50 @@ mod tests {
     use super::*;
     use crate::scene::Object;
 
+    fn view(s: &Scene, aspect: f64) -> View {
+        View::new(s, aspect, DMat4::IDENTITY)
+    }
+
+    #[test]
+    fn objects_wholly_outside_the_view_are_left_out_and_those_reaching_into_it_kept() {
+        let mut s = Scene::classic();
+        s.objects.truncate(1); // container 0 at the origin, in the middle of the view
+        let at = |position: [f32; 3]| Object {
+            position,
+            ..Object::default()
+        };
+        // The eye at (0, 0, 3) looks down −Z; the classic view is 45° high, 4:3.
+        s.objects.extend([
+            at([0.0, 0.0, 6.0]),    // 1: behind the eye
+            at([0.0, 0.0, -120.0]), // 2: beyond the far plane (100)
+            at([30.0, 0.0, -5.0]),  // 3: far off to the right
+            at([4.1, 0.0, -5.0]),   // 4: its near left edge inside the right edge (x = 4.14 there)
+            at([0.0, 0.0, 3.2]),    // 5: the eye inside it
+            at([0.0, -5.0, -5.0]),  // 6: below the bottom edge (y = -3.31), wholly
+        ]);
+        let tiled = draw_order(&s, &view(&s, 4.0 / 3.0), Savings::ALL);
+        let mut drawn = tiled.objects.clone();
+        drawn.sort_unstable();
+        assert_eq!(drawn, [0, 4, 5]);
+        assert_eq!(tiled.two_sided, 1, "the box around the eye");
+        let every = Savings {
+            outside_view: false,
+            ..Savings::ALL
+        };
+        assert_eq!(draw_order(&s, &view(&s, 4.0 / 3.0), every).objects.len(), 7);
+        // A tile of the frame's left half: the box at the right edge is outside it.
+        let left = DMat4::from_translation(glam::DVec3::new(1.0, 0.0, 0.0))
+            * DMat4::from_scale(glam::DVec3::new(2.0, 1.0, 1.0));
+        let half = draw_order(&s, &View::new(&s, 4.0 / 3.0, left), Savings::ALL);
+        let mut drawn = half.objects;
+        drawn.sort_unstable();
+        assert_eq!(drawn, [0, 5]);
+    }
+
     #[test]
     fn the_classic_view_culls_every_box_and_sorts_them_near_to_far() {
         let s = Scene::classic();
-        let order = draw_order(&s, 4.0 / 3.0, true);
+        let order = draw_order(&s, &view(&s, 4.0 / 3.0), Savings::ALL);
         assert_eq!(order.two_sided, 0);
         assert_eq!(order.objects.len(), 10);
         // Container 0 at the origin is nearest the eye at (0, 0, 3), container 1 at
@@ -101,11 +196,11 @@ mod tests {
             scale: [-1.0, 1.0, 1.0],
             ..Object::default()
         });
-        let order = draw_order(&s, 1.0, true);
+        let order = draw_order(&s, &view(&s, 1.0), Savings::ALL);
         assert_eq!(order.two_sided, 2);
         assert!(order.objects[..2].contains(&0));
         assert!(order.objects[..2].contains(&10));
-        let plain = draw_order(&s, 1.0, false);
+        let plain = draw_order(&s, &view(&s, 1.0), Savings::NONE);
         assert_eq!(plain.two_sided, 11);
         assert_eq!(plain.objects, (0..11).collect::<Vec<_>>());
     }
