@@ -311,7 +311,8 @@ fn base64(text: &str) -> Option<Vec<u8>> {
     Some(out)
 }
 
-fn gltf_raw(bytes: &[u8], path: &Path) -> Result<Raw, String> {
+/// The glTF document in `bytes` and its buffers' bytes (files found beside `path`).
+fn gltf_document(bytes: &[u8], path: &Path) -> Result<(gltf::Gltf, Vec<Vec<u8>>), String> {
     let dir = path.parent().map(Path::to_owned).unwrap_or_default();
     let not_gltf = |e: gltf::Error| format!("not a glTF 2.0 this build reads: {e}");
     // The crate's own validation indexes a primitive's POSITION accessor before it checks
@@ -339,6 +340,46 @@ fn gltf_raw(bytes: &[u8], path: &Path) -> Result<Raw, String> {
         .buffers()
         .map(|b| buffer_bytes(&b, file.blob.as_deref(), &dir))
         .collect::<Result<Vec<_>, _>>()?;
+    Ok((file, buffers))
+}
+
+/// The encoded bytes (PNG or JPEG) of image `index` of the glTF or GLB file `bytes` read
+/// from `path`: in one of its buffers, a data URI, or a file beside it.
+pub fn gltf_image(bytes: &[u8], path: &Path, index: usize) -> Result<Vec<u8>, String> {
+    let (file, buffers) = gltf_document(bytes, path)?;
+    let count = file.document.images().len();
+    let image = file
+        .document
+        .images()
+        .nth(index)
+        .ok_or_else(|| format!("it has no image {index} (it has {count})"))?;
+    match image.source() {
+        gltf::image::Source::View { view, .. } => {
+            let data = &buffers[view.buffer().index()];
+            let range = view.offset()..view.offset().saturating_add(view.length());
+            data.get(range)
+                .map(<[u8]>::to_vec)
+                .ok_or_else(|| format!("its image {index} reaches past its buffer"))
+        }
+        gltf::image::Source::Uri { uri, .. } => {
+            if let Some(rest) = uri.strip_prefix("data:") {
+                let (_, data) = rest
+                    .split_once(";base64,")
+                    .ok_or_else(|| format!("its image {index}'s data URI is not base64"))?;
+                base64(data)
+                    .ok_or_else(|| format!("its image {index}'s data URI is not valid base64"))
+            } else {
+                let file = path.parent().unwrap_or(Path::new("")).join(uri);
+                std::fs::read(&file)
+                    .map_err(|e| format!("cannot read its image {}: {e}", file.display()))
+            }
+        }
+    }
+}
+
+fn gltf_raw(bytes: &[u8], path: &Path) -> Result<Raw, String> {
+    let dir = path.parent().map(Path::to_owned).unwrap_or_default();
+    let (file, buffers) = gltf_document(bytes, path)?;
     let mut raw = Raw::default();
     // The default scene's nodes (or the first scene's), each with its parents' transforms.
     let scene = file
@@ -359,7 +400,7 @@ fn gltf_raw(bytes: &[u8], path: &Path) -> Result<Raw, String> {
         stack.extend(node.children().map(|c| (c, m)));
         let Some(mesh) = node.mesh() else { continue };
         for primitive in mesh.primitives() {
-            gltf_primitive(&mut raw, &primitive, &buffers, m, &dir)?;
+            gltf_primitive(&mut raw, &primitive, &buffers, m, (path, &dir))?;
         }
     }
     Ok(raw)
@@ -370,7 +411,7 @@ fn gltf_primitive(
     primitive: &gltf::Primitive<'_>,
     buffers: &[Vec<u8>],
     m: Mat4,
-    dir: &Path,
+    (path, dir): (&Path, &Path),
 ) -> Result<(), String> {
     if primitive.mode() != gltf::mesh::Mode::Triangles {
         raw.notes.push(format!(
@@ -419,21 +460,20 @@ fn gltf_primitive(
         m,
     )?;
     let material = primitive.material();
+    // A file beside the model, or an image inside it (`model.glb#image0`).
     let image_file = |texture: gltf::Texture<'_>| match texture.source().source() {
-        gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => Some(dir.join(uri)),
-        _ => None,
+        gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => dir.join(uri),
+        _ => super::embedded_image_path(path, texture.source().index()),
     };
     let maps = &mut raw.maps;
     if maps.diffuse.is_none() {
         maps.diffuse = material
             .pbr_metallic_roughness()
             .base_color_texture()
-            .and_then(|t| image_file(t.texture()));
+            .map(|t| image_file(t.texture()));
     }
     if maps.normal.is_none() {
-        maps.normal = material
-            .normal_texture()
-            .and_then(|t| image_file(t.texture()));
+        maps.normal = material.normal_texture().map(|t| image_file(t.texture()));
     }
     Ok(())
 }

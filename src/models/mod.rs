@@ -236,6 +236,43 @@ pub fn loads_ended() -> u64 {
 
 /// Reads and loads the model file at `path`.
 pub fn load(path: &Path) -> Result<ModelMesh, ModelError> {
+    parse(&read_model_file(path)?, path)
+}
+
+/// The path naming image `index` inside the glTF or GLB file at `model`:
+/// `model.glb#image2` (what a material's map names for a texture a model file holds).
+#[must_use]
+pub fn embedded_image_path(model: &Path, index: usize) -> PathBuf {
+    let mut name = model.file_name().unwrap_or_default().to_owned();
+    name.push(format!("#image{index}"));
+    model.with_file_name(name)
+}
+
+/// The glTF or GLB file and the image index `path` names, where it names an image inside
+/// one (see [`embedded_image_path`]).
+#[must_use]
+pub fn embedded_image(path: &Path) -> Option<(PathBuf, usize)> {
+    let name = path.file_name()?.to_str()?;
+    let (model, index) = name.rsplit_once("#image")?;
+    if index.is_empty() || !index.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let model = path.with_file_name(model);
+    let ext = model.extension()?.to_string_lossy().to_lowercase();
+    matches!(ext.as_str(), "gltf" | "glb").then_some((model, index.parse().ok()?))
+}
+
+/// The encoded bytes (PNG or JPEG) of image `index` inside the glTF or GLB file `model`.
+pub fn embedded_image_bytes(model: &Path, index: usize) -> Result<Vec<u8>, ModelError> {
+    let bytes = read_model_file(model)?;
+    load::gltf_image(&bytes, model, index).map_err(|message| ModelError::Invalid {
+        path: model.to_owned(),
+        message,
+    })
+}
+
+/// The bytes of the model file at `path`, within [`MAX_MODEL_BYTES`].
+fn read_model_file(path: &Path) -> Result<Vec<u8>, ModelError> {
     let size = std::fs::metadata(path)
         .map_err(|source| ModelError::Read {
             path: path.to_owned(),
@@ -252,11 +289,10 @@ pub fn load(path: &Path) -> Result<ModelMesh, ModelError> {
             ),
         });
     }
-    let bytes = std::fs::read(path).map_err(|source| ModelError::Read {
+    std::fs::read(path).map_err(|source| ModelError::Read {
         path: path.to_owned(),
         source,
-    })?;
-    parse(&bytes, path)
+    })
 }
 
 /// A new object showing the model in `file`, standing where the centre of `view` meets
@@ -361,6 +397,51 @@ impl<'de> serde::Deserialize<'de> for ModelFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_image_inside_a_glb_is_its_material_and_loads_as_a_map() {
+        let dir = std::env::temp_dir().join(format!("lightlab-embedded-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a folder");
+        let mut png = Vec::new();
+        image::RgbaImage::from_pixel(4, 2, image::Rgba([200, 40, 10, 255]))
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .expect("a png");
+        let glb = dir.join("painted.glb");
+        std::fs::write(
+            &glb,
+            samples::torus_glb_with_image(12, 6, &png, "image/png"),
+        )
+        .expect("written");
+        let mesh = load(&glb).expect("loads");
+        let inside = dir.join("painted.glb#image0");
+        assert_eq!(mesh.maps.diffuse.as_deref(), Some(inside.as_path()));
+        assert_eq!(embedded_image(&inside), Some((glb.clone(), 0)));
+        // What every renderer and the reference read, and what `check` opens.
+        let image = crate::texels::load_map(&Map::File(inside.clone()), None)
+            .expect("decodes")
+            .expect("an image");
+        assert_eq!(image.dimensions(), (4, 2));
+        assert_eq!(image.get_pixel(3, 1).0, [200, 40, 10, 255]);
+        assert_eq!(crate::texels::probe(&inside).expect("a header"), (4, 2));
+        // Relative to a preset beside it, as a preset writes it.
+        let relative = crate::scene::preset::relative_path(&inside, &dir);
+        assert_eq!(relative, Path::new("painted.glb#image0"));
+        // An image it does not hold, or a file that is not a model, says so.
+        let e = crate::texels::load_map(&Map::File(dir.join("painted.glb#image3")), None)
+            .expect_err("no image 3");
+        assert!(e.to_string().contains("painted.glb#image3"), "{e}");
+        assert!(e.to_string().contains("no image 3 (it has 1)"), "{e}");
+        assert_eq!(embedded_image(Path::new("/a/photo.png#image0")), None);
+        assert_eq!(embedded_image(Path::new("/a/painted.glb#image")), None);
+        assert_eq!(embedded_image(Path::new("/a/painted.glb#imagex")), None);
+        // A GLB cut short: its image reaches past the buffer.
+        let whole = samples::torus_glb_with_image(12, 6, &png, "image/png");
+        let cut = dir.join("cut.glb");
+        std::fs::write(&cut, &whole[..whole.len() - 8]).expect("written");
+        let e = crate::texels::probe(&dir.join("cut.glb#image0")).expect_err("cut short");
+        assert!(e.to_string().contains("cut.glb#image0"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn equal_paths_are_one_handle_and_a_preset_writes_them_relative() {

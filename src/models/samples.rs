@@ -30,7 +30,37 @@ pub fn torus_obj(around: u32, across: u32) -> String {
 /// The same torus as a binary glTF (GLB): one mesh, one node, its buffer in the file.
 #[must_use]
 pub fn torus_glb(around: u32, across: u32) -> Vec<u8> {
-    let (json, mut bin) = torus_document(around, across);
+    let (json, bin) = torus_document(around, across);
+    glb(&json, bin)
+}
+
+/// The torus as a GLB whose material's base colour texture is `image` (PNG or JPEG bytes),
+/// held in the file's own buffer, as most GLB files hold their textures.
+#[must_use]
+pub fn torus_glb_with_image(around: u32, across: u32, image: &[u8], mime: &str) -> Vec<u8> {
+    let (mut json, mut bin) = torus_document(around, across);
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    let offset = bin.len();
+    bin.extend_from_slice(image);
+    json["buffers"][0]["byteLength"] = bin.len().into();
+    if let Some(views) = json["bufferViews"].as_array_mut() {
+        views.push(serde_json::json!({
+            "buffer": 0, "byteOffset": offset, "byteLength": image.len()
+        }));
+    }
+    let view = json["bufferViews"].as_array().map_or(0, Vec::len) - 1;
+    json["images"] = serde_json::json!([{"bufferView": view, "mimeType": mime}]);
+    json["textures"] = serde_json::json!([{"source": 0}]);
+    json["materials"] =
+        serde_json::json!([{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]);
+    json["meshes"][0]["primitives"][0]["material"] = 0.into();
+    glb(&json, bin)
+}
+
+/// A GLB file of `json` and its binary chunk `bin`.
+fn glb(json: &serde_json::Value, mut bin: Vec<u8>) -> Vec<u8> {
     let mut json = json.to_string().into_bytes();
     while !json.len().is_multiple_of(4) {
         json.push(b' ');

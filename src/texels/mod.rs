@@ -95,22 +95,56 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RgbaImage, TextureError> {
     Ok(image.into_rgba8())
 }
 
-/// Reads an image file's header only: its size, or why it would fail to load.
+/// The bytes of the image file at `path`, or of the image inside a glTF or GLB file that
+/// it names (`model.glb#image0`, see [`crate::models::embedded_image`]).
+fn file_bytes(path: &Path) -> Result<Vec<u8>, TextureError> {
+    match crate::models::embedded_image(path) {
+        Some((model, index)) if !path.exists() => {
+            crate::models::embedded_image_bytes(&model, index).map_err(|e| match e {
+                crate::models::ModelError::Read { source, .. } => TextureError::Read {
+                    path: path.to_owned(),
+                    source,
+                },
+                crate::models::ModelError::Invalid { message, .. } => TextureError::Decode {
+                    path: path.to_owned(),
+                    message,
+                },
+            })
+        }
+        _ => std::fs::read(path).map_err(|source| TextureError::Read {
+            path: path.to_owned(),
+            source,
+        }),
+    }
+}
+
+/// Reads an image's header only: its size, or why it would fail to load.
 pub fn probe(path: &Path) -> Result<(u32, u32), TextureError> {
-    let reader = ImageReader::open(path)
-        .map_err(|source| TextureError::Read {
-            path: path.to_owned(),
-            source,
-        })?
-        .with_guessed_format()
-        .map_err(|source| TextureError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
-    let (w, h) = reader.into_dimensions().map_err(|e| TextureError::Decode {
+    let decode_error = |e: &dyn std::fmt::Display| TextureError::Decode {
         path: path.to_owned(),
         message: e.to_string(),
-    })?;
+    };
+    let (w, h) = if crate::models::embedded_image(path).is_some() && !path.exists() {
+        let bytes = file_bytes(path)?;
+        ImageReader::new(Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| decode_error(&e))?
+            .into_dimensions()
+            .map_err(|e| decode_error(&e))?
+    } else {
+        ImageReader::open(path)
+            .map_err(|source| TextureError::Read {
+                path: path.to_owned(),
+                source,
+            })?
+            .with_guessed_format()
+            .map_err(|source| TextureError::Read {
+                path: path.to_owned(),
+                source,
+            })?
+            .into_dimensions()
+            .map_err(|e| decode_error(&e))?
+    };
     check_size(w, h, path)?;
     Ok((w, h))
 }
@@ -135,11 +169,7 @@ pub fn load_map(map: &Map, preset_dir: Option<&Path>) -> Result<Option<RgbaImage
         Map::Builtin(b) => decode(builtin_png(*b), Path::new(b.asset_path())).map(Some),
         Map::File(path) => {
             let path = crate::scene::preset::resolve_map_path(path, preset_dir);
-            let bytes = std::fs::read(&path).map_err(|source| TextureError::Read {
-                path: path.clone(),
-                source,
-            })?;
-            decode(&bytes, &path).map(Some)
+            decode(&file_bytes(&path)?, &path).map(Some)
         }
     }
 }

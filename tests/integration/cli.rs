@@ -592,3 +592,57 @@ fn import_writes_a_preset_with_the_model_standing_in_it_and_says_what_is_wrong_w
     );
     assert!(!none.exists());
 }
+
+/// A GLB holding its texture, as most do: the texture is the model's material, named by the
+/// file and the image's index, and `check` and `render` read it from inside the file.
+#[test]
+fn import_gives_a_glb_the_texture_it_holds() {
+    let dir = out("import-glb");
+    std::fs::create_dir_all(dir.join("models")).expect("dir");
+    std::fs::create_dir_all(dir.join("presets")).expect("dir");
+    let mut png = Vec::new();
+    image::RgbaImage::from_pixel(8, 8, image::Rgba([230, 30, 20, 255]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .expect("a png");
+    let glb = dir.join("models").join("painted.glb");
+    std::fs::write(
+        &glb,
+        lightlab::models::samples::torus_glb_with_image(24, 12, &png, "image/png"),
+    )
+    .expect("the model");
+    let painted = dir.join("presets").join("painted.ron");
+    let o = lightlab(&[
+        "import",
+        glb.to_str().expect("utf8"),
+        "-o",
+        painted.to_str().expect("utf8"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&painted).expect("the preset");
+    assert!(
+        text.contains("painted.glb#image0\"),"),
+        "{text}"
+    );
+    let o = lightlab(&["check", painted.to_str().expect("utf8")]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    if !has_gpu() {
+        return;
+    }
+    let shot = dir.join("painted.png");
+    let o = lightlab(&[
+        "render",
+        painted.to_str().expect("utf8"),
+        "-o",
+        shot.to_str().expect("utf8"),
+        "--size",
+        "160x120",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The red torus stands in view (the containers' wood is never this red).
+    let img = image::open(&shot).expect("a PNG").into_rgb8();
+    let red = img
+        .pixels()
+        .filter(|p| p[0] > 40 && u32::from(p[0]) > 3 * u32::from(p[1]))
+        .count();
+    assert!(red > 160 * 120 / 50, "{red} red pixels");
+}

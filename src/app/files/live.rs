@@ -53,7 +53,13 @@ pub fn watched_files(editor: &Editor) -> Vec<(PathBuf, Kind)> {
     let dir = doc.asset_dir();
     for map in doc.scene().maps() {
         if let Map::File(p) = map {
-            files.push((preset::resolve_map_path(p, dir.as_deref()), Kind::Texture));
+            let path = preset::resolve_map_path(p, dir.as_deref());
+            // An image inside a model file: that file is watched (read again, it is read
+            // again as a model and its images as textures).
+            match crate::models::embedded_image(&path) {
+                Some((model, _)) if !path.exists() => files.push((model, Kind::Model)),
+                _ => files.push((path, Kind::Texture)),
+            }
         }
     }
     for o in &doc.scene().objects {
@@ -67,6 +73,18 @@ pub fn watched_files(editor: &Editor) -> Vec<(PathBuf, Kind)> {
         }
     }
     files
+}
+
+/// Whether a map of the scene is an image inside the model file at `model`.
+fn holds_maps(editor: &Editor, model: &Path) -> bool {
+    let doc = editor.document();
+    let dir = doc.asset_dir();
+    doc.scene().maps().any(|map| {
+        matches!(map, Map::File(p) if crate::models::embedded_image(
+            &preset::resolve_map_path(p, dir.as_deref())
+        )
+        .is_some_and(|(m, _)| crate::render::device::texture::same_file(&m, model)))
+    })
 }
 
 /// Reads the open preset as it is on disk now, as an action (None when the document has no
@@ -189,6 +207,9 @@ impl Live {
             Kind::Model => {
                 crate::models::ModelFile::new(&change.path).reload();
                 if let Some(v) = frame {
+                    if holds_maps(editor, &change.path) {
+                        v.renderer.reload_textures();
+                    }
                     v.request();
                     self.wait_for_frame(v, change.since, &change.path.display().to_string());
                 }
