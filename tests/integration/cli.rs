@@ -619,10 +619,7 @@ fn import_gives_a_glb_the_texture_it_holds() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&painted).expect("the preset");
-    assert!(
-        text.contains("painted.glb#image0\"),"),
-        "{text}"
-    );
+    assert!(text.contains("painted.glb#image0\"),"), "{text}");
     let o = lightlab(&["check", painted.to_str().expect("utf8")]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
     if !has_gpu() {
