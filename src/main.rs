@@ -1029,7 +1029,7 @@ fn import(model: &Path, output: &Path, into: &str) -> Result<()> {
     let [x, y, z] = object.position;
     let size = object.scale[0];
     scene.objects.push(object);
-    if mesh.maps != lightlab::models::ModelMaps::default() {
+    if mesh.maps.any() {
         let last = scene.objects.len() - 1;
         lightlab::models::use_its_maps(&mut scene, last, file, &mesh.maps);
     }

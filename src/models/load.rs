@@ -50,6 +50,24 @@ pub struct ModelMaps {
     pub specular: Option<PathBuf>,
     /// The tangent-space normal map.
     pub normal: Option<PathBuf>,
+    /// The diffuse colour where no image gives it (an OBJ's `Kd`, a glTF's base colour
+    /// factor), linear RGB.
+    pub diffuse_colour: Option<[f32; 3]>,
+    /// The specular colour where no image gives it (an OBJ's `Ks`), linear RGB.
+    pub specular_colour: Option<[f32; 3]>,
+}
+
+impl ModelMaps {
+    /// Whether the file's materials name anything: an image or a colour.
+    #[must_use]
+    pub fn any(&self) -> bool {
+        *self != Self::default()
+    }
+}
+
+/// `c` where it is a colour (finite, not negative).
+fn colour(c: [f32; 3]) -> Option<[f32; 3]> {
+    c.iter().all(|x| x.is_finite() && *x >= 0.0).then_some(c)
 }
 
 /// A model's mesh, fitted to the unit cube: indexed triangles, counter-clockwise seen from
@@ -249,6 +267,8 @@ fn obj_raw(bytes: &[u8], path: &Path) -> Result<Raw, String> {
                 .normal
                 .take()
                 .or_else(|| file(&material.normal_texture));
+            maps.diffuse_colour = maps.diffuse_colour.or(material.diffuse.and_then(colour));
+            maps.specular_colour = maps.specular_colour.or(material.specular.and_then(colour));
         }
     }
     Ok(raw)
@@ -474,6 +494,11 @@ fn gltf_primitive(
     }
     if maps.normal.is_none() {
         maps.normal = material.normal_texture().map(|t| image_file(t.texture()));
+    }
+    // A material the file gives (the default material has no index): its base colour.
+    if maps.diffuse_colour.is_none() && material.index().is_some() {
+        let [r, g, b, _] = material.pbr_metallic_roughness().base_color_factor();
+        maps.diffuse_colour = colour([r, g, b]);
     }
     Ok(())
 }

@@ -331,11 +331,12 @@ pub fn use_its_maps(scene: &mut Scene, object: usize, file: ModelFile, maps: &Mo
         .path()
         .file_stem()
         .map_or_else(|| "model".to_owned(), |s| s.to_string_lossy().into_owned());
-    // What the file does not name is plain: a white diffuse, a mid-grey specular.
+    // Where the file names no image, its colour; where neither, plain: a white diffuse, a
+    // mid-grey specular.
     let mut material = Material {
         name: name.clone(),
-        diffuse_map: Map::Flat([0.8; 3]),
-        specular_map: Map::Flat([0.5; 3]),
+        diffuse_map: Map::Flat(maps.diffuse_colour.unwrap_or([0.8; 3])),
+        specular_map: Map::Flat(maps.specular_colour.unwrap_or([0.5; 3])),
         ..Material::default()
     };
     for (slot, path) in [
@@ -397,6 +398,63 @@ impl<'de> serde::Deserialize<'de> for ModelFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_files_own_colours_are_its_material_where_it_names_no_image() {
+        let dir = std::env::temp_dir().join(format!("lightlab-colours-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a folder");
+        // An OBJ whose .mtl gives a diffuse image and a specular colour.
+        std::fs::write(
+            dir.join("m.mtl"),
+            "newmtl red\nKd 0.8 0.1 0.05\nKs 0.2 0.3 0.4\nmap_Kd wood.png\n",
+        )
+        .expect("written");
+        let obj = dir.join("cube.obj");
+        std::fs::write(
+            &obj,
+            format!("mtllib m.mtl\nusemtl red\n{}", load::tests::CUBE_OBJ),
+        )
+        .expect("written");
+        let maps = load(&obj).expect("loads").maps;
+        assert_eq!(maps.diffuse, Some(dir.join("wood.png")));
+        assert_eq!(maps.diffuse_colour, Some([0.8, 0.1, 0.05]));
+        assert_eq!(maps.specular_colour, Some([0.2, 0.3, 0.4]));
+        let mut scene = Scene::classic();
+        scene.objects.push(Object::default());
+        let file = ModelFile::new(&obj);
+        assert!(use_its_maps(&mut scene, 10, file, &maps));
+        let material = scene
+            .materials
+            .iter()
+            .find(|m| m.name == "cube")
+            .expect("its material");
+        assert_eq!(material.diffuse_map, Map::File(dir.join("wood.png")));
+        assert_eq!(material.specular_map, Map::Flat([0.2, 0.3, 0.4]));
+        // A glTF material's base colour factor, no texture: a flat diffuse of it.
+        let mut json: serde_json::Value =
+            serde_json::from_str(&samples::torus_gltf_text(8, 4)).expect("json");
+        json["materials"] = serde_json::json!([{"pbrMetallicRoughness": {"baseColorFactor": [0.1, 0.5, 0.9, 1.0]}}]);
+        json["meshes"][0]["primitives"][0]["material"] = 0.into();
+        let gltf = dir.join("blue.gltf");
+        let maps = parse(json.to_string().as_bytes(), &gltf)
+            .expect("loads")
+            .maps;
+        assert_eq!(maps.diffuse, None);
+        assert_eq!(maps.diffuse_colour, Some([0.1, 0.5, 0.9]));
+        assert!(maps.any());
+        assert!(use_its_maps(&mut scene, 10, ModelFile::new(&gltf), &maps));
+        let material = scene
+            .materials
+            .iter()
+            .find(|m| m.name == "blue")
+            .expect("its material");
+        assert_eq!(material.diffuse_map, Map::Flat([0.1, 0.5, 0.9]));
+        assert_eq!(material.specular_map, Map::Flat([0.5; 3]));
+        // Without a material of its own, the file names nothing.
+        let plain = parse(samples::torus_gltf_text(8, 4).as_bytes(), &gltf).expect("loads");
+        assert!(!plain.maps.any());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn an_image_inside_a_glb_is_its_material_and_loads_as_a_map() {

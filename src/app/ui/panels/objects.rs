@@ -168,8 +168,8 @@ fn list_name(shape: &Shape) -> String {
     }
 }
 
-/// Where object `i` shows a model whose file names images: a button giving it a material of
-/// them.
+/// Where object `i` shows a model whose file names images or colours: a button giving it a
+/// material of them.
 fn its_textures_button(ui: &mut Ui, scene: &mut Scene, i: usize, file: crate::models::ModelFile) {
     let Some(mesh) = file.mesh() else { return };
     let maps = &mesh.maps;
@@ -177,18 +177,26 @@ fn its_textures_button(ui: &mut Ui, scene: &mut Scene, i: usize, file: crate::mo
         .into_iter()
         .flatten()
         .map(|p| p.display().to_string())
+        .chain(maps.diffuse_colour.map(|c| format!("diffuse {}", rgb(c))))
+        .chain(maps.specular_colour.map(|c| format!("specular {}", rgb(c))))
         .collect();
     if !named.is_empty()
         && ui
             .button("Use its textures")
             .on_hover_text(format!(
-                "A material of the images the file names ({}), for this object",
+                "A material of the images and colours the file names ({}), for this object",
                 named.join(", ")
             ))
             .clicked()
     {
         crate::models::use_its_maps(scene, i, file, maps);
     }
+}
+
+/// A colour as typed: `(0.8, 0.1, 0.05)`.
+fn rgb(c: [f32; 3]) -> String {
+    let [r, g, b] = c.map(|x| crate::numbers::typed(f64::from(x)));
+    format!("({r}, {g}, {b})")
 }
 
 /// A new object of `shape` where the view's centre meets the scene, resting on that surface
