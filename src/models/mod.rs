@@ -249,9 +249,12 @@ pub fn embedded_image_path(model: &Path, index: usize) -> PathBuf {
 }
 
 /// The glTF or GLB file and the image index `path` names, where it names an image inside
-/// one (see [`embedded_image_path`]).
+/// one (see [`embedded_image_path`]) and no file of that name is there.
 #[must_use]
 pub fn embedded_image(path: &Path) -> Option<(PathBuf, usize)> {
+    if path.exists() {
+        return None;
+    }
     let name = path.file_name()?.to_str()?;
     let (model, index) = name.rsplit_once("#image")?;
     if index.is_empty() || !index.bytes().all(|b| b.is_ascii_digit()) {

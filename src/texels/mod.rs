@@ -99,7 +99,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RgbaImage, TextureError> {
 /// it names (`model.glb#image0`, see [`crate::models::embedded_image`]).
 fn file_bytes(path: &Path) -> Result<Vec<u8>, TextureError> {
     match crate::models::embedded_image(path) {
-        Some((model, index)) if !path.exists() => {
+        Some((model, index)) => {
             crate::models::embedded_image_bytes(&model, index).map_err(|e| match e {
                 crate::models::ModelError::Read { source, .. } => TextureError::Read {
                     path: path.to_owned(),
@@ -124,7 +124,7 @@ pub fn probe(path: &Path) -> Result<(u32, u32), TextureError> {
         path: path.to_owned(),
         message: e.to_string(),
     };
-    let (w, h) = if crate::models::embedded_image(path).is_some() && !path.exists() {
+    let (w, h) = if crate::models::embedded_image(path).is_some() {
         let bytes = file_bytes(path)?;
         ImageReader::new(Cursor::new(bytes))
             .with_guessed_format()

@@ -57,7 +57,7 @@ pub fn watched_files(editor: &Editor) -> Vec<(PathBuf, Kind)> {
             // An image inside a model file: that file is watched (read again, it is read
             // again as a model and its images as textures).
             match crate::models::embedded_image(&path) {
-                Some((model, _)) if !path.exists() => files.push((model, Kind::Model)),
+                Some((model, _)) => files.push((model, Kind::Model)),
                 _ => files.push((path, Kind::Texture)),
             }
         }

@@ -200,16 +200,6 @@ impl SpotLight {
     }
 }
 
-/// `clip_from_rel` for a camera and aspect ratio, computed in f64, times an optional tile
-/// transform (`tile`: NDC scale and offset, see `render::tools::headless::tile_transform`).
-#[must_use]
-pub fn clip_from_rel(scene: &Scene, aspect: f64, tile: DMat4) -> [[f32; 4]; 4] {
-    crate::render::visibility::View::new(scene, aspect, tile)
-        .clip_from_rel
-        .as_mat4()
-        .to_cols_array_2d()
-}
-
 fn flat(map: &Map) -> [f32; 4] {
     match map {
         Map::Flat(c) => [c[0], c[1], c[2], 0.0],

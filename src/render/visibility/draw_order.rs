@@ -156,11 +156,11 @@ mod tests {
             at([0.0, 0.0, 3.2]),    // 5: the eye inside it
             at([0.0, -5.0, -5.0]),  // 6: below the bottom edge (y = -3.31), wholly
         ]);
-        let tiled = draw_order(&s, &view(&s, 4.0 / 3.0), Savings::ALL);
-        let mut drawn = tiled.objects.clone();
+        let whole = draw_order(&s, &view(&s, 4.0 / 3.0), Savings::ALL);
+        let mut drawn = whole.objects.clone();
         drawn.sort_unstable();
         assert_eq!(drawn, [0, 4, 5]);
-        assert_eq!(tiled.two_sided, 1, "the box around the eye");
+        assert_eq!(whole.two_sided, 1, "the box around the eye");
         let every = Savings {
             outside_view: false,
             ..Savings::ALL
