@@ -63,18 +63,29 @@ pub fn stats_of(errors: &[[f64; 3]]) -> ErrorStats {
         return ErrorStats::default();
     }
     let mut largest: Vec<f64> = errors.iter().map(|e| e[0].max(e[1]).max(e[2])).collect();
-    largest.sort_by(f64::total_cmp);
     let n = errors.len() as f64;
     let sum: f64 = errors.iter().flatten().sum();
     let squares: f64 = errors.iter().flatten().map(|e| e * e).sum();
-    let pick = |q: f64| largest[((q * n).ceil() as usize).clamp(1, largest.len()) - 1];
+    // The quantiles' ranks, found by selection (each a partition of what lies above the
+    // last), not by sorting every error.
+    let rank = |q: f64| ((q * n).ceil() as usize).clamp(1, errors.len()) - 1;
+    let (r99, r999) = (rank(0.99), rank(0.999));
+    let (_, &mut p99, above) = largest.select_nth_unstable_by(r99, f64::total_cmp);
+    let p999 = if r999 == r99 {
+        p99
+    } else {
+        *above
+            .select_nth_unstable_by(r999 - r99 - 1, f64::total_cmp)
+            .1
+    };
+    let max = largest[r99..].iter().copied().fold(p99, f64::max);
     ErrorStats {
         pixels: errors.len(),
         mean: sum / (3.0 * n),
         rmse: (squares / (3.0 * n)).sqrt(),
-        p99: pick(0.99),
-        p999: pick(0.999),
-        max: largest[largest.len() - 1],
+        p99,
+        p999,
+        max,
     }
 }
 
@@ -152,5 +163,27 @@ mod tests {
         assert_eq!(s.max, 3.0);
         assert_eq!(s.p99, 3.0);
         assert_eq!(stats_of(&[]), ErrorStats::default());
+    }
+
+    #[test]
+    fn quantiles_are_those_of_the_sorted_errors() {
+        for n in [1_usize, 2, 999, 1000, 1001, 12_345] {
+            // Errors with ties (whole steps) and without, in no order.
+            let errors: Vec<[f64; 3]> = (0..n)
+                .map(|i| {
+                    let x = ((i * 7919) % 1009) as f64;
+                    [x.floor() / 97.0, (x / 13.0).floor(), 0.5]
+                })
+                .collect();
+            let mut sorted: Vec<f64> = errors.iter().map(|e| e[0].max(e[1]).max(e[2])).collect();
+            sorted.sort_by(f64::total_cmp);
+            let at = |q: f64| sorted[((q * n as f64).ceil() as usize).clamp(1, n) - 1];
+            let s = stats_of(&errors);
+            assert_eq!(
+                (s.p99, s.p999, s.max),
+                (at(0.99), at(0.999), sorted[n - 1]),
+                "{n}"
+            );
+        }
     }
 }

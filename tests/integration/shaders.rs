@@ -98,14 +98,19 @@ fn source_of(key: &ShaderKey) -> String {
 
 #[test]
 fn every_specialisation_validates() {
-    let keys = keys();
-    assert!(keys.len() > 1000);
-    for key in &keys {
+    // Keys whose composed text is the same (in the overrides mode the counts are not
+    // literals) are one shader: each text is validated once.
+    let mut seen = std::collections::HashSet::new();
+    for key in &keys() {
         let source = source_of(key);
+        if !seen.insert(source.clone()) {
+            continue;
+        }
         if let Err(e) = validate(&source) {
             panic!("{key:?}:\n{e}");
         }
     }
+    assert!(seen.len() > 1000, "{} distinct shaders", seen.len());
 }
 
 #[test]

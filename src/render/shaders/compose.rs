@@ -353,17 +353,7 @@ pub fn segments<S: std::hash::BuildHasher>(
             .find(|(holds, _)| !holds)
             .map(|(_, c)| c.clone());
         let text = if condition.is_none() {
-            let mut line = line.to_owned();
-            for (name, value) in values {
-                line = line.replace(&format!("{{{{{name}}}}}"), value);
-            }
-            if let Some(start) = line.find("{{") {
-                return Err(err(&format!(
-                    "unfilled placeholder in {:?}",
-                    &line[start..]
-                )));
-            }
-            line
+            fill(line, values).map_err(|rest| err(&format!("unfilled placeholder in {rest:?}")))?
         } else {
             line.to_owned()
         };
@@ -390,6 +380,30 @@ pub fn segments<S: std::hash::BuildHasher>(
             message: "//#if without //#endif".to_owned(),
         })
     }
+}
+
+/// `line` with each `{{NAME}}` replaced by its value in `values`; Err(the line from the
+/// first placeholder without a value on).
+fn fill<'a>(line: &'a str, values: &[(&str, String)]) -> Result<String, &'a str> {
+    let mut out = String::with_capacity(line.len());
+    let mut rest = line;
+    while let Some(start) = rest.as_bytes().windows(2).position(|w| w == b"{{") {
+        out.push_str(&rest[..start]);
+        let placeholder = &rest[start..];
+        let value = placeholder[2..].split_once("}}").and_then(|(name, _)| {
+            values
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, v)| (v, name.len()))
+        });
+        let Some((value, len)) = value else {
+            return Err(placeholder);
+        };
+        out.push_str(value);
+        rest = &placeholder[len + 4..];
+    }
+    out.push_str(rest);
+    Ok(out)
 }
 
 /// Why a block is left out, in words: the condition it needs does not hold for the scene.
