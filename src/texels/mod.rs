@@ -209,44 +209,133 @@ impl MipChain {
     /// linearly. Values are rounded to nearest.
     #[must_use]
     pub fn build(base: RgbaImage, srgb: bool) -> Self {
-        let to_linear: Vec<f64> = (0..=255_u8)
-            .map(|b| srgb_to_linear(f64::from(b) / 255.0))
-            .collect();
+        let encoder = &*SRGB;
         let mut levels = vec![base];
         loop {
             let src = &levels[levels.len() - 1];
-            let (w, h) = src.dimensions();
-            if w == 1 && h == 1 {
+            if src.dimensions() == (1, 1) {
                 break;
             }
-            let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
-            let next = RgbaImage::from_fn(nw, nh, |x, y| {
-                let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
-                let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
-                let mut out = [0_u8; 4];
-                for (c, o) in out.iter_mut().enumerate() {
-                    let texels = ys
-                        .iter()
-                        .flat_map(|&sy| xs.iter().map(move |&sx| src.get_pixel(sx, sy)[c]));
-                    *o = if srgb && c < 3 {
-                        let mean = texels.map(|b| to_linear[usize::from(b)]).sum::<f64>() / 4.0;
-                        (linear_to_srgb(mean) * 255.0).round() as u8
-                    } else {
-                        let sum: u32 = texels.map(u32::from).sum();
-                        ((sum + 2) / 4) as u8
-                    };
-                }
-                image::Rgba(out)
-            });
+            let next = half(src, srgb.then_some(encoder));
             levels.push(next);
         }
         Self { levels, srgb }
     }
 }
 
+/// The next level of `src`: each texel the mean of a 2×2 block (of its last row or column
+/// twice where a side is odd), colour channels averaged in linear light with `srgb` (the
+/// encoder), rounded to nearest.
+fn half(src: &RgbaImage, srgb: Option<&SrgbEncoder>) -> RgbaImage {
+    let (w, h) = src.dimensions();
+    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+    let raw = src.as_raw();
+    let at = |x: u32, y: u32| (y as usize * w as usize + x as usize) * 4;
+    let mut out = Vec::with_capacity(nw as usize * nh as usize * 4);
+    for y in 0..nh {
+        let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
+        for x in 0..nw {
+            let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
+            let block = [
+                at(xs[0], ys[0]),
+                at(xs[1], ys[0]),
+                at(xs[0], ys[1]),
+                at(xs[1], ys[1]),
+            ];
+            for c in 0..4 {
+                let texels = block.map(|i| raw[i + c]);
+                out.push(match srgb {
+                    Some(encoder) if c < 3 => encoder.encode(
+                        texels
+                            .iter()
+                            .map(|&b| encoder.decoded[usize::from(b)])
+                            .sum::<f64>()
+                            / 4.0,
+                    ),
+                    _ => ((texels.iter().map(|&b| u32::from(b)).sum::<u32>() + 2) / 4) as u8,
+                });
+            }
+        }
+    }
+    RgbaImage::from_raw(nw, nh, out).expect("a level holds its texels")
+}
+
+/// The sRGB codes' linear values, and linear light in 0..1 to the nearest code.
+static SRGB: std::sync::LazyLock<SrgbEncoder> = std::sync::LazyLock::new(SrgbEncoder::new);
+
+/// Steps of linear light by which [`SrgbEncoder`] starts its search.
+const BUCKETS: usize = 4096;
+
+/// Each sRGB code's linear value, and linear light in 0..1 to the nearest code,
+/// `(linear_to_srgb(c) * 255).round()`, found among the codes' midpoints in linear light
+/// instead of by a power per texel.
+struct SrgbEncoder {
+    /// Code b's linear value.
+    decoded: [f64; 256],
+    /// Code b + 1 from `midpoints[b]` on.
+    midpoints: [f64; 255],
+    /// The code of linear light k / BUCKETS (the midpoints below it).
+    start: Vec<u8>,
+}
+
+impl SrgbEncoder {
+    fn new() -> Self {
+        let midpoints: [f64; 255] =
+            std::array::from_fn(|b| srgb_to_linear((b as f64 + 0.5) / 255.0));
+        Self {
+            decoded: std::array::from_fn(|b| srgb_to_linear(b as f64 / 255.0)),
+            midpoints,
+            start: (0..=BUCKETS)
+                .map(|k| midpoints.partition_point(|&m| m < k as f64 / BUCKETS as f64) as u8)
+                .collect(),
+        }
+    }
+
+    fn encode(&self, c: f64) -> u8 {
+        let bucket = ((c * BUCKETS as f64) as usize).min(BUCKETS);
+        let mut code = usize::from(self.start[bucket]);
+        while self.midpoints.get(code).is_some_and(|&m| m < c) {
+            code += 1;
+        }
+        // On a midpoint, give or take the power's rounding, the formula itself decides.
+        let near = |i: usize| self.midpoints.get(i).is_some_and(|m| (m - c).abs() < 1e-12);
+        if near(code) || code.checked_sub(1).is_some_and(near) {
+            return (linear_to_srgb(c) * 255.0).round() as u8;
+        }
+        code as u8
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_srgb_encoder_gives_the_formulas_code() {
+        let formula = |c: f64| (linear_to_srgb(c) * 255.0).round() as u8;
+        let encoder = &*SRGB;
+        let to_linear = |b: u32| srgb_to_linear(f64::from(b) / 255.0);
+        // Every mean of two codes (a 2×2 texel of two pairs), and the midpoints themselves.
+        for a in 0..=255 {
+            for b in 0..=255 {
+                let mean = f64::midpoint(to_linear(a), to_linear(b));
+                assert_eq!(encoder.encode(mean), formula(mean), "{a} {b}");
+            }
+        }
+        for m in encoder.midpoints {
+            for c in [m, m.next_up(), m.next_down()] {
+                assert_eq!(encoder.encode(c), formula(c), "{c}");
+            }
+        }
+        // The search's starting steps, and a little either side of each.
+        for k in 0..=BUCKETS {
+            let c = k as f64 / BUCKETS as f64;
+            for c in [c, c.next_up(), c.next_down().max(0.0), c + 1e-7, c - 1e-7] {
+                let c = c.clamp(0.0, 1.0);
+                assert_eq!(encoder.encode(c), formula(c), "{c}");
+            }
+        }
+    }
 
     #[test]
     fn builtin_textures_decode_at_their_sizes() {
