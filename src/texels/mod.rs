@@ -362,6 +362,18 @@ mod tests {
     }
 
     #[test]
+    fn a_level_averages_each_2x2_block_and_drops_an_odd_last_column() {
+        // 3×2: texel (2, y) is left out; the 2×2 block's channels round to nearest.
+        let base = RgbaImage::from_fn(3, 2, |x, y| {
+            image::Rgba([[1, 2, 200][x as usize], 10 * y as u8, 3, 255])
+        });
+        let chain = MipChain::build(base, false);
+        assert_eq!(chain.levels[1].dimensions(), (1, 1));
+        // (1 + 2 + 1 + 2) / 4 = 1.5 -> 2; (0 + 0 + 10 + 10) / 4 = 5; 3; 255.
+        assert_eq!(chain.levels[1].get_pixel(0, 0).0, [2, 5, 3, 255]);
+    }
+
+    #[test]
     fn srgb_mips_average_in_linear_light() {
         let base = RgbaImage::from_fn(2, 1, |x, _| image::Rgba([if x == 0 { 0 } else { 255 }; 4]));
         let plain = MipChain::build(base.clone(), false);
