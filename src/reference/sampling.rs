@@ -15,7 +15,7 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::texels::{MipChain, srgb_to_linear};
+use crate::texels::{MipChain, code_to_linear};
 
 /// A material map as the reference samples it.
 #[derive(Clone, Debug)]
@@ -57,8 +57,11 @@ impl TextureSampler {
     pub fn new(chain: &MipChain) -> Self {
         let decode: Vec<f64> = (0..=255_u8)
             .map(|b| {
-                let x = f64::from(b) / 255.0;
-                if chain.srgb { srgb_to_linear(x) } else { x }
+                if chain.srgb {
+                    code_to_linear(b)
+                } else {
+                    f64::from(b) / 255.0
+                }
             })
             .collect();
         let levels = chain

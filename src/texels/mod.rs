@@ -223,9 +223,9 @@ impl MipChain {
     }
 }
 
-/// The next level of `src`: each texel the mean of a 2×2 block (of its last row or column
-/// twice where a side is odd), colour channels averaged in linear light with `srgb` (the
-/// encoder), rounded to nearest.
+/// The next level of `src`: each texel the mean of a 2×2 block (the last row or column of
+/// an odd side left out, a side of 1 taken twice), colour channels averaged in linear light
+/// with `srgb` (the encoder), rounded to nearest.
 fn half(src: &RgbaImage, srgb: Option<&SrgbEncoder>) -> RgbaImage {
     let (w, h) = src.dimensions();
     let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
@@ -258,6 +258,12 @@ fn half(src: &RgbaImage, srgb: Option<&SrgbEncoder>) -> RgbaImage {
         }
     }
     RgbaImage::from_raw(nw, nh, out).expect("a level holds its texels")
+}
+
+/// The linear light of 8-bit sRGB code `code`.
+#[must_use]
+pub fn code_to_linear(code: u8) -> f64 {
+    SRGB.decoded[usize::from(code)]
 }
 
 /// The sRGB codes' linear values, and linear light in 0..1 to the nearest code.
