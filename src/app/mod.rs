@@ -421,9 +421,9 @@ impl LightlabApp {
                     v.asset_dir_changed(editor.document().asset_dir());
                 }
             }
-            Effect::TexturesChanged => {
+            Effect::TextureFileSet(path) => {
                 if let Some(v) = frame {
-                    v.textures_changed();
+                    v.texture_file_set(&path);
                 }
             }
             Effect::AskPath(purpose, start) => {

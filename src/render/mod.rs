@@ -25,6 +25,7 @@ pub mod visibility;
 pub use device::pipeline::PipelineKey;
 pub use device::resources::Resources;
 pub use device::target::{RenderTarget, TargetKind};
+pub use device::texture::Thumbnail;
 pub use eframe::egui_wgpu::wgpu;
 pub use error::RenderError;
 pub use frame::{Renderer, StandIns};

@@ -571,12 +571,14 @@ impl Editor {
         effects.push(Effect::WatchFiles(on));
     }
 
-    /// Sets a map of material `m` to an image file, if it loads; otherwise says why and
-    /// keeps the old map.
+    /// Sets a map of material `m` to an image file, if its header reads as an image within
+    /// the limits (the renderer decodes it, off the window's thread; should the rest of the
+    /// file then fail, its map shows the magenta placeholder and says why, and undo gives
+    /// the old map back); otherwise says why and keeps the old map.
     fn set_map_file(&mut self, m: usize, slot: MapSlot, path: &Path, effects: &mut Vec<Effect>) {
         let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
         let map = Map::File(absolute.clone());
-        match crate::texels::load_map(&map, None) {
+        match crate::texels::probe(&absolute) {
             Ok(_) => {
                 let mut scene = self.doc.scene().clone();
                 let Some(material) = scene.materials.get_mut(m) else {
@@ -585,7 +587,7 @@ impl Editor {
                 *slot.get_mut(material) = map;
                 let name = material.name.clone();
                 self.doc.step(scene, self.doc.selection().clone());
-                effects.push(Effect::TexturesChanged);
+                effects.push(Effect::TextureFileSet(absolute.clone()));
                 self.messages.info(format!(
                     "{} of \"{name}\" set to {}",
                     slot.label(),

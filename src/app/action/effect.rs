@@ -13,8 +13,9 @@ use crate::scene::Scene;
 pub enum Effect {
     /// Relative image paths start from another folder now (a new document, a save elsewhere).
     AssetDirChanged,
-    /// A map was set to an image file: textures are read again.
-    TexturesChanged,
+    /// A map was set to this image file: it is read again (the texture it had stays until
+    /// then), in case it changed since it was read.
+    TextureFileSet(PathBuf),
     /// Ask the user for a path (a dialog or the path field), starting at this one.
     AskPath(Purpose, Option<PathBuf>),
     /// Close the window: the user agreed.

@@ -230,7 +230,10 @@ impl Live {
         let path = &change.path;
         match frame.renderer.reload_texture_file(path) {
             Ok(true) => {
-                frame.request();
+                // Read on the viewport's worker, its frame drawn when the texture is there.
+                if !frame.renderer.background_builds {
+                    frame.request();
+                }
                 self.wait_for_frame(frame, change.since, &path.display().to_string());
             }
             Ok(false) => {}
@@ -310,9 +313,15 @@ impl Live {
 
     /// After the viewport painted: notes the latency of a change whose frame is now drawn.
     pub fn note_latency(&mut self, frame: Option<&Viewport>, editor: &mut Editor) {
-        let (Some((since, frames, what)), Some(v)) = (&self.waiting, frame) else {
+        let (Some((since, frames, what)), Some(v)) = (&mut self.waiting, frame) else {
             return;
         };
+        if v.renderer.images_loading() {
+            // Its image loads on the viewport's worker: the frames drawn meanwhile show the
+            // texture it replaces.
+            *frames = v.frames_rendered;
+            return;
+        }
         if v.frames_rendered > *frames {
             let latency = since.elapsed();
             editor.messages.info(format!(

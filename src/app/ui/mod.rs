@@ -88,7 +88,13 @@ impl Ui {
             .size_range(RIGHT_WIDTH.1..=RIGHT_WIDTH.2)
             .show(ui, |ui| {
                 scroll(ui, "material scroll", |ui| {
-                    panels::material::ui(ui, doc, editor.material_clipboard(), thumbs, actions);
+                    panels::material::ui(
+                        ui,
+                        doc,
+                        editor.material_clipboard(),
+                        (thumbs, renderer),
+                        actions,
+                    );
                     ui.separator();
                     panels::render_options::ui(ui, doc, &samples, actions);
                     panels::light_range::ui(ui, doc, nav.light_range, light_stats, actions);

@@ -403,9 +403,11 @@ impl Viewport {
         self.request();
     }
 
-    /// A map was set to an image file: textures are read again, a frame is drawn.
-    pub fn textures_changed(&mut self) {
-        self.renderer.reload_textures();
+    /// A map was set to the image file at `path`: it is read again where a texture has it
+    /// (on the renderer's worker: the texture stays until then), a frame is drawn.
+    pub fn texture_file_set(&mut self, path: &std::path::Path) {
+        // The file was read when the map was set; one that fails now shows its placeholder.
+        let _ = self.renderer.reload_texture_file(path);
         self.request();
     }
 
@@ -796,6 +798,13 @@ impl Viewport {
             self.model_loads = loads;
             self.renderer.models_changed();
             self.needs_render = true;
+        }
+        // An image file came in: the frame on screen drew its stand-in.
+        self.needs_render |= self.renderer.take_images_loaded();
+        if self.renderer.images_loading() {
+            // Its worker wakes the window when it is done; until then the frames are the
+            // window's, not the viewport's (kept going so that nothing waits on a wake).
+            ui.ctx().request_repaint();
         }
         let scale = self.scale(gesture);
         let reduce = scale < 1.0;

@@ -12,6 +12,7 @@ impl Renderer {
     /// Builds pipelines on a worker thread from now on; `wake` is called when one is ready.
     pub fn build_in_background(&mut self, wake: Option<Arc<dyn Fn() + Send + Sync>>) {
         self.background_builds = true;
+        self.res.textures().set_wake(wake.clone());
         self.res.background().wake = wake;
     }
 

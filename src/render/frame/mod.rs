@@ -25,6 +25,7 @@ use crate::render::device::gpu::{Gpu, sample_counts};
 use crate::render::device::pipeline::PipelineKey;
 use crate::render::device::resources::Resources;
 use crate::render::device::target::{RenderTarget, TargetKind, half_samples};
+use crate::render::device::texture::Thumbnail;
 use crate::render::device::warmer::{WarmKey, output_key, pot};
 use crate::render::error::{RenderError, validated};
 use crate::render::passes::accumulate::Refinement;
@@ -92,6 +93,8 @@ pub struct Renderer {
     refinement: Option<Refinement>,
     /// Added to the maps' level of detail in the next prepared pass (refinement's −log2 n).
     lod_bias: f32,
+    /// The image loads on the worker that had ended when last asked.
+    image_loads_seen: u64,
 }
 
 /// Whether the general shader may stand in for a pass's pipelines not ready to draw.
@@ -133,6 +136,7 @@ impl Renderer {
             drawn: std::collections::HashSet::new(),
             missing: Vec::new(),
             pot: (false, false),
+            image_loads_seen: 0,
             aspect: 4.0 / 3.0,
             linear: Linear::default(),
             refinement: None,
@@ -189,21 +193,65 @@ impl Renderer {
         self.forget_frames();
     }
 
-    /// Re-reads one image file now and uploads it in place of its texture. When the file
-    /// cannot be read (deleted, half written, not an image) the last good texture stays and
-    /// the error is returned. Returns Ok(false) when no map uses the file.
+    /// Re-reads one image file now and uploads it in place of its texture (on the worker
+    /// where this renderer never waits: then the error of a file whose header reads is
+    /// reported with the texture problems). When the file cannot be read (deleted, half
+    /// written, not an image) the last good texture stays and the error is returned.
+    /// Returns Ok(false) when no map uses the file.
     pub fn reload_texture_file(
         &mut self,
         path: &std::path::Path,
     ) -> Result<bool, crate::texels::TextureError> {
-        let reloaded = self
-            .res
-            .textures()
-            .reload_file(&self.res.device, &self.res.queue, path)?;
+        let (device, queue) = (&self.res.device, &self.res.queue);
+        if self.background_builds {
+            // Read on the worker: the frame is drawn again when it is there.
+            return self.res.textures().reload_file_queued(device, queue, path);
+        }
+        let reloaded = self.res.textures().reload_file(device, queue, path)?;
         if reloaded {
             self.forget_frames();
         }
         Ok(reloaded)
+    }
+
+    /// Whether image files loaded on the worker since the last call (the frame on screen
+    /// drew their stand-ins: draw it again).
+    pub fn take_images_loaded(&mut self) -> bool {
+        let ended = self
+            .res
+            .textures()
+            .collect(&self.res.device, &self.res.queue);
+        let loaded = ended != self.image_loads_seen;
+        self.image_loads_seen = ended;
+        if loaded {
+            self.forget_frames();
+        }
+        loaded
+    }
+
+    /// How many image files were read on the thread that asked for them, and how many on
+    /// the worker (see `TextureCache::files_read`).
+    #[must_use]
+    pub fn image_files_read(&self) -> (u64, u64) {
+        self.res.textures().files_read()
+    }
+
+    /// Whether image files are loading on the worker.
+    #[must_use]
+    pub fn images_loading(&self) -> bool {
+        self.res.textures().loading()
+    }
+
+    /// The small picture of a texture map's image, its load queued if it has none yet.
+    #[must_use]
+    pub fn map_thumbnail(&self, map: &crate::scene::Map, srgb: bool) -> Thumbnail {
+        self.res.textures().thumbnail(
+            &self.res.device,
+            &self.res.queue,
+            map,
+            self.asset_dir.as_deref(),
+            srgb,
+        )
     }
 
     /// A model's mesh was loaded or read again: earlier frames show it as it was.

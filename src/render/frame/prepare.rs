@@ -338,9 +338,7 @@ impl Renderer {
         let brightest = |map: &crate::scene::Map| match map {
             crate::scene::Map::Flat(c) => f64::from(c[0].max(c[1]).max(c[2]).max(0.0)),
             _ => self
-                .res
-                .textures()
-                .get(&self.res.device, &self.res.queue, map, dir.as_deref(), srgb)
+                .map_texture(map, dir.as_deref(), srgb, false)
                 .max_sample(srgb),
         };
         scene
@@ -372,16 +370,37 @@ impl Renderer {
         {
             let srgb = srgb && crate::scene::MapSlot::ALL[slot].is_color();
             if present {
-                let mut cache = self.res.textures();
                 let t = if map.is_texture() {
-                    cache.get(&self.res.device, &self.res.queue, map, dir.as_deref(), srgb)
+                    let normal = crate::scene::MapSlot::ALL[slot] == crate::scene::MapSlot::Normal;
+                    self.map_texture(map, dir.as_deref(), srgb, normal)
                 } else {
-                    cache.white(&self.res.device, &self.res.queue, srgb)
+                    self.res
+                        .textures()
+                        .white(&self.res.device, &self.res.queue, srgb)
                 };
                 bound.push((slot, t));
             }
         }
         bound
+    }
+
+    /// The texture of a texture map: an image file on the worker while this renderer never
+    /// waits (the editor's viewport, see `TextureCache::get_or_queue`), its stand-in drawn
+    /// meanwhile.
+    fn map_texture(
+        &self,
+        map: &crate::scene::Map,
+        dir: Option<&std::path::Path>,
+        srgb: bool,
+        normal: bool,
+    ) -> Arc<texture::GpuTexture> {
+        let (device, queue) = (&self.res.device, &self.res.queue);
+        let mut cache = self.res.textures();
+        if self.background_builds {
+            cache.get_or_queue(device, queue, map, dir, (srgb, normal))
+        } else {
+            cache.get(device, queue, map, dir, srgb)
+        }
     }
 
     /// What the warmer must have drawn before this device draws `key` for `scene`'s

@@ -97,6 +97,78 @@ fn rewriting_a_referenced_png_changes_the_frame_through_the_watcher() {
     );
 }
 
+/// How many image files the viewport's renderer read on the window's thread, and how many
+/// on its worker.
+fn image_reads(harness: &Harness<'_, LightlabApp>) -> (u64, u64) {
+    harness
+        .state()
+        .viewport()
+        .expect("viewport")
+        .renderer
+        .image_files_read()
+}
+
+/// Steps the editor until no image loads and its frame differs from `before` (at most
+/// 10 s).
+fn frame_after(
+    harness: &mut Harness<'_, LightlabApp>,
+    before: &image::RgbaImage,
+) -> image::RgbaImage {
+    let start = Instant::now();
+    loop {
+        let loading = harness
+            .state()
+            .viewport()
+            .expect("viewport")
+            .renderer
+            .images_loading();
+        let now = frame(harness);
+        if !loading && now != *before {
+            return now;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "no new frame: {}",
+            latest(harness)
+        );
+        std::thread::sleep(Duration::from_millis(10));
+        harness.run();
+    }
+}
+
+#[test]
+fn image_files_are_read_off_the_windows_thread_and_their_frame_drawn_when_they_are_there() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("image-worker");
+    // The classic scene before: its maps are built in.
+    let before = frame(&harness);
+    let (path, png) = preset_with_texture(&dir, [200, 40, 40]);
+    open(&mut harness, &path);
+    let red = frame_after(&mut harness, &before);
+    let (here, worker) = image_reads(&harness);
+    assert_eq!(here, 0, "the window's thread read no image file");
+    assert!(worker >= 1, "the worker read diffuse.png");
+    // Saved again in another tool: read on the worker too, the frame drawn when it is in.
+    write_png(&png, [40, 40, 200]);
+    harness.state_mut().apply(changed(&png, Kind::Texture));
+    harness.run();
+    let blue = frame_after(&mut harness, &red);
+    let bluer = red
+        .pixels()
+        .zip(blue.pixels())
+        .filter(|(a, b)| b.0[2] > a.0[2] && b.0[0] < a.0[0])
+        .count();
+    assert!(bluer > 1000, "{bluer} pixels turned bluer");
+    let (here, again) = image_reads(&harness);
+    assert_eq!(here, 0, "the window's thread read no image file");
+    assert!(again > worker, "the worker read diffuse.png again");
+    assert!(
+        harness.state().live().last_latency.is_some(),
+        "{}",
+        latest(&harness)
+    );
+}
+
 #[test]
 fn deleting_a_watched_texture_keeps_the_last_good_texture_and_says_so() {
     let Some(mut harness) = editor() else { return };

@@ -915,6 +915,24 @@ fn an_unreadable_image_keeps_the_old_map() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
     assert_eq!(harness.state().scene().materials[0], before);
+    // One whose header reads but whose pixels are cut off is taken (the header is all the
+    // window's thread reads); decoding it fails on the renderer's worker: the message names
+    // it, its map shows the placeholder, and undo gives the old map back.
+    let cut = dir.join("cut.png");
+    let png = lightlab::texels::builtin_png(lightlab::scene::BuiltinTexture::ContainerDiffuse);
+    std::fs::write(&cut, &png[..png.len() / 2]).expect("write");
+    harness.state_mut().set_map_file(MapSlot::Diffuse, &cut);
+    let start = std::time::Instant::now();
+    while !latest(&harness).contains("magenta placeholder") {
+        assert!(start.elapsed().as_secs() < 10, "{}", latest(&harness));
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        harness.run();
+    }
+    let message = latest(&harness);
+    assert!(message.starts_with(&cut.display().to_string()), "{message}");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().materials[0], before);
 }
 
 #[test]

@@ -42,33 +42,58 @@ impl std::fmt::Debug for Thumbnails {
     }
 }
 
+/// What a map's thumbnail box shows.
+enum Thumb {
+    /// Its image.
+    Image(egui::TextureHandle),
+    /// Its image is loading (the viewport's renderer decodes it off the window's thread).
+    Loading,
+    /// A flat colour's swatch, or "missing" for an unreadable file.
+    Plain,
+}
+
 impl Thumbnails {
-    /// The thumbnail of a texture map (None for a flat map or an unreadable image).
+    /// The thumbnail of `map`: from the viewport's `renderer` (a level of the texture it
+    /// loads on its worker, `srgb` as it samples it) or, without one, decoded here.
     fn get(
         &mut self,
         ctx: &egui::Context,
         map: &Map,
-        dir: Option<&Path>,
-    ) -> Option<egui::TextureHandle> {
+        (dir, srgb): (Option<&Path>, bool),
+        renderer: Option<&crate::render::Renderer>,
+    ) -> Thumb {
         if !map.is_texture() {
-            return None;
+            return Thumb::Plain;
         }
-        self.cache
-            .entry(format!("{map:?} in {dir:?}"))
-            .or_insert_with(|| {
-                let image = crate::texels::load_map(map, dir).ok().flatten()?;
-                let small = image::imageops::thumbnail(&image, 64, 64);
-                let color = egui::ColorImage::from_rgba_unmultiplied(
-                    [small.width() as usize, small.height() as usize],
-                    small.as_raw(),
-                );
-                Some(ctx.load_texture(
-                    format!("thumbnail {map:?}"),
-                    color,
-                    egui::TextureOptions::LINEAR,
-                ))
-            })
-            .clone()
+        let key = format!("{map:?} in {dir:?}");
+        if let Some(t) = self.cache.get(&key) {
+            return t.clone().map_or(Thumb::Plain, Thumb::Image);
+        }
+        let small = if let Some(r) = renderer {
+            match r.map_thumbnail(map, srgb) {
+                crate::render::Thumbnail::Loading => return Thumb::Loading,
+                crate::render::Thumbnail::Missing => None,
+                crate::render::Thumbnail::Ready(image) => Some((*image).clone()),
+            }
+        } else {
+            crate::texels::load_map(map, dir)
+                .ok()
+                .flatten()
+                .map(|image| image::imageops::thumbnail(&image, 64, 64))
+        };
+        let handle = small.filter(|s| s.width() > 0).map(|small| {
+            let color = egui::ColorImage::from_rgba_unmultiplied(
+                [small.width() as usize, small.height() as usize],
+                small.as_raw(),
+            );
+            ctx.load_texture(
+                format!("thumbnail {map:?}"),
+                color,
+                egui::TextureOptions::LINEAR,
+            )
+        });
+        self.cache.insert(key, handle.clone());
+        handle.map_or(Thumb::Plain, Thumb::Image)
     }
 
     /// Forgets the thumbnails when the renderer's textures are of a newer `generation`.
@@ -92,12 +117,13 @@ fn describe(map: &Map) -> String {
     }
 }
 
-/// The thumbnail box: the image, a flat colour's swatch, or "missing" for an unreadable file.
-fn thumbnail_ui(ui: &mut Ui, thumb: Option<&egui::TextureHandle>, map: &Map) {
+/// The thumbnail box: the image, a spinner while it loads, a flat colour's swatch, or
+/// "missing" for an unreadable file.
+fn thumbnail_ui(ui: &mut Ui, thumb: &Thumb, map: &Map) {
     let (rect, _) = ui.allocate_exact_size(egui::vec2(THUMB, THUMB), egui::Sense::hover());
     let painter = ui.painter();
     match (thumb, map) {
-        (Some(t), _) => {
+        (Thumb::Image(t), _) => {
             painter.image(
                 t.id(),
                 rect,
@@ -105,11 +131,17 @@ fn thumbnail_ui(ui: &mut Ui, thumb: Option<&egui::TextureHandle>, map: &Map) {
                 egui::Color32::WHITE,
             );
         }
-        (None, Map::Flat(c)) => {
+        (Thumb::Loading, _) => {
+            let spinner =
+                egui::Rect::from_center_size(rect.center(), egui::Vec2::splat(THUMB / 2.0));
+            ui.put(spinner, egui::Spinner::new().size(THUMB / 2.0))
+                .on_hover_text("Loading the image");
+        }
+        (Thumb::Plain, Map::Flat(c)) => {
             let [r, g, b] = c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
             painter.rect_filled(rect, 2.0, egui::Color32::from_rgb(r, g, b));
         }
-        (None, _) => {
+        (Thumb::Plain, _) => {
             painter.rect_filled(rect, 2.0, egui::Color32::from_rgb(255, 0, 255));
             painter.text(
                 rect.center(),
@@ -288,13 +320,20 @@ fn name_ui(ui: &mut Ui, scene: &mut Scene, m: usize) {
     }
 }
 
+/// The thumbnails, the folder relative paths start from, and the viewport's renderer.
+type Thumbs<'a> = (
+    &'a mut Thumbnails,
+    Option<&'a Path>,
+    Option<&'a crate::render::Renderer>,
+);
+
 /// One map's rows: its thumbnail, name and source, and the buttons that change it. A slot
 /// without a map (none: flat black) is one line of buttons.
 fn slot_ui(
     ui: &mut Ui,
     (m, slot): (usize, MapSlot),
     map: &mut Map,
-    (thumbs, dir): (&mut Thumbnails, Option<&std::path::Path>),
+    (thumbs, dir, renderer): Thumbs<'_>,
     encoding: crate::scene::OutputEncoding,
     actions: &mut Vec<Action>,
 ) {
@@ -310,8 +349,9 @@ fn slot_ui(
         return;
     }
     ui.horizontal(|ui| {
-        let thumb = thumbs.get(ui.ctx(), map, dir);
-        thumbnail_ui(ui, thumb.as_ref(), map);
+        let srgb = encoding == crate::scene::OutputEncoding::GammaCorrect && slot.is_color();
+        let thumb = thumbs.get(ui.ctx(), map, (dir, srgb), renderer);
+        thumbnail_ui(ui, &thumb, map);
         ui.vertical(|ui| {
             ui.strong(slot.label());
             let source = ui.add(egui::Label::new(describe(map)).truncate());
@@ -423,7 +463,7 @@ pub fn ui(
     ui: &mut Ui,
     doc: &Document,
     clipboard: Option<&Material>,
-    thumbs: &mut Thumbnails,
+    (thumbs, renderer): (&mut Thumbnails, Option<&crate::render::Renderer>),
     actions: &mut Vec<Action>,
 ) {
     let original = doc.scene();
@@ -444,7 +484,7 @@ pub fn ui(
                 ui,
                 (m, slot),
                 map,
-                (thumbs, dir.as_deref()),
+                (thumbs, dir.as_deref(), renderer),
                 encoding,
                 actions,
             );
