@@ -306,6 +306,26 @@ impl TextureCache {
         self.generation += 1;
     }
 
+    /// Reads every file texture's file again on the worker, each texture staying until its
+    /// file is in (as [`Self::reload_file_queued`] does for one); false, with nothing queued,
+    /// where no worker takes them.
+    pub fn reread_files_queued(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> bool {
+        let keys: Vec<(Source, bool)> = self
+            .entries
+            .keys()
+            .filter(|(s, _)| matches!(s, Source::File(_)))
+            .cloned()
+            .collect();
+        for key in keys {
+            if self.queue_file(device, queue, key, (false, true)).is_none() {
+                // Its header does not read now, or no worker: read where asked, as before.
+                self.loads.restart();
+                return false;
+            }
+        }
+        true
+    }
+
     /// How many times image files were read again (see [`Self::forget_files`] and
     /// [`Self::reload_file`]).
     #[must_use]

@@ -187,9 +187,15 @@ impl Renderer {
         self.asset_dir = dir;
     }
 
-    /// Reads image files again on the next frame (every renderer on the device).
+    /// Reads image files again on the next frame (every renderer on the device); on the
+    /// worker where this renderer never waits, each texture staying until its file is in.
     pub fn reload_textures(&mut self) {
-        self.res.textures().forget_files();
+        let (device, queue) = (&self.res.device, &self.res.queue);
+        let mut textures = self.res.textures();
+        if !(self.background_builds && textures.reread_files_queued(device, queue)) {
+            textures.forget_files();
+        }
+        drop(textures);
         self.forget_frames();
     }
 

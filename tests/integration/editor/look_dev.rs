@@ -132,7 +132,8 @@ fn frame_after(
             latest(harness)
         );
         std::thread::sleep(Duration::from_millis(10));
-        harness.run();
+        // Steps, not `run`: the window repaints while an image loads.
+        harness.step();
     }
 }
 
@@ -167,6 +168,42 @@ fn image_files_are_read_off_the_windows_thread_and_their_frame_drawn_when_they_a
         "{}",
         latest(&harness)
     );
+}
+
+#[test]
+fn watching_again_reads_the_images_again_and_every_frame_meanwhile_keeps_their_textures() {
+    let Some(mut harness) = editor() else { return };
+    let dir = scratch("watch-again");
+    let (path, png) = preset_with_texture(&dir, [200, 40, 40]);
+    // Large enough that reading it takes longer than drawing the panels beside the view
+    // (whose thumbnail asks for it first).
+    image::RgbaImage::from_pixel(2048, 2048, image::Rgba([200, 40, 40, 255]))
+        .save(&png)
+        .expect("png");
+    let before = frame(&harness);
+    harness.state_mut().apply(Action::WatchFiles(false));
+    harness.state_mut().open_path(&path);
+    let red = frame_after(&mut harness, &before);
+    let (_, read) = image_reads(&harness);
+    // Watching on again reads every image again (it may have changed meanwhile).
+    harness.state_mut().apply(Action::WatchFiles(true));
+    let start = Instant::now();
+    loop {
+        harness.step();
+        // No frame shows a stand-in (or the placeholder) while the file is read.
+        assert!(frame(&harness) == red, "a frame without the texture");
+        let viewport = harness.state().viewport().expect("viewport");
+        if !viewport.renderer.images_loading() {
+            break;
+        }
+        assert!(start.elapsed() < Duration::from_secs(10), "still loading");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    harness.run();
+    assert_eq!(frame(&harness), red);
+    let (here, again) = image_reads(&harness);
+    assert_eq!(here, 0, "the window's thread read no image file");
+    assert!(again > read, "diffuse.png was read again");
 }
 
 #[test]
