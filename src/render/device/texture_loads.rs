@@ -85,7 +85,20 @@ impl Loads {
                 .spawn(move || {
                     for job in receive {
                         let srgb = job.key.1;
-                        let result = load_texture(&device, &queue, &job.map, None, srgb);
+                        // A decoder that panics fails this load, not the worker (whose
+                        // other loads would wait for ever).
+                        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                            load_texture(&device, &queue, &job.map, None, srgb)
+                        }))
+                        .unwrap_or_else(|_| {
+                            Err(TextureError::Decode {
+                                path: match &job.map {
+                                    Map::File(path) => path.clone(),
+                                    _ => std::path::PathBuf::new(),
+                                },
+                                message: "the decoder failed on it".to_owned(),
+                            })
+                        });
                         if let Ok(mut d) = done.lock() {
                             d.push(Done {
                                 key: job.key,
