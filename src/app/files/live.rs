@@ -230,10 +230,7 @@ impl Live {
         let path = &change.path;
         match frame.renderer.reload_texture_file(path) {
             Ok(true) => {
-                // Read on the viewport's worker, its frame drawn when the texture is there.
-                if !frame.renderer.background_builds {
-                    frame.request();
-                }
+                // Its frame is drawn when the texture is there (`take_images_loaded`).
                 self.wait_for_frame(frame, change.since, &path.display().to_string());
             }
             Ok(false) => {}

@@ -93,8 +93,9 @@ pub struct Renderer {
     refinement: Option<Refinement>,
     /// Added to the maps' level of detail in the next prepared pass (refinement's −log2 n).
     lod_bias: f32,
-    /// The image loads on the worker that had ended when last asked.
-    image_loads_seen: u64,
+    /// The image loads on the worker that had ended, and the texture generation, when last
+    /// asked (see [`Self::take_images_loaded`]).
+    image_loads_seen: (u64, u64),
 }
 
 /// Whether the general shader may stand in for a pass's pipelines not ready to draw.
@@ -136,7 +137,7 @@ impl Renderer {
             drawn: std::collections::HashSet::new(),
             missing: Vec::new(),
             pot: (false, false),
-            image_loads_seen: 0,
+            image_loads_seen: (0, 0),
             aspect: 4.0 / 3.0,
             linear: Linear::default(),
             refinement: None,
@@ -220,15 +221,17 @@ impl Renderer {
         Ok(reloaded)
     }
 
-    /// Whether image files loaded on the worker since the last call (the frame on screen
-    /// drew their stand-ins: draw it again).
+    /// Whether image files came in since the last call, loaded on the worker or read again
+    /// (the frame on screen drew their stand-ins or old texels: draw it again).
     pub fn take_images_loaded(&mut self) -> bool {
-        let ended = self
-            .res
-            .textures()
-            .collect(&self.res.device, &self.res.queue);
-        let loaded = ended != self.image_loads_seen;
-        self.image_loads_seen = ended;
+        let mut textures = self.res.textures();
+        let seen = (
+            textures.collect(&self.res.device, &self.res.queue),
+            textures.generation(),
+        );
+        drop(textures);
+        let loaded = seen != self.image_loads_seen;
+        self.image_loads_seen = seen;
         if loaded {
             self.forget_frames();
         }

@@ -31,6 +31,15 @@ fn write_png(path: &Path, rgb: [u8; 3]) {
         .expect("png");
 }
 
+/// How many pixels are bluer and less red in `after` than in `before`.
+fn turned_bluer(before: &image::RgbaImage, after: &image::RgbaImage) -> usize {
+    before
+        .pixels()
+        .zip(after.pixels())
+        .filter(|(a, b)| b.0[2] > a.0[2] && b.0[0] < a.0[0])
+        .count()
+}
+
 fn changed(path: &Path, kind: Kind) -> Action {
     Action::FileChanged(Changed {
         path: std::path::absolute(path).expect("absolute"),
@@ -83,11 +92,7 @@ fn rewriting_a_referenced_png_changes_the_frame_through_the_watcher() {
         harness.run();
     }
     let after = frame(&harness);
-    let bluer = before
-        .pixels()
-        .zip(after.pixels())
-        .filter(|(a, b)| b.0[2] > a.0[2] && b.0[0] < a.0[0])
-        .count();
+    let bluer = turned_bluer(&before, &after);
     assert!(bluer > 1000, "{bluer} pixels turned bluer");
     assert!(!harness.state().is_dirty(), "a texture is not an edit");
     assert!(
@@ -154,11 +159,7 @@ fn image_files_are_read_off_the_windows_thread_and_their_frame_drawn_when_they_a
     harness.state_mut().apply(changed(&png, Kind::Texture));
     harness.run();
     let blue = frame_after(&mut harness, &red);
-    let bluer = red
-        .pixels()
-        .zip(blue.pixels())
-        .filter(|(a, b)| b.0[2] > a.0[2] && b.0[0] < a.0[0])
-        .count();
+    let bluer = turned_bluer(&red, &blue);
     assert!(bluer > 1000, "{bluer} pixels turned bluer");
     let (here, again) = image_reads(&harness);
     assert_eq!(here, 0, "the window's thread read no image file");
