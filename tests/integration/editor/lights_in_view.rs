@@ -8,7 +8,7 @@ use lightlab::app::LightId;
 use lightlab::app::LightlabApp;
 use lightlab::app::viewport::picking::View;
 
-use super::{editor, frame, pointer_button, select};
+use super::{editor, editor_sharp, frame, pointer_button, select};
 
 pub(super) fn viewport_rect(harness: &Harness<'_, LightlabApp>) -> egui::Rect {
     harness
@@ -267,7 +267,9 @@ fn lamp_with_a_small_reach(harness: &mut Harness<'_, LightlabApp>) -> f64 {
 
 #[test]
 fn the_selected_lights_range_sphere_is_drawn_where_it_is_and_not_in_screenshots() {
-    let Some(mut harness) = editor() else { return };
+    let Some(mut harness) = editor_sharp() else {
+        return;
+    };
     let half = lamp_with_a_small_reach(&mut harness);
     let window = harness.render().expect("the window renders");
     let image = frame(&harness);
@@ -528,7 +530,9 @@ fn the_aim_handle_turns_a_spotlight_toward_the_pointer_and_alt_click_aims_it() {
 
 #[test]
 fn the_attenuation_views_legend_shows_the_frames_colours() {
-    let Some(mut harness) = editor() else { return };
+    let Some(mut harness) = editor_sharp() else {
+        return;
+    };
     // One light whose F_att is 0.3 at every distance: every lit container shows the
     // legend's colour at its 0.3 tick.
     let mut edited = harness.state().scene().clone();

@@ -11,7 +11,7 @@ use lightlab::app::action::{Mode, Source};
 use lightlab::app::{Action, LightlabApp};
 use lightlab::scene::{Map, Scene, preset};
 
-use super::{editor, frame, latest, scratch, select, slide};
+use super::{editor, editor_sharp, frame, latest, scratch, select, slide};
 
 /// A preset in `dir` whose diffuse map is `diffuse.png` there (a flat colour image).
 fn preset_with_texture(dir: &Path, rgb: [u8; 3]) -> (PathBuf, PathBuf) {
@@ -508,7 +508,9 @@ fn hold_as_a_then_an_edit_shows_a_split_of_the_held_and_the_edited_frame() {
 
 #[test]
 fn the_difference_views_legend_matches_its_numbers() {
-    let Some(mut harness) = editor() else { return };
+    let Some(mut harness) = editor_sharp() else {
+        return;
+    };
     harness.state_mut().apply(Action::ShowHelpers(false));
     harness.state_mut().apply(Action::ShowGrid(false));
     harness.state_mut().apply(Action::HoldAsA(Source::Held));

@@ -33,21 +33,33 @@ fn editor() -> Option<Harness<'static, LightlabApp>> {
     editor_with(None)
 }
 
-/// The editor keeping its session and recovery files in `data_dir`.
+/// The editor keeping its session and recovery files in `data_dir`, at half a pixel per
+/// point: its viewport draws a quarter of the pixels a window of that size has at one (the
+/// editor tests' time was mostly llvmpipe drawing their viewports: 534 frames of 748×838 at
+/// 4 samples). Points are the UI's and the tests' unit, as they are on a high-DPI screen at
+/// two pixels per point; a test that reads the UI's drawn pixels or moves the pointer by a
+/// few points takes [`editor_sharp`].
 fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, LightlabApp>> {
-    editor_built(data_dir, 0, egui::vec2(1440.0, 900.0))
+    editor_built(data_dir, 0, egui::vec2(1440.0, 900.0), 0.5)
+}
+
+/// The editor at one pixel per point: the legends' and outlines' pixels are those a user sees
+/// on a common screen, and a pointer moved by one point moves by one pixel.
+fn editor_sharp() -> Option<Harness<'static, LightlabApp>> {
+    editor_built(None, 0, egui::vec2(1440.0, 900.0), 1.0)
 }
 
 /// The editor refining its idle view with `samples` jittered frames, in a smaller window
 /// (the tests compare its frames with the f64 reference's, whose cost is the frame's size).
 fn editor_refining(samples: u32) -> Option<Harness<'static, LightlabApp>> {
-    editor_built(None, samples, egui::vec2(1100.0, 640.0))
+    editor_built(None, samples, egui::vec2(1100.0, 640.0), 1.0)
 }
 
 fn editor_built(
     data_dir: Option<std::path::PathBuf>,
     refine: u32,
     size: egui::Vec2,
+    ppp: f32,
 ) -> Option<Harness<'static, LightlabApp>> {
     if let Err(e) = crate::common::adapter() {
         crate::common::skip_gpu_test(&e);
@@ -55,6 +67,7 @@ fn editor_built(
     }
     let mut harness = Harness::builder()
         .with_size(size)
+        .with_pixels_per_point(ppp)
         // After an edit the editor repaints a few more times on its own: when the frame's
         // timing arrives and when a pipeline built in the background is ready (on lavapipe,
         // with the rest of the suite running beside it, the timing took 44 steps once).

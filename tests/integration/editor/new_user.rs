@@ -9,7 +9,7 @@ use egui_kittest::kittest::Queryable;
 use lightlab::app::{Action, LightlabApp};
 
 use super::lights_in_view::{pinhole, v3, viewport_rect};
-use super::{editor, editor_refining, editor_with, latest, scratch, select};
+use super::{editor, editor_refining, editor_sharp, editor_with, latest, scratch, select};
 
 /// Every container's centre and every positioned light projects inside the viewport.
 fn whole_scene_in_view(harness: &Harness<'_, LightlabApp>) -> Result<(), String> {
@@ -65,7 +65,9 @@ fn f_on_the_sun_and_home_frame_the_whole_scene_and_the_orbit_turns_around_it() {
 
 #[test]
 fn the_intensity_slider_moves_by_small_steps() {
-    let Some(mut harness) = editor() else { return };
+    let Some(mut harness) = editor_sharp() else {
+        return;
+    };
     select(&mut harness, "Point light 0");
     let slider = harness.get_by_role_and_label(Role::Slider, "Diffuse intensity");
     let rect = slider.rect();
@@ -183,7 +185,15 @@ fn with_the_light_range_on_refinement_finishes_and_the_editor_rests() {
     let mut range = harness.state().editor().navigation().light_range;
     range.measure = true;
     harness.state_mut().apply(Action::ShowLightRange(range));
-    for _ in 0..40 {
+    // The light range's read-backs come back between steps: on a loaded machine 40 steps
+    // left one refinement to go. It refines to its 8 samples whatever the time it takes.
+    let start = std::time::Instant::now();
+    while harness.state().viewport().expect("viewport").refined < 8 {
+        assert!(start.elapsed().as_secs() < 60, "refinement finished");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        harness.step();
+    }
+    for _ in 0..10 {
         harness.step();
     }
     let v = harness.state().viewport().expect("viewport");

@@ -8,7 +8,7 @@ use egui_kittest::Harness;
 use lightlab::app::action::Source;
 use lightlab::app::{Action, LightlabApp};
 
-use super::{editor, scratch};
+use super::scratch;
 
 /// How many quits the test makes: one at each of the four moments, or
 /// `LIGHTLAB_QUIT_STRESS` (CI makes 8, the last 4 at random moments; each quit starts and
@@ -50,7 +50,8 @@ fn start_everything(harness: &mut Harness<'_, LightlabApp>, preset: &std::path::
 
 #[test]
 fn quitting_while_every_helper_runs_stops_them_all() {
-    if editor().is_none() {
+    if let Err(e) = crate::common::adapter() {
+        crate::common::skip_gpu_test(&e);
         return;
     }
     let dir = scratch("quit");
