@@ -51,8 +51,10 @@ fn since_launch() -> Duration {
     LAUNCH.get_or_init(Instant::now).elapsed()
 }
 
-/// The most frames an action is followed for.
-const ACT_MAX_FRAMES: u64 = 45;
+/// The most frames an action is followed for: on lavapipe about 3 s. A compile on the
+/// viewport's queue shows in the action's first frames (1.5–11 s gaps, planted in the
+/// scene pass); 45 frames made the window test 16 s longer and caught nothing more.
+const ACT_MAX_FRAMES: u64 = 24;
 /// The fewest frames an action is followed for.
 const ACT_MIN_FRAMES: u64 = 8;
 /// The longest wait for the pipelines at the start.

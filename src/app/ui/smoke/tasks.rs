@@ -9,7 +9,7 @@
 //! 3. Every action that may build something new (lights added, duplicated, removed, the
 //!    output, each debug view and view transform, the light range and clipping overlay,
 //!    MSAA, each tool opened, each built-in preset loaded), each followed until no pipeline
-//!    waits (or for at most 45 frames): the longest interval between two updates after it
+//!    waits (or for at most 24 frames): the longest interval between two updates after it
 //!    is its figure.
 
 use crate::app::action::{Action, Decision, LightRange, Window};
