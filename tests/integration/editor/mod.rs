@@ -50,9 +50,10 @@ fn editor_sharp() -> Option<Harness<'static, LightlabApp>> {
 }
 
 /// The editor refining its idle view with `samples` jittered frames, in a smaller window
-/// (the tests compare its frames with the f64 reference's, whose cost is the frame's size).
+/// at half a pixel per point (the tests compare its frames with the f64 reference's, whose
+/// cost is the frame's size).
 fn editor_refining(samples: u32) -> Option<Harness<'static, LightlabApp>> {
-    editor_built(None, samples, egui::vec2(1100.0, 640.0), 1.0)
+    editor_built(None, samples, egui::vec2(1100.0, 640.0), 0.5)
 }
 
 fn editor_built(
