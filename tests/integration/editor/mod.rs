@@ -35,8 +35,8 @@ fn editor() -> Option<Harness<'static, LightlabApp>> {
 
 /// The editor keeping its session and recovery files in `data_dir`, at half a pixel per
 /// point: its viewport draws a quarter of the pixels a window of that size has at one (the
-/// editor tests' time was mostly llvmpipe drawing their viewports: 534 frames of 748×838 at
-/// 4 samples). Points are the UI's and the tests' unit, as they are on a high-DPI screen at
+/// editor tests' time was mostly llvmpipe drawing their viewports: 534 frames, most of them
+/// 748×838 at 4 samples). Points are the UI's and the tests' unit, as they are on a high-DPI screen at
 /// two pixels per point; a test that reads the UI's drawn pixels or moves the pointer by a
 /// few points takes [`editor_sharp`].
 fn editor_with(data_dir: Option<std::path::PathBuf>) -> Option<Harness<'static, LightlabApp>> {
@@ -56,14 +56,35 @@ fn editor_refining(samples: u32) -> Option<Harness<'static, LightlabApp>> {
     editor_built(None, samples, egui::vec2(1100.0, 640.0), 0.5)
 }
 
+/// Whether an adapter renders here (without one, the test says it skips; under CI it fails).
+fn gpu_here() -> bool {
+    crate::common::adapter()
+        .map_err(|e| crate::common::skip_gpu_test(&e))
+        .is_ok()
+}
+
+/// Steps the editor until `done` holds, failing with `what` after `limit`.
+fn step_until(
+    harness: &mut Harness<'_, LightlabApp>,
+    limit: std::time::Duration,
+    what: &str,
+    done: impl Fn(&mut Harness<'_, LightlabApp>) -> bool,
+) {
+    let start = std::time::Instant::now();
+    while !done(harness) {
+        assert!(start.elapsed() < limit, "{what}");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        harness.step();
+    }
+}
+
 fn editor_built(
     data_dir: Option<std::path::PathBuf>,
     refine: u32,
     size: egui::Vec2,
     ppp: f32,
 ) -> Option<Harness<'static, LightlabApp>> {
-    if let Err(e) = crate::common::adapter() {
-        crate::common::skip_gpu_test(&e);
+    if !gpu_here() {
         return None;
     }
     let mut harness = Harness::builder()
@@ -422,18 +443,18 @@ fn an_idle_editor_renders_no_frames() {
     };
     let built_before = built(&harness);
     slide(&mut harness, "Ambient intensity", 0.5);
-    let start = std::time::Instant::now();
-    while !harness
-        .state_mut()
-        .viewport_mut()
-        .expect("viewport")
-        .renderer
-        .background_idle()
-    {
-        assert!(start.elapsed().as_secs() < 60, "the builds finished");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-        harness.step();
-    }
+    step_until(
+        &mut harness,
+        std::time::Duration::from_mins(1),
+        "the builds finished",
+        |h| {
+            h.state_mut()
+                .viewport_mut()
+                .expect("viewport")
+                .renderer
+                .background_idle()
+        },
+    );
     for _ in 0..5 {
         harness.step();
     }

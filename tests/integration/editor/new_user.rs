@@ -187,12 +187,12 @@ fn with_the_light_range_on_refinement_finishes_and_the_editor_rests() {
     harness.state_mut().apply(Action::ShowLightRange(range));
     // The light range's read-backs come back between steps: on a loaded machine 40 steps
     // left one refinement to go. It refines to its 8 samples whatever the time it takes.
-    let start = std::time::Instant::now();
-    while harness.state().viewport().expect("viewport").refined < 8 {
-        assert!(start.elapsed().as_secs() < 60, "refinement finished");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-        harness.step();
-    }
+    super::step_until(
+        &mut harness,
+        std::time::Duration::from_mins(1),
+        "refinement finished",
+        |h| h.state().viewport().expect("viewport").refined >= 8,
+    );
     for _ in 0..10 {
         harness.step();
     }

@@ -50,8 +50,7 @@ fn start_everything(harness: &mut Harness<'_, LightlabApp>, preset: &std::path::
 
 #[test]
 fn quitting_while_every_helper_runs_stops_them_all() {
-    if let Err(e) = crate::common::adapter() {
-        crate::common::skip_gpu_test(&e);
+    if !super::gpu_here() {
         return;
     }
     let dir = scratch("quit");

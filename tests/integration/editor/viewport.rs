@@ -9,12 +9,12 @@ use super::{editor, frame};
 
 /// Steps until the viewport has a frame reading (it arrives on a later frame).
 fn wait_for_reading(harness: &mut Harness<'_, LightlabApp>, after: u64) {
-    let start = std::time::Instant::now();
-    while harness.state().viewport().expect("viewport").readings <= after {
-        assert!(start.elapsed().as_secs() < 60, "no frame reading came");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-        harness.step();
-    }
+    super::step_until(
+        harness,
+        std::time::Duration::from_mins(1),
+        "no frame reading came",
+        |h| h.state().viewport().expect("viewport").readings > after,
+    );
 }
 
 #[test]

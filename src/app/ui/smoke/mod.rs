@@ -51,9 +51,9 @@ fn since_launch() -> Duration {
     LAUNCH.get_or_init(Instant::now).elapsed()
 }
 
-/// The most frames an action is followed for: on lavapipe about 3 s. A compile on the
-/// viewport's queue shows in the action's first frames (1.5–11 s gaps, planted in the
-/// scene pass); 45 frames made the window test 16 s longer and caught nothing more.
+/// The most frames an action is followed for: on lavapipe about 3 s (45 made the window
+/// test's actions take 53 s instead of 37). A compile on the viewport's queue, planted in
+/// the scene pass, froze the actions' first frames for 1.5–11 s.
 const ACT_MAX_FRAMES: u64 = 24;
 /// The fewest frames an action is followed for.
 const ACT_MIN_FRAMES: u64 = 8;
