@@ -501,8 +501,8 @@ impl Viewport {
         s
     }
 
-    /// What an idle frame does: the general pipelines and the other encoding's maps made
-    /// ready first (one a frame), then refinement.
+    /// What an idle frame does while the pointer rests: the general pipelines and the other
+    /// encoding's maps made ready first (one a frame), then refinement.
     fn use_idle(
         &mut self,
         ctx: &egui::Context,
@@ -534,7 +534,9 @@ impl Viewport {
             // One a frame, until every fallback is drawn once.
             ctx.request_repaint();
             None
-        } else if idle && !self.showing_reduced {
+        } else if idle && still && !self.showing_reduced {
+            // Only while the pointer rests too: on a software adapter a sample costs a full
+            // frame, and the window's frames would crawl while the hand looks for a control.
             self.refine_step(ctx, scene)
         } else {
             None

@@ -1,7 +1,7 @@
 //! What a new user ran into, each from the steps that showed it: F on the sun, Home, the
 //! intensity sliders' reach, a typed term out of range, Remove after Solo, the recovery of
-//! the last edit, the light range with refinement, a box select's frames, and a saved
-//! preset's description.
+//! the last edit, the light range with refinement, refinement while the pointer moves, a box
+//! select's frames, and a saved preset's description.
 
 use egui::accesskit::Role;
 use egui_kittest::Harness;
@@ -204,6 +204,62 @@ fn with_the_light_range_on_refinement_finishes_and_the_editor_rests() {
     }
     let v = harness.state().viewport().expect("viewport");
     assert_eq!((v.frames_rendered, v.refined), frames, "and rests");
+}
+
+/// A user drags a slider, then looks for the next control: while the pointer moves, the view
+/// does not refine (on lavapipe each sample is a whole frame: the window's frames went from
+/// about 95 to 165 ms apart while it refined); once the pointer rests, it refines.
+#[test]
+fn after_an_edit_the_view_refines_once_the_pointer_rests() {
+    let Some(mut harness) = editor_refining(8) else {
+        return;
+    };
+    let refined = |h: &Harness<'_, LightlabApp>| h.state().viewport().expect("viewport").refined;
+    super::step_until(
+        &mut harness,
+        std::time::Duration::from_mins(1),
+        "the first refinement finished",
+        |h| refined(h) >= 8,
+    );
+    select(&mut harness, "Point light 0");
+    let diffuse = harness.state().scene().point_lights[0].colors.diffuse;
+    let slider = harness
+        .get_by_role_and_label(Role::Slider, "Diffuse intensity")
+        .rect();
+    let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Primary, pressed);
+    let from = slider.center();
+    harness.hover_at(from);
+    harness.step();
+    harness.event(button(from, true));
+    harness.step();
+    for i in 1..=4 {
+        harness.hover_at(from + egui::vec2(5.0 * i as f32, 0.0));
+        harness.step();
+    }
+    let to = from + egui::vec2(20.0, 0.0);
+    harness.event(button(to, false));
+    harness.step();
+    assert_ne!(
+        harness.state().scene().point_lights[0].colors.diffuse,
+        diffuse,
+        "the drag edited the light"
+    );
+    // Three seconds of the pointer moving down the panel, a step every quarter second.
+    for i in 1..=12 {
+        harness.hover_at(to + egui::vec2(0.0, 6.0 * i as f32));
+        harness.step();
+        assert_eq!(
+            refined(&harness),
+            0,
+            "refined while the pointer moved (step {i})"
+        );
+    }
+    super::step_until(
+        &mut harness,
+        std::time::Duration::from_mins(1),
+        "refinement once the pointer rests",
+        |h| refined(h) >= 8,
+    );
 }
 
 #[test]
