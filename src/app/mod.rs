@@ -531,6 +531,7 @@ impl LightlabApp {
             if step.render {
                 v.request();
             }
+            v.refine_held = step.hold_refinement;
             actions.extend(step.actions);
         }
     }

@@ -249,6 +249,8 @@ pub struct Viewport {
     pub refine_samples: u32,
     /// How many the frame on screen has (0: the live frame).
     pub refined: u32,
+    /// Refinement waits while this holds (a smoke run timing the window's parts).
+    pub refine_held: bool,
 }
 
 /// What the viewport makes ready while idle: the general pipelines drawn once (see
@@ -341,6 +343,7 @@ impl Viewport {
             light: crate::render::tools::light_range::Measuring::default(),
             refine_samples: 0,
             refined: 0,
+            refine_held: false,
         }
     }
 
@@ -534,7 +537,7 @@ impl Viewport {
             // One a frame, until every fallback is drawn once.
             ctx.request_repaint();
             None
-        } else if idle && still && !self.showing_reduced {
+        } else if idle && still && !self.refine_held && !self.showing_reduced {
             // Only while the pointer rests too: on a software adapter a sample costs a full
             // frame, and the window's frames would crawl while the hand looks for a control.
             self.refine_step(ctx, scene)

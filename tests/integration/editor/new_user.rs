@@ -260,6 +260,28 @@ fn after_an_edit_the_view_refines_once_the_pointer_rests() {
         "refinement once the pointer rests",
         |h| refined(h) >= 8,
     );
+    // A smoke run timing the window's parts holds it (their frames show the last frame).
+    harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .refine_held = true;
+    super::slide(&mut harness, "Diffuse intensity", 0.5);
+    for _ in 0..6 {
+        harness.step();
+    }
+    assert_eq!(refined(&harness), 0, "refined while held");
+    harness
+        .state_mut()
+        .viewport_mut()
+        .expect("viewport")
+        .refine_held = false;
+    super::step_until(
+        &mut harness,
+        std::time::Duration::from_mins(1),
+        "refinement once no longer held",
+        |h| refined(h) >= 8,
+    );
 }
 
 #[test]

@@ -236,6 +236,7 @@ impl Smoke {
             Task::Frames { parts, .. } => SmokeStep {
                 render: parts.render_each,
                 actions: Vec::new(),
+                hold_refinement: !parts.render_each,
             },
             Task::Drag(drag, _) => {
                 let k = self.current.as_ref().map_or(0, |c| c.frames);
@@ -246,6 +247,7 @@ impl Smoke {
                 SmokeStep {
                     render: false,
                     actions: drag.edit(scene, view, k).into_iter().collect(),
+                    hold_refinement: false,
                 }
             }
             Task::Act { .. } | Task::Quietly(_) | Task::Ready => SmokeStep::default(),
@@ -269,8 +271,8 @@ impl Smoke {
             None => self.restore(),
         };
         SmokeStep {
-            render: true,
             actions,
+            ..SmokeStep::render()
         }
     }
 

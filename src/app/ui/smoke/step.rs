@@ -11,6 +11,9 @@ pub struct SmokeStep {
     pub render: bool,
     /// Apply these (a drag's edit, an action, the helpers a busy quit starts).
     pub actions: Vec<Action>,
+    /// Hold the idle view's refinement: a part's frames show the viewport's last frame
+    /// (refinement draws a whole scene frame each).
+    pub hold_refinement: bool,
 }
 
 impl SmokeStep {
@@ -19,7 +22,7 @@ impl SmokeStep {
     pub fn render() -> Self {
         Self {
             render: true,
-            actions: Vec::new(),
+            ..Self::default()
         }
     }
 }

@@ -2,7 +2,8 @@
 //!
 //! 1. Once nothing waits to be built (the figure `ready_ms`), window frames drawing part of
 //!    the window: nothing (the floor: egui and presenting an
-//!    empty window), the panels, the panels and the viewport's last frame, everything; then
+//!    empty window), the panels, the panels and the viewport's last frame, everything (the
+//!    idle view's refinement held, so that the viewport shows its last frame); then
 //!    everything with a new scene frame each time (the steady frame).
 //! 2. Three drags, one edit a frame as a gesture: a slider (the first point light's diffuse
 //!    level), a gizmo handle (its position), the camera (the view turns).
