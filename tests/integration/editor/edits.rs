@@ -12,16 +12,9 @@ use super::{editor, editor_with, frame, scratch, select, slide};
 
 /// Drags with the middle button from `from` by `by` (a pan in orbit mode).
 fn middle_drag(harness: &mut Harness<'_, LightlabApp>, from: egui::Pos2, by: egui::Vec2) {
-    let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Middle, pressed);
-    harness.hover_at(from);
-    harness.step();
-    harness.event(button(from, true));
-    harness.step();
-    for i in 1..=5 {
-        harness.hover_at(from + by * (i as f32 / 5.0));
-        harness.step();
-    }
-    harness.event(button(from + by, false));
+    let button = egui::PointerButton::Middle;
+    let to = super::press_and_move(harness, button, from, by, 5);
+    harness.event(super::pointer_button(to, button, false));
     harness.run();
 }
 

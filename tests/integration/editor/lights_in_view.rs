@@ -1001,16 +1001,9 @@ fn in_the_blender_scheme_a_press_beside_a_handle_does_not_move_the_camera() {
         }
     }
     // The middle button orbits.
-    let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Middle, pressed);
-    harness.hover_at(beside);
-    harness.step();
-    harness.event(button(beside, true));
-    harness.step();
-    for i in 1..=5 {
-        harness.hover_at(beside + egui::vec2(8.0 * i as f32, 0.0));
-        harness.step();
-    }
-    harness.event(button(beside + egui::vec2(40.0, 0.0), false));
+    let button = egui::PointerButton::Middle;
+    let to = super::press_and_move(&mut harness, button, beside, egui::vec2(40.0, 0.0), 5);
+    harness.event(super::pointer_button(to, button, false));
     harness.run();
     assert_ne!(
         harness.state().render_scene().camera,

@@ -135,6 +135,26 @@ fn pointer_button(pos: egui::Pos2, button: egui::PointerButton, pressed: bool) -
     }
 }
 
+/// Presses `button` at `from`, then moves the pointer by `by` in `moves` equal steps, a frame
+/// each, the button held; returns where the pointer ends (the caller lets go).
+fn press_and_move(
+    harness: &mut Harness<'_, LightlabApp>,
+    button: egui::PointerButton,
+    from: egui::Pos2,
+    by: egui::Vec2,
+    moves: u32,
+) -> egui::Pos2 {
+    harness.hover_at(from);
+    harness.step();
+    harness.event(pointer_button(from, button, true));
+    harness.step();
+    for i in 1..=moves {
+        harness.hover_at(from + by * (i as f32 / moves as f32));
+        harness.step();
+    }
+    from + by
+}
+
 fn latest(harness: &Harness<'_, LightlabApp>) -> String {
     harness
         .state()

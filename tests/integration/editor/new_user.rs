@@ -226,18 +226,15 @@ fn after_an_edit_the_view_refines_once_the_pointer_rests() {
     let slider = harness
         .get_by_role_and_label(Role::Slider, "Diffuse intensity")
         .rect();
-    let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Primary, pressed);
-    let from = slider.center();
-    harness.hover_at(from);
-    harness.step();
-    harness.event(button(from, true));
-    harness.step();
-    for i in 1..=4 {
-        harness.hover_at(from + egui::vec2(5.0 * i as f32, 0.0));
-        harness.step();
-    }
-    let to = from + egui::vec2(20.0, 0.0);
-    harness.event(button(to, false));
+    let button = egui::PointerButton::Primary;
+    let to = super::press_and_move(
+        &mut harness,
+        button,
+        slider.center(),
+        egui::vec2(20.0, 0.0),
+        4,
+    );
+    harness.event(super::pointer_button(to, button, false));
     harness.step();
     assert_ne!(
         harness.state().scene().point_lights[0].colors.diffuse,

@@ -44,15 +44,8 @@ fn a_drag_over_budget_draws_reduced_frames_and_the_full_frame_after() {
     let left = harness.get_by_label("Lights").rect().right();
     let right = harness.get_by_label("Material").rect().left();
     let from = egui::pos2(f32::midpoint(left, right), 450.0);
-    let button = |pos, pressed| super::pointer_button(pos, egui::PointerButton::Secondary, pressed);
-    harness.hover_at(from);
-    harness.step();
-    harness.event(button(from, true));
-    harness.step();
-    for i in 1..=4 {
-        harness.hover_at(from + egui::vec2(10.0 * i as f32, 0.0));
-        harness.step();
-    }
+    let button = egui::PointerButton::Secondary;
+    let to = super::press_and_move(&mut harness, button, from, egui::vec2(40.0, 0.0), 4);
     let v = harness.state().viewport().expect("viewport");
     assert!(
         v.showing_reduced(),
@@ -63,7 +56,7 @@ fn a_drag_over_budget_draws_reduced_frames_and_the_full_frame_after() {
         reduced.0 * 3 < full.0 && reduced.1 * 3 < full.1,
         "{reduced:?} against {full:?}"
     );
-    harness.event(button(from + egui::vec2(40.0, 0.0), false));
+    harness.event(super::pointer_button(to, button, false));
     harness.run();
     let v = harness.state().viewport().expect("viewport");
     assert!(!v.showing_reduced(), "the full frame follows the drag");
