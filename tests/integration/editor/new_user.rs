@@ -207,8 +207,9 @@ fn with_the_light_range_on_refinement_finishes_and_the_editor_rests() {
 }
 
 /// A user drags a slider, then looks for the next control: while the pointer moves, the view
-/// does not refine (on lavapipe each sample is a whole frame: the window's frames went from
-/// about 95 to 165 ms apart while it refined); once the pointer rests, it refines.
+/// does not refine (on lavapipe each sample is a whole frame: with the pointer moving after
+/// an edit, the window's frames came 85–114 ms apart, and 87–181 ms, mostly over 150, while it
+/// refined); once the pointer rests, it refines.
 #[test]
 fn after_an_edit_the_view_refines_once_the_pointer_rests() {
     let Some(mut harness) = editor_refining(8) else {
